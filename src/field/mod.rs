@@ -1,0 +1,150 @@
+//! Discrete harmonic potential fields (DHPF): potentials that satisfy Kirchhoff's current law
+//! at every free vertex of a weighted graph, their flows, and equivalent costs.
+//!
+//! Three solvers, one answer:
+//! - [`PairSolver`] factors the grounded conductance Laplacian once per graph; each
+//!   source/sink field is then one pair of triangular solves (DESIGN.md §2). This is what the
+//!   planners use.
+//! - [`DirichletSystem`] factors the Laplacian restricted to the free vertices of an arbitrary
+//!   Dirichlet set, for fields with several fixed vertices and values.
+//! - [`gauss_seidel`] is the paper's own update (18), kept as the reference.
+//!
+//! [`solve`] picks between the last two by [`Method`].
+
+mod dirichlet;
+mod flow;
+mod gauss_seidel;
+mod pair;
+mod spd;
+
+pub use dirichlet::DirichletSystem;
+pub use flow::{descent_path, edge_flow, edge_flows, kcl_residual, net_outflow};
+pub use gauss_seidel::{GaussSeidel, gauss_seidel};
+pub use pair::{PairField, PairSolver};
+
+use crate::graph::Graph;
+
+/// Errors from setting up or solving a field.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FieldError {
+    /// No Dirichlet vertex at all.
+    #[error("no Dirichlet vertex: a field needs at least one fixed potential")]
+    NoDirichlet,
+    /// A vertex index outside the graph.
+    #[error("vertex {0} is not in the graph")]
+    UnknownVertex(usize),
+    /// The same vertex given two Dirichlet values.
+    #[error("vertex {0} is fixed twice")]
+    DuplicateDirichlet(usize),
+    /// A Dirichlet value that is NaN or infinite.
+    #[error("vertex {vertex} is fixed to {value}, which is not finite")]
+    NonFiniteValue { vertex: usize, value: f64 },
+    /// A connected component without a Dirichlet vertex: its potentials are undetermined and
+    /// its Laplacian block singular.
+    #[error(
+        "vertex {vertex} lies in a connected component with no source or sink; its potential is undetermined"
+    )]
+    FloatingComponent { vertex: usize },
+    /// Source and sink coincide.
+    #[error("source and sink are the same vertex {0}")]
+    SameVertex(usize),
+    /// Source and sink lie in different components: no flow can pass.
+    #[error("source {0} and sink {1} are not connected")]
+    NotConnected(usize, usize),
+    /// The pair solver was asked to refactor a graph with another topology.
+    #[error("the graph's topology differs from the one that was factored")]
+    TopologyChanged,
+    /// The sparse factorization failed (not numerically positive definite).
+    #[error("sparse Cholesky factorization failed: {0}")]
+    Factorization(String),
+    /// Gauss–Seidel did not reach its tolerance.
+    #[error("Gauss–Seidel did not converge in {sweeps} sweeps (residual {residual:e})")]
+    NotConverged { sweeps: usize, residual: f64 },
+}
+
+/// How to solve a general Dirichlet problem.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// Sparse Cholesky of the restricted Laplacian (faer).
+    #[default]
+    Cholesky,
+    /// The paper's successive update (18) until the KCL residual is below tolerance.
+    GaussSeidel,
+}
+
+/// Potentials on every vertex of a graph.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Field {
+    /// `potentials[v]` is the potential of vertex `v`.
+    pub potentials: Vec<f64>,
+}
+
+/// Solves the Dirichlet problem: potentials fixed at the given vertices, Kirchhoff's current law
+/// everywhere else.
+///
+/// # Errors
+/// Unknown or repeated Dirichlet vertices, non-finite values, no Dirichlet vertex, a component
+/// without one, or (Gauss–Seidel) no convergence.
+///
+/// # Complexity
+/// Cholesky: one symbolic analysis and factorization, `O(nnz(L))` memory, about `O(n^1.5)` time
+/// on planar graphs. Gauss–Seidel: `O(E)` per sweep, sweeps growing with the graph's diameter
+/// squared.
+///
+/// # Example
+/// ```
+/// use sbp::field::{Method, solve};
+/// use sbp::graph::Graph;
+/// // A path 0 - 1 - 2 with costs 1 and 3: the middle sits a quarter of the way down.
+/// let g = Graph::from_edges(3, [(0, 1, 1.0), (1, 2, 3.0)]).unwrap();
+/// let f = solve(&g, &[(0, 1.0), (2, 0.0)], Method::Cholesky).unwrap();
+/// assert!((f.potentials[1] - 0.75).abs() < 1e-12);
+/// ```
+pub fn solve(graph: &Graph, dirichlet: &[(usize, f64)], method: Method) -> Result<Field, FieldError> {
+    match method {
+        Method::Cholesky => {
+            let vertices: Vec<usize> = dirichlet.iter().map(|&(v, _)| v).collect();
+            let values: Vec<f64> = dirichlet.iter().map(|&(_, x)| x).collect();
+            DirichletSystem::new(graph, &vertices)?.solve(graph, &values)
+        }
+        Method::GaussSeidel => gauss_seidel(graph, dirichlet, GaussSeidel::default()),
+    }
+}
+
+/// Checks a Dirichlet set: known vertices, no repeats, finite values, at least one, and every
+/// connected component touched. Returns the fixed mask. `O(V + E)`.
+pub(crate) fn check_dirichlet(
+    graph: &Graph,
+    dirichlet: impl Iterator<Item = (usize, f64)>,
+) -> Result<Vec<bool>, FieldError> {
+    let n = graph.vertex_count();
+    let mut fixed = vec![false; n];
+    let mut any = false;
+    for (v, value) in dirichlet {
+        if v >= n {
+            return Err(FieldError::UnknownVertex(v));
+        }
+        if fixed[v] {
+            return Err(FieldError::DuplicateDirichlet(v));
+        }
+        if !value.is_finite() {
+            return Err(FieldError::NonFiniteValue { vertex: v, value });
+        }
+        fixed[v] = true;
+        any = true;
+    }
+    if !any {
+        return Err(FieldError::NoDirichlet);
+    }
+    let (comp, count) = graph.components();
+    let mut touched = vec![false; count];
+    for v in 0..n {
+        if fixed[v] {
+            touched[comp[v]] = true;
+        }
+    }
+    if let Some(v) = (0..n).find(|&v| !touched[comp[v]]) {
+        return Err(FieldError::FloatingComponent { vertex: v });
+    }
+    Ok(fixed)
+}

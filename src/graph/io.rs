@@ -1,0 +1,371 @@
+//! Readers for the edge-list and DIMACS `.gr` graph formats (DESIGN.md §3).
+
+use std::path::Path;
+
+use ahash::AHashMap;
+
+use super::{Graph, LabeledGraph};
+pub use crate::text::ParseError;
+use crate::text::{ReadError, Token, end_column, read_text, tokens};
+
+/// Reads a graph file, choosing the format: DIMACS when the name ends in `.gr` or the text has a
+/// `p sp N M` line, the edge list otherwise.
+///
+/// # Errors
+/// I/O errors, and parse errors with file, line and column.
+pub fn read_graph_file(path: &Path) -> Result<LabeledGraph, ReadError> {
+    let text = read_text(path)?;
+    let name = path.display().to_string();
+    let dimacs = path.extension().is_some_and(|e| e == "gr") || looks_like_dimacs(&text);
+    let graph = if dimacs {
+        read_dimacs(&text, &name)?
+    } else {
+        read_edge_list(&text, &name)?
+    };
+    Ok(graph)
+}
+
+fn looks_like_dimacs(text: &str) -> bool {
+    text.lines().any(|l| {
+        let t = tokens(l);
+        t.len() == 4 && t[0].text == "p" && t[1].text == "sp"
+    })
+}
+
+/// Parses a positive, finite cost token.
+fn parse_cost(file: &str, line: usize, tok: Token<'_>) -> Result<f64, ParseError> {
+    let cost: f64 = tok.text.parse().map_err(|_| {
+        ParseError::new(
+            file,
+            line,
+            tok.column,
+            format!("`{}` is not a number (expected the edge cost)", tok.text),
+        )
+    })?;
+    if !(cost.is_finite() && cost > 0.0) {
+        return Err(ParseError::new(
+            file,
+            line,
+            tok.column,
+            format!("cost must be positive and finite, found `{}`", tok.text),
+        ));
+    }
+    Ok(cost)
+}
+
+/// Parses the edge-list format: one edge `u v cost` per line, `#` starts a comment, labels are
+/// any tokens. Parallel edges combine as parallel conductances. `O(E log E)`.
+///
+/// # Errors
+/// Truncated or overlong lines, bad or non-positive costs, self-loops, and a file without edges.
+///
+/// # Example
+/// ```
+/// let g = sbp::graph::read_edge_list("a b 2\nb c 1.5 # comment\n", "g.txt").unwrap();
+/// assert_eq!(g.graph.edge_count(), 2);
+/// assert_eq!(g.vertex("c"), Some(2));
+/// ```
+pub fn read_edge_list(text: &str, file: &str) -> Result<LabeledGraph, ParseError> {
+    let mut labels: Vec<String> = Vec::new();
+    let mut index: AHashMap<String, usize> = AHashMap::new();
+    let mut edges = Vec::new();
+    let mut intern = |label: &str| -> usize {
+        if let Some(&v) = index.get(label) {
+            return v;
+        }
+        labels.push(label.to_string());
+        index.insert(label.to_string(), labels.len() - 1);
+        labels.len() - 1
+    };
+    for (i, raw) in text.lines().enumerate() {
+        let line_no = i + 1;
+        let content = raw.split('#').next().unwrap_or("");
+        let toks = tokens(content);
+        match toks.len() {
+            0 => continue,
+            1 | 2 => {
+                return Err(ParseError::new(
+                    file,
+                    line_no,
+                    end_column(content),
+                    format!(
+                        "truncated line: expected `u v cost`, found {} token{}",
+                        toks.len(),
+                        if toks.len() == 1 { "" } else { "s" }
+                    ),
+                ));
+            }
+            3 => {}
+            _ => {
+                return Err(ParseError::new(
+                    file,
+                    line_no,
+                    toks[3].column,
+                    format!(
+                        "unexpected `{}` after the cost: expected `u v cost`",
+                        toks[3].text
+                    ),
+                ));
+            }
+        }
+        let cost = parse_cost(file, line_no, toks[2])?;
+        if toks[0].text == toks[1].text {
+            return Err(ParseError::new(
+                file,
+                line_no,
+                toks[1].column,
+                format!("self-loop: `{}` joined to itself", toks[0].text),
+            ));
+        }
+        let u = intern(toks[0].text);
+        let v = intern(toks[1].text);
+        edges.push((u, v, cost));
+    }
+    if edges.is_empty() {
+        return Err(ParseError::new(
+            file,
+            1,
+            1,
+            "empty graph: no edges (expected lines `u v cost`)",
+        ));
+    }
+    let graph = Graph::from_edges(labels.len(), edges)
+        .map_err(|e| ParseError::new(file, 1, 1, e.to_string()))?;
+    Ok(LabeledGraph::new(graph, labels))
+}
+
+/// Parses DIMACS shortest-path format (`c` comments, one `p sp N M` line, arcs `a u v w` with
+/// vertices `1..=N`). Arcs become undirected edges; when both directions of a pair appear, their
+/// costs must agree (as multisets, so parallel arcs are fine), and one direction is kept.
+/// Vertex labels are the numbers `"1"`..`"N"`. `O(M log M)`.
+///
+/// # Errors
+/// Missing or repeated `p` line, unknown line kinds, vertices out of range, bad costs, an arc
+/// count that differs from `M`, and disagreeing directions.
+pub fn read_dimacs(text: &str, file: &str) -> Result<LabeledGraph, ParseError> {
+    struct Arcs {
+        forward: Vec<f64>,
+        backward: Vec<f64>,
+        line: usize,
+    }
+    let mut header: Option<(usize, usize, usize)> = None; // (n, m, line)
+    let mut pairs: AHashMap<(usize, usize), Arcs> = AHashMap::new();
+    let mut order: Vec<(usize, usize)> = Vec::new();
+    let mut arc_count = 0usize;
+    let mut last_line = 1;
+    for (i, raw) in text.lines().enumerate() {
+        let line_no = i + 1;
+        last_line = line_no;
+        let toks = tokens(raw);
+        let Some(first) = toks.first() else { continue };
+        let err = |col: usize, msg: String| ParseError::new(file, line_no, col, msg);
+        match first.text {
+            "c" => continue,
+            "p" => {
+                if header.is_some() {
+                    return Err(err(first.column, "second `p` line".into()));
+                }
+                if toks.len() != 4 || toks[1].text != "sp" {
+                    return Err(err(
+                        first.column,
+                        "expected the problem line `p sp N M`".into(),
+                    ));
+                }
+                let n = parse_count(file, line_no, toks[2], "vertex count N")?;
+                let m = parse_count(file, line_no, toks[3], "arc count M")?;
+                header = Some((n, m, line_no));
+            }
+            "a" => {
+                let Some((n, _, _)) = header else {
+                    return Err(err(
+                        first.column,
+                        "arc before the problem line `p sp N M`".into(),
+                    ));
+                };
+                if toks.len() < 4 {
+                    return Err(err(
+                        end_column(raw),
+                        format!(
+                            "truncated arc: expected `a u v w`, found {} token{}",
+                            toks.len(),
+                            if toks.len() == 1 { "" } else { "s" }
+                        ),
+                    ));
+                }
+                if toks.len() > 4 {
+                    return Err(err(
+                        toks[4].column,
+                        format!("unexpected `{}` after the arc cost", toks[4].text),
+                    ));
+                }
+                let u = parse_vertex(file, line_no, toks[1], n)?;
+                let v = parse_vertex(file, line_no, toks[2], n)?;
+                let w = parse_cost(file, line_no, toks[3])?;
+                if u == v {
+                    return Err(err(toks[2].column, format!("self-loop at vertex {}", u + 1)));
+                }
+                arc_count += 1;
+                let key = (u.min(v), u.max(v));
+                let entry = pairs.entry(key).or_insert_with(|| {
+                    order.push(key);
+                    Arcs {
+                        forward: Vec::new(),
+                        backward: Vec::new(),
+                        line: line_no,
+                    }
+                });
+                if u < v {
+                    entry.forward.push(w);
+                } else {
+                    entry.backward.push(w);
+                }
+            }
+            other => {
+                return Err(err(
+                    first.column,
+                    format!("unknown line kind `{other}`: expected `c`, `p` or `a`"),
+                ));
+            }
+        }
+    }
+    let Some((n, m, p_line)) = header else {
+        return Err(ParseError::new(
+            file,
+            last_line,
+            1,
+            "no problem line `p sp N M`: empty or not a DIMACS graph",
+        ));
+    };
+    if arc_count != m {
+        return Err(ParseError::new(
+            file,
+            p_line,
+            1,
+            format!("the problem line announces {m} arcs but the file has {arc_count}"),
+        ));
+    }
+    let mut edges = Vec::new();
+    for key in order {
+        let arcs = pairs.get_mut(&key).expect("recorded key");
+        let kept = match (arcs.forward.is_empty(), arcs.backward.is_empty()) {
+            (false, false) => {
+                arcs.forward.sort_by(f64::total_cmp);
+                arcs.backward.sort_by(f64::total_cmp);
+                if arcs.forward != arcs.backward {
+                    return Err(ParseError::new(
+                        file,
+                        arcs.line,
+                        1,
+                        format!(
+                            "arcs {a}→{b} cost {:?} but {b}→{a} cost {:?}: the two directions of an undirected edge must agree",
+                            arcs.forward,
+                            arcs.backward,
+                            a = key.0 + 1,
+                            b = key.1 + 1
+                        ),
+                    ));
+                }
+                &arcs.forward
+            }
+            (false, true) => &arcs.forward,
+            _ => &arcs.backward,
+        };
+        edges.extend(kept.iter().map(|&w| (key.0, key.1, w)));
+    }
+    if edges.is_empty() {
+        return Err(ParseError::new(file, p_line, 1, "empty graph: no arcs"));
+    }
+    let graph =
+        Graph::from_edges(n, edges).map_err(|e| ParseError::new(file, p_line, 1, e.to_string()))?;
+    let labels = (1..=n).map(|i| i.to_string()).collect();
+    Ok(LabeledGraph::new(graph, labels))
+}
+
+fn parse_count(file: &str, line: usize, tok: Token<'_>, what: &str) -> Result<usize, ParseError> {
+    tok.text.parse().map_err(|_| {
+        ParseError::new(
+            file,
+            line,
+            tok.column,
+            format!("`{}` is not a valid {what}", tok.text),
+        )
+    })
+}
+
+fn parse_vertex(file: &str, line: usize, tok: Token<'_>, n: usize) -> Result<usize, ParseError> {
+    match tok.text.parse::<usize>() {
+        Ok(v) if (1..=n).contains(&v) => Ok(v - 1),
+        Ok(v) => Err(ParseError::new(
+            file,
+            line,
+            tok.column,
+            format!("unknown vertex {v}: vertices are 1..={n}"),
+        )),
+        Err(_) => Err(ParseError::new(
+            file,
+            line,
+            tok.column,
+            format!("`{}` is not a vertex number", tok.text),
+        )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn err(text: &str) -> ParseError {
+        read_edge_list(text, "g.txt").unwrap_err()
+    }
+
+    #[test]
+    fn edge_list_errors_name_line_and_column() {
+        let e = err("a b 1\nc d\n");
+        assert_eq!((e.line, e.column), (2, 4));
+        assert!(e.message.contains("truncated"), "{e}");
+        let e = err("a b x1\n");
+        assert_eq!((e.line, e.column), (1, 5));
+        assert!(e.message.contains("not a number"));
+        let e = err("a b -2\n");
+        assert!(e.message.contains("positive"));
+        let e = err("a b 1e999\n");
+        assert!(e.message.contains("positive and finite"));
+        let e = err("a b NaN\n");
+        assert!(e.message.contains("positive and finite"));
+        let e = err("a a 1\n");
+        assert!(e.message.contains("self-loop"));
+        let e = err("a b 1 2\n");
+        assert_eq!(e.column, 7);
+        let e = err("# only a comment\n\n");
+        assert!(e.message.contains("empty"));
+    }
+
+    #[test]
+    fn edge_list_parallel_edges_combine() {
+        let g = read_edge_list("a b 2\nb a 2\n", "g").unwrap();
+        assert_eq!(g.graph.edge_count(), 1);
+        assert_eq!(g.graph.edge(0).cost, 1.0);
+    }
+
+    #[test]
+    fn dimacs_reads_and_checks_directions() {
+        let g = read_dimacs("c hi\np sp 3 4\na 1 2 5\na 2 1 5\na 2 3 1\na 3 2 1\n", "g.gr")
+            .unwrap();
+        assert_eq!(g.graph.edge_count(), 2);
+        assert_eq!(g.label(2), "3");
+        let e = read_dimacs("p sp 2 2\na 1 2 5\na 2 1 4\n", "g.gr").unwrap_err();
+        assert!(e.message.contains("must agree"), "{e}");
+        let e = read_dimacs("p sp 2 1\na 1 3 5\n", "g.gr").unwrap_err();
+        assert_eq!((e.line, e.column), (2, 5));
+        let e = read_dimacs("p sp 2 2\na 1 2 5\n", "g.gr").unwrap_err();
+        assert!(e.message.contains("announces 2 arcs"));
+        let e = read_dimacs("a 1 2 5\n", "g.gr").unwrap_err();
+        assert!(e.message.contains("before the problem line"));
+        let e = read_dimacs("", "g.gr").unwrap_err();
+        assert!(e.message.contains("no problem line"));
+        let e = read_dimacs("p sp 2 1\na 1 2\n", "g.gr").unwrap_err();
+        assert!(e.message.contains("truncated"));
+        let e = read_dimacs("p sp 2 1\nx 1 2\n", "g.gr").unwrap_err();
+        assert!(e.message.contains("unknown line kind"));
+    }
+}

@@ -1,0 +1,15 @@
+//! # sbp — planning with discrete harmonic potential fields
+//!
+//! A library (and the `sbp` command) after Masoud, *Planning with Discrete Harmonic Potential
+//! Fields*: potentials on weighted graphs that obey Kirchhoff's current law, the planners built
+//! from them, and a multi-agent sliding-block puzzle solver.
+//!
+//! Data flows one way: text → parsed model → fields → planner → moves → validation and output.
+//!
+//! - [`graph`]: weighted undirected graphs (CSR), grids, edge-list and DIMACS readers.
+//! - [`field`]: DHPF potentials, flows and equivalent costs (sparse Cholesky, Gauss–Seidel).
+//! - [`text`]: located parse errors shared by the readers.
+
+pub mod field;
+pub mod graph;
+pub mod text;
