@@ -8,8 +8,10 @@
 //!
 //! - [`graph`]: weighted undirected graphs (CSR), grids, edge-list and DIMACS readers.
 //! - [`field`]: DHPF potentials, flows and equivalent costs (sparse Cholesky, Gauss–Seidel).
+//! - [`plan`]: graph planners; Dijkstra as the reference.
 //! - [`text`]: located parse errors shared by the readers.
 
 pub mod field;
 pub mod graph;
+pub mod plan;
 pub mod text;

@@ -44,7 +44,10 @@ impl DirichletSystem {
         let mut potentials = vec![0.0; n];
         for (&v, &x) in self.fixed.iter().zip(values) {
             if !x.is_finite() {
-                return Err(FieldError::NonFiniteValue { vertex: v, value: x });
+                return Err(FieldError::NonFiniteValue {
+                    vertex: v,
+                    value: x,
+                });
             }
             potentials[v] = x;
         }

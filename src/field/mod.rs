@@ -100,7 +100,11 @@ pub struct Field {
 /// let f = solve(&g, &[(0, 1.0), (2, 0.0)], Method::Cholesky).unwrap();
 /// assert!((f.potentials[1] - 0.75).abs() < 1e-12);
 /// ```
-pub fn solve(graph: &Graph, dirichlet: &[(usize, f64)], method: Method) -> Result<Field, FieldError> {
+pub fn solve(
+    graph: &Graph,
+    dirichlet: &[(usize, f64)],
+    method: Method,
+) -> Result<Field, FieldError> {
     match method {
         Method::Cholesky => {
             let vertices: Vec<usize> = dirichlet.iter().map(|&(v, _)| v).collect();

@@ -4,11 +4,11 @@ use std::sync::Arc;
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::sparse::SparseColMatRef;
 use faer::sparse::SymbolicSparseColMatRef;
 use faer::sparse::linalg::cholesky::{
     LltRef, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
 };
-use faer::sparse::SparseColMatRef;
 use faer::{Conj, MatMut, Par, Side};
 
 use super::FieldError;
@@ -123,7 +123,9 @@ pub(crate) struct SpdFactor {
 
 impl SpdFactor {
     /// Symbolic analysis of `lap`'s pattern. Roughly `O(nnz(L))`.
-    pub(crate) fn analyze(lap: &RestrictedLaplacian) -> Result<Arc<SymbolicCholesky<usize>>, FieldError> {
+    pub(crate) fn analyze(
+        lap: &RestrictedLaplacian,
+    ) -> Result<Arc<SymbolicCholesky<usize>>, FieldError> {
         factorize_symbolic_cholesky(
             lap.symbolic(),
             Side::Lower,

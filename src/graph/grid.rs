@@ -140,7 +140,10 @@ mod tests {
     #[test]
     fn costs_reach_the_right_edges() {
         let g = Grid::new(2, 2, |_| true, |a, b| (a + b) as f64).unwrap();
-        let e = g.graph.find_edge(g.vertex(1).unwrap(), g.vertex(3).unwrap()).unwrap();
+        let e = g
+            .graph
+            .find_edge(g.vertex(1).unwrap(), g.vertex(3).unwrap())
+            .unwrap();
         assert_eq!(g.graph.edge(e).cost, 4.0);
     }
 

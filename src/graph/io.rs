@@ -202,7 +202,10 @@ pub fn read_dimacs(text: &str, file: &str) -> Result<LabeledGraph, ParseError> {
                 let v = parse_vertex(file, line_no, toks[2], n)?;
                 let w = parse_cost(file, line_no, toks[3])?;
                 if u == v {
-                    return Err(err(toks[2].column, format!("self-loop at vertex {}", u + 1)));
+                    return Err(err(
+                        toks[2].column,
+                        format!("self-loop at vertex {}", u + 1),
+                    ));
                 }
                 arc_count += 1;
                 let key = (u.min(v), u.max(v));
@@ -349,8 +352,11 @@ mod tests {
 
     #[test]
     fn dimacs_reads_and_checks_directions() {
-        let g = read_dimacs("c hi\np sp 3 4\na 1 2 5\na 2 1 5\na 2 3 1\na 3 2 1\n", "g.gr")
-            .unwrap();
+        let g = read_dimacs(
+            "c hi\np sp 3 4\na 1 2 5\na 2 1 5\na 2 3 1\na 3 2 1\n",
+            "g.gr",
+        )
+        .unwrap();
         assert_eq!(g.graph.edge_count(), 2);
         assert_eq!(g.label(2), "3");
         let e = read_dimacs("p sp 2 2\na 1 2 5\na 2 1 4\n", "g.gr").unwrap_err();

@@ -6,6 +6,7 @@
 
 mod grid;
 mod io;
+pub mod random;
 
 pub use grid::Grid;
 pub use io::{ParseError, read_dimacs, read_edge_list, read_graph_file};
