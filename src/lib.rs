@@ -15,3 +15,4 @@ pub mod field;
 pub mod graph;
 pub mod plan;
 pub mod text;
+pub mod puzzle;

@@ -1,0 +1,275 @@
+//! Deciding whether the goal is reachable from the start.
+
+use super::Puzzle;
+use super::board::{Board, Cell};
+use super::search::{SearchOutcome, arrangement_count, bfs};
+
+/// The verdict of [`solvability`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Verdict {
+    /// The goal is reachable.
+    Solvable,
+    /// The goal is provably unreachable.
+    Unsolvable,
+    /// Not decided: the board has walls and too many states to search.
+    Unknown,
+}
+
+/// A verdict with the reason it holds.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Solvability {
+    /// Solvable, unsolvable or unknown.
+    pub verdict: Verdict,
+    /// Why, in a sentence.
+    pub reason: String,
+}
+
+/// States an exhaustive search may visit before giving up on a walled board.
+pub const SEARCH_LIMIT: usize = 2_000_000;
+
+/// The bounding box `(r0, c0, rows, cols)` of the open cells when every cell inside it is open.
+pub fn open_rectangle(board: &Board) -> Option<(usize, usize, usize, usize)> {
+    let cols = board.cols();
+    let open: Vec<usize> = (0..board.cells().len())
+        .filter(|&i| board.cell(i) != Cell::Wall)
+        .collect();
+    let (r0, r1) = (open.first()? / cols, open.last()? / cols);
+    let c0 = open.iter().map(|i| i % cols).min()?;
+    let c1 = open.iter().map(|i| i % cols).max()?;
+    let (h, w) = (r1 - r0 + 1, c1 - c0 + 1);
+    (open.len() == h * w).then_some((r0, c0, h, w))
+}
+
+/// Decides reachability (DESIGN.md §2, "Solvability"):
+/// - open cells forming a rectangle of one row or column: tiles cannot pass each other, so the
+///   goal is reachable iff the tiles appear in the same order;
+/// - a rectangle with R, C ≥ 2 and two or more blanks: always reachable;
+/// - one blank: reachable iff the permutation parity (blank counted as a piece) equals the
+///   parity of the blank's Manhattan displacement (Johnson–Story; Wilson);
+/// - other walled boards: a tile that must change region is unsolvable; otherwise exhaustive
+///   search when at most [`SEARCH_LIMIT`] arrangements exist, else unknown.
+///
+/// # Complexity
+/// `O(cells)` for rectangles; exhaustive search otherwise.
+///
+/// # Example
+/// ```
+/// use sbp::puzzle::{Puzzle, Verdict, solvability};
+/// let swapped = Puzzle::parse("1 2 3\n4 5 6\n8 7 .\n", "p").unwrap();
+/// assert_eq!(solvability(&swapped).verdict, Verdict::Unsolvable);
+/// ```
+pub fn solvability(p: &Puzzle) -> Solvability {
+    let say = |verdict, reason: String| Solvability { verdict, reason };
+    let blanks = p.blank_count();
+    if let Some((_, _, h, w)) = open_rectangle(&p.start) {
+        if h == 1 || w == 1 {
+            let order = |b: &Board| -> Vec<Cell> {
+                b.cells()
+                    .iter()
+                    .copied()
+                    .filter(|c| matches!(c, Cell::Tile(_)))
+                    .collect()
+            };
+            return if order(&p.start) == order(&p.goal) {
+                say(
+                    Verdict::Solvable,
+                    "a single line: the tiles are in the goal's order, and blanks can be shifted anywhere".into(),
+                )
+            } else {
+                say(
+                    Verdict::Unsolvable,
+                    "a single line: tiles cannot pass each other and their order differs from the goal's".into(),
+                )
+            };
+        }
+        if blanks >= 2 {
+            return say(
+                Verdict::Solvable,
+                format!(
+                    "{blanks} blanks on a {h}×{w} rectangle: any two tiles can be swapped in a 2×2 block holding both blanks, so every arrangement is reachable"
+                ),
+            );
+        }
+        let (perm, blank) = permutation_parity(p);
+        return if perm == blank {
+            say(
+                Verdict::Solvable,
+                format!(
+                    "one blank: the permutation parity ({}) equals the parity of the blank's displacement ({})",
+                    parity_name(perm),
+                    parity_name(blank)
+                ),
+            )
+        } else {
+            say(
+                Verdict::Unsolvable,
+                format!(
+                    "one blank: the permutation parity ({}) differs from the parity of the blank's displacement ({}); every move changes both",
+                    parity_name(perm),
+                    parity_name(blank)
+                ),
+            )
+        };
+    }
+    if let Some(reason) = region_mismatch(p) {
+        return say(Verdict::Unsolvable, reason);
+    }
+    let open = p.start.cells().len() - p.wall_count();
+    let states = arrangement_count(open, blanks);
+    if states > SEARCH_LIMIT as u64 {
+        return say(
+            Verdict::Unknown,
+            format!(
+                "walls make the parity rules inapplicable, and {open} open cells with {blanks} blank{} allow {} arrangements, too many to search (limit {SEARCH_LIMIT})",
+                if blanks == 1 { "" } else { "s" },
+                if states == u64::MAX { "over 1.8e19".to_string() } else { states.to_string() }
+            ),
+        );
+    }
+    match bfs(&p.start, &p.goal, SEARCH_LIMIT) {
+        SearchOutcome::Found(moves) => say(
+            Verdict::Solvable,
+            format!("exhaustive search found a shortest solution of {} moves", moves.len()),
+        ),
+        SearchOutcome::Exhausted { states } => say(
+            Verdict::Unsolvable,
+            format!("exhaustive search visited all {states} reachable states without meeting the goal"),
+        ),
+        SearchOutcome::LimitReached => say(
+            Verdict::Unknown,
+            format!("exhaustive search stopped at its limit of {SEARCH_LIMIT} states"),
+        ),
+    }
+}
+
+fn parity_name(odd: bool) -> &'static str {
+    if odd { "odd" } else { "even" }
+}
+
+/// Parity of the permutation taking start positions to goal positions (the blank counted as a
+/// piece), and parity of the blank's Manhattan displacement. One blank only.
+fn permutation_parity(p: &Puzzle) -> (bool, bool) {
+    let n = p.start.cells().len();
+    let blank_start = p.start.blanks()[0];
+    let blank_goal = p.goal.blanks()[0];
+    // target[i] = where the piece now at cell i must go.
+    let mut target: Vec<usize> = (0..n).collect();
+    for (i, c) in p.start.cells().iter().enumerate() {
+        match c {
+            Cell::Tile(t) => target[i] = p.goal.position(*t).expect("tile in goal"),
+            Cell::Blank => target[i] = blank_goal,
+            Cell::Wall => {}
+        }
+    }
+    let mut seen = vec![false; n];
+    let mut odd = false;
+    for i in 0..n {
+        if seen[i] {
+            continue;
+        }
+        let mut len = 0;
+        let mut j = i;
+        while !seen[j] {
+            seen[j] = true;
+            j = target[j];
+            len += 1;
+        }
+        if len % 2 == 0 {
+            odd = !odd;
+        }
+    }
+    let cols = p.cols();
+    let manhattan = (blank_start / cols).abs_diff(blank_goal / cols)
+        + (blank_start % cols).abs_diff(blank_goal % cols);
+    (odd, manhattan % 2 == 1)
+}
+
+/// With walls splitting the board, every tile and the right number of blanks must already be
+/// in its goal region.
+fn region_mismatch(p: &Puzzle) -> Option<String> {
+    let board = &p.start;
+    let (rows, cols) = (board.rows(), board.cols());
+    let n = rows * cols;
+    let mut region = vec![usize::MAX; n];
+    let mut count = 0;
+    for s in 0..n {
+        if board.cell(s) == Cell::Wall || region[s] != usize::MAX {
+            continue;
+        }
+        let mut stack = vec![s];
+        region[s] = count;
+        while let Some(x) = stack.pop() {
+            for d in super::Dir::ALL {
+                if let Some(y) = board.neighbor(x, d)
+                    && board.cell(y) != Cell::Wall
+                    && region[y] == usize::MAX
+                {
+                    region[y] = count;
+                    stack.push(y);
+                }
+            }
+        }
+        count += 1;
+    }
+    if count < 2 {
+        return None;
+    }
+    for t in 0..p.tile_count() as u16 {
+        let (a, b) = (
+            p.start.position(t).expect("tile"),
+            p.goal.position(t).expect("tile"),
+        );
+        if region[a] != region[b] {
+            return Some(format!(
+                "walls split the board into {count} regions and tile `{}` would have to cross from one to another",
+                p.labels[t as usize]
+            ));
+        }
+    }
+    let blanks_per = |b: &Board| {
+        let mut v = vec![0usize; count];
+        for i in b.blanks() {
+            v[region[i]] += 1;
+        }
+        v
+    };
+    if blanks_per(&p.start) != blanks_per(&p.goal) {
+        return Some(format!(
+            "walls split the board into {count} regions and a blank would have to cross between them"
+        ));
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn verdict(text: &str) -> Verdict {
+        solvability(&Puzzle::parse(text, "p").unwrap()).verdict
+    }
+
+    #[test]
+    fn rectangles() {
+        assert_eq!(verdict("1 2 3\n4 5 6\n7 8 .\n"), Verdict::Solvable);
+        assert_eq!(verdict("1 2 3\n4 5 6\n8 7 .\n"), Verdict::Unsolvable);
+        assert_eq!(verdict("1 2 3\n4 5 6\n8 . .\n"), Verdict::Solvable);
+        assert_eq!(verdict("2 1 . 3\n"), Verdict::Unsolvable);
+        assert_eq!(verdict(". 1 2 . 3\n"), Verdict::Solvable);
+    }
+
+    #[test]
+    fn walls_around_a_rectangle_are_ignored() {
+        assert_eq!(verdict("# # #\n2 1 .\n3 4 5\n"), Verdict::Unsolvable);
+        assert_eq!(verdict("# # #\n1 2 .\n3 4 5\n"), Verdict::Solvable);
+    }
+
+    #[test]
+    fn walled_boards_are_searched() {
+        // A ring around a wall: tiles circulate but keep their cyclic order.
+        assert_eq!(verdict("1 2 3\n8 # 4\n7 6 .\n\n1 2 3\n8 # 4\n7 . 6\n"), Verdict::Solvable);
+        assert_eq!(verdict("2 1 3\n8 # 4\n7 6 .\n\n1 2 3\n8 # 4\n7 6 .\n"), Verdict::Unsolvable);
+        assert_eq!(verdict("1 # 2\n. # .\n\n2 # 1\n. # .\n"), Verdict::Unsolvable);
+    }
+}
