@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{connected_graph, graph_with_pair};
+use common::{connected_graph, connected_graph_sized, graph_with_pair};
 use proptest::prelude::*;
 use sbp::field::{
     DirichletSystem, GaussSeidel, Method, PairSolver, descent_path, gauss_seidel, kcl_residual,
@@ -145,6 +145,23 @@ proptest! {
         let (a, b) = (solver.field(s, t).unwrap(), fresh.field(s, t).unwrap());
         for x in 0..g.vertex_count() {
             prop_assert!((a.field.potentials[x] - b.field.potentials[x]).abs() < 1e-10);
+        }
+    }
+
+    /// Above the dense threshold the sparse (faer) factorization is used: it must agree with
+    /// Gauss–Seidel too, and satisfy KCL.
+    #[test]
+    fn sparse_factorization_matches_gauss_seidel(g in connected_graph_sized(60, 160), seed in 0usize..1000) {
+        let n = g.vertex_count();
+        let (s, t) = (seed % n, (seed * 7 + 1) % n);
+        prop_assume!(s != t);
+        let pair = PairSolver::new(&g).unwrap().field(s, t).unwrap();
+        let gs = gauss_seidel(&g, &[(s, 1.0), (t, 0.0)], GaussSeidel::default()).unwrap();
+        for x in 0..n {
+            prop_assert!((pair.field.potentials[x] - gs.potentials[x]).abs() < 1e-9);
+            if x != s && x != t {
+                prop_assert!(kcl_residual(&g, &pair.field, x).abs() < 1e-10);
+            }
         }
     }
 }

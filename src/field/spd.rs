@@ -112,20 +112,32 @@ impl RestrictedLaplacian {
     }
 }
 
-/// A sparse Cholesky factorization `L Lᵀ` of a [`RestrictedLaplacian`], with the symbolic
-/// analysis (AMD ordering, elimination tree, supernodes) shared and reusable for new values.
+/// Up to this many unknowns a dense Cholesky factorization beats the sparse machinery (no
+/// ordering, no symbolic analysis, no allocation of elimination structures).
+pub(crate) const DENSE_MAX: usize = 48;
+
+/// A Cholesky factorization `L Lᵀ` of a [`RestrictedLaplacian`]: sparse (faer, AMD ordering,
+/// symbolic analysis shared and reusable for new values) above [`DENSE_MAX`] unknowns, dense
+/// below.
 #[derive(Debug, Clone)]
 pub(crate) struct SpdFactor {
-    symbolic: Option<Arc<SymbolicCholesky<usize>>>,
-    l_values: Vec<f64>,
+    inner: Inner,
     par: Par,
+}
+
+#[derive(Debug, Clone)]
+enum Inner {
+    Empty,
+    Dense(faer::linalg::solvers::Llt<f64>),
+    Sparse {
+        symbolic: Arc<SymbolicCholesky<usize>>,
+        l_values: Vec<f64>,
+    },
 }
 
 impl SpdFactor {
     /// Symbolic analysis of `lap`'s pattern. Roughly `O(nnz(L))`.
-    pub(crate) fn analyze(
-        lap: &RestrictedLaplacian,
-    ) -> Result<Arc<SymbolicCholesky<usize>>, FieldError> {
+    fn analyze(lap: &RestrictedLaplacian) -> Result<Arc<SymbolicCholesky<usize>>, FieldError> {
         factorize_symbolic_cholesky(
             lap.symbolic(),
             Side::Lower,
@@ -138,33 +150,50 @@ impl SpdFactor {
 
     /// Analyses and factors `lap` with `graph`'s costs.
     pub(crate) fn new(lap: &RestrictedLaplacian, graph: &Graph) -> Result<SpdFactor, FieldError> {
-        let symbolic = if lap.dim() == 0 {
-            None
-        } else {
-            Some(Self::analyze(lap)?)
-        };
-        Self::with_symbolic(symbolic, lap, graph)
+        Self::with_symbolic(None, lap, graph)
     }
 
-    /// Factors `lap` with `graph`'s costs, reusing a symbolic analysis of the same pattern.
+    /// Factors `lap` with `graph`'s costs, reusing a symbolic analysis of the same pattern
+    /// when one is given (sparse case).
     pub(crate) fn with_symbolic(
         symbolic: Option<Arc<SymbolicCholesky<usize>>>,
         lap: &RestrictedLaplacian,
         graph: &Graph,
     ) -> Result<SpdFactor, FieldError> {
-        let par = if lap.dim() >= PARALLEL_THRESHOLD {
+        let n = lap.dim();
+        let par = if n >= PARALLEL_THRESHOLD {
             Par::rayon(0)
         } else {
             Par::Seq
         };
-        let Some(symbolic) = symbolic else {
+        let values = lap.values(graph);
+        if n == 0 {
             return Ok(SpdFactor {
-                symbolic: None,
-                l_values: Vec::new(),
+                inner: Inner::Empty,
                 par,
             });
+        }
+        if n <= DENSE_MAX {
+            let mut dense = faer::Mat::<f64>::zeros(n, n);
+            for j in 0..n {
+                for k in lap.col_ptr[j]..lap.col_ptr[j + 1] {
+                    let i = lap.row_idx[k];
+                    dense[(i, j)] = values[k];
+                    dense[(j, i)] = values[k];
+                }
+            }
+            let llt = dense
+                .llt(Side::Lower)
+                .map_err(|e| FieldError::Factorization(format!("{e:?}")))?;
+            return Ok(SpdFactor {
+                inner: Inner::Dense(llt),
+                par,
+            });
+        }
+        let symbolic = match symbolic {
+            Some(s) => s,
+            None => Self::analyze(lap)?,
         };
-        let values = lap.values(graph);
         let matrix = SparseColMatRef::new(lap.symbolic(), &values);
         let mut l_values = vec![0.0; symbolic.len_val()];
         let mut mem =
@@ -181,29 +210,37 @@ impl SpdFactor {
             )
             .map_err(|e| FieldError::Factorization(format!("{e:?}")))?;
         Ok(SpdFactor {
-            symbolic: Some(symbolic),
-            l_values,
+            inner: Inner::Sparse { symbolic, l_values },
             par,
         })
     }
 
-    /// The shared symbolic analysis.
+    /// The shared symbolic analysis, when the factorization is sparse.
     pub(crate) fn symbolic(&self) -> Option<Arc<SymbolicCholesky<usize>>> {
-        self.symbolic.clone()
+        match &self.inner {
+            Inner::Sparse { symbolic, .. } => Some(symbolic.clone()),
+            _ => None,
+        }
     }
 
     /// Solves `A x = rhs` in place: two triangular solves, `O(nnz(L))`.
     pub(crate) fn solve_in_place(&self, rhs: &mut [f64]) {
-        let Some(symbolic) = &self.symbolic else {
-            return;
-        };
         let n = rhs.len();
-        let mut mem = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, self.par));
-        LltRef::new(symbolic, &self.l_values).solve_in_place_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(rhs, n, 1),
-            self.par,
-            MemStack::new(&mut mem),
-        );
+        match &self.inner {
+            Inner::Empty => {}
+            Inner::Dense(llt) => {
+                use faer::linalg::solvers::Solve;
+                llt.solve_in_place(MatMut::from_column_major_slice_mut(rhs, n, 1));
+            }
+            Inner::Sparse { symbolic, l_values } => {
+                let mut mem = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, self.par));
+                LltRef::new(symbolic, l_values).solve_in_place_with_conj(
+                    Conj::No,
+                    MatMut::from_column_major_slice_mut(rhs, n, 1),
+                    self.par,
+                    MemStack::new(&mut mem),
+                );
+            }
+        }
     }
 }

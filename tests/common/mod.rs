@@ -6,7 +6,12 @@ use sbp::graph::{Graph, Grid};
 
 /// A random connected graph: a random spanning tree plus extra edges, costs in [0.1, 10].
 pub fn connected_graph(max_n: usize) -> impl Strategy<Value = Graph> {
-    (2..=max_n)
+    connected_graph_sized(2, max_n)
+}
+
+/// A random connected graph with `min_n..=max_n` vertices (see [`connected_graph`]).
+pub fn connected_graph_sized(min_n: usize, max_n: usize) -> impl Strategy<Value = Graph> {
+    (min_n..=max_n)
         .prop_flat_map(|n| {
             let tree =
                 proptest::collection::vec((any::<prop::sample::Index>(), 0.1f64..10.0), n - 1);
