@@ -9,6 +9,8 @@
 //! - [`graph`]: weighted undirected graphs (CSR), grids, edge-list and DIMACS readers.
 //! - [`field`]: DHPF potentials, flows and equivalent costs (sparse Cholesky, Gauss–Seidel).
 //! - [`plan`]: graph planners; Dijkstra as the reference.
+//! - [`puzzle`]: sliding-block boards, the file format, solvability, exact search, generators.
+//! - [`agents`]: the multi-agent planners (field stepper, complete serialization) and [`agents::solve`].
 //! - [`text`]: located parse errors shared by the readers.
 
 pub mod field;
@@ -16,3 +18,4 @@ pub mod graph;
 pub mod plan;
 pub mod text;
 pub mod puzzle;
+pub mod agents;

@@ -1,0 +1,324 @@
+//! `sbp solve`, `sbp check` and `sbp gen`.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use clap::{Args, ValueEnum};
+use serde_json::json;
+
+use super::{EXIT_NOT_SOLVED, EXIT_OK, EXIT_UNSOLVABLE, Format};
+use sbp::agents::{Planner, SolveOptions, Solution, Status, solve};
+use sbp::puzzle::generate::{instance_rng, random_walls, scrambled, solved, uniform};
+use sbp::puzzle::{MoveList, Puzzle, Verdict, solvability};
+
+/// Planner choice on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PlannerArg {
+    /// Complete: field-guided serialization with exhaustive search of small blocks.
+    Hybrid,
+    /// The field stepper alone (best effort).
+    Field,
+}
+
+impl From<PlannerArg> for Planner {
+    fn from(p: PlannerArg) -> Planner {
+        match p {
+            PlannerArg::Hybrid => Planner::Hybrid,
+            PlannerArg::Field => Planner::Field,
+        }
+    }
+}
+
+/// Arguments of `sbp solve`.
+#[derive(Debug, Args)]
+pub struct SolveArgs {
+    /// Puzzle file (start board, optional goal board).
+    pub file: PathBuf,
+    /// Planner.
+    #[arg(long, value_enum, default_value_t = PlannerArg::Hybrid)]
+    pub planner: PlannerArg,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+    /// Seed for the field stepper's tie-breaking.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Field stepper move budget, and the longest solution accepted.
+    #[arg(long)]
+    pub max_moves: Option<usize>,
+    /// Weight of the conflict-resolving field (extra cost of an occupied cell).
+    #[arg(long, default_value_t = 2.0)]
+    pub crf_weight: f64,
+    /// Hybrid only: open with the field stepper (until its first stall) before serializing.
+    #[arg(long)]
+    pub stepper_first: bool,
+    /// Animate the solution in the terminal.
+    #[arg(long)]
+    pub animate: bool,
+    /// Frames (moves) per second of the animation.
+    #[arg(long, default_value_t = 8.0)]
+    pub fps: f64,
+    /// With --animate: print plain-text frames instead of a full-screen animation.
+    #[arg(long)]
+    pub plain: bool,
+}
+
+/// Reads a puzzle file, reporting errors as file:line:column: reason.
+pub fn load(path: &Path) -> anyhow::Result<Puzzle> {
+    Ok(Puzzle::read_file(path)?)
+}
+
+/// The solve options the arguments ask for.
+pub fn options(args: &SolveArgs) -> anyhow::Result<SolveOptions> {
+    if !(args.crf_weight.is_finite() && args.crf_weight >= 0.0) {
+        bail!("--crf-weight must be a finite number >= 0, got {}", args.crf_weight);
+    }
+    Ok(SolveOptions {
+        planner: args.planner.into(),
+        crf_weight: args.crf_weight,
+        seed: args.seed,
+        max_moves: args.max_moves,
+        stepper_first: args.stepper_first,
+    })
+}
+
+/// Exit code of a solve.
+pub fn exit_code(status: Status) -> u8 {
+    match status {
+        Status::Solved => EXIT_OK,
+        Status::Failed => EXIT_NOT_SOLVED,
+        Status::Unsolvable => EXIT_UNSOLVABLE,
+    }
+}
+
+pub fn run_solve(args: SolveArgs) -> anyhow::Result<u8> {
+    let puzzle = load(&args.file)?;
+    let opts = options(&args)?;
+    let sol = solve(&puzzle, &opts);
+    if args.animate {
+        return super::animate::run(&puzzle, &sol, &args).map(|()| exit_code(sol.status));
+    }
+    let mut out = std::io::stdout().lock();
+    match args.format {
+        Format::Json => {
+            writeln!(out, "{}", serde_json::to_string(&solution_json(&puzzle, &sol))?)?;
+        }
+        Format::Text => write_text(&mut out, &args.file, &puzzle, &sol)?,
+    }
+    Ok(exit_code(sol.status))
+}
+
+/// The solution as the JSON object of DESIGN.md §3.
+pub fn solution_json(puzzle: &Puzzle, sol: &Solution) -> serde_json::Value {
+    let moves: Vec<serde_json::Value> = sol
+        .moves
+        .iter()
+        .map(|m| json!({"tile": puzzle.labels[m.tile as usize], "dir": m.dir}))
+        .collect();
+    json!({
+        "status": sol.status,
+        "planner": sol.planner.name(),
+        "rows": puzzle.rows(),
+        "cols": puzzle.cols(),
+        "blanks": puzzle.blank_count(),
+        "walls": puzzle.wall_count(),
+        "moves": moves,
+        "stats": sol.stats,
+        "solvability": {"verdict": sol.solvability.verdict, "reason": sol.solvability.reason},
+        "reason": sol.reason,
+    })
+}
+
+fn plural(n: usize, word: &str) -> String {
+    format!("{n} {word}{}", if n == 1 { "" } else { "s" })
+}
+
+fn write_text(out: &mut impl Write, file: &Path, p: &Puzzle, sol: &Solution) -> anyhow::Result<()> {
+    writeln!(
+        out,
+        "{}: {}×{}, {}, {}, planner {}",
+        file.display(),
+        p.rows(),
+        p.cols(),
+        plural(p.blank_count(), "blank"),
+        plural(p.wall_count(), "wall"),
+        sol.planner.name()
+    )?;
+    let s = &sol.stats;
+    match sol.status {
+        Status::Solved => {
+            writeln!(out, "moves: {}", MoveList { moves: &sol.moves, labels: &p.labels })?;
+            writeln!(
+                out,
+                "solved: {} (field stepper {}, completion {}: serialization {}, search {}) in {:.3} ms",
+                plural(s.moves, "move"),
+                s.stepper_moves,
+                s.completion_moves,
+                s.serial_moves,
+                s.search_moves,
+                s.time_ms
+            )?;
+        }
+        Status::Failed => {
+            writeln!(
+                out,
+                "not solved after {} in {:.3} ms: {}",
+                plural(s.moves, "move"),
+                s.time_ms,
+                sol.reason.as_deref().unwrap_or("gave up")
+            )?;
+        }
+        Status::Unsolvable => {
+            writeln!(out, "unsolvable: {}", sol.solvability.reason)?;
+        }
+    }
+    Ok(())
+}
+
+/// Arguments of `sbp check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// Puzzle file.
+    pub file: PathBuf,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+pub fn run_check(args: CheckArgs) -> anyhow::Result<u8> {
+    let p = load(&args.file)?;
+    let v = solvability(&p);
+    let mut out = std::io::stdout().lock();
+    match args.format {
+        Format::Json => writeln!(
+            out,
+            "{}",
+            json!({
+                "rows": p.rows(), "cols": p.cols(), "tiles": p.tile_count(),
+                "blanks": p.blank_count(), "walls": p.wall_count(),
+                "verdict": v.verdict, "reason": v.reason,
+                "manhattan_lower_bound": p.manhattan_lower_bound(),
+            })
+        )?,
+        Format::Text => {
+            writeln!(
+                out,
+                "{}: {}×{}, {}, {}, {}",
+                args.file.display(),
+                p.rows(),
+                p.cols(),
+                plural(p.tile_count(), "tile"),
+                plural(p.blank_count(), "blank"),
+                plural(p.wall_count(), "wall")
+            )?;
+            let word = match v.verdict {
+                Verdict::Solvable => "solvable",
+                Verdict::Unsolvable => "unsolvable",
+                Verdict::Unknown => "unknown",
+            };
+            writeln!(out, "{word}: {}", v.reason)?;
+        }
+    }
+    Ok(match v.verdict {
+        Verdict::Solvable => EXIT_OK,
+        Verdict::Unsolvable => EXIT_UNSOLVABLE,
+        Verdict::Unknown => EXIT_NOT_SOLVED,
+    })
+}
+
+/// Arguments of `sbp gen`.
+#[derive(Debug, Args)]
+pub struct GenArgs {
+    /// Board size, `RxC` (e.g. `4x4`).
+    #[arg(long, value_parser = parse_size)]
+    pub size: (usize, usize),
+    /// Number of blanks.
+    #[arg(long, default_value_t = 1)]
+    pub blanks: usize,
+    /// Seed.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// A random walk of this many moves from the goal instead of a uniform draw.
+    #[arg(long)]
+    pub scramble: Option<usize>,
+    /// Walls: a count of random wall cells (kept connected), or cells `r,c;r,c;...`
+    /// (0-based).
+    #[arg(long)]
+    pub walls: Option<String>,
+    /// Write here (atomically) instead of standard output.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Parses `RxC` with R, C >= 1.
+pub fn parse_size(s: &str) -> Result<(usize, usize), String> {
+    let (r, c) = s
+        .split_once(['x', 'X', '×'])
+        .ok_or_else(|| format!("`{s}` is not a size like 4x4"))?;
+    let r: usize = r.trim().parse().map_err(|_| format!("`{r}` is not a row count"))?;
+    let c: usize = c.trim().parse().map_err(|_| format!("`{c}` is not a column count"))?;
+    if r == 0 || c == 0 || r * c > 1 << 20 {
+        return Err(format!("size {r}x{c} is out of range (1..=2^20 cells)"));
+    }
+    Ok((r, c))
+}
+
+pub fn run_gen(args: GenArgs) -> anyhow::Result<u8> {
+    let (rows, cols) = args.size;
+    let mut rng = instance_rng(args.seed, &[rows as u64, cols as u64, args.blanks as u64]);
+    let walls = match &args.walls {
+        None => Vec::new(),
+        Some(spec) if spec.trim().chars().all(|c| c.is_ascii_digit()) => {
+            let count: usize = spec.trim().parse().context("wall count")?;
+            let walls = random_walls(rows, cols, count, &mut rng);
+            if walls.len() < count {
+                bail!("only {} of {count} walls fit without disconnecting the board", walls.len());
+            }
+            walls
+        }
+        Some(spec) => parse_wall_cells(spec, rows, cols)?,
+    };
+    let open = rows * cols - walls.len();
+    if args.blanks == 0 || args.blanks > open {
+        bail!("--blanks must be between 1 and the {open} open cells");
+    }
+    let goal = solved(rows, cols, args.blanks, &walls);
+    let p = match args.scramble {
+        Some(k) => scrambled(&goal, k, &mut rng),
+        None => uniform(&goal, &mut rng),
+    };
+    let mut text = format!(
+        "; sbp gen --size {rows}x{cols} --blanks {} --seed {}{}{}\n",
+        args.blanks,
+        args.seed,
+        args.scramble.map(|k| format!(" --scramble {k}")).unwrap_or_default(),
+        args.walls.as_ref().map(|w| format!(" --walls '{w}'")).unwrap_or_default(),
+    );
+    text.push_str(&p.to_text(false));
+    match &args.out {
+        Some(path) => super::write_atomically(path, text.as_bytes())?,
+        None => std::io::stdout().lock().write_all(text.as_bytes())?,
+    }
+    Ok(EXIT_OK)
+}
+
+fn parse_wall_cells(spec: &str, rows: usize, cols: usize) -> anyhow::Result<Vec<usize>> {
+    let mut cells = Vec::new();
+    for part in spec.split(';').map(str::trim).filter(|p| !p.is_empty()) {
+        let Some((r, c)) = part.split_once(',') else {
+            bail!("wall `{part}` is not `row,col`");
+        };
+        let (r, c): (usize, usize) = (
+            r.trim().parse().with_context(|| format!("wall row `{r}`"))?,
+            c.trim().parse().with_context(|| format!("wall column `{c}`"))?,
+        );
+        if r >= rows || c >= cols {
+            bail!("wall {r},{c} is outside the {rows}x{cols} board");
+        }
+        cells.push(r * cols + c);
+    }
+    cells.sort_unstable();
+    cells.dedup();
+    Ok(cells)
+}

@@ -1,0 +1,56 @@
+//! The planners against the replay check: hybrid must solve every two-blank board and every
+//! solvable one-blank rectangle; field may fail but never claims a solve the replay denies.
+
+use proptest::prelude::*;
+use sbp::agents::{Planner, SolveOptions, Status, solve};
+use sbp::puzzle::Puzzle;
+use sbp::puzzle::generate::{instance_rng, solved, uniform};
+
+fn board(rows: usize, cols: usize, blanks: usize, seed: u64) -> Puzzle {
+    let mut rng = instance_rng(seed, &[rows as u64, cols as u64, blanks as u64]);
+    uniform(&solved(rows, cols, blanks, &[]), &mut rng)
+}
+
+fn assert_solved(p: &Puzzle, options: &SolveOptions) -> Result<(), TestCaseError> {
+    let sol = solve(p, options);
+    prop_assert_eq!(sol.status, Status::Solved, "{:?}\n{}", sol.reason, p.to_text(false));
+    prop_assert!(p.verify(&sol.moves).is_ok());
+    prop_assert_eq!(sol.stats.moves, sol.moves.len());
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(150))]
+
+    #[test]
+    fn hybrid_solves_every_two_blank_board(rows in 2usize..=10, cols in 2usize..=10, seed in any::<u64>()) {
+        assert_solved(&board(rows, cols, 2, seed), &SolveOptions::default())?;
+    }
+
+    #[test]
+    fn hybrid_solves_every_solvable_one_blank_board(rows in 2usize..=10, cols in 3usize..=10, seed in any::<u64>(), flip in any::<bool>()) {
+        let (r, c) = if flip { (cols, rows) } else { (rows, cols) };
+        assert_solved(&board(r, c, 1, seed), &SolveOptions::default())?;
+    }
+
+    #[test]
+    fn hybrid_with_the_stepper_opening(rows in 2usize..=6, cols in 2usize..=6, blanks in 1usize..=3, seed in any::<u64>()) {
+        let options = SolveOptions { stepper_first: true, ..SolveOptions::default() };
+        assert_solved(&board(rows, cols, blanks, seed), &options)?;
+    }
+
+    #[test]
+    fn field_never_claims_a_false_solve(rows in 2usize..=4, cols in 2usize..=4, blanks in 1usize..=2, seed in any::<u64>()) {
+        let p = board(rows, cols, blanks, seed);
+        let options = SolveOptions { planner: Planner::Field, seed, ..SolveOptions::default() };
+        let sol = solve(&p, &options);
+        if sol.status == Status::Solved {
+            prop_assert!(p.verify(&sol.moves).is_ok());
+        } else {
+            prop_assert_eq!(sol.status, Status::Failed);
+            prop_assert!(sol.reason.is_some());
+            // The moves it made are legal even when it gives up.
+            prop_assert!(p.start.replay(&sol.moves).is_ok());
+        }
+    }
+}
