@@ -10,9 +10,19 @@ fn main() {
     let t = std::time::Instant::now();
     let mut moves = 0;
     for seed in 0..n {
-        let sol = solve(&p, &SolveOptions { seed: seed as u64, ..SolveOptions::default() });
+        let sol = solve(
+            &p,
+            &SolveOptions {
+                seed: seed as u64,
+                ..SolveOptions::default()
+            },
+        );
         moves += sol.moves.len();
     }
     let dt = t.elapsed().as_secs_f64();
-    println!("{n} solves, {:.1} µs each, {} moves each", dt / n as f64 * 1e6, moves / n);
+    println!(
+        "{n} solves, {:.1} µs each, {} moves each",
+        dt / n as f64 * 1e6,
+        moves / n
+    );
 }

@@ -13,9 +13,9 @@
 //! - [`agents`]: the multi-agent planners (field stepper, complete serialization) and [`agents::solve`].
 //! - [`text`]: located parse errors shared by the readers.
 
+pub mod agents;
 pub mod field;
 pub mod graph;
 pub mod plan;
-pub mod text;
 pub mod puzzle;
-pub mod agents;
+pub mod text;

@@ -13,7 +13,13 @@ fn board(rows: usize, cols: usize, blanks: usize, seed: u64) -> Puzzle {
 
 fn assert_solved(p: &Puzzle, options: &SolveOptions) -> Result<(), TestCaseError> {
     let sol = solve(p, options);
-    prop_assert_eq!(sol.status, Status::Solved, "{:?}\n{}", sol.reason, p.to_text(false));
+    prop_assert_eq!(
+        sol.status,
+        Status::Solved,
+        "{:?}\n{}",
+        sol.reason,
+        p.to_text(false)
+    );
     prop_assert!(p.verify(&sol.moves).is_ok());
     prop_assert_eq!(sol.stats.moves, sol.moves.len());
     Ok(())

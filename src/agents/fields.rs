@@ -38,7 +38,12 @@ impl Rect {
     /// The smallest rectangle holding both cells, grown by `margin` on every side and clipped
     /// to `bounds`.
     pub fn around(a: usize, b: usize, margin: usize, bounds: Rect, board_cols: usize) -> Rect {
-        let (ra, ca, rb, cb) = (a / board_cols, a % board_cols, b / board_cols, b % board_cols);
+        let (ra, ca, rb, cb) = (
+            a / board_cols,
+            a % board_cols,
+            b / board_cols,
+            b % board_cols,
+        );
         let r0 = ra.min(rb).saturating_sub(margin).max(bounds.r0);
         let c0 = ca.min(cb).saturating_sub(margin).max(bounds.c0);
         let r1 = (ra.max(rb) + margin).min(bounds.r0 + bounds.rows - 1);
@@ -82,12 +87,10 @@ impl CellField {
         {
             return None;
         }
-        let global = |local: usize| {
-            (rect.r0 + local / rect.cols) * board_cols + rect.c0 + local % rect.cols
-        };
-        let local = |cell: usize| {
-            (cell / board_cols - rect.r0) * rect.cols + (cell % board_cols - rect.c0)
-        };
+        let global =
+            |local: usize| (rect.r0 + local / rect.cols) * board_cols + rect.c0 + local % rect.cols;
+        let local =
+            |cell: usize| (cell / board_cols - rect.r0) * rect.cols + (cell % board_cols - rect.c0);
         // Flood fill from the source: the field lives on its connected part only.
         let n = rect.rows * rect.cols;
         let mut reach = vec![false; n];
@@ -117,8 +120,13 @@ impl CellField {
         if !reach[local(sink)] {
             return None;
         }
-        let grid = Grid::new(rect.rows, rect.cols, |x| reach[x], |a, b| cost(global(a), global(b)))
-            .ok()?;
+        let grid = Grid::new(
+            rect.rows,
+            rect.cols,
+            |x| reach[x],
+            |a, b| cost(global(a), global(b)),
+        )
+        .ok()?;
         let (s, t) = (grid.vertex(local(source))?, grid.vertex(local(sink))?);
         let field = PairSolver::new(&grid.graph).ok()?.field(s, t).ok()?;
         Some(CellField {

@@ -16,9 +16,8 @@ pub mod window;
 
 use std::time::Instant;
 
-use crate::puzzle::search::{SearchOutcome, bfs};
-use crate::puzzle::solvability::{SEARCH_LIMIT, open_rectangle};
-use crate::puzzle::{Board, Move, Puzzle, Solvability, Verdict, solvability};
+use crate::puzzle::solvability::open_rectangle;
+use crate::puzzle::{Board, Move, Puzzle, Solvability, Verdict, solvability_and_search};
 
 use fields::Rect;
 use serial::{Serial, normalized_goal};
@@ -153,7 +152,7 @@ pub fn default_budget(puzzle: &Puzzle) -> usize {
 /// solution; other walled boards by the field stepper, best effort.
 pub fn solve(puzzle: &Puzzle, options: &SolveOptions) -> Solution {
     let started = Instant::now();
-    let verdict = solvability(puzzle);
+    let (verdict, searched) = solvability_and_search(puzzle);
     let mut sol = Solution {
         status: Status::Failed,
         planner: options.planner,
@@ -206,13 +205,9 @@ pub fn solve(puzzle: &Puzzle, options: &SolveOptions) -> Solution {
                     Err(e) => failure = Some(format!("completion failed: {e}")),
                 }
             }
-            None if verdict.verdict == Verdict::Solvable => {
-                match bfs(&puzzle.start, &puzzle.goal, SEARCH_LIMIT) {
-                    SearchOutcome::Found(found) => {
-                        moves.extend(found.into_iter().map(|m| (m, Phase::Search)));
-                    }
-                    _ => failure = Some("exhaustive search did not finish".into()),
-                }
+            None if searched.is_some() => {
+                let found = searched.expect("checked");
+                moves.extend(found.into_iter().map(|m| (m, Phase::Search)));
             }
             None => {
                 let run = stepper::run(puzzle, &puzzle.start, stepper_options(false));
@@ -240,14 +235,21 @@ pub fn solve(puzzle: &Puzzle, options: &SolveOptions) -> Solution {
     if failure.is_none() {
         match puzzle.verify(&kept) {
             Ok(()) => sol.status = Status::Solved,
-            Err(e) => failure = Some(format!("internal error: the planner's moves do not replay to the goal: {e}")),
+            Err(e) => {
+                failure = Some(format!(
+                    "internal error: the planner's moves do not replay to the goal: {e}"
+                ))
+            }
         }
     }
     if let (Some(cap), Status::Solved) = (options.max_moves, sol.status)
         && kept.len() > cap
     {
         sol.status = Status::Failed;
-        failure = Some(format!("the solution has {} moves, more than --max-moves {cap}", kept.len()));
+        failure = Some(format!(
+            "the solution has {} moves, more than --max-moves {cap}",
+            kept.len()
+        ));
     }
     sol.reason = failure;
     sol.stats.moves = kept.len();

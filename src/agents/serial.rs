@@ -231,7 +231,12 @@ impl Serial {
     /// Makes `cell` blank by routing the nearest blank to it along the blank's own field,
     /// never through fixed cells or `avoid`. Blank cells on the way cost less than occupied
     /// ones, because passing another blank costs no move.
-    fn bring_blank(&mut self, cell: usize, avoid: &[usize], region: Rect) -> Result<(), SerialError> {
+    fn bring_blank(
+        &mut self,
+        cell: usize,
+        avoid: &[usize],
+        region: Rect,
+    ) -> Result<(), SerialError> {
         if self.board.cell(cell) == Cell::Blank {
             return Ok(());
         }
@@ -240,7 +245,13 @@ impl Serial {
         let blank = self
             .nearest_blank(cell, &allowed)
             .ok_or(SerialError::BlankCutOff(cell))?;
-        let entry = |c: usize| if self.board.cell(c) == Cell::Blank { 0.25 } else { 1.0 };
+        let entry = |c: usize| {
+            if self.board.cell(c) == Cell::Blank {
+                0.25
+            } else {
+                1.0
+            }
+        };
         let mut field = None;
         for margin in [1, 3, usize::MAX / 4] {
             let window = if margin > region.rows + region.cols {
@@ -251,7 +262,7 @@ impl Serial {
             field = CellField::new(
                 window,
                 cols,
-                &allowed,
+                allowed,
                 |a, b| 0.5 * (entry(a) + entry(b)),
                 blank,
                 cell,
@@ -304,7 +315,14 @@ impl Serial {
     fn place_pair(&mut self, line: &Line, ta: TileId, tb: TileId) -> Result<(), SerialError> {
         let m = line.cells.len();
         let (a, b) = (line.cells[m - 2], line.cells[m - 1]);
-        let block = [a, b, a + line.inner, b + line.inner, a + 2 * line.inner, b + 2 * line.inner];
+        let block = [
+            a,
+            b,
+            a + line.inner,
+            b + line.inner,
+            a + 2 * line.inner,
+            b + 2 * line.inner,
+        ];
         let pos = |s: &Serial, t: TileId| s.board.position(t).expect("tile on board");
         if pos(self, ta) != a || pos(self, tb) != b {
             self.place(tb, a, line.region)?;
@@ -329,8 +347,8 @@ impl Serial {
             self.fixed[a] = false;
             self.fixed[held] = false;
             let done = |c: &[Cell]| c[0] == Cell::Tile(ta) && c[1] == Cell::Tile(tb);
-            let moves =
-                search_within(&self.board, &block, done, 10_000).ok_or(SerialError::BlockUnsolvable)?;
+            let moves = search_within(&self.board, &block, done, 10_000)
+                .ok_or(SerialError::BlockUnsolvable)?;
             self.play_search(moves);
         }
         self.fixed[a] = true;
@@ -351,7 +369,10 @@ pub fn normalized_goal(
 ) -> Result<(Board, Vec<(Move, Phase)>), SerialError> {
     let cols = goal.cols();
     let order = freeze_order(region, cols);
-    let blanks = order.iter().filter(|&&c| goal.cell(c) == Cell::Blank).count();
+    let blanks = order
+        .iter()
+        .filter(|&&c| goal.cell(c) == Cell::Blank)
+        .count();
     let mut s = Serial::new(goal.clone(), region, 0.0);
     // Claim the last cells one by one, from the very last backwards; claimed cells hold blanks
     // and are fixed so that later routing leaves them alone.

@@ -101,16 +101,30 @@ pub fn run(puzzle: &Puzzle, start: &Board, options: StepperOptions) -> StepperRu
     let mut visited: AHashSet<u64> = AHashSet::from_iter([hash]);
     let mut moves = Vec::new();
     let mut fields = 0usize;
-    let home = |b: &Board| (0..targets.len()).filter(|&t| b.position(t as TileId) == Some(targets[t])).count();
+    let home = |b: &Board| {
+        (0..targets.len())
+            .filter(|&t| b.position(t as TileId) == Some(targets[t]))
+            .count()
+    };
     let mut best_home = home(&board);
     let mut since_best = 0usize;
     let patience = 50 + 10 * board.cells().len();
     loop {
         if board == puzzle.goal {
-            return StepperRun { board, moves, end: StepperEnd::Solved, fields };
+            return StepperRun {
+                board,
+                moves,
+                end: StepperEnd::Solved,
+                fields,
+            };
         }
         if moves.len() >= options.max_moves {
-            return StepperRun { board, moves, end: StepperEnd::Budget, fields };
+            return StepperRun {
+                board,
+                moves,
+                end: StepperEnd::Budget,
+                fields,
+            };
         }
         // Share of tile t's flow from its cell towards `to`; fields cached for this step.
         let mut cache: Vec<(TileId, Option<CellField>)> = Vec::new();
@@ -140,7 +154,11 @@ pub fn run(puzzle: &Puzzle, start: &Board, options: StepperOptions) -> StepperRu
             match &cache[k].1 {
                 Some(f) => {
                     let out = f.outflow(at);
-                    if out > 0.0 { f.flow(at, to).unwrap_or(0.0) / out } else { 0.0 }
+                    if out > 0.0 {
+                        f.flow(at, to).unwrap_or(0.0) / out
+                    } else {
+                        0.0
+                    }
                 }
                 None => -1.0,
             }
@@ -172,10 +190,20 @@ pub fn run(puzzle: &Puzzle, start: &Board, options: StepperOptions) -> StepperRu
             }
         }
         if best.is_empty() {
-            return StepperRun { board, moves, end: StepperEnd::Cycle, fields };
+            return StepperRun {
+                board,
+                moves,
+                end: StepperEnd::Cycle,
+                fields,
+            };
         }
         if options.stop_at_first_stall && best[0].0 <= 0.0 {
-            return StepperRun { board, moves, end: StepperEnd::FirstStall, fields };
+            return StepperRun {
+                board,
+                moves,
+                end: StepperEnd::FirstStall,
+                fields,
+            };
         }
         let (_, mv, next_hash) = best[rng.random_range(0..best.len())];
         board.apply(mv).expect("legal move");
@@ -189,7 +217,12 @@ pub fn run(puzzle: &Puzzle, start: &Board, options: StepperOptions) -> StepperRu
         } else {
             since_best += 1;
             if since_best > patience {
-                return StepperRun { board, moves, end: StepperEnd::Stalled, fields };
+                return StepperRun {
+                    board,
+                    moves,
+                    end: StepperEnd::Stalled,
+                    fields,
+                };
             }
         }
     }

@@ -97,7 +97,10 @@ mod tests {
     #[test]
     fn useful_moves_stay() {
         let p = Puzzle::parse("1 2 3\n4 5 6\n7 . 8\n", "p").unwrap();
-        let moves = [Move { tile: 7, dir: Dir::Left }];
+        let moves = [Move {
+            tile: 7,
+            dir: Dir::Left,
+        }];
         let (kept, tags) = strip_waste(&p.start, &moves, &[1u8]);
         assert_eq!(kept, moves);
         assert_eq!(tags, vec![1]);

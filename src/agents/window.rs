@@ -109,7 +109,8 @@ mod tests {
     fn unreachable_goal_is_none() {
         let p = Puzzle::parse("1 2\n3 .\n", "p").unwrap();
         let cells = [0, 1, 2, 3];
-        let swapped = |c: &[Cell]| c[0] == Cell::Tile(1) && c[1] == Cell::Tile(0) && c[3] == Cell::Blank;
+        let swapped =
+            |c: &[Cell]| c[0] == Cell::Tile(1) && c[1] == Cell::Tile(0) && c[3] == Cell::Blank;
         assert!(search_within(&p.start, &cells, swapped, 1000).is_none());
     }
 }

@@ -8,7 +8,7 @@ use clap::{Args, ValueEnum};
 use serde_json::json;
 
 use super::{EXIT_NOT_SOLVED, EXIT_OK, EXIT_UNSOLVABLE, Format};
-use sbp::agents::{Planner, SolveOptions, Solution, Status, solve};
+use sbp::agents::{Planner, Solution, SolveOptions, Status, solve};
 use sbp::puzzle::generate::{instance_rng, random_walls, scrambled, solved, uniform};
 use sbp::puzzle::{MoveList, Puzzle, Verdict, solvability};
 
@@ -72,7 +72,10 @@ pub fn load(path: &Path) -> anyhow::Result<Puzzle> {
 /// The solve options the arguments ask for.
 pub fn options(args: &SolveArgs) -> anyhow::Result<SolveOptions> {
     if !(args.crf_weight.is_finite() && args.crf_weight >= 0.0) {
-        bail!("--crf-weight must be a finite number >= 0, got {}", args.crf_weight);
+        bail!(
+            "--crf-weight must be a finite number >= 0, got {}",
+            args.crf_weight
+        );
     }
     Ok(SolveOptions {
         planner: args.planner.into(),
@@ -102,7 +105,11 @@ pub fn run_solve(args: SolveArgs) -> anyhow::Result<u8> {
     let mut out = std::io::stdout().lock();
     match args.format {
         Format::Json => {
-            writeln!(out, "{}", serde_json::to_string(&solution_json(&puzzle, &sol))?)?;
+            writeln!(
+                out,
+                "{}",
+                serde_json::to_string(&solution_json(&puzzle, &sol))?
+            )?;
         }
         Format::Text => write_text(&mut out, &args.file, &puzzle, &sol)?,
     }
@@ -148,15 +155,29 @@ fn write_text(out: &mut impl Write, file: &Path, p: &Puzzle, sol: &Solution) -> 
     let s = &sol.stats;
     match sol.status {
         Status::Solved => {
-            writeln!(out, "moves: {}", MoveList { moves: &sol.moves, labels: &p.labels })?;
             writeln!(
                 out,
-                "solved: {} (field stepper {}, completion {}: serialization {}, search {}) in {:.3} ms",
+                "moves: {}",
+                MoveList {
+                    moves: &sol.moves,
+                    labels: &p.labels
+                }
+            )?;
+            let mut parts = Vec::new();
+            if s.stepper_moves > 0 || s.completion_moves == 0 {
+                parts.push(format!("field stepper {}", s.stepper_moves));
+            }
+            if s.completion_moves > 0 {
+                parts.push(format!(
+                    "completion {}: serialization {}, search {}",
+                    s.completion_moves, s.serial_moves, s.search_moves
+                ));
+            }
+            writeln!(
+                out,
+                "solved: {} ({}) in {:.3} ms",
                 plural(s.moves, "move"),
-                s.stepper_moves,
-                s.completion_moves,
-                s.serial_moves,
-                s.search_moves,
+                parts.join("; "),
                 s.time_ms
             )?;
         }
@@ -256,8 +277,14 @@ pub fn parse_size(s: &str) -> Result<(usize, usize), String> {
     let (r, c) = s
         .split_once(['x', 'X', '×'])
         .ok_or_else(|| format!("`{s}` is not a size like 4x4"))?;
-    let r: usize = r.trim().parse().map_err(|_| format!("`{r}` is not a row count"))?;
-    let c: usize = c.trim().parse().map_err(|_| format!("`{c}` is not a column count"))?;
+    let r: usize = r
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{r}` is not a row count"))?;
+    let c: usize = c
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{c}` is not a column count"))?;
     if r == 0 || c == 0 || r * c > 1 << 20 {
         return Err(format!("size {r}x{c} is out of range (1..=2^20 cells)"));
     }
@@ -273,7 +300,10 @@ pub fn run_gen(args: GenArgs) -> anyhow::Result<u8> {
             let count: usize = spec.trim().parse().context("wall count")?;
             let walls = random_walls(rows, cols, count, &mut rng);
             if walls.len() < count {
-                bail!("only {} of {count} walls fit without disconnecting the board", walls.len());
+                bail!(
+                    "only {} of {count} walls fit without disconnecting the board",
+                    walls.len()
+                );
             }
             walls
         }
@@ -292,8 +322,13 @@ pub fn run_gen(args: GenArgs) -> anyhow::Result<u8> {
         "; sbp gen --size {rows}x{cols} --blanks {} --seed {}{}{}\n",
         args.blanks,
         args.seed,
-        args.scramble.map(|k| format!(" --scramble {k}")).unwrap_or_default(),
-        args.walls.as_ref().map(|w| format!(" --walls '{w}'")).unwrap_or_default(),
+        args.scramble
+            .map(|k| format!(" --scramble {k}"))
+            .unwrap_or_default(),
+        args.walls
+            .as_ref()
+            .map(|w| format!(" --walls '{w}'"))
+            .unwrap_or_default(),
     );
     text.push_str(&p.to_text(false));
     match &args.out {
@@ -310,8 +345,12 @@ fn parse_wall_cells(spec: &str, rows: usize, cols: usize) -> anyhow::Result<Vec<
             bail!("wall `{part}` is not `row,col`");
         };
         let (r, c): (usize, usize) = (
-            r.trim().parse().with_context(|| format!("wall row `{r}`"))?,
-            c.trim().parse().with_context(|| format!("wall column `{c}`"))?,
+            r.trim()
+                .parse()
+                .with_context(|| format!("wall row `{r}`"))?,
+            c.trim()
+                .parse()
+                .with_context(|| format!("wall column `{c}`"))?,
         );
         if r >= rows || c >= cols {
             bail!("wall {r},{c} is outside the {rows}x{cols} board");

@@ -176,10 +176,10 @@ impl SpdFactor {
         if n <= DENSE_MAX {
             let mut dense = faer::Mat::<f64>::zeros(n, n);
             for j in 0..n {
-                for k in lap.col_ptr[j]..lap.col_ptr[j + 1] {
-                    let i = lap.row_idx[k];
-                    dense[(i, j)] = values[k];
-                    dense[(j, i)] = values[k];
+                let range = lap.col_ptr[j]..lap.col_ptr[j + 1];
+                for (&i, &x) in lap.row_idx[range.clone()].iter().zip(&values[range]) {
+                    dense[(i, j)] = x;
+                    dense[(j, i)] = x;
                 }
             }
             let llt = dense

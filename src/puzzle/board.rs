@@ -381,15 +381,24 @@ mod tests {
         let mut b = board();
         let before = b.clone();
         assert!(matches!(
-            b.apply(Move { tile: 0, dir: Dir::Up }),
+            b.apply(Move {
+                tile: 0,
+                dir: Dir::Up
+            }),
             Err(MoveError::OffBoard { .. })
         ));
         assert!(matches!(
-            b.apply(Move { tile: 0, dir: Dir::Right }),
+            b.apply(Move {
+                tile: 0,
+                dir: Dir::Right
+            }),
             Err(MoveError::NotBlank { .. })
         ));
         assert!(matches!(
-            b.apply(Move { tile: 9, dir: Dir::Right }),
+            b.apply(Move {
+                tile: 9,
+                dir: Dir::Right
+            }),
             Err(MoveError::UnknownTile(9))
         ));
         assert_eq!(b, before);
@@ -401,8 +410,14 @@ mod tests {
         assert_eq!(
             got,
             vec![
-                Move { tile: 1, dir: Dir::Down },
-                Move { tile: 2, dir: Dir::Right }
+                Move {
+                    tile: 1,
+                    dir: Dir::Down
+                },
+                Move {
+                    tile: 2,
+                    dir: Dir::Right
+                }
             ]
         );
     }
@@ -411,8 +426,14 @@ mod tests {
     fn replay_reports_the_bad_index() {
         let b = board();
         let moves = [
-            Move { tile: 2, dir: Dir::Right },
-            Move { tile: 2, dir: Dir::Right },
+            Move {
+                tile: 2,
+                dir: Dir::Right,
+            },
+            Move {
+                tile: 2,
+                dir: Dir::Right,
+            },
         ];
         let e = b.replay(&moves).unwrap_err();
         assert_eq!(e.index, 1);

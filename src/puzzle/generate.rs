@@ -4,9 +4,9 @@
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use super::Puzzle;
 use super::board::{Board, Cell, Move, TileId};
 use super::solvability::{Verdict, open_rectangle, solvability};
-use super::Puzzle;
 
 /// The solved board for `rows`×`cols` with the given wall cells and `blanks` blanks: tiles
 /// labelled `1..=n` row-major over the open cells, blanks last. Returns the board and labels.
@@ -54,11 +54,13 @@ pub fn uniform(goal: &Puzzle, rng: &mut ChaCha8Rng) -> Puzzle {
     let mut pieces: Vec<Cell> = open.iter().map(|&i| goal.goal.cell(i)).collect();
     if h == 1 || w == 1 {
         // Keep the tile order; choose which cells are blank.
-        let tiles: Vec<Cell> = pieces.iter().copied().filter(|c| *c != Cell::Blank).collect();
-        let mut is_blank = vec![false; pieces.len()];
-        for k in 0..is_blank.len() {
-            is_blank[k] = k < pieces.len() - tiles.len();
-        }
+        let tiles: Vec<Cell> = pieces
+            .iter()
+            .copied()
+            .filter(|c| *c != Cell::Blank)
+            .collect();
+        let blanks = pieces.len() - tiles.len();
+        let mut is_blank: Vec<bool> = (0..pieces.len()).map(|k| k < blanks).collect();
         shuffle(&mut is_blank, rng);
         let mut next = tiles.into_iter();
         for (k, slot) in pieces.iter_mut().enumerate() {

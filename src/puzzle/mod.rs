@@ -10,7 +10,7 @@ pub mod solvability;
 use std::path::Path;
 
 pub use board::{Board, Cell, Dir, Move, MoveError, MoveList, ReplayError, TileId};
-pub use solvability::{Solvability, Verdict, solvability};
+pub use solvability::{Solvability, Verdict, solvability, solvability_and_search};
 
 use crate::text::{ParseError, ReadError, read_text};
 

@@ -4,8 +4,8 @@ use std::cmp::Ordering;
 
 use ahash::AHashMap;
 
-use super::board::{Board, Cell, TileId};
 use super::Puzzle;
+use super::board::{Board, Cell, TileId};
 use crate::text::{ParseError, Token, end_column, tokens};
 
 /// A board block as read: its lines and tokens.
@@ -191,7 +191,11 @@ pub fn parse(text: &str, file: &str) -> Result<Puzzle, ParseError> {
             file,
             start.first_line,
             1,
-            format!("{} labels: at most {} are supported", names.len(), TileId::MAX - 1),
+            format!(
+                "{} labels: at most {} are supported",
+                names.len(),
+                TileId::MAX - 1
+            ),
         ));
     }
     let order = label_order(&names);
@@ -233,14 +237,20 @@ pub fn parse(text: &str, file: &str) -> Result<Puzzle, ParseError> {
                 match (s, g) {
                     (RawCell::Wall, RawCell::Wall) => {}
                     (RawCell::Wall, _) => {
-                        return Err(err("the start board has a wall here; the goal must too".into()));
+                        return Err(err(
+                            "the start board has a wall here; the goal must too".into()
+                        ));
                     }
                     (_, RawCell::Wall) => {
-                        return Err(err("a wall in the goal where the start board has none".into()));
+                        return Err(err(
+                            "a wall in the goal where the start board has none".into()
+                        ));
                     }
                     (_, RawCell::Label(l)) => {
                         if !id_of.contains_key(l) {
-                            return Err(err(format!("label `{l}` does not appear in the start board")));
+                            return Err(err(format!(
+                                "label `{l}` does not appear in the start board"
+                            )));
                         }
                         if let Some(&prev) = seen.get(l) {
                             let (pl, pc) = goal.at[prev];
@@ -258,10 +268,16 @@ pub fn parse(text: &str, file: &str) -> Result<Puzzle, ParseError> {
                     file,
                     goal.first_line,
                     1,
-                    format!("the goal has no tile `{missing}` (every start label must appear once)"),
+                    format!(
+                        "the goal has no tile `{missing}` (every start label must appear once)"
+                    ),
                 ));
             }
-            Board::new(goal.rows, goal.cols, goal.cells.iter().map(to_cell).collect())
+            Board::new(
+                goal.rows,
+                goal.cols,
+                goal.cells.iter().map(to_cell).collect(),
+            )
         }
     };
     Ok(Puzzle {
@@ -299,7 +315,12 @@ pub fn write_board(board: &Board, labels: &[String]) -> String {
             Cell::Tile(t) => &labels[t as usize],
         }
     };
-    let width = board.cells().iter().map(|&c| token(c).chars().count()).max().unwrap_or(1);
+    let width = board
+        .cells()
+        .iter()
+        .map(|&c| token(c).chars().count())
+        .max()
+        .unwrap_or(1);
     let mut out = String::new();
     for r in 0..board.rows() {
         let row: Vec<String> = (0..board.cols())
@@ -363,7 +384,10 @@ mod tests {
         assert_eq!((e.line, e.column), (2, 5));
         let e = err("1 2\n2 .\n");
         assert_eq!((e.line, e.column), (2, 1));
-        assert!(e.message.contains("duplicate label `2` (first at line 1, column 3)"));
+        assert!(
+            e.message
+                .contains("duplicate label `2` (first at line 1, column 3)")
+        );
         let e = err("1 2\n3 4\n");
         assert!(e.message.contains("no blank"));
         let e = err("1 2\n3 .\n\n1 2\n4 .\n");

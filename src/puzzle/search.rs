@@ -47,7 +47,13 @@ pub fn bfs(start: &Board, goal: &Board, limit: usize) -> SearchOutcome {
     }
     // parent[k] = (index of the predecessor, the move from it)
     let mut states: Vec<Box<[u8]>> = vec![s.clone()];
-    let mut parent: Vec<(u32, Move)> = vec![(u32::MAX, Move { tile: 0, dir: super::Dir::Up })];
+    let mut parent: Vec<(u32, Move)> = vec![(
+        u32::MAX,
+        Move {
+            tile: 0,
+            dir: super::Dir::Up,
+        },
+    )];
     let mut index: AHashMap<Box<[u8]>, u32> = AHashMap::new();
     index.insert(s, 0);
     let mut head = 0usize;

@@ -60,7 +60,13 @@ pub fn open_rectangle(board: &Board) -> Option<(usize, usize, usize, usize)> {
 /// assert_eq!(solvability(&swapped).verdict, Verdict::Unsolvable);
 /// ```
 pub fn solvability(p: &Puzzle) -> Solvability {
-    let say = |verdict, reason: String| Solvability { verdict, reason };
+    solvability_and_search(p).0
+}
+
+/// [`solvability`], and the shortest solution when the verdict came from exhaustive search
+/// (so that a planner need not search again).
+pub fn solvability_and_search(p: &Puzzle) -> (Solvability, Option<Vec<super::Move>>) {
+    let say = |verdict, reason: String| (Solvability { verdict, reason }, None);
     let blanks = p.blank_count();
     if let Some((_, _, h, w)) = open_rectangle(&p.start) {
         if h == 1 || w == 1 {
@@ -123,18 +129,30 @@ pub fn solvability(p: &Puzzle) -> Solvability {
             format!(
                 "walls make the parity rules inapplicable, and {open} open cells with {blanks} blank{} allow {} arrangements, too many to search (limit {SEARCH_LIMIT})",
                 if blanks == 1 { "" } else { "s" },
-                if states == u64::MAX { "over 1.8e19".to_string() } else { states.to_string() }
+                if states == u64::MAX {
+                    "over 1.8e19".to_string()
+                } else {
+                    states.to_string()
+                }
             ),
         );
     }
     match bfs(&p.start, &p.goal, SEARCH_LIMIT) {
-        SearchOutcome::Found(moves) => say(
-            Verdict::Solvable,
-            format!("exhaustive search found a shortest solution of {} moves", moves.len()),
+        SearchOutcome::Found(moves) => (
+            Solvability {
+                verdict: Verdict::Solvable,
+                reason: format!(
+                    "exhaustive search found a shortest solution of {} moves",
+                    moves.len()
+                ),
+            },
+            Some(moves),
         ),
         SearchOutcome::Exhausted { states } => say(
             Verdict::Unsolvable,
-            format!("exhaustive search visited all {states} reachable states without meeting the goal"),
+            format!(
+                "exhaustive search visited all {states} reachable states without meeting the goal"
+            ),
         ),
         SearchOutcome::LimitReached => say(
             Verdict::Unknown,
@@ -268,8 +286,17 @@ mod tests {
     #[test]
     fn walled_boards_are_searched() {
         // A ring around a wall: tiles circulate but keep their cyclic order.
-        assert_eq!(verdict("1 2 3\n8 # 4\n7 6 .\n\n1 2 3\n8 # 4\n7 . 6\n"), Verdict::Solvable);
-        assert_eq!(verdict("2 1 3\n8 # 4\n7 6 .\n\n1 2 3\n8 # 4\n7 6 .\n"), Verdict::Unsolvable);
-        assert_eq!(verdict("1 # 2\n. # .\n\n2 # 1\n. # .\n"), Verdict::Unsolvable);
+        assert_eq!(
+            verdict("1 2 3\n8 # 4\n7 6 .\n\n1 2 3\n8 # 4\n7 . 6\n"),
+            Verdict::Solvable
+        );
+        assert_eq!(
+            verdict("2 1 3\n8 # 4\n7 6 .\n\n1 2 3\n8 # 4\n7 6 .\n"),
+            Verdict::Unsolvable
+        );
+        assert_eq!(
+            verdict("1 # 2\n. # .\n\n2 # 1\n. # .\n"),
+            Verdict::Unsolvable
+        );
     }
 }

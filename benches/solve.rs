@@ -1,0 +1,52 @@
+//! Solve time for two-blank boards of 4×4 to 32×32 with each planner. Move counts and the
+//! field planner's outcome are printed once per board before timing.
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use sbp::agents::{Planner, SolveOptions, solve};
+use sbp::puzzle::Puzzle;
+use sbp::puzzle::generate::{instance_rng, solved, uniform};
+use std::hint::black_box;
+use std::time::Duration;
+
+fn board(n: usize) -> Puzzle {
+    let mut rng = instance_rng(1, &[n as u64, n as u64, 2]);
+    uniform(&solved(n, n, 2, &[]), &mut rng)
+}
+
+fn planners(c: &mut Criterion) {
+    let mut group = c.benchmark_group("solve-2blank");
+    group.sample_size(10);
+    group.measurement_time(Duration::from_secs(5));
+    for n in [4usize, 8, 16, 32] {
+        let p = board(n);
+        let hybrid = SolveOptions::default();
+        // The field stepper solves a field per candidate tile per move on the whole board;
+        // above 8×8 it gets a budget of 2 moves per cell so that a run ends in seconds.
+        let field = SolveOptions {
+            planner: Planner::Field,
+            max_moves: (n > 8).then_some(2 * n * n),
+            ..SolveOptions::default()
+        };
+        for (name, options) in [("hybrid", hybrid), ("field", field)] {
+            let sol = solve(&p, &options);
+            eprintln!(
+                "{n}x{n} {name}: {:?}, {} moves (Manhattan bound {}), {} fields, {:.3} ms",
+                sol.status,
+                sol.stats.moves,
+                p.manhattan_lower_bound(),
+                sol.stats.fields,
+                sol.stats.time_ms
+            );
+            if name == "field" && n > 8 {
+                continue; // Reported above; too slow to repeat ten times.
+            }
+            group.bench_with_input(BenchmarkId::new(name, format!("{n}x{n}")), &p, |b, p| {
+                b.iter(|| black_box(solve(p, &options)))
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, planners);
+criterion_main!(benches);
