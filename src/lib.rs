@@ -14,6 +14,7 @@
 //! - [`text`]: located parse errors shared by the readers.
 
 pub mod agents;
+pub mod experiment;
 pub mod field;
 pub mod graph;
 pub mod plan;

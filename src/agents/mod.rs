@@ -58,7 +58,7 @@ pub enum Phase {
 }
 
 /// Outcome of a solve.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Status {
     /// The moves were replayed and reach the goal.

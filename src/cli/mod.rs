@@ -1,6 +1,7 @@
 //! Command-line definitions and dispatch.
 
 mod animate;
+mod batch;
 mod graph;
 mod puzzle;
 
@@ -31,6 +32,8 @@ enum Command {
     Check(puzzle::CheckArgs),
     /// Write a random puzzle.
     Gen(puzzle::GenArgs),
+    /// Batch solvability experiments with success statistics.
+    Batch(batch::BatchArgs),
     /// Fields and planners on weighted graphs.
     #[command(subcommand)]
     Graph(graph::GraphCommand),
@@ -52,6 +55,7 @@ pub fn run(cli: Cli) -> anyhow::Result<u8> {
         Command::Solve(args) => puzzle::run_solve(args),
         Command::Check(args) => puzzle::run_check(args),
         Command::Gen(args) => puzzle::run_gen(args),
+        Command::Batch(args) => batch::run(args),
         Command::Graph(cmd) => graph::run(cmd),
     }
 }

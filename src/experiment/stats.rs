@@ -1,0 +1,293 @@
+//! Success statistics over batch records: counts, Wilson intervals, move and time summaries.
+
+use serde::{Deserialize, Serialize};
+
+use crate::agents::{Planner, Status};
+
+/// One finished instance of a batch (one line of `jsonl` output).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Record {
+    /// Position of the instance in the batch's instance list (the same in every run, shard
+    /// and job count).
+    pub index: usize,
+    /// Where the instance came from: `gen:RxC:bB:#i`, a file path, or `korf:ID`.
+    pub source: String,
+    /// Rows.
+    pub rows: usize,
+    /// Columns.
+    pub cols: usize,
+    /// Blanks.
+    pub blanks: usize,
+    /// Planner.
+    pub planner: Planner,
+    /// Conflict-resolving field weight.
+    pub crf_weight: f64,
+    /// Outcome (a solve whose replay failed is recorded as failed).
+    pub status: Status,
+    /// Moves of the solution (or made before giving up).
+    pub moves: usize,
+    /// Of those, made by the field stepper.
+    pub stepper_moves: usize,
+    /// Manhattan lower bound of the instance.
+    pub manhattan: usize,
+    /// Known optimal length, when the input carries one.
+    pub optimal: Option<usize>,
+    /// Wall-clock time of the solve (the only field that differs between runs).
+    pub time_ms: f64,
+    /// Why it failed, when it did.
+    pub reason: Option<String>,
+}
+
+/// Statistics of one (size, blanks, planner, crf-weight) group.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GroupStats {
+    /// Rows.
+    pub rows: usize,
+    /// Columns.
+    pub cols: usize,
+    /// Blanks.
+    pub blanks: usize,
+    /// Planner.
+    pub planner: Planner,
+    /// Conflict-resolving field weight.
+    pub crf_weight: f64,
+    /// Instances run.
+    pub instances: usize,
+    /// Solved (replay confirmed).
+    pub solved: usize,
+    /// Not solved.
+    pub failed: usize,
+    /// Proven unsolvable.
+    pub unsolvable: usize,
+    /// `solved / (solved + failed)`: proven-unsolvable instances are not counted against a
+    /// planner. `None` when there are no solvable instances.
+    pub success_rate: Option<f64>,
+    /// 95% Wilson score interval of the success rate.
+    pub success_ci95: Option<[f64; 2]>,
+    /// Mean moves of the solved instances.
+    pub moves_mean: Option<f64>,
+    /// Median moves of the solved instances.
+    pub moves_median: Option<f64>,
+    /// 95th percentile (nearest rank) of the solved instances' moves.
+    pub moves_p95: Option<f64>,
+    /// Most moves of a solved instance.
+    pub moves_max: Option<usize>,
+    /// Mean of moves / Manhattan lower bound over solved instances with a positive bound.
+    pub moves_over_manhattan: Option<f64>,
+    /// Mean of moves / known optimum over solved instances that carry one.
+    pub moves_over_optimal: Option<f64>,
+    /// Mean solve time (all instances), ms.
+    pub time_ms_mean: Option<f64>,
+    /// 95th percentile solve time, ms.
+    pub time_ms_p95: Option<f64>,
+    /// Share of the solved instances' moves made by the field stepper.
+    pub stepper_share: Option<f64>,
+}
+
+/// The 95% Wilson score interval for `successes` out of `trials`. `None` for no trials.
+pub fn wilson95(successes: usize, trials: usize) -> Option<[f64; 2]> {
+    if trials == 0 {
+        return None;
+    }
+    let z = 1.959_963_984_540_054_f64;
+    let n = trials as f64;
+    let p = successes as f64 / n;
+    let denom = 1.0 + z * z / n;
+    let center = (p + z * z / (2.0 * n)) / denom;
+    let half = z * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt() / denom;
+    Some([(center - half).max(0.0), (center + half).min(1.0)])
+}
+
+/// Median of sorted values (mean of the middle two for an even count).
+fn median(sorted: &[f64]) -> Option<f64> {
+    let n = sorted.len();
+    match n {
+        0 => None,
+        _ if n % 2 == 1 => Some(sorted[n / 2]),
+        _ => Some(0.5 * (sorted[n / 2 - 1] + sorted[n / 2])),
+    }
+}
+
+/// Nearest-rank percentile `q` in (0, 1] of sorted values.
+fn percentile(sorted: &[f64], q: f64) -> Option<f64> {
+    if sorted.is_empty() {
+        return None;
+    }
+    let rank = ((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len());
+    Some(sorted[rank - 1])
+}
+
+fn mean(values: impl Iterator<Item = f64>) -> Option<f64> {
+    let (sum, n) = values.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
+    (n > 0).then(|| sum / n as f64)
+}
+
+fn sorted(mut v: Vec<f64>) -> Vec<f64> {
+    v.sort_by(f64::total_cmp);
+    v
+}
+
+/// Groups records by (rows, cols, blanks, planner, crf weight) in that order and summarises
+/// each group. Depends only on the set of records, not their order, so merging shards gives
+/// the statistics of the unsharded run. `O(R log R)`.
+pub fn summarize(records: &[Record]) -> Vec<GroupStats> {
+    let key = |r: &Record| {
+        (
+            r.rows,
+            r.cols,
+            r.blanks,
+            r.planner.name(),
+            r.crf_weight.to_bits(),
+        )
+    };
+    let mut order: Vec<&Record> = records.iter().collect();
+    order.sort_by(|a, b| {
+        key(a)
+            .cmp(&key(b))
+            .then(a.crf_weight.total_cmp(&b.crf_weight))
+            .then(a.index.cmp(&b.index))
+    });
+    let mut out = Vec::new();
+    for group in order.chunk_by(|a, b| key(a) == key(b)) {
+        let first = group[0];
+        let count = |s: Status| group.iter().filter(|r| r.status == s).count();
+        let (solved, failed, unsolvable) = (
+            count(Status::Solved),
+            count(Status::Failed),
+            count(Status::Unsolvable),
+        );
+        let ok: Vec<&&Record> = group
+            .iter()
+            .filter(|r| r.status == Status::Solved)
+            .collect();
+        let moves = sorted(ok.iter().map(|r| r.moves as f64).collect());
+        let times = sorted(group.iter().map(|r| r.time_ms).collect());
+        let total_moves: usize = ok.iter().map(|r| r.moves).sum();
+        let stepper: usize = ok.iter().map(|r| r.stepper_moves).sum();
+        out.push(GroupStats {
+            rows: first.rows,
+            cols: first.cols,
+            blanks: first.blanks,
+            planner: first.planner,
+            crf_weight: first.crf_weight,
+            instances: group.len(),
+            solved,
+            failed,
+            unsolvable,
+            success_rate: (solved + failed > 0).then(|| solved as f64 / (solved + failed) as f64),
+            success_ci95: wilson95(solved, solved + failed),
+            moves_mean: mean(moves.iter().copied()),
+            moves_median: median(&moves),
+            moves_p95: percentile(&moves, 0.95),
+            moves_max: ok.iter().map(|r| r.moves).max(),
+            moves_over_manhattan: mean(
+                ok.iter()
+                    .filter(|r| r.manhattan > 0)
+                    .map(|r| r.moves as f64 / r.manhattan as f64),
+            ),
+            moves_over_optimal: mean(ok.iter().filter_map(|r| {
+                r.optimal
+                    .filter(|&o| o > 0)
+                    .map(|o| r.moves as f64 / o as f64)
+            })),
+            time_ms_mean: mean(times.iter().copied()),
+            time_ms_p95: percentile(&times, 0.95),
+            stepper_share: (total_moves > 0).then(|| stepper as f64 / total_moves as f64),
+        });
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn record(
+        index: usize,
+        status: Status,
+        moves: usize,
+        manhattan: usize,
+        time_ms: f64,
+    ) -> Record {
+        Record {
+            index,
+            source: format!("t{index}"),
+            rows: 3,
+            cols: 3,
+            blanks: 1,
+            planner: Planner::Field,
+            crf_weight: 2.0,
+            status,
+            moves,
+            stepper_moves: moves / 2,
+            manhattan,
+            optimal: (index == 0).then_some(10),
+            time_ms,
+            reason: None,
+        }
+    }
+
+    #[test]
+    fn hand_computed_small_case() {
+        let records = vec![
+            record(0, Status::Solved, 20, 10, 1.0),
+            record(1, Status::Solved, 30, 10, 2.0),
+            record(2, Status::Solved, 40, 20, 3.0),
+            record(3, Status::Failed, 99, 5, 10.0),
+            record(4, Status::Unsolvable, 0, 7, 0.5),
+        ];
+        let s = &summarize(&records)[0];
+        assert_eq!(
+            (s.instances, s.solved, s.failed, s.unsolvable),
+            (5, 3, 1, 1)
+        );
+        assert_eq!(s.success_rate, Some(0.75));
+        // Wilson 95% for 3/4: centre (0.75 + 1.9208/4) / (1 + 3.8415/4) = 0.6278...,
+        // half-width 1.96 * sqrt(0.1875/4 + 3.8415/64) / 1.9604 = 0.3273...
+        let [lo, hi] = s.success_ci95.unwrap();
+        assert!(
+            (lo - 0.3006).abs() < 1e-3 && (hi - 0.9544).abs() < 1e-3,
+            "{lo} {hi}"
+        );
+        assert_eq!(s.moves_mean, Some(30.0));
+        assert_eq!(s.moves_median, Some(30.0));
+        assert_eq!(s.moves_p95, Some(40.0));
+        assert_eq!(s.moves_max, Some(40));
+        assert_eq!(s.moves_over_manhattan, Some((2.0 + 3.0 + 2.0) / 3.0));
+        assert_eq!(s.moves_over_optimal, Some(2.0));
+        assert_eq!(s.time_ms_mean, Some(16.5 / 5.0));
+        assert_eq!(s.time_ms_p95, Some(10.0));
+        assert_eq!(s.stepper_share, Some((10 + 15 + 20) as f64 / 90.0));
+    }
+
+    #[test]
+    fn order_does_not_matter() {
+        let mut records: Vec<Record> = (0..7)
+            .map(|i| {
+                record(
+                    i,
+                    if i % 3 == 0 {
+                        Status::Failed
+                    } else {
+                        Status::Solved
+                    },
+                    10 + i,
+                    5,
+                    i as f64,
+                )
+            })
+            .collect();
+        let a = summarize(&records);
+        records.reverse();
+        assert_eq!(a, summarize(&records));
+    }
+
+    #[test]
+    fn wilson_edges() {
+        assert_eq!(wilson95(0, 0), None);
+        let [lo, hi] = wilson95(10, 10).unwrap();
+        assert!(lo > 0.69 && lo < 0.73 && hi == 1.0);
+        let [lo, _] = wilson95(0, 10).unwrap();
+        assert_eq!(lo, 0.0);
+    }
+}
