@@ -81,6 +81,8 @@ pub struct SolveOptions {
     /// Move budget of the field stepper, and the longest solution accepted; `None` for the
     /// default `200 × cells` budget and no cap on the completion.
     pub max_moves: Option<usize>,
+    /// Random-walk escapes the field stepper may make from cycles and stalls.
+    pub escapes: usize,
     /// Let the hybrid planner open with the field stepper (until its first stall) before the
     /// serialization. Off by default: measured, it lengthens solutions and costs time.
     pub stepper_first: bool,
@@ -93,6 +95,7 @@ impl Default for SolveOptions {
             crf_weight: 2.0,
             seed: 0,
             max_moves: None,
+            escapes: usize::MAX,
             stepper_first: false,
         }
     }
@@ -169,11 +172,16 @@ pub fn solve(puzzle: &Puzzle, options: &SolveOptions) -> Solution {
         return sol;
     }
     let budget = options.max_moves.unwrap_or_else(|| default_budget(puzzle));
-    let stepper_options = |stop_at_first_stall| StepperOptions {
+    let stepper_options = |stop_at_first_stall: bool| StepperOptions {
         crf_weight: options.crf_weight,
         max_moves: budget,
         seed: options.seed,
         stop_at_first_stall,
+        escapes: if stop_at_first_stall {
+            0
+        } else {
+            options.escapes
+        },
     };
     let mut moves: Vec<(Move, Phase)> = Vec::new();
     let mut fields = 0;
@@ -184,7 +192,11 @@ pub fn solve(puzzle: &Puzzle, options: &SolveOptions) -> Solution {
             fields += run.fields;
             moves.extend(run.moves.into_iter().map(|m| (m, Phase::Stepper)));
             if run.end != StepperEnd::Solved {
-                failure = Some(format!("field stepper gave up: {}", run.end.describe()));
+                failure = Some(format!(
+                    "field stepper gave up after {} random-walk escapes: {}",
+                    run.escapes,
+                    run.end.describe()
+                ));
             }
         }
         Planner::Hybrid => match open_rectangle(&puzzle.start) {

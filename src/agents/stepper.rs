@@ -64,6 +64,8 @@ pub struct StepperRun {
     pub end: StepperEnd,
     /// Fields solved.
     pub fields: usize,
+    /// Random-walk escapes made.
+    pub escapes: usize,
 }
 
 /// Options of a stepper run.
@@ -77,6 +79,9 @@ pub struct StepperOptions {
     pub seed: u64,
     /// Stop at the first step whose best move has no positive score.
     pub stop_at_first_stall: bool,
+    /// How many times a cycle or a stall may be escaped by a random walk (the randomized
+    /// potential-field planner's remedy for local minima) before giving up.
+    pub escapes: usize,
 }
 
 /// Runs the field stepper from `start` towards `puzzle.goal`.
@@ -109,6 +114,29 @@ pub fn run(puzzle: &Puzzle, start: &Board, options: StepperOptions) -> StepperRu
     let mut best_home = home(&board);
     let mut since_best = 0usize;
     let patience = 50 + 10 * board.cells().len();
+    let mut escapes = 0usize;
+    // A random walk of `cells` moves that never undoes its last move unless it must.
+    let walk = |board: &mut Board, hash: &mut u64, moves: &mut Vec<Move>, rng: &mut ChaCha8Rng| {
+        let mut last: Option<Move> = None;
+        for _ in 0..board.cells().len() {
+            let legal = board.legal_moves();
+            let fresh: Vec<Move> = legal
+                .iter()
+                .copied()
+                .filter(|m| Some(m.inverse()) != last)
+                .collect();
+            let pool = if fresh.is_empty() { &legal } else { &fresh };
+            let Some(&mv) = pool.get(rng.random_range(0..pool.len().max(1))) else {
+                return;
+            };
+            let from = board.position(mv.tile).expect("tile on board");
+            board.apply(mv).expect("legal move");
+            let to = board.position(mv.tile).expect("tile on board");
+            *hash ^= tile_key(mv.tile, from) ^ tile_key(mv.tile, to);
+            moves.push(mv);
+            last = Some(mv);
+        }
+    };
     loop {
         if board == puzzle.goal {
             return StepperRun {
@@ -116,6 +144,7 @@ pub fn run(puzzle: &Puzzle, start: &Board, options: StepperOptions) -> StepperRu
                 moves,
                 end: StepperEnd::Solved,
                 fields,
+                escapes,
             };
         }
         if moves.len() >= options.max_moves {
@@ -124,6 +153,7 @@ pub fn run(puzzle: &Puzzle, start: &Board, options: StepperOptions) -> StepperRu
                 moves,
                 end: StepperEnd::Budget,
                 fields,
+                escapes,
             };
         }
         // Share of tile t's flow from its cell towards `to`; fields cached for this step.
@@ -190,11 +220,20 @@ pub fn run(puzzle: &Puzzle, start: &Board, options: StepperOptions) -> StepperRu
             }
         }
         if best.is_empty() {
+            if escapes < options.escapes {
+                escapes += 1;
+                walk(&mut board, &mut hash, &mut moves, &mut rng);
+                visited.insert(hash);
+                best_home = home(&board);
+                since_best = 0;
+                continue;
+            }
             return StepperRun {
                 board,
                 moves,
                 end: StepperEnd::Cycle,
                 fields,
+                escapes,
             };
         }
         if options.stop_at_first_stall && best[0].0 <= 0.0 {
@@ -203,6 +242,7 @@ pub fn run(puzzle: &Puzzle, start: &Board, options: StepperOptions) -> StepperRu
                 moves,
                 end: StepperEnd::FirstStall,
                 fields,
+                escapes,
             };
         }
         let (_, mv, next_hash) = best[rng.random_range(0..best.len())];
@@ -217,11 +257,20 @@ pub fn run(puzzle: &Puzzle, start: &Board, options: StepperOptions) -> StepperRu
         } else {
             since_best += 1;
             if since_best > patience {
+                if escapes < options.escapes {
+                    escapes += 1;
+                    walk(&mut board, &mut hash, &mut moves, &mut rng);
+                    visited.insert(hash);
+                    best_home = home(&board);
+                    since_best = 0;
+                    continue;
+                }
                 return StepperRun {
                     board,
                     moves,
                     end: StepperEnd::Stalled,
                     fields,
+                    escapes,
                 };
             }
         }

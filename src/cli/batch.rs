@@ -10,7 +10,7 @@ use serde_json::json;
 
 use super::puzzle::{PlannerArg, parse_size};
 use super::{EXIT_NOT_SOLVED, EXIT_OK, write_atomically};
-use sbp::agents::Planner;
+use sbp::agents::{Planner, SolveOptions};
 use sbp::experiment::{self, GroupStats, Record, summarize};
 
 /// Output of a batch.
@@ -61,6 +61,13 @@ struct RunArgs {
     /// Conflict-resolving field weights to sweep, e.g. `0,1,2,4`.
     #[arg(long, value_delimiter = ',', default_value = "2")]
     crf_weight: Vec<f64>,
+    /// Field stepper: random-walk escapes allowed (default: as many as the budget allows; 0 =
+    /// the pure greedy stepper).
+    #[arg(long)]
+    escapes: Option<usize>,
+    /// Field stepper move budget per instance (default 200 per cell).
+    #[arg(long)]
+    max_moves: Option<usize>,
     /// Random walks of this many moves from the goal instead of uniform instances.
     #[arg(long)]
     scramble: Option<usize>,
@@ -213,7 +220,12 @@ fn run_batch(a: RunArgs) -> anyhow::Result<u8> {
         }
         bar.inc(1);
     };
-    let records = experiment::run_batch(&instances, &configs, jobs, &done)?;
+    let base = SolveOptions {
+        escapes: a.escapes.unwrap_or(usize::MAX),
+        max_moves: a.max_moves,
+        ..SolveOptions::default()
+    };
+    let records = experiment::run_batch(&instances, &configs, &base, jobs, &done)?;
     bar.finish_and_clear();
     if let Some(e) = write_error.into_inner().expect("error lock") {
         return Err(anyhow::Error::new(e).context("cannot write the records"));
@@ -235,6 +247,8 @@ fn run_batch(a: RunArgs) -> anyhow::Result<u8> {
             "planners": configs.iter().map(|c| c.0.name()).collect::<std::collections::BTreeSet<_>>(),
             "crf_weights": a.crf_weight,
             "scramble": a.scramble,
+            "escapes": a.escapes,
+            "max_moves": a.max_moves,
             "jobs": jobs,
             "shard": a.shard.map(|(i, n)| format!("{i}/{n}")),
             "input": a.input.as_ref().map(|p| p.display().to_string()),

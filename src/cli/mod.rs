@@ -33,7 +33,7 @@ enum Command {
     /// Write a random puzzle.
     Gen(puzzle::GenArgs),
     /// Batch solvability experiments with success statistics.
-    Batch(batch::BatchArgs),
+    Batch(Box<batch::BatchArgs>),
     /// Fields and planners on weighted graphs.
     #[command(subcommand)]
     Graph(graph::GraphCommand),
@@ -55,7 +55,7 @@ pub fn run(cli: Cli) -> anyhow::Result<u8> {
         Command::Solve(args) => puzzle::run_solve(args),
         Command::Check(args) => puzzle::run_check(args),
         Command::Gen(args) => puzzle::run_gen(args),
-        Command::Batch(args) => batch::run(args),
+        Command::Batch(args) => batch::run(*args),
         Command::Graph(cmd) => graph::run(cmd),
     }
 }

@@ -50,6 +50,10 @@ pub struct SolveArgs {
     /// Weight of the conflict-resolving field (extra cost of an occupied cell).
     #[arg(long, default_value_t = 2.0)]
     pub crf_weight: f64,
+    /// Field stepper: random-walk escapes allowed from cycles and stalls (default: as many as
+    /// the move budget allows; 0 = the pure greedy stepper).
+    #[arg(long)]
+    pub escapes: Option<usize>,
     /// Hybrid only: open with the field stepper (until its first stall) before serializing.
     #[arg(long)]
     pub stepper_first: bool,
@@ -83,6 +87,7 @@ pub fn options(args: &SolveArgs) -> anyhow::Result<SolveOptions> {
         seed: args.seed,
         max_moves: args.max_moves,
         stepper_first: args.stepper_first,
+        escapes: args.escapes.unwrap_or(usize::MAX),
     })
 }
 

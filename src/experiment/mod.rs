@@ -137,15 +137,21 @@ pub fn shard(instances: Vec<Instance>, i: usize, n: usize) -> Vec<Instance> {
         .collect()
 }
 
-/// Solves one instance with one planner configuration and replays the result independently;
-/// a "solved" whose replay fails is recorded as failed, with the reason.
-pub fn run_one(instance: &Instance, planner: Planner, crf_weight: f64) -> Record {
+/// Solves one instance with `base` options but the given planner and CRF weight, seeded from
+/// the instance, and replays the result independently; a "solved" whose replay fails is
+/// recorded as failed, with the reason.
+pub fn run_one(
+    instance: &Instance,
+    planner: Planner,
+    crf_weight: f64,
+    base: &SolveOptions,
+) -> Record {
     let p = &instance.puzzle;
     let options = SolveOptions {
         planner,
         crf_weight,
         seed: instance.seed,
-        ..SolveOptions::default()
+        ..*base
     };
     let sol = solve(p, &options);
     let (status, reason) = match (sol.status, p.verify(&sol.moves)) {
@@ -175,7 +181,8 @@ pub fn run_one(instance: &Instance, planner: Planner, crf_weight: f64) -> Record
     }
 }
 
-/// Runs every instance with every `(planner, crf weight)` configuration on `jobs` threads
+/// Runs every instance with every `(planner, crf weight)` configuration (other options from
+/// `base`) on `jobs` threads
 /// (`1` runs serially on the calling thread), calling `done` as each record finishes. Returns
 /// the records sorted by instance and configuration, identical for any job count.
 ///
@@ -184,6 +191,7 @@ pub fn run_one(instance: &Instance, planner: Planner, crf_weight: f64) -> Record
 pub fn run_batch(
     instances: &[Instance],
     configs: &[(Planner, f64)],
+    base: &SolveOptions,
     jobs: usize,
     done: &(dyn Fn(&Record) + Sync),
 ) -> Result<Vec<Record>, rayon::ThreadPoolBuildError> {
@@ -192,7 +200,7 @@ pub fn run_batch(
         .collect();
     let one = |&(i, c): &(usize, usize)| {
         let (planner, w) = configs[c];
-        let r = run_one(&instances[i], planner, w);
+        let r = run_one(&instances[i], planner, w, base);
         done(&r);
         r
     };
