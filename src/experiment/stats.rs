@@ -96,8 +96,16 @@ pub fn wilson95(successes: usize, trials: usize) -> Option<[f64; 2]> {
     let center = (p + z * z / (2.0 * n)) / denom;
     let half = z * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt() / denom;
     // At 0 and n successes the exact bounds are 0 and 1; do not let rounding move them.
-    let lo = if successes == 0 { 0.0 } else { (center - half).max(0.0) };
-    let hi = if successes == trials { 1.0 } else { (center + half).min(1.0) };
+    let lo = if successes == 0 {
+        0.0
+    } else {
+        (center - half).max(0.0)
+    };
+    let hi = if successes == trials {
+        1.0
+    } else {
+        (center + half).min(1.0)
+    };
     Some([lo, hi])
 }
 

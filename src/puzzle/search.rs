@@ -45,6 +45,19 @@ pub fn bfs(start: &Board, goal: &Board, limit: usize) -> SearchOutcome {
     if s == g {
         return SearchOutcome::Found(Vec::new());
     }
+    // For every cell, its neighbours and the direction a tile slides from them into it.
+    let cols = start.cols();
+    let adjacent: Vec<Vec<(usize, super::Dir)>> = (0..s.len())
+        .map(|c| {
+            super::Dir::ALL
+                .iter()
+                .filter_map(|&d| {
+                    let n = start.neighbor(c, d)?;
+                    Some((n, super::Dir::between(n, c, cols)?))
+                })
+                .collect()
+        })
+        .collect();
     // parent[k] = (index of the predecessor, the move from it)
     let mut states: Vec<Box<[u8]>> = vec![s.clone()];
     let mut parent: Vec<(u32, Move)> = vec![(
@@ -58,32 +71,43 @@ pub fn bfs(start: &Board, goal: &Board, limit: usize) -> SearchOutcome {
     index.insert(s, 0);
     let mut head = 0usize;
     while head < states.len() {
-        let board = decode(&states[head], start.rows(), start.cols());
-        for mv in board.legal_moves() {
-            let mut next = board.clone();
-            next.apply(mv).expect("legal move");
-            let code = encode(&next).expect("same tiles");
-            if index.contains_key(&code) {
+        for blank in 0..states[head].len() {
+            if states[head][blank] != 1 {
                 continue;
             }
-            if states.len() >= limit {
-                return SearchOutcome::LimitReached;
-            }
-            let k = states.len() as u32;
-            index.insert(code.clone(), k);
-            parent.push((head as u32, mv));
-            let done = code == g;
-            states.push(code);
-            if done {
-                let mut moves = Vec::new();
-                let mut at = k;
-                while at != 0 {
-                    let (p, mv) = parent[at as usize];
-                    moves.push(mv);
-                    at = p;
+            for &(from, dir) in &adjacent[blank] {
+                let piece = states[head][from];
+                if piece < 2 {
+                    continue;
                 }
-                moves.reverse();
-                return SearchOutcome::Found(moves);
+                let mut code = states[head].clone();
+                code.swap(blank, from);
+                if index.contains_key(&code) {
+                    continue;
+                }
+                if states.len() >= limit {
+                    return SearchOutcome::LimitReached;
+                }
+                let k = states.len() as u32;
+                let mv = Move {
+                    tile: (piece - 2) as u16,
+                    dir,
+                };
+                index.insert(code.clone(), k);
+                parent.push((head as u32, mv));
+                let done = code == g;
+                states.push(code);
+                if done {
+                    let mut moves = Vec::new();
+                    let mut at = k;
+                    while at != 0 {
+                        let (p, mv) = parent[at as usize];
+                        moves.push(mv);
+                        at = p;
+                    }
+                    moves.reverse();
+                    return SearchOutcome::Found(moves);
+                }
             }
         }
         head += 1;
@@ -91,18 +115,6 @@ pub fn bfs(start: &Board, goal: &Board, limit: usize) -> SearchOutcome {
     SearchOutcome::Exhausted {
         states: states.len(),
     }
-}
-
-fn decode(code: &[u8], rows: usize, cols: usize) -> Board {
-    let cells = code
-        .iter()
-        .map(|&b| match b {
-            0 => Cell::Wall,
-            1 => Cell::Blank,
-            t => Cell::Tile((t - 2) as u16),
-        })
-        .collect();
-    Board::new(rows, cols, cells)
 }
 
 /// Number of arrangements of the tiles and blanks over the open cells, `open! / blanks!`,
