@@ -3,8 +3,8 @@
 
 use proptest::prelude::*;
 use sbp::agents::{Planner, SolveOptions, Status, solve};
-use sbp::puzzle::Puzzle;
 use sbp::puzzle::generate::{instance_rng, solved, uniform};
+use sbp::puzzle::{Board, Cell, Puzzle};
 
 fn board(rows: usize, cols: usize, blanks: usize, seed: u64) -> Puzzle {
     let mut rng = instance_rng(seed, &[rows as u64, cols as u64, blanks as u64]);
@@ -58,5 +58,36 @@ proptest! {
             // The moves it made are legal even when it gives up.
             prop_assert!(p.start.replay(&sol.moves).is_ok());
         }
+    }
+
+    /// Arbitrary goals (blanks anywhere, not just at the end), and rectangles framed by walls.
+    #[test]
+    fn hybrid_reaches_arbitrary_goals_inside_walls(
+        rows in 2usize..=7, cols in 2usize..=7, blanks in 1usize..=4, seed in any::<u64>(),
+        frame in proptest::option::of((0usize..2, 0usize..2, 0usize..2, 0usize..2)),
+    ) {
+        prop_assume!(blanks < rows * cols);
+        let mut rng = instance_rng(seed, &[rows as u64, cols as u64, blanks as u64, 99]);
+        let base = solved(rows, cols, blanks, &[]);
+        let goal = uniform(&base, &mut rng).start;
+        let with_goal = Puzzle { labels: base.labels.clone(), start: goal.clone(), goal: goal.clone() };
+        let start = uniform(&with_goal, &mut rng).start;
+        let p = match frame {
+            None => Puzzle { labels: base.labels.clone(), start, goal },
+            Some((top, left, bottom, right)) => {
+                let embed = |b: &Board| {
+                    let (r2, c2) = (rows + top + bottom, cols + left + right);
+                    let mut cells = vec![Cell::Wall; r2 * c2];
+                    for r in 0..rows {
+                        for c in 0..cols {
+                            cells[(r + top) * c2 + c + left] = b.at(r, c);
+                        }
+                    }
+                    Board::new(r2, c2, cells)
+                };
+                Puzzle { labels: base.labels.clone(), start: embed(&start), goal: embed(&goal) }
+            }
+        };
+        assert_solved(&p, &SolveOptions::default())?;
     }
 }
