@@ -10,6 +10,10 @@ use serde_json::{Map, Value, json};
 use super::{EXIT_OK, Format};
 use sbp::field::{self, Method};
 use sbp::graph::{LabeledGraph, read_graph_file};
+use sbp::plan::astar::{AStarError, Bound, astar};
+use sbp::plan::mstar::{MStarError, Realization, mstar};
+use sbp::plan::study::{Family, StudyOptions, study};
+use sbp::plan::{Route, shortest_path};
 
 #[derive(Debug, Subcommand)]
 pub enum GraphCommand {
@@ -30,6 +34,108 @@ pub enum GraphCommand {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
+    /// M*: the cheapest path through the harmonic flow tree (paper §4). Optimal on many graphs,
+    /// not on all (Prop. 6 is false; see puzzles/graphs/prop6-counterexample.txt).
+    Mstar {
+        /// Graph file: edge list `u v cost` or DIMACS `.gr`.
+        graph: PathBuf,
+        /// Start vertex.
+        #[arg(long)]
+        source: String,
+        /// Goal vertex.
+        #[arg(long)]
+        target: String,
+        /// How the path is extracted from the flow.
+        #[arg(long, value_enum, default_value_t = RealizationArg::Dag)]
+        realization: RealizationArg,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
+    /// A* with the equivalent cost as the lower bound (paper §5).
+    Astar {
+        /// Graph file: edge list `u v cost` or DIMACS `.gr`.
+        graph: PathBuf,
+        /// Start vertex.
+        #[arg(long)]
+        source: String,
+        /// Goal vertex.
+        #[arg(long)]
+        target: String,
+        /// Lower bound on the cost to the target.
+        #[arg(long, value_enum, default_value_t = BoundArg::Ceq)]
+        bound: BoundArg,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
+    /// Dijkstra's least-cost path, the reference.
+    Shortest {
+        /// Graph file: edge list `u v cost` or DIMACS `.gr`.
+        graph: PathBuf,
+        /// Start vertex.
+        #[arg(long)]
+        source: String,
+        /// Goal vertex.
+        #[arg(long)]
+        target: String,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
+    /// On random graphs: how often M* is optimal, its mean excess cost, and A* node expansions
+    /// per bound against Dijkstra's order (parallel).
+    Study {
+        /// Random graph family.
+        #[arg(long, value_enum, default_value_t = FamilyArg::Random)]
+        family: FamilyArg,
+        /// About this many vertices per graph.
+        #[arg(long, default_value_t = 100)]
+        nodes: usize,
+        /// Number of graphs (one random source/target pair each).
+        #[arg(long, default_value_t = 100)]
+        count: usize,
+        /// Master seed.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Run A* with the ceq-pruned bound (one factorization per generated path) only on
+        /// graphs with at most this many vertices.
+        #[arg(long, default_value_t = 2000)]
+        pruned_limit: usize,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum RealizationArg {
+    /// Dynamic programming over the downhill flow DAG.
+    Dag,
+    /// Explicit harmonic flow tree with branch removal (small graphs only).
+    Tree,
+    /// The paper's PFI/NFI successive relaxation (§4.2).
+    Relax,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum BoundArg {
+    /// Ceq(x, T) on the whole graph.
+    Ceq,
+    /// Ceq(x, T) on the graph with the path's earlier vertices removed (eq. 21).
+    CeqPruned,
+    /// No bound (Dijkstra's order).
+    Zero,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum FamilyArg {
+    /// Square grids with random costs.
+    Grid,
+    /// Random trees plus random chords.
+    Random,
+    /// Random geometric graphs.
+    Geometric,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -49,6 +155,48 @@ pub fn run(cmd: GraphCommand) -> anyhow::Result<u8> {
             method,
             format,
         } => field_command(&graph, &source, &target, method, format),
+        GraphCommand::Mstar {
+            graph,
+            source,
+            target,
+            realization,
+            format,
+        } => mstar_command(&graph, &source, &target, realization, format),
+        GraphCommand::Astar {
+            graph,
+            source,
+            target,
+            bound,
+            format,
+        } => astar_command(&graph, &source, &target, bound, format),
+        GraphCommand::Shortest {
+            graph,
+            source,
+            target,
+            format,
+        } => shortest_command(&graph, &source, &target, format),
+        GraphCommand::Study {
+            family,
+            nodes,
+            count,
+            seed,
+            pruned_limit,
+            format,
+        } => {
+            let family = match family {
+                FamilyArg::Grid => Family::Grid,
+                FamilyArg::Random => Family::Random,
+                FamilyArg::Geometric => Family::Geometric,
+            };
+            let options = StudyOptions {
+                family,
+                nodes,
+                count,
+                seed,
+                pruned_limit,
+            };
+            study_command(&options, format)
+        }
     }
 }
 
@@ -77,18 +225,7 @@ fn field_command(
     format: Format,
 ) -> anyhow::Result<u8> {
     let g = load(path)?;
-    let s = vertex(&g, source, "source", path)?;
-    let t = vertex(&g, target, "target", path)?;
-    if s == t {
-        bail!("source and target are the same vertex `{source}`");
-    }
-    let (comp, _) = g.graph.components();
-    if comp[s] != comp[t] {
-        bail!(
-            "{}: source `{source}` and target `{target}` are not connected, so no flow can pass",
-            path.display()
-        );
-    }
+    let (s, t) = endpoints(&g, source, target, path)?;
     let method = match method {
         MethodArg::Cholesky => Method::Cholesky,
         MethodArg::GaussSeidel => Method::GaussSeidel,
@@ -155,6 +292,207 @@ fn field_command(
                 )?;
             }
             writeln!(out, "\nequivalent cost {ceq:.6} (total flow {outflow:.6})")?;
+        }
+    }
+    Ok(EXIT_OK)
+}
+
+/// The source and target vertices: both known, distinct and connected.
+pub fn endpoints(
+    g: &LabeledGraph,
+    source: &str,
+    target: &str,
+    path: &Path,
+) -> anyhow::Result<(usize, usize)> {
+    let s = vertex(g, source, "source", path)?;
+    let t = vertex(g, target, "target", path)?;
+    if s == t {
+        bail!("source and target are the same vertex `{source}`");
+    }
+    let (comp, _) = g.graph.components();
+    if comp[s] != comp[t] {
+        bail!(
+            "{}: source `{source}` and target `{target}` are not connected, so no flow can pass",
+            path.display()
+        );
+    }
+    Ok((s, t))
+}
+
+/// Prints a route as `{"path": [labels], "cost": x}` (plus `"expanded"` when given) or as text.
+fn print_route(
+    g: &LabeledGraph,
+    title: &str,
+    route: &Route,
+    expanded: Option<usize>,
+    format: Format,
+) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    let labels: Vec<&str> = route.path.iter().map(|&v| g.label(v)).collect();
+    match format {
+        Format::Json => {
+            let mut doc = json!({"path": labels, "cost": route.cost});
+            if let Some(e) = expanded {
+                doc["expanded"] = json!(e);
+            }
+            writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
+        }
+        Format::Text => {
+            writeln!(out, "{title}")?;
+            writeln!(out, "path {}", labels.join(" → "))?;
+            writeln!(out, "cost {}", route.cost)?;
+            if let Some(e) = expanded {
+                writeln!(out, "expanded {e}")?;
+            }
+        }
+    }
+    Ok(())
+}
+
+fn mstar_command(
+    path: &Path,
+    source: &str,
+    target: &str,
+    realization: RealizationArg,
+    format: Format,
+) -> anyhow::Result<u8> {
+    let g = load(path)?;
+    let (s, t) = endpoints(&g, source, target, path)?;
+    let (realization, name) = match realization {
+        RealizationArg::Dag => (Realization::Dag, "dag"),
+        RealizationArg::Tree => (Realization::Tree, "tree"),
+        RealizationArg::Relax => (Realization::Relax, "relax"),
+    };
+    let route = mstar(&g.graph, s, t, realization)
+        .map_err(|e| match e {
+            MStarError::Field(f) => anyhow::anyhow!(describe_field_error(&g, &f)),
+            other => anyhow::anyhow!(other),
+        })
+        .with_context(|| format!("{}: M* failed", path.display()))?;
+    let title = format!("M* ({name}) from {source} to {target} on {}", path.display());
+    print_route(&g, &title, &route, None, format)?;
+    Ok(EXIT_OK)
+}
+
+fn astar_command(
+    path: &Path,
+    source: &str,
+    target: &str,
+    bound: BoundArg,
+    format: Format,
+) -> anyhow::Result<u8> {
+    let g = load(path)?;
+    let (s, t) = endpoints(&g, source, target, path)?;
+    let (bound, name) = match bound {
+        BoundArg::Ceq => (Bound::Ceq, "ceq"),
+        BoundArg::CeqPruned => (Bound::CeqPruned, "ceq-pruned"),
+        BoundArg::Zero => (Bound::Zero, "zero"),
+    };
+    let r = astar(&g.graph, s, t, bound)
+        .map_err(|e| match e {
+            AStarError::Field(f) => anyhow::anyhow!(describe_field_error(&g, &f)),
+            other => anyhow::anyhow!(other),
+        })
+        .with_context(|| format!("{}: A* failed", path.display()))?;
+    let title = format!(
+        "A* (bound {name}) from {source} to {target} on {}",
+        path.display()
+    );
+    print_route(&g, &title, &r.route, Some(r.expanded), format)?;
+    Ok(EXIT_OK)
+}
+
+fn shortest_command(path: &Path, source: &str, target: &str, format: Format) -> anyhow::Result<u8> {
+    let g = load(path)?;
+    let (s, t) = endpoints(&g, source, target, path)?;
+    let route = shortest_path(&g.graph, s, t).expect("endpoints checked they are connected");
+    let title = format!("Dijkstra from {source} to {target} on {}", path.display());
+    print_route(&g, &title, &route, None, format)?;
+    Ok(EXIT_OK)
+}
+
+fn study_command(options: &StudyOptions, format: Format) -> anyhow::Result<u8> {
+    let report = study(options)?;
+    let n = report.instances.len();
+    let optimal = report.mstar_optimal();
+    let (same_path, same_cost) = report.dag_relax_agreement();
+    let mean_vertices =
+        report.instances.iter().map(|i| i.vertices).sum::<usize>() as f64 / n as f64;
+    let mean_edges = report.instances.iter().map(|i| i.edges).sum::<usize>() as f64 / n as f64;
+    let names = ["zero", "ceq", "ceq-pruned"];
+    let bounds: Vec<_> = (0..3).map(|k| report.bound_summary(k)).collect();
+    let mut out = std::io::stdout().lock();
+    match format {
+        Format::Json => {
+            let mut astar = Map::new();
+            for (name, b) in names.iter().zip(&bounds) {
+                let v = if b.runs == 0 {
+                    Value::Null
+                } else {
+                    json!({
+                        "runs": b.runs,
+                        "optimal": b.optimal,
+                        "mean_expanded": b.mean_expanded,
+                        "ratio_to_zero": b.ratio_to_zero,
+                    })
+                };
+                astar.insert(name.to_string(), v);
+            }
+            let doc = json!({
+                "family": options.family.name(),
+                "nodes": options.nodes,
+                "count": n,
+                "seed": options.seed,
+                "mean_vertices": mean_vertices,
+                "mean_edges": mean_edges,
+                "mstar": {
+                    "optimal": optimal,
+                    "optimal_rate": optimal as f64 / n as f64,
+                    "mean_excess": report.mean_excess(),
+                    "mean_excess_when_suboptimal": report.mean_excess_when_suboptimal(),
+                    "max_excess": report.max_excess(),
+                    "dag_relax_same_path": same_path,
+                    "dag_relax_same_cost": same_cost,
+                },
+                "astar": astar,
+            });
+            writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
+        }
+        Format::Text => {
+            writeln!(
+                out,
+                "study: {n} {} graphs, ~{} nodes (mean {mean_vertices:.0} vertices, {mean_edges:.0} edges), seed {}",
+                options.family.name(),
+                options.nodes,
+                options.seed
+            )?;
+            writeln!(
+                out,
+                "M* optimal on {optimal} / {n} ({:.1}%); mean excess cost {:.3}% (max {:.3}%{})",
+                100.0 * optimal as f64 / n as f64,
+                100.0 * report.mean_excess(),
+                100.0 * report.max_excess(),
+                match report.mean_excess_when_suboptimal() {
+                    Some(x) => format!(", {:.3}% when suboptimal", 100.0 * x),
+                    None => String::new(),
+                }
+            )?;
+            writeln!(
+                out,
+                "M* dag vs relax: same path on {same_path} / {n}, same cost on {same_cost} / {n}"
+            )?;
+            writeln!(out, "A* expansions (mean per graph, and against zero):")?;
+            for (name, b) in names.iter().zip(&bounds) {
+                if b.runs == 0 {
+                    writeln!(out, "  {name:<11} not run (graphs above --pruned-limit)")?;
+                } else {
+                    writeln!(
+                        out,
+                        "  {name:<11} {:>10.1}  ×{:.3}  optimal on {} / {}",
+                        b.mean_expanded, b.ratio_to_zero, b.optimal, b.runs
+                    )?;
+                }
+            }
         }
     }
     Ok(EXIT_OK)

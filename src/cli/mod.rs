@@ -1,6 +1,7 @@
 //! Command-line definitions and dispatch.
 
 mod graph;
+mod route;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
@@ -22,6 +23,8 @@ enum Command {
     /// Fields and planners on weighted graphs.
     #[command(subcommand)]
     Graph(graph::GraphCommand),
+    /// Routing on the fly through failing routers (paper §6).
+    Route(route::RouteArgs),
 }
 
 /// Output format of the single-result commands.
@@ -38,5 +41,6 @@ pub enum Format {
 pub fn run(cli: Cli) -> anyhow::Result<u8> {
     match cli.command {
         Command::Graph(cmd) => graph::run(cmd),
+        Command::Route(args) => route::run(args),
     }
 }

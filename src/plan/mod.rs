@@ -1,6 +1,13 @@
 //! Planners on weighted graphs. [`dijkstra`] is the reference every other planner is checked
-//! against.
+//! against; [`mstar`] and [`astar`] are the paper's §4 and §5, [`routing`] its §6, and
+//! [`study`] measures them on random graph families.
 
+pub mod astar;
 pub mod dijkstra;
+pub mod mstar;
+pub mod routing;
+pub mod study;
 
+pub use astar::{AStarError, AStarRoute, Bound, astar};
 pub use dijkstra::{Route, distances, shortest_path};
+pub use mstar::{FlowDag, MStarError, Realization, mstar};

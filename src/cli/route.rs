@@ -1,0 +1,165 @@
+//! `sbp route`: routing on the fly through failing routers (paper §6).
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::Context;
+use clap::{Args, ValueEnum};
+use serde_json::{Map, Value, json};
+
+use super::graph::{describe_field_error, endpoints, load};
+use super::{EXIT_OK, Format};
+use sbp::plan::routing::{Mode, RoutingError, RoutingOptions, route};
+
+/// Arguments of `sbp route`.
+#[derive(Debug, Args)]
+pub struct RouteArgs {
+    /// Graph file: edge list `u v cost` or DIMACS `.gr`.
+    graph: PathBuf,
+    /// Router where the packet starts.
+    #[arg(long)]
+    source: String,
+    /// Router the packet is for.
+    #[arg(long)]
+    target: String,
+    /// Number of independent trials.
+    #[arg(long, default_value_t = 1000)]
+    trials: usize,
+    /// Random routers (other than the holder and the target) down at each hop.
+    #[arg(long, default_value_t = 0)]
+    faults_per_hop: usize,
+    /// Seed of start potentials, faults and update orders.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Potential-update rounds per hop in the decentralized mode (the paper's procedure: 1).
+    #[arg(long, default_value_t = 1)]
+    sweeps: usize,
+    /// Give up on a packet after this many rounds.
+    #[arg(long, default_value_t = 1000)]
+    max_hops: usize,
+    /// Hop by hop while potentials settle, or converge first and lay the whole path.
+    #[arg(long, value_enum, default_value_t = ModeArg::Decentralized)]
+    mode: ModeArg,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    format: Format,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum ModeArg {
+    /// Forward the packet at every round of asynchronous potential updates.
+    Decentralized,
+    /// Converge, then lay the whole path from the field.
+    Centralized,
+}
+
+/// Runs `sbp route`.
+pub fn run(args: RouteArgs) -> anyhow::Result<u8> {
+    let path = &args.graph;
+    let g = load(path)?;
+    let (s, t) = endpoints(&g, &args.source, &args.target, path)?;
+    let (mode, mode_name) = match args.mode {
+        ModeArg::Decentralized => (Mode::Decentralized, "decentralized"),
+        ModeArg::Centralized => (Mode::Centralized, "centralized"),
+    };
+    let options = RoutingOptions {
+        trials: args.trials,
+        faults_per_hop: args.faults_per_hop,
+        seed: args.seed,
+        sweeps: args.sweeps,
+        max_hops: args.max_hops,
+        mode,
+    };
+    let report = route(&g.graph, s, t, &options)
+        .map_err(|e| match e {
+            RoutingError::Field(f) => anyhow::anyhow!(describe_field_error(&g, &f)),
+            other => anyhow::anyhow!(other),
+        })
+        .with_context(|| format!("{}: cannot route", path.display()))?;
+    let labels = |p: &[usize]| -> Vec<String> { p.iter().map(|&v| g.label(v).to_string()).collect() };
+    let delivered = report.delivered();
+    let stats = report.hop_stats();
+    let histogram = report.histogram();
+    let paths = report.path_counts();
+    let example = report
+        .trials
+        .iter()
+        .find(|t| t.delivered)
+        .unwrap_or(&report.trials[0]);
+    let waits: usize = report.trials.iter().map(|t| t.waits).sum();
+    let mut out = std::io::stdout().lock();
+    match args.format {
+        Format::Json => {
+            let mut hist = Map::new();
+            for (&hops, &count) in &histogram {
+                hist.insert(hops.to_string(), json!(count));
+            }
+            let paths: Vec<Value> = paths
+                .iter()
+                .map(|(p, c)| json!({"path": labels(p), "trials": c}))
+                .collect();
+            let doc = json!({
+                "mode": mode_name,
+                "trials": report.trials.len(),
+                "delivered": delivered,
+                "delivery_rate": report.delivery_rate(),
+                "hops_mean": stats.map(|s| s.0),
+                "hops_min": stats.map(|s| s.1),
+                "hops_max": stats.map(|s| s.2),
+                "histogram": hist,
+                "waits": waits,
+                "example_path": labels(&example.path),
+                "paths": paths,
+                "faults_per_hop": args.faults_per_hop,
+                "sweeps": args.sweeps,
+                "max_hops": args.max_hops,
+                "seed": args.seed,
+            });
+            writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
+        }
+        Format::Text => {
+            writeln!(
+                out,
+                "route {} → {} on {}: {} trials, {mode_name}, {} sweep(s) per hop, {} fault(s) per hop, seed {}",
+                args.source,
+                args.target,
+                path.display(),
+                report.trials.len(),
+                args.sweeps,
+                args.faults_per_hop,
+                args.seed
+            )?;
+            writeln!(
+                out,
+                "delivered {delivered} / {} ({:.1}%) within {} rounds",
+                report.trials.len(),
+                100.0 * report.delivery_rate(),
+                args.max_hops
+            )?;
+            match stats {
+                Some((mean, min, max)) => {
+                    writeln!(out, "hops mean {mean:.2}, min {min}, max {max}")?
+                }
+                None => writeln!(out, "no packet was delivered")?,
+            }
+            if waits > 0 {
+                writeln!(out, "rounds with no forward (packet held): {waits}")?;
+            }
+            let most = histogram.values().copied().max().unwrap_or(1);
+            writeln!(out, "histogram (hops: trials)")?;
+            for (&hops, &count) in &histogram {
+                let bar = "█".repeat((40 * count).div_ceil(most));
+                writeln!(out, "{hops:>5}: {count:>6} {bar}")?;
+            }
+            writeln!(out, "example path: {}", labels(&example.path).join(" → "))?;
+            writeln!(out, "paths taken (most frequent first):")?;
+            for (p, c) in paths.iter().take(10) {
+                writeln!(out, "{c:>6}  {}", labels(p).join(" → "))?;
+            }
+            if paths.len() > 10 {
+                writeln!(out, "   ... {} more distinct paths", paths.len() - 10)?;
+            }
+        }
+    }
+    Ok(EXIT_OK)
+}
