@@ -369,7 +369,10 @@ fn mstar_command(
             other => anyhow::anyhow!(other),
         })
         .with_context(|| format!("{}: M* failed", path.display()))?;
-    let title = format!("M* ({name}) from {source} to {target} on {}", path.display());
+    let title = format!(
+        "M* ({name}) from {source} to {target} on {}",
+        path.display()
+    );
     print_route(&g, &title, &route, None, format)?;
     Ok(EXIT_OK)
 }

@@ -76,7 +76,8 @@ pub fn run(args: RouteArgs) -> anyhow::Result<u8> {
             other => anyhow::anyhow!(other),
         })
         .with_context(|| format!("{}: cannot route", path.display()))?;
-    let labels = |p: &[usize]| -> Vec<String> { p.iter().map(|&v| g.label(v).to_string()).collect() };
+    let labels =
+        |p: &[usize]| -> Vec<String> { p.iter().map(|&v| g.label(v).to_string()).collect() };
     let delivered = report.delivered();
     let stats = report.hop_stats();
     let histogram = report.histogram();

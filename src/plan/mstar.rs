@@ -438,13 +438,13 @@ pub fn relax(
             }
             dead[v] = true;
             let mut removed = Vec::new();
-            for a in dag.out_offsets[v]..dag.out_offsets[v + 1] {
-                if !alive[a] {
+            let arcs = dag.out_offsets[v]..dag.out_offsets[v + 1];
+            for (live, &w) in alive[arcs.clone()].iter_mut().zip(&dag.heads[arcs]) {
+                if !*live {
                     continue;
                 }
-                alive[a] = false;
+                *live = false;
                 pfi[v] -= 1;
-                let w = dag.heads[a];
                 nfi[w] -= 1;
                 removed.push(w);
                 if nfi[w] == 0 && w != source {
@@ -489,12 +489,12 @@ pub fn relax(
                 .map(|a| (a, dag.costs[a] + to_target[dag.heads[a]]))
                 .collect();
             // The first cheapest branch (smallest head among equal costs).
-            let Some(&(best, best_cost)) = live
-                .iter()
-                .fold(None, |acc: Option<&(usize, f64)>, b| match acc {
-                    Some(a) if a.1 <= b.1 => Some(a),
-                    _ => Some(b),
-                })
+            let Some(&(best, best_cost)) =
+                live.iter()
+                    .fold(None, |acc: Option<&(usize, f64)>, b| match acc {
+                        Some(a) if a.1 <= b.1 => Some(a),
+                        _ => Some(b),
+                    })
             else {
                 continue;
             };
@@ -517,7 +517,10 @@ pub fn relax(
             }
         }
     }
-    debug_assert!(source_done, "a DAG's reverse topological sweep reaches every vertex");
+    debug_assert!(
+        source_done,
+        "a DAG's reverse topological sweep reaches every vertex"
+    );
     if !to_target[source].is_finite() {
         return Err(MStarError::NoDownhillPath);
     }

@@ -152,7 +152,11 @@ impl RoutingReport {
             .collect();
         let min = *hops.iter().min()?;
         let max = *hops.iter().max()?;
-        Some((hops.iter().sum::<usize>() as f64 / hops.len() as f64, min, max))
+        Some((
+            hops.iter().sum::<usize>() as f64 / hops.len() as f64,
+            min,
+            max,
+        ))
     }
 
     /// Hop count → number of delivered trials with that count (the paper's Fig. 14).
@@ -280,10 +284,12 @@ pub fn decentralized(
     let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
     rng.set_stream(trial);
     let mut v: Vec<f64> = (0..n)
-        .map(|_| loop {
-            let x: f64 = rng.random_range(0.0..1.0);
-            if x > 0.0 {
-                break x;
+        .map(|_| {
+            loop {
+                let x: f64 = rng.random_range(0.0..1.0);
+                if x > 0.0 {
+                    break x;
+                }
             }
         })
         .collect();
