@@ -9,14 +9,24 @@ use sbp::graph::random::{random_connected, random_grid};
 use sbp::plan::mstar::{FlowDag, dag_path, relax};
 use sbp::plan::{Bound, astar, shortest_path};
 use std::hint::black_box;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
-fn large() -> Vec<(String, Graph)> {
+/// The cases, and whether to time M* from scratch (factorization included) under criterion.
+/// Random graphs with mean degree 4 are expanders: their sparse Cholesky fills in badly, and
+/// one factorization at 10^5 vertices takes over a minute, so there the factorization is timed
+/// once and printed, and criterion times the planning step given the field.
+fn large() -> Vec<(String, Graph, bool)> {
     vec![
-        ("grid-317x317".into(), random_grid(317, 317, 1).graph),
+        ("grid-317x317".into(), random_grid(317, 317, 1).graph, true),
+        (
+            "random-10000".into(),
+            random_connected(10_000, 10_000, 2),
+            true,
+        ),
         (
             "random-100000".into(),
             random_connected(100_000, 100_000, 2),
+            false,
         ),
     ]
 }
@@ -25,21 +35,28 @@ fn mstar_vs_dijkstra(c: &mut Criterion) {
     let mut group = c.benchmark_group("mstar-vs-dijkstra");
     group.sample_size(10);
     group.measurement_time(Duration::from_secs(10));
-    for (name, g) in large() {
+    for (name, g, total) in large() {
         let (s, t) = (0, g.vertex_count() - 1);
         group.bench_with_input(BenchmarkId::new("dijkstra", &name), &g, |b, g| {
             b.iter(|| black_box(shortest_path(g, s, t).unwrap()))
         });
         // M* from scratch: factorization, field, flow DAG, dynamic programming.
-        group.bench_with_input(BenchmarkId::new("mstar-dag-total", &name), &g, |b, g| {
-            b.iter(|| {
-                let f = PairSolver::new(g).unwrap().field(s, t).unwrap();
-                let dag = FlowDag::new(g, &f.field);
-                black_box(dag_path(&dag, s, t).unwrap())
-            })
-        });
+        if total {
+            group.bench_with_input(BenchmarkId::new("mstar-dag-total", &name), &g, |b, g| {
+                b.iter(|| {
+                    let f = PairSolver::new(g).unwrap().field(s, t).unwrap();
+                    let dag = FlowDag::new(g, &f.field);
+                    black_box(dag_path(&dag, s, t).unwrap())
+                })
+            });
+        }
         // The planning step alone, given the field.
+        let start = Instant::now();
         let f = PairSolver::new(&g).unwrap().field(s, t).unwrap();
+        eprintln!(
+            "{name}: factorization + field solve (once): {:.3} s",
+            start.elapsed().as_secs_f64()
+        );
         group.bench_with_input(
             BenchmarkId::new("mstar-dag-given-field", &name),
             &g,
