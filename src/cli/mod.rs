@@ -4,6 +4,7 @@ mod animate;
 mod batch;
 mod graph;
 mod puzzle;
+mod route;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
@@ -37,6 +38,8 @@ enum Command {
     /// Fields and planners on weighted graphs.
     #[command(subcommand)]
     Graph(graph::GraphCommand),
+    /// Routing on the fly through failing routers (paper §6).
+    Route(route::RouteArgs),
 }
 
 /// Output format of the single-result commands.
@@ -57,6 +60,7 @@ pub fn run(cli: Cli) -> anyhow::Result<u8> {
         Command::Gen(args) => puzzle::run_gen(args),
         Command::Batch(args) => batch::run(*args),
         Command::Graph(cmd) => graph::run(cmd),
+        Command::Route(args) => route::run(args),
     }
 }
 
