@@ -13,6 +13,8 @@
 //! - [`agents`]: the multi-agent planners (field stepper, complete serialization) and [`agents::solve`].
 //! - [`text`]: located parse errors shared by the readers.
 
+#![warn(missing_docs)]
+
 pub mod agents;
 pub mod experiment;
 pub mod field;

@@ -38,13 +38,21 @@ pub enum FieldError {
     DuplicateDirichlet(usize),
     /// A Dirichlet value that is NaN or infinite.
     #[error("vertex {vertex} is fixed to {value}, which is not finite")]
-    NonFiniteValue { vertex: usize, value: f64 },
+    NonFiniteValue {
+        /// The vertex.
+        vertex: usize,
+        /// The value it was given.
+        value: f64,
+    },
     /// A connected component without a Dirichlet vertex: its potentials are undetermined and
     /// its Laplacian block singular.
     #[error(
         "vertex {vertex} lies in a connected component with no source or sink; its potential is undetermined"
     )]
-    FloatingComponent { vertex: usize },
+    FloatingComponent {
+        /// A vertex of that component.
+        vertex: usize,
+    },
     /// Source and sink coincide.
     #[error("source and sink are the same vertex {0}")]
     SameVertex(usize),
@@ -59,7 +67,12 @@ pub enum FieldError {
     Factorization(String),
     /// Gauss–Seidel did not reach its tolerance.
     #[error("Gauss–Seidel did not converge in {sweeps} sweeps (residual {residual:e})")]
-    NotConverged { sweeps: usize, residual: f64 },
+    NotConverged {
+        /// Sweeps made.
+        sweeps: usize,
+        /// The largest scaled KCL residual left.
+        residual: f64,
+    },
 }
 
 /// How to solve a general Dirichlet problem.

@@ -18,13 +18,27 @@ use ahash::AHashMap;
 pub enum GraphError {
     /// An edge names a vertex index that is not below the vertex count.
     #[error("edge ({u}, {v}) names a vertex outside 0..{n}")]
-    VertexOutOfRange { u: usize, v: usize, n: usize },
+    VertexOutOfRange {
+        /// One endpoint.
+        u: usize,
+        /// The other endpoint.
+        v: usize,
+        /// The vertex count.
+        n: usize,
+    },
     /// An edge joins a vertex to itself.
     #[error("self-loop at vertex {0}")]
     SelfLoop(usize),
     /// A cost that is zero, negative, NaN or infinite.
     #[error("edge ({u}, {v}) has cost {cost}; costs must be positive and finite")]
-    BadCost { u: usize, v: usize, cost: f64 },
+    BadCost {
+        /// One endpoint.
+        u: usize,
+        /// The other endpoint.
+        v: usize,
+        /// The offending cost.
+        cost: f64,
+    },
     /// More vertices or edges than the 32-bit CSR indices hold.
     #[error("graph too large: {0}")]
     TooLarge(String),

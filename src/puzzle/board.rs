@@ -111,10 +111,20 @@ pub enum MoveError {
     UnknownTile(TileId),
     /// The tile would leave the board.
     #[error("tile {tile} cannot slide {dir:?} off the board")]
-    OffBoard { tile: TileId, dir: Dir },
+    OffBoard {
+        /// The tile.
+        tile: TileId,
+        /// The direction asked for.
+        dir: Dir,
+    },
     /// The destination is a wall or another tile.
     #[error("tile {tile} cannot slide {dir:?}: the cell is not blank")]
-    NotBlank { tile: TileId, dir: Dir },
+    NotBlank {
+        /// The tile.
+        tile: TileId,
+        /// The direction asked for.
+        dir: Dir,
+    },
 }
 
 /// A replay that went wrong at move `index`.
