@@ -12,6 +12,7 @@
 //! - [`puzzle`]: sliding-block boards, the file format, solvability, exact search, generators.
 //! - [`agents`]: the multi-agent planners (field stepper, complete serialization) and [`agents::solve`].
 //! - [`text`]: located parse errors shared by the readers.
+//! - [`tui`]: terminal animation of solutions (pure renderer, playback, crossterm loop).
 
 pub mod agents;
 pub mod field;
@@ -19,3 +20,4 @@ pub mod graph;
 pub mod plan;
 pub mod puzzle;
 pub mod text;
+pub mod tui;

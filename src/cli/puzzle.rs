@@ -53,14 +53,17 @@ pub struct SolveArgs {
     /// Hybrid only: open with the field stepper (until its first stall) before serializing.
     #[arg(long)]
     pub stepper_first: bool,
-    /// Animate the solution in the terminal.
+    /// Animate the solution full-screen (needs a terminal on standard output; keys: space
+    /// pause, ← → step, + − speed, f heat map, q quit). Afterwards the usual result is printed.
     #[arg(long)]
     pub animate: bool,
-    /// Frames (moves) per second of the animation.
-    #[arg(long, default_value_t = 8.0)]
+    /// Moves per second of the animation (0.1 to 1000). With --plain: the pace of the frames
+    /// on a terminal; when standard output is not a terminal the frames are written at once.
+    #[arg(long, default_value_t = 8.0, requires = "animate")]
     pub fps: f64,
-    /// With --animate: print plain-text frames instead of a full-screen animation.
-    #[arg(long)]
+    /// With --animate: write plain-text frames (no escape codes), one per move, instead of a
+    /// full-screen animation; works on terminals, pipes and files.
+    #[arg(long, requires = "animate")]
     pub plain: bool,
 }
 
@@ -98,22 +101,37 @@ pub fn exit_code(status: Status) -> u8 {
 pub fn run_solve(args: SolveArgs) -> anyhow::Result<u8> {
     let puzzle = load(&args.file)?;
     let opts = options(&args)?;
+    if args.animate {
+        // Bad --fps or no terminal: say so before spending time on the solve.
+        super::animate::check(&args)?;
+    }
     let sol = solve(&puzzle, &opts);
     if args.animate {
         return super::animate::run(&puzzle, &sol, &args).map(|()| exit_code(sol.status));
     }
-    let mut out = std::io::stdout().lock();
+    write_result(&mut std::io::stdout().lock(), &args, &puzzle, &sol)?;
+    Ok(exit_code(sol.status))
+}
+
+/// Prints a solve's result in the format `args` asks for.
+pub fn write_result(
+    out: &mut impl Write,
+    args: &SolveArgs,
+    puzzle: &Puzzle,
+    sol: &Solution,
+) -> anyhow::Result<()> {
     match args.format {
         Format::Json => {
             writeln!(
                 out,
                 "{}",
-                serde_json::to_string(&solution_json(&puzzle, &sol))?
+                serde_json::to_string(&solution_json(puzzle, sol))?
             )?;
         }
-        Format::Text => write_text(&mut out, &args.file, &puzzle, &sol)?,
+        Format::Text => write_text(out, &args.file, puzzle, sol)?,
     }
-    Ok(exit_code(sol.status))
+    out.flush()?;
+    Ok(())
 }
 
 /// The solution as the JSON object of DESIGN.md §3.

@@ -1,0 +1,55 @@
+//! Terminal animation of puzzle solutions.
+//!
+//! - [`render`]: the **pure renderer** — a frame of a solution (board after `i` moves, the
+//!   moves and their phases), view options (heat map, paused, speed, colours) and a terminal
+//!   size in; styled [`Line`]s out. No terminal I/O, so it is unit-tested.
+//! - [`player`]: playback state and what each key does (also pure).
+//! - [`term`]: the crossterm side — a [`TerminalGuard`](term::TerminalGuard) and panic hook
+//!   that always restore the terminal, drawing, the interactive event loop
+//!   ([`run_interactive`](term::run_interactive)) and plain-text frames
+//!   ([`write_plain`](term::write_plain)).
+//!
+//! The heat map shades each open cell by the moving tile's purpose field: the DHPF on the
+//! non-wall cells with the tile's cell at potential 1 and its goal cell at 0, unit costs (the
+//! tile "as if alone in the workspace"). Hotter shades mean higher potential; the tile follows
+//! the flow from hot to cold.
+
+pub mod player;
+pub mod render;
+pub mod style;
+pub mod term;
+
+pub use player::{Control, Key, Player};
+pub use render::{Frame, Geometry, Layout, Rendered, Size, View, render};
+pub use style::{Color, Line, Screen, Span, Style};
+
+use crate::puzzle::ReplayError;
+
+/// What can go wrong when animating.
+#[derive(Debug, thiserror::Error)]
+pub enum TuiError {
+    /// The playback speed is out of range.
+    #[error(
+        "the speed must be between {min} and {max} moves per second, got {0}",
+        min = player::MIN_FPS,
+        max = player::MAX_FPS
+    )]
+    Fps(f64),
+    /// The solution lists a different number of phases than moves.
+    #[error("the solution has {moves} moves but {phases} phases")]
+    Phases {
+        /// Number of moves.
+        moves: usize,
+        /// Number of phases.
+        phases: usize,
+    },
+    /// The solution's moves do not replay on the start board.
+    #[error("the solution does not replay")]
+    Replay(#[from] ReplayError),
+    /// Full-screen animation needs a terminal on standard output.
+    #[error("standard output is not a terminal")]
+    NotATerminal,
+    /// Reading from or writing to the terminal failed.
+    #[error("terminal I/O failed")]
+    Io(#[from] std::io::Error),
+}
