@@ -554,7 +554,7 @@ fn legend_line(frame: &Frame, view: &View, moving: Option<TileId>, shaded: bool)
         return l;
     }
     l.push(
-        format!("heat map of {label}'s purpose field: target {TARGET_MARK} 0 "),
+        format!("heat map · purpose field of {label} · target {TARGET_MARK}{label} = 0 "),
         Style::PLAIN,
     );
     if view.color {
@@ -564,7 +564,7 @@ fn legend_line(frame: &Frame, view: &View, moving: Option<TileId>, shaded: bool)
     } else {
         l.push("cold…hot", Style::PLAIN);
     }
-    l.push(format!(" 1 {label}"), Style::PLAIN);
+    l.push(format!(" 1 = {MOVING_MARK}{label}"), Style::PLAIN);
     l
 }
 

@@ -245,7 +245,8 @@ pub fn run_interactive(player: &mut Player) -> Result<(), TuiError> {
                         if player.handle(key) == Control::Quit {
                             break;
                         }
-                        if player.playing() && (!was_playing || key != Key::TogglePause) {
+                        let speed = matches!(key, Key::Faster | Key::Slower);
+                        if player.playing() && (!was_playing || speed) {
                             // Resumed, or the speed changed: the next move is one interval away.
                             next_move = Instant::now() + player.interval();
                         }
