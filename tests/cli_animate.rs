@@ -72,6 +72,7 @@ impl Tmux {
             .args(["-L", &self.socket, "-f", "/dev/null"])
             .args(args)
             .env("TERM", "xterm-256color")
+            .env_remove("TMUX")
             .current_dir(env!("CARGO_MANIFEST_DIR"))
             .stdin(Stdio::null())
             .output()
@@ -412,4 +413,30 @@ fn unsolvable_prints_the_verdict_without_the_alternate_screen() {
         text.contains("unsolvable:") && !text.contains("move 0/"),
         "{text}"
     );
+}
+
+#[test]
+fn plain_frames_on_a_terminal_are_paced_and_escape_free() {
+    let dir = scratch("plain-tty");
+    let log = dir.join("typescript");
+    let cmd = format!("'{SBP}' solve puzzles/8-1blank.txt --animate --plain --fps 100");
+    let started = Instant::now();
+    let out = Command::new("script")
+        .args(["-q", "-e", "-c", &cmd])
+        .arg(&log)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdin(Stdio::null())
+        .output()
+        .expect("script(1) from util-linux");
+    // 46 pauses of 10 ms between the 47 frames.
+    assert!(started.elapsed() >= Duration::from_millis(460));
+    assert_eq!(out.status.code(), Some(0));
+    let seen = std::fs::read_to_string(&log).unwrap();
+    assert!(
+        !seen.contains('\x1b'),
+        "escape codes on the terminal: {seen:?}"
+    );
+    assert!(seen.contains("move 0/46 · start"), "{seen}");
+    assert!(seen.contains("move 46/46 · "), "{seen}");
+    assert!(seen.contains("solved: 46 moves"), "{seen}");
 }

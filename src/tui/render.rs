@@ -918,6 +918,11 @@ mod tests {
             let (y, x) = g.mark(2, 3);
             assert_eq!(r.screen.char_at(y, x), Some(MOVING_MARK));
             assert!(r.screen.style_at(y, x).unwrap().reverse);
+            // On the shades, the state is the label colour: 7 is off its target, 2 home.
+            let (y, x) = g.label_end(0, 0);
+            assert_eq!(r.screen.style_at(y, x).unwrap().fg, Color::Yellow);
+            let (y, x) = g.label_end(0, 1);
+            assert_eq!(r.screen.style_at(y, x).unwrap().fg, Color::Green);
         }
         // Without the heat map nothing is shaded and the target is not marked.
         let r = render(&f.frame(1), &View::default(), size);
