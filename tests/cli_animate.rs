@@ -35,6 +35,8 @@ fn scratch(name: &str) -> PathBuf {
 /// size. Dropping it kills the server, also when the test fails.
 struct Tmux {
     socket: String,
+    /// The server's socket file, which `kill-server` leaves behind.
+    socket_path: Option<PathBuf>,
 }
 
 static SESSIONS: AtomicUsize = AtomicUsize::new(0);
@@ -47,7 +49,10 @@ impl Tmux {
             std::process::id(),
             SESSIONS.fetch_add(1, Ordering::SeqCst)
         );
-        let t = Tmux { socket };
+        let mut t = Tmux {
+            socket,
+            socket_path: None,
+        };
         let out = t.command(&[
             "new-session",
             "-d",
@@ -64,6 +69,8 @@ impl Tmux {
             "tmux new-session failed: {}",
             String::from_utf8_lossy(&out.stderr)
         );
+        let path = t.var("socket_path");
+        t.socket_path = (!path.is_empty()).then(|| PathBuf::from(path));
         t
     }
 
@@ -130,6 +137,9 @@ impl Tmux {
 impl Drop for Tmux {
     fn drop(&mut self) {
         let _ = self.command(&["kill-server"]);
+        if let Some(path) = &self.socket_path {
+            let _ = std::fs::remove_file(path);
+        }
     }
 }
 
