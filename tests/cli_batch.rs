@@ -1,21 +1,13 @@
 //! `sbp batch`: success statistics, determinism across job counts, sharding and merging,
 //! streaming output and the Korf input.
 
+mod common;
+
+use common::{sbp, temp_path as tmp};
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
 use serde_json::Value;
-
-fn sbp(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sbp"))
-        .args(args)
-        .output()
-        .expect("run sbp")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name)
-}
 
 fn json(out: &Output) -> Value {
     assert!(

@@ -1,21 +1,9 @@
 //! `sbp graph field` end to end: the paper's numbers in JSON, and bad input failing with exit
 //! code 2 and a message that names the line.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-fn sbp(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sbp"))
-        .args(args)
-        .output()
-        .expect("run sbp")
-}
-
-fn temp_file(name: &str, contents: &str) -> PathBuf {
-    let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    std::fs::write(&path, contents).unwrap();
-    path
-}
+use common::{sbp, temp_file};
 
 #[test]
 fn json_field_on_the_paper_graph() {

@@ -1,19 +1,13 @@
 //! `sbp graph mstar|astar|shortest|study` and `sbp route` end to end: JSON keys and values on
 //! the paper's graph, and bad input exiting with 2 and a clear message.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
+
+use common::{sbp, temp_file};
 
 use serde_json::Value;
 
 const FIG5: &str = "puzzles/graphs/masoud-fig5.txt";
-
-fn sbp(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sbp"))
-        .args(args)
-        .output()
-        .expect("run sbp")
-}
 
 fn json(args: &[&str]) -> Value {
     let out = sbp(args);
@@ -30,12 +24,6 @@ fn fails(args: &[&str]) -> String {
     assert_eq!(out.status.code(), Some(2), "{args:?}");
     assert!(out.stdout.is_empty(), "{args:?}: nothing on stdout");
     String::from_utf8(out.stderr).unwrap()
-}
-
-fn temp_file(name: &str, contents: &str) -> PathBuf {
-    let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    std::fs::write(&path, contents).unwrap();
-    path
 }
 
 fn paper_path(doc: &Value) {

@@ -1,22 +1,10 @@
 //! `sbp solve`, `sbp check` and `sbp gen` end to end, with every printed solution replayed.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
+
+use common::{sbp, temp_file};
 
 use sbp::puzzle::{Dir, Move, Puzzle};
-
-fn sbp(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sbp"))
-        .args(args)
-        .output()
-        .expect("run sbp")
-}
-
-fn temp_file(name: &str, contents: &str) -> PathBuf {
-    let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    std::fs::write(&path, contents).unwrap();
-    path
-}
 
 /// Replays the JSON moves of a solve on the file's start board.
 fn replay_json(file: &str, doc: &serde_json::Value) {

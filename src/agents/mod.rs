@@ -12,10 +12,10 @@ mod line;
 pub mod serial;
 pub mod stepper;
 pub mod strip;
-pub mod window;
 
 use std::time::Instant;
 
+use crate::puzzle::search::{SearchOutcome, bfs_within};
 use crate::puzzle::solvability::open_rectangle;
 use crate::puzzle::{Board, Move, Puzzle, Solvability, Verdict, solvability_and_search};
 
@@ -291,9 +291,10 @@ fn complete_rectangle(
     if rect.rows == 2 && rect.cols == 2 {
         let cells = rect.cells(cols);
         let want: Vec<_> = cells.iter().map(|&c| puzzle.goal.cell(c)).collect();
-        return window::search_within(board, &cells, |c| c == want.as_slice(), 100)
-            .map(|m| (m.into_iter().map(|m| (m, Phase::Search)).collect(), 0))
-            .ok_or(serial::SerialError::BlockUnsolvable);
+        return match bfs_within(board, &cells, |c| c == want.as_slice(), 100) {
+            SearchOutcome::Found(m) => Ok((m.into_iter().map(|m| (m, Phase::Search)).collect(), 0)),
+            _ => Err(serial::SerialError::BlockUnsolvable),
+        };
     }
     let (goal, to_normal) = normalized_goal(&puzzle.goal, rect)?;
     let mut s = Serial::new(board.clone(), rect, crf_weight);

@@ -21,7 +21,7 @@ use crate::puzzle::{Board, Cell, Move, TileId};
 use super::Phase;
 
 use super::fields::{CellField, Rect};
-use super::window::search_within;
+use crate::puzzle::search::{SearchOutcome, bfs_within};
 
 /// Why serialization could not finish. None of these happens on a solvable board; they are
 /// reported instead of panicking so that a bug shows up as a failed solve.
@@ -156,8 +156,12 @@ impl Serial {
         }
         let cells = last.cells(cols);
         let want: Vec<Cell> = cells.iter().map(|&c| goal.cell(c)).collect();
-        let moves = search_within(&self.board, &cells, |c| c == want.as_slice(), 100_000)
-            .ok_or(SerialError::BlockUnsolvable)?;
+        let moves = found(bfs_within(
+            &self.board,
+            &cells,
+            |c| c == want.as_slice(),
+            100_000,
+        ))?;
         self.play_search(moves);
         Ok(())
     }
@@ -347,13 +351,20 @@ impl Serial {
             self.fixed[a] = false;
             self.fixed[held] = false;
             let done = |c: &[Cell]| c[0] == Cell::Tile(ta) && c[1] == Cell::Tile(tb);
-            let moves = search_within(&self.board, &block, done, 10_000)
-                .ok_or(SerialError::BlockUnsolvable)?;
+            let moves = found(bfs_within(&self.board, &block, done, 10_000))?;
             self.play_search(moves);
         }
         self.fixed[a] = true;
         self.fixed[b] = true;
         Ok(())
+    }
+}
+
+/// The moves of a successful block search; any other outcome means the block is unsolvable.
+fn found(outcome: SearchOutcome) -> Result<Vec<Move>, SerialError> {
+    match outcome {
+        SearchOutcome::Found(moves) => Ok(moves),
+        _ => Err(SerialError::BlockUnsolvable),
     }
 }
 

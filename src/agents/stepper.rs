@@ -17,6 +17,7 @@ use ahash::AHashSet;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use crate::puzzle::generate::random_walk;
 use crate::puzzle::{Board, Cell, Move, Puzzle, TileId};
 
 use super::fields::{CellField, Rect};
@@ -115,28 +116,6 @@ pub fn run(puzzle: &Puzzle, start: &Board, options: StepperOptions) -> StepperRu
     let mut since_best = 0usize;
     let patience = 50 + 10 * board.cells().len();
     let mut escapes = 0usize;
-    // A random walk of `cells` moves that never undoes its last move unless it must.
-    let walk = |board: &mut Board, hash: &mut u64, moves: &mut Vec<Move>, rng: &mut ChaCha8Rng| {
-        let mut last: Option<Move> = None;
-        for _ in 0..board.cells().len() {
-            let legal = board.legal_moves();
-            let fresh: Vec<Move> = legal
-                .iter()
-                .copied()
-                .filter(|m| Some(m.inverse()) != last)
-                .collect();
-            let pool = if fresh.is_empty() { &legal } else { &fresh };
-            let Some(&mv) = pool.get(rng.random_range(0..pool.len().max(1))) else {
-                return;
-            };
-            let from = board.position(mv.tile).expect("tile on board");
-            board.apply(mv).expect("legal move");
-            let to = board.position(mv.tile).expect("tile on board");
-            *hash ^= tile_key(mv.tile, from) ^ tile_key(mv.tile, to);
-            moves.push(mv);
-            last = Some(mv);
-        }
-    };
     loop {
         if board == puzzle.goal {
             return StepperRun {
@@ -219,24 +198,9 @@ pub fn run(puzzle: &Puzzle, start: &Board, options: StepperOptions) -> StepperRu
                 _ => best = vec![(score, mv, next_hash)],
             }
         }
-        if best.is_empty() {
-            if escapes < options.escapes {
-                escapes += 1;
-                walk(&mut board, &mut hash, &mut moves, &mut rng);
-                visited.insert(hash);
-                best_home = home(&board);
-                since_best = 0;
-                continue;
-            }
-            return StepperRun {
-                board,
-                moves,
-                end: StepperEnd::Cycle,
-                fields,
-                escapes,
-            };
-        }
-        if options.stop_at_first_stall && best[0].0 <= 0.0 {
+        // Stuck (a cycle now, or a stall below): escape by a random walk while allowed.
+        let mut stuck = best.is_empty().then_some(StepperEnd::Cycle);
+        if stuck.is_none() && options.stop_at_first_stall && best[0].0 <= 0.0 {
             return StepperRun {
                 board,
                 moves,
@@ -245,34 +209,39 @@ pub fn run(puzzle: &Puzzle, start: &Board, options: StepperOptions) -> StepperRu
                 escapes,
             };
         }
-        let (_, mv, next_hash) = best[rng.random_range(0..best.len())];
-        board.apply(mv).expect("legal move");
-        hash = next_hash;
-        visited.insert(hash);
-        moves.push(mv);
-        let now_home = home(&board);
-        if now_home > best_home {
-            best_home = now_home;
-            since_best = 0;
-        } else {
-            since_best += 1;
-            if since_best > patience {
-                if escapes < options.escapes {
-                    escapes += 1;
-                    walk(&mut board, &mut hash, &mut moves, &mut rng);
-                    visited.insert(hash);
-                    best_home = home(&board);
-                    since_best = 0;
-                    continue;
+        if stuck.is_none() {
+            let (_, mv, next_hash) = best[rng.random_range(0..best.len())];
+            board.apply(mv).expect("legal move");
+            hash = next_hash;
+            visited.insert(hash);
+            moves.push(mv);
+            let now_home = home(&board);
+            if now_home > best_home {
+                best_home = now_home;
+                since_best = 0;
+            } else {
+                since_best += 1;
+                if since_best > patience {
+                    stuck = Some(StepperEnd::Stalled);
                 }
+            }
+        }
+        if let Some(end) = stuck {
+            if escapes >= options.escapes {
                 return StepperRun {
                     board,
                     moves,
-                    end: StepperEnd::Stalled,
+                    end,
                     fields,
                     escapes,
                 };
             }
+            escapes += 1;
+            moves.extend(random_walk(&mut board, start.cells().len(), &mut rng));
+            hash = board_hash(&board);
+            visited.insert(hash);
+            best_home = home(&board);
+            since_best = 0;
         }
     }
 }

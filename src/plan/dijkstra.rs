@@ -59,6 +59,14 @@ pub fn shortest_path(graph: &Graph, source: usize, target: usize) -> Option<Rout
     if !dist[target].is_finite() {
         return None;
     }
+    Some(Route {
+        path: walk_back(&parent, source, target),
+        cost: dist[target],
+    })
+}
+
+/// The path from `source` to `target` read back through `parent` links. `O(path)`.
+pub(crate) fn walk_back(parent: &[usize], source: usize, target: usize) -> Vec<usize> {
     let mut path = vec![target];
     let mut x = target;
     while x != source {
@@ -66,10 +74,7 @@ pub fn shortest_path(graph: &Graph, source: usize, target: usize) -> Option<Rout
         path.push(x);
     }
     path.reverse();
-    Some(Route {
-        path,
-        cost: dist[target],
-    })
+    path
 }
 
 fn search(graph: &Graph, source: usize, stop: Option<usize>) -> (Vec<f64>, Vec<usize>) {

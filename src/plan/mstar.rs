@@ -275,14 +275,7 @@ pub fn dag_path(dag: &FlowDag, source: usize, target: usize) -> Result<Vec<usize
     if !best[target].is_finite() {
         return Err(MStarError::NoDownhillPath);
     }
-    let mut path = vec![target];
-    let mut x = target;
-    while x != source {
-        x = parent[x];
-        path.push(x);
-    }
-    path.reverse();
-    Ok(path)
+    Ok(super::dijkstra::walk_back(&parent, source, target))
 }
 
 /// Realization (b), the paper's §4.1: unrolls the DAG from `source` into the HFT (one node per

@@ -97,17 +97,27 @@ pub fn uniform(goal: &Puzzle, rng: &mut ChaCha8Rng) -> Puzzle {
     p
 }
 
-/// A start board `k` random moves away from the goal (a random walk that never immediately
-/// undoes its last move unless it must). `O(k · blanks)`.
+/// A start board `k` random moves away from the goal (see [`random_walk`]). `O(k · blanks)`.
 pub fn scrambled(goal: &Puzzle, k: usize, rng: &mut ChaCha8Rng) -> Puzzle {
     let mut board = goal.goal.clone();
-    let mut last: Option<Move> = None;
+    random_walk(&mut board, k, rng);
+    Puzzle {
+        labels: goal.labels.clone(),
+        start: board,
+        goal: goal.goal.clone(),
+    }
+}
+
+/// Makes `k` random legal moves on `board`, never immediately undoing the last one unless it
+/// must, and returns them. `O(k · blanks)`.
+pub fn random_walk(board: &mut Board, k: usize, rng: &mut ChaCha8Rng) -> Vec<Move> {
+    let mut made: Vec<Move> = Vec::with_capacity(k);
     for _ in 0..k {
         let moves = board.legal_moves();
         let fresh: Vec<Move> = moves
             .iter()
             .copied()
-            .filter(|m| Some(m.inverse()) != last)
+            .filter(|m| Some(m.inverse()) != made.last().copied())
             .collect();
         let pool = if fresh.is_empty() { &moves } else { &fresh };
         if pool.is_empty() {
@@ -115,13 +125,9 @@ pub fn scrambled(goal: &Puzzle, k: usize, rng: &mut ChaCha8Rng) -> Puzzle {
         }
         let mv = pool[rng.random_range(0..pool.len())];
         board.apply(mv).expect("legal move");
-        last = Some(mv);
+        made.push(mv);
     }
-    Puzzle {
-        labels: goal.labels.clone(),
-        start: board,
-        goal: goal.goal.clone(),
-    }
+    made
 }
 
 /// `count` random wall cells that leave the open cells connected (tried in random order;

@@ -1,8 +1,8 @@
-//! Exact breadth-first search over the states of small boards.
+//! Exact breadth-first search over the states of small boards or small blocks of cells.
 
 use ahash::AHashMap;
 
-use super::board::{Board, Cell, Move};
+use super::board::{Board, Cell, Dir, Move};
 
 /// Outcome of an exhaustive search.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -18,92 +18,119 @@ pub enum SearchOutcome {
     LimitReached,
 }
 
-/// Encodes a board compactly: 0 wall, 1 blank, 2 + id for tiles; `None` when a tile id does
-/// not fit a byte.
-fn encode(board: &Board) -> Option<Box<[u8]>> {
-    board
-        .cells()
-        .iter()
-        .map(|c| match c {
-            Cell::Wall => Some(0u8),
-            Cell::Blank => Some(1),
-            Cell::Tile(t) if *t < 250 => Some(*t as u8 + 2),
-            Cell::Tile(_) => None,
-        })
-        .collect()
+/// A cell's code in a packed state: 0 blank, 1 + id for a tile (walls never enter a state).
+fn code(c: Cell) -> u16 {
+    match c {
+        Cell::Tile(t) => t + 1,
+        _ => 0,
+    }
+}
+
+fn decode(x: u16) -> Cell {
+    match x {
+        0 => Cell::Blank,
+        t => Cell::Tile(t - 1),
+    }
 }
 
 /// Breadth-first search from `start` to `goal` over at most `limit` states. Returns a
-/// shortest move sequence, a proof that the goal is unreachable, or [`SearchOutcome::LimitReached`].
+/// shortest move sequence, a proof that the goal is unreachable, or
+/// [`SearchOutcome::LimitReached`].
 ///
 /// # Complexity
-/// `O(S · (cells + blanks))` time and `O(S · cells)` memory for `S` visited states.
+/// As [`bfs_within`] over the open cells.
 pub fn bfs(start: &Board, goal: &Board, limit: usize) -> SearchOutcome {
-    let (Some(s), Some(g)) = (encode(start), encode(goal)) else {
-        return SearchOutcome::LimitReached;
-    };
-    if s == g {
-        return SearchOutcome::Found(Vec::new());
-    }
-    // For every cell, its neighbours and the direction a tile slides from them into it.
-    let cols = start.cols();
-    let adjacent: Vec<Vec<(usize, super::Dir)>> = (0..s.len())
-        .map(|c| {
-            super::Dir::ALL
+    let open: Vec<usize> = (0..start.cells().len())
+        .filter(|&c| start.cell(c) != Cell::Wall)
+        .collect();
+    let want: Vec<Cell> = open.iter().map(|&c| goal.cell(c)).collect();
+    bfs_within(start, &open, |c| c == want.as_slice(), limit)
+}
+
+/// Breadth-first search confined to `cells` (tiles elsewhere never move) for a shortest
+/// sequence of moves after which `done(contents)` holds, `contents[k]` being what `cells[k]`
+/// holds. The completion step of serialization (the last block, the last two tiles of a line)
+/// and the exact solver of small walled boards.
+///
+/// # Complexity
+/// `O(S · (|cells| + blanks))` time and `O(S · |cells|)` memory for `S` visited states; a 2×3
+/// block has at most 720.
+pub fn bfs_within(
+    board: &Board,
+    cells: &[usize],
+    done: impl Fn(&[Cell]) -> bool,
+    limit: usize,
+) -> SearchOutcome {
+    let cols = board.cols();
+    let slot: AHashMap<usize, usize> = cells.iter().enumerate().map(|(k, &c)| (c, k)).collect();
+    // For every slot, the neighbouring slots and the direction a tile slides from them into it.
+    let adjacent: Vec<Vec<(usize, Dir)>> = cells
+        .iter()
+        .map(|&c| {
+            Dir::ALL
                 .iter()
                 .filter_map(|&d| {
-                    let n = start.neighbor(c, d)?;
-                    Some((n, super::Dir::between(n, c, cols)?))
+                    let n = board.neighbor(c, d)?;
+                    Some((*slot.get(&n)?, Dir::between(n, c, cols)?))
                 })
                 .collect()
         })
         .collect();
+    let start: Box<[u16]> = cells.iter().map(|&c| code(board.cell(c))).collect();
+    let mut contents: Vec<Cell> = Vec::with_capacity(cells.len());
+    let mut finished = |state: &[u16]| {
+        contents.clear();
+        contents.extend(state.iter().map(|&x| decode(x)));
+        done(&contents)
+    };
+    if finished(&start) {
+        return SearchOutcome::Found(Vec::new());
+    }
     // parent[k] = (index of the predecessor, the move from it)
-    let mut states: Vec<Box<[u8]>> = vec![s.clone()];
+    let mut states: Vec<Box<[u16]>> = vec![start.clone()];
     let mut parent: Vec<(u32, Move)> = vec![(
         u32::MAX,
         Move {
             tile: 0,
-            dir: super::Dir::Up,
+            dir: Dir::Up,
         },
     )];
-    let mut index: AHashMap<Box<[u8]>, u32> = AHashMap::new();
-    index.insert(s, 0);
+    let mut index: AHashMap<Box<[u16]>, ()> = AHashMap::from_iter([(start, ())]);
     let mut head = 0usize;
     while head < states.len() {
-        for blank in 0..states[head].len() {
-            if states[head][blank] != 1 {
+        for blank in 0..cells.len() {
+            if states[head][blank] != 0 {
                 continue;
             }
             for &(from, dir) in &adjacent[blank] {
                 let piece = states[head][from];
-                if piece < 2 {
+                if piece == 0 {
                     continue;
                 }
-                let mut code = states[head].clone();
-                code.swap(blank, from);
-                if index.contains_key(&code) {
+                let mut next = states[head].clone();
+                next.swap(blank, from);
+                if index.contains_key(&next) {
                     continue;
                 }
                 if states.len() >= limit {
                     return SearchOutcome::LimitReached;
                 }
-                let k = states.len() as u32;
-                let mv = Move {
-                    tile: (piece - 2) as u16,
-                    dir,
-                };
-                index.insert(code.clone(), k);
-                parent.push((head as u32, mv));
-                let done = code == g;
-                states.push(code);
-                if done {
+                let hit = finished(&next);
+                index.insert(next.clone(), ());
+                states.push(next);
+                parent.push((
+                    head as u32,
+                    Move {
+                        tile: piece - 1,
+                        dir,
+                    },
+                ));
+                if hit {
                     let mut moves = Vec::new();
-                    let mut at = k;
+                    let mut at = states.len() - 1;
                     while at != 0 {
-                        let (p, mv) = parent[at as usize];
-                        moves.push(mv);
-                        at = p;
+                        moves.push(parent[at].1);
+                        at = parent[at].0 as usize;
                     }
                     moves.reverse();
                     return SearchOutcome::Found(moves);
@@ -152,5 +179,34 @@ mod tests {
         assert_eq!(arrangement_count(9, 1), 362_880);
         assert_eq!(arrangement_count(4, 2), 12);
         assert_eq!(arrangement_count(100, 1), u64::MAX);
+    }
+
+    #[test]
+    fn solves_a_corner_of_a_larger_board() {
+        let p = Puzzle::parse("1 2 3\n4 6 .\n7 5 8\n", "p").unwrap();
+        // Work in the bottom-right 2×2 block only: bring label 5 (tile id 4) to the centre.
+        let cells = [4, 5, 7, 8];
+        let moves = match bfs_within(&p.start, &cells, |c| c[0] == Cell::Tile(4), 1000) {
+            SearchOutcome::Found(m) => m,
+            other => panic!("{other:?}"),
+        };
+        let end = p.start.replay(&moves).unwrap();
+        assert_eq!(end.cell(4), Cell::Tile(4));
+        // Nothing outside the window moved.
+        for c in [0, 1, 2, 3, 6] {
+            assert_eq!(end.cell(c), p.start.cell(c));
+        }
+    }
+
+    #[test]
+    fn unreachable_goal_is_none() {
+        let p = Puzzle::parse("1 2\n3 .\n", "p").unwrap();
+        let cells = [0, 1, 2, 3];
+        let swapped =
+            |c: &[Cell]| c[0] == Cell::Tile(1) && c[1] == Cell::Tile(0) && c[3] == Cell::Blank;
+        assert_eq!(
+            bfs_within(&p.start, &cells, swapped, 1000),
+            SearchOutcome::Exhausted { states: 12 }
+        );
     }
 }

@@ -1,8 +1,32 @@
-//! Proptest strategies shared by the integration tests.
+//! Helpers shared by the integration tests: running the binary, temporary files, and proptest
+//! strategies for random graphs.
 #![allow(dead_code)]
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
 
 use proptest::prelude::*;
 use sbp::graph::{Graph, Grid};
+
+/// Runs the `sbp` binary with `args` and waits for it.
+pub fn sbp(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sbp"))
+        .args(args)
+        .output()
+        .expect("run sbp")
+}
+
+/// A path for a test's scratch file in Cargo's per-target temporary directory.
+pub fn temp_path(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name)
+}
+
+/// Writes `contents` to a scratch file and returns its path.
+pub fn temp_file(name: &str, contents: &str) -> PathBuf {
+    let path = temp_path(name);
+    std::fs::write(&path, contents).unwrap();
+    path
+}
 
 /// A random connected graph: a random spanning tree plus extra edges, costs in [0.1, 10].
 pub fn connected_graph(max_n: usize) -> impl Strategy<Value = Graph> {
