@@ -183,22 +183,24 @@ pub fn solve(puzzle: &Puzzle, options: &SolveOptions) -> Solution {
             options.escapes
         },
     };
+    // The field stepper on its own, from the start; the reason it gave up, if it did.
+    let field_run = |moves: &mut Vec<(Move, Phase)>, fields: &mut usize, context: &str| {
+        let run = stepper::run(puzzle, &puzzle.start, stepper_options(false));
+        *fields += run.fields;
+        moves.extend(run.moves.into_iter().map(|m| (m, Phase::Stepper)));
+        (run.end != StepperEnd::Solved).then(|| {
+            format!(
+                "{context}the field stepper gave up after {} random-walk escapes: {}",
+                run.escapes,
+                run.end.describe()
+            )
+        })
+    };
     let mut moves: Vec<(Move, Phase)> = Vec::new();
     let mut fields = 0;
     let mut failure: Option<String> = None;
     match options.planner {
-        Planner::Field => {
-            let run = stepper::run(puzzle, &puzzle.start, stepper_options(false));
-            fields += run.fields;
-            moves.extend(run.moves.into_iter().map(|m| (m, Phase::Stepper)));
-            if run.end != StepperEnd::Solved {
-                failure = Some(format!(
-                    "field stepper gave up after {} random-walk escapes: {}",
-                    run.escapes,
-                    run.end.describe()
-                ));
-            }
-        }
+        Planner::Field => failure = field_run(&mut moves, &mut fields, ""),
         Planner::Hybrid => match open_rectangle(&puzzle.start) {
             Some((r0, c0, rows, cols)) => {
                 let rect = Rect { r0, c0, rows, cols };
@@ -222,15 +224,11 @@ pub fn solve(puzzle: &Puzzle, options: &SolveOptions) -> Solution {
                 moves.extend(found.into_iter().map(|m| (m, Phase::Search)));
             }
             None => {
-                let run = stepper::run(puzzle, &puzzle.start, stepper_options(false));
-                fields += run.fields;
-                moves.extend(run.moves.into_iter().map(|m| (m, Phase::Stepper)));
-                if run.end != StepperEnd::Solved {
-                    failure = Some(format!(
-                        "walls make this board too large to search and outside the complete planner's reach; the field stepper gave up: {}",
-                        run.end.describe()
-                    ));
-                }
+                failure = field_run(
+                    &mut moves,
+                    &mut fields,
+                    "walls make this board too large to search and outside the complete planner's reach; ",
+                )
             }
         },
     }
