@@ -210,7 +210,7 @@ impl Serial {
         if at == target {
             return Ok(());
         }
-        let field = CellField::new(
+        let field = windowed_field(
             region,
             cols,
             |c| self.free(c),
@@ -256,26 +256,15 @@ impl Serial {
                 1.0
             }
         };
-        let mut field = None;
-        for margin in [1, 3, usize::MAX / 4] {
-            let window = if margin > region.rows + region.cols {
-                region
-            } else {
-                Rect::around(blank, cell, margin, region, cols)
-            };
-            field = CellField::new(
-                window,
-                cols,
-                allowed,
-                |a, b| 0.5 * (entry(a) + entry(b)),
-                blank,
-                cell,
-            );
-            if field.is_some() {
-                break;
-            }
-        }
-        let field = field.ok_or(SerialError::BlankCutOff(cell))?;
+        let field = windowed_field(
+            region,
+            cols,
+            allowed,
+            |a, b| 0.5 * (entry(a) + entry(b)),
+            blank,
+            cell,
+        )
+        .ok_or(SerialError::BlankCutOff(cell))?;
         self.fields += 1;
         let path = field.descent(blank);
         if path.last() != Some(&cell) {
@@ -358,6 +347,26 @@ impl Serial {
         self.fixed[b] = true;
         Ok(())
     }
+}
+
+/// The field from `source` to `sink` on the allowed cells of the smallest window around both
+/// (grown by one cell, then three) that connects them, else of the whole region. Fields decay
+/// fast away from source and sink, and the descent only needs the flow near the path, so the
+/// window keeps every field small however large the board. `None` when even the region does
+/// not connect them.
+fn windowed_field(
+    region: Rect,
+    board_cols: usize,
+    allowed: impl Fn(usize) -> bool + Copy,
+    cost: impl Fn(usize, usize) -> f64 + Copy,
+    source: usize,
+    sink: usize,
+) -> Option<CellField> {
+    [1, 3]
+        .into_iter()
+        .map(|margin| Rect::around(source, sink, margin, region, board_cols))
+        .chain([region])
+        .find_map(|window| CellField::new(window, board_cols, allowed, cost, source, sink))
 }
 
 /// The moves of a successful block search; any other outcome means the block is unsolvable.
