@@ -57,27 +57,48 @@ pub enum ReadError {
     Parse(#[from] ParseError),
 }
 
-/// Reads `path` as UTF-8 text. Invalid UTF-8 is a [`ParseError`] at the first bad byte.
+/// The name `path` goes by in messages: `<stdin>` for `-`, else the path as given.
+pub fn source_name(path: &Path) -> String {
+    if path.as_os_str() == "-" {
+        "<stdin>".to_string()
+    } else {
+        path.display().to_string()
+    }
+}
+
+/// Reads `path` as UTF-8 text, `-` meaning standard input. A leading byte-order mark is
+/// dropped; invalid UTF-8 is a [`ParseError`] at the first bad byte.
 ///
 /// # Errors
 /// I/O failures and invalid UTF-8.
 pub fn read_text(path: &Path) -> Result<String, ReadError> {
-    let bytes = std::fs::read(path).map_err(|source| ReadError::Io {
+    let io = |source| ReadError::Io {
         path: path.to_path_buf(),
         source,
-    })?;
-    String::from_utf8(bytes).map_err(|e| {
+    };
+    let bytes = if path.as_os_str() == "-" {
+        let mut buf = Vec::new();
+        std::io::Read::read_to_end(&mut std::io::stdin().lock(), &mut buf).map_err(io)?;
+        buf
+    } else {
+        std::fs::read(path).map_err(io)?
+    };
+    let mut text = String::from_utf8(bytes).map_err(|e| {
         let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         let text = std::str::from_utf8(good).expect("valid prefix");
         let line = text.matches('\n').count() + 1;
         let column = text.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
         ReadError::Parse(ParseError::new(
-            &path.display().to_string(),
+            &source_name(path),
             line,
             column,
             "invalid UTF-8",
         ))
-    })
+    })?;
+    if text.starts_with('\u{feff}') {
+        text.drain(..'\u{feff}'.len_utf8());
+    }
+    Ok(text)
 }
 
 /// A token of a line with its 1-based character column.

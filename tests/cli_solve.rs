@@ -240,3 +240,31 @@ fn field_planner_is_deterministic_per_seed_and_honest() {
         s => panic!("status {s}"),
     }
 }
+
+#[test]
+fn dash_reads_standard_input_and_a_bom_is_ignored() {
+    use std::io::Write;
+    use std::process::{Command, Stdio};
+    let run = |input: &[u8], args: &[&str]| {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_sbp"))
+            .args(args)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        child.stdin.take().unwrap().write_all(input).unwrap();
+        child.wait_with_output().unwrap()
+    };
+    let board = sbp(&["gen", "--size", "5x5", "--blanks", "2", "--seed", "4"]).stdout;
+    let out = run(&board, &["solve", "-", "--format", "json"]);
+    assert_eq!(out.status.code(), Some(0));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(doc["status"], "solved");
+    let out = run(b"\xef\xbb\xbf1 2\n3 .\n", &["check", "-"]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&out.stdout).starts_with("<stdin>: 2×2"));
+    let out = run(b"1 2\n3 @\n", &["solve", "-"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("<stdin>:2:3:"));
+}

@@ -14,6 +14,7 @@ use sbp::plan::astar::{AStarError, Bound, astar};
 use sbp::plan::mstar::{MStarError, Realization, mstar};
 use sbp::plan::study::{Family, StudyOptions, study};
 use sbp::plan::{Route, shortest_path};
+use sbp::text::source_name;
 
 #[derive(Debug, Subcommand)]
 pub enum GraphCommand {
@@ -211,7 +212,7 @@ pub fn vertex(g: &LabeledGraph, label: &str, role: &str, path: &Path) -> anyhow:
         Some(v) => Ok(v),
         None => bail!(
             "{}: unknown {role} vertex `{label}` (the graph has {} vertices)",
-            path.display(),
+            source_name(path),
             g.graph.vertex_count()
         ),
     }
@@ -232,7 +233,7 @@ fn field_command(
     };
     let f = field::solve(&g.graph, &[(s, 1.0), (t, 0.0)], method)
         .map_err(|e| anyhow::anyhow!(describe_field_error(&g, &e)))
-        .with_context(|| format!("{}: cannot solve the field", path.display()))?;
+        .with_context(|| format!("{}: cannot solve the field", source_name(path)))?;
     let outflow = field::net_outflow(&g.graph, &f, s);
     let ceq = 1.0 / outflow;
     // Each edge once, oriented so that the flow is non-negative.
@@ -272,7 +273,7 @@ fn field_command(
             writeln!(
                 out,
                 "field on {}: {} vertices, {} edges; source {source} at 1, target {target} at 0",
-                path.display(),
+                source_name(path),
                 g.graph.vertex_count(),
                 g.graph.edge_count()
             )?;
@@ -313,7 +314,7 @@ pub fn endpoints(
     if comp[s] != comp[t] {
         bail!(
             "{}: source `{source}` and target `{target}` are not connected, so no flow can pass",
-            path.display()
+            source_name(path)
         );
     }
     Ok((s, t))
@@ -368,10 +369,10 @@ fn mstar_command(
             MStarError::Field(f) => anyhow::anyhow!(describe_field_error(&g, &f)),
             other => anyhow::anyhow!(other),
         })
-        .with_context(|| format!("{}: M* failed", path.display()))?;
+        .with_context(|| format!("{}: M* failed", source_name(path)))?;
     let title = format!(
         "M* ({name}) from {source} to {target} on {}",
-        path.display()
+        source_name(path)
     );
     print_route(&g, &title, &route, None, format)?;
     Ok(EXIT_OK)
@@ -396,10 +397,10 @@ fn astar_command(
             AStarError::Field(f) => anyhow::anyhow!(describe_field_error(&g, &f)),
             other => anyhow::anyhow!(other),
         })
-        .with_context(|| format!("{}: A* failed", path.display()))?;
+        .with_context(|| format!("{}: A* failed", source_name(path)))?;
     let title = format!(
         "A* (bound {name}) from {source} to {target} on {}",
-        path.display()
+        source_name(path)
     );
     print_route(&g, &title, &r.route, Some(r.expanded), format)?;
     Ok(EXIT_OK)
@@ -409,7 +410,10 @@ fn shortest_command(path: &Path, source: &str, target: &str, format: Format) -> 
     let g = load(path)?;
     let (s, t) = endpoints(&g, source, target, path)?;
     let route = shortest_path(&g.graph, s, t).expect("endpoints checked they are connected");
-    let title = format!("Dijkstra from {source} to {target} on {}", path.display());
+    let title = format!(
+        "Dijkstra from {source} to {target} on {}",
+        source_name(path)
+    );
     print_route(&g, &title, &route, None, format)?;
     Ok(EXIT_OK)
 }

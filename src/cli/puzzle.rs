@@ -11,6 +11,7 @@ use super::{EXIT_NOT_SOLVED, EXIT_OK, EXIT_UNSOLVABLE, Format};
 use sbp::agents::{Planner, Solution, SolveOptions, Status, solve};
 use sbp::puzzle::generate::{instance_rng, random_walls, scrambled, solved, uniform};
 use sbp::puzzle::{MoveList, Puzzle, Verdict, solvability};
+use sbp::text::source_name;
 
 /// Planner choice on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -168,7 +169,7 @@ fn write_text(out: &mut impl Write, file: &Path, p: &Puzzle, sol: &Solution) -> 
     writeln!(
         out,
         "{}: {}×{}, {}, {}, planner {}",
-        file.display(),
+        source_name(file),
         p.rows(),
         p.cols(),
         plural(p.blank_count(), "blank"),
@@ -249,7 +250,7 @@ pub fn run_check(args: CheckArgs) -> anyhow::Result<u8> {
             writeln!(
                 out,
                 "{}: {}×{}, {}, {}, {}",
-                args.file.display(),
+                source_name(&args.file),
                 p.rows(),
                 p.cols(),
                 plural(p.tile_count(), "tile"),

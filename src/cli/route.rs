@@ -10,6 +10,7 @@ use serde_json::{Map, Value, json};
 use super::graph::{describe_field_error, endpoints, load};
 use super::{EXIT_OK, Format};
 use sbp::plan::routing::{Mode, RoutingError, RoutingOptions, route};
+use sbp::text::source_name;
 
 /// Arguments of `sbp route`.
 #[derive(Debug, Args)]
@@ -75,7 +76,7 @@ pub fn run(args: RouteArgs) -> anyhow::Result<u8> {
             RoutingError::Field(f) => anyhow::anyhow!(describe_field_error(&g, &f)),
             other => anyhow::anyhow!(other),
         })
-        .with_context(|| format!("{}: cannot route", path.display()))?;
+        .with_context(|| format!("{}: cannot route", source_name(path)))?;
     let labels =
         |p: &[usize]| -> Vec<String> { p.iter().map(|&v| g.label(v).to_string()).collect() };
     let delivered = report.delivered();
@@ -124,7 +125,7 @@ pub fn run(args: RouteArgs) -> anyhow::Result<u8> {
                 "route {} → {} on {}: {} trials, {mode_name}, {} sweep(s) per hop, {} fault(s) per hop, seed {}",
                 args.source,
                 args.target,
-                path.display(),
+                source_name(path),
                 report.trials.len(),
                 args.sweeps,
                 args.faults_per_hop,

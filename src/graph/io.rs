@@ -6,16 +6,16 @@ use ahash::AHashMap;
 
 use super::{Graph, LabeledGraph};
 pub use crate::text::ParseError;
-use crate::text::{ReadError, Token, end_column, read_text, tokens};
+use crate::text::{ReadError, Token, end_column, read_text, source_name, tokens};
 
-/// Reads a graph file, choosing the format: DIMACS when the name ends in `.gr` or the text has a
+/// Reads a graph file (`-` for standard input), choosing the format: DIMACS when the name ends in `.gr` or the text has a
 /// `p sp N M` line, the edge list otherwise.
 ///
 /// # Errors
 /// I/O errors, and parse errors with file, line and column.
 pub fn read_graph_file(path: &Path) -> Result<LabeledGraph, ReadError> {
     let text = read_text(path)?;
-    let name = path.display().to_string();
+    let name = source_name(path);
     let dimacs = path.extension().is_some_and(|e| e == "gr") || looks_like_dimacs(&text);
     let graph = if dimacs {
         read_dimacs(&text, &name)?

@@ -12,7 +12,7 @@ use std::path::Path;
 pub use board::{Board, Cell, Dir, Move, MoveError, MoveList, ReplayError, TileId};
 pub use solvability::{Solvability, Verdict, solvability, solvability_and_search};
 
-use crate::text::{ParseError, ReadError, read_text};
+use crate::text::{ParseError, ReadError, read_text, source_name};
 
 /// A puzzle: tile labels, a start board and a goal board of the same shape, walls and labels.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -48,13 +48,13 @@ impl Puzzle {
         parse::parse(text, file)
     }
 
-    /// Reads and parses a puzzle file.
+    /// Reads and parses a puzzle file (`-` for standard input).
     ///
     /// # Errors
     /// I/O errors and located parse errors.
     pub fn read_file(path: &Path) -> Result<Puzzle, ReadError> {
         let text = read_text(path)?;
-        Ok(parse::parse(&text, &path.display().to_string())?)
+        Ok(parse::parse(&text, &source_name(path))?)
     }
 
     /// A puzzle from a start board with the default goal (labels `1..=n` by tile id).
