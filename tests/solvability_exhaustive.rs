@@ -4,6 +4,7 @@
 use std::collections::{HashSet, VecDeque};
 
 use sbp::puzzle::generate::solved;
+use sbp::puzzle::solvability::structural_verdict;
 use sbp::puzzle::{Board, Cell, Puzzle, Verdict, solvability};
 
 /// Every board reachable from `goal`.
@@ -121,4 +122,44 @@ fn lines_and_walled_boards() {
     assert!(yes > 0 && no > 0);
     let (yes, no) = check_all(3, 3, 1, &[4]);
     assert!(yes > 0 && no > 0);
+}
+
+/// The structural rules (cycles; Wilson's theorem on 2-connected regions) against exhaustive
+/// search, on every arrangement of walled boards small enough to enumerate.
+fn check_structural(rows: usize, cols: usize, blanks: usize, walls: &[usize]) -> usize {
+    let goal = solved(rows, cols, blanks, walls);
+    let reach = reachable(&goal.goal);
+    let mut decided = 0;
+    for cells in arrangements(&goal.goal) {
+        let p = Puzzle {
+            labels: goal.labels.clone(),
+            start: Board::new(rows, cols, cells.clone()),
+            goal: goal.goal.clone(),
+        };
+        let v = structural_verdict(&p).expect("a cycle or a 2-connected region");
+        assert_eq!(
+            v.verdict == Verdict::Solvable,
+            reach.contains(&cells),
+            "{}\n{}",
+            p.to_text(false),
+            v.reason
+        );
+        decided += 1;
+    }
+    decided
+}
+
+#[test]
+fn structural_rules_match_exhaustive_search() {
+    // A ring (3×3 around a centre wall): a cycle.
+    assert_eq!(check_structural(3, 3, 1, &[4]), 40_320);
+    assert_eq!(check_structural(3, 3, 2, &[4]), 20_160);
+    // 3×3 without a corner, and 3×4 without one inner cell: 2-connected, not cycles.
+    assert_eq!(check_structural(3, 3, 1, &[0]), 40_320);
+    assert_eq!(check_structural(3, 3, 2, &[0]), 20_160);
+    assert_eq!(check_structural(3, 3, 3, &[0]), 6_720);
+    assert_eq!(check_structural(3, 4, 5, &[5]), 332_640);
+    // A region with a cut vertex gets no structural verdict.
+    let p = solved(2, 3, 1, &[1]);
+    assert!(structural_verdict(&p).is_none());
 }

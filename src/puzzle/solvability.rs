@@ -3,6 +3,7 @@
 use super::Puzzle;
 use super::board::{Board, Cell};
 use super::search::{SearchOutcome, arrangement_count, bfs};
+use crate::graph::Grid;
 
 /// The verdict of [`solvability`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -124,10 +125,13 @@ pub fn solvability_and_search(p: &Puzzle) -> (Solvability, Option<Vec<super::Mov
     let open = p.start.cells().len() - p.wall_count();
     let states = arrangement_count(open, blanks);
     if states > SEARCH_LIMIT as u64 {
+        if let Some(decided) = structural_verdict(p) {
+            return (decided, None);
+        }
         return say(
             Verdict::Unknown,
             format!(
-                "walls make the parity rules inapplicable, and {open} open cells with {blanks} blank{} allow {} arrangements, too many to search (limit {SEARCH_LIMIT})",
+                "the open cells are neither a rectangle, a cycle nor 2-connected, so no rule applies, and {open} open cells with {blanks} blank{} allow {} arrangements, too many to search (limit {SEARCH_LIMIT})",
                 if blanks == 1 { "" } else { "s" },
                 if states == u64::MAX {
                     "over 1.8e19".to_string()
@@ -159,6 +163,136 @@ pub fn solvability_and_search(p: &Puzzle) -> (Solvability, Option<Vec<super::Mov
             format!("exhaustive search stopped at its limit of {SEARCH_LIMIT} states"),
         ),
     }
+}
+
+/// Verdicts from the structure of the open-cell graph, for connected walled boards (used when
+/// the board is too large to search):
+/// - a cycle: tiles can only circulate, so the goal is reachable iff its tiles are a rotation
+///   of the start's cyclic order;
+/// - 2-connected and not a cycle: Wilson's theorem (1974) — with one blank the reachable
+///   arrangements are exactly those of the right parity (grid graphs are bipartite, and the
+///   exceptional non-bipartite θ0 cannot occur), and with two or more blanks every arrangement
+///   is reachable (Kornhauser, Miller and Spirakis 1984).
+///
+/// `None` for other graphs (trees and graphs with cut vertices need the general pebble-motion
+/// analysis, not implemented). `O(cells)`.
+pub fn structural_verdict(p: &Puzzle) -> Option<Solvability> {
+    let board = &p.start;
+    let grid = Grid::new(
+        board.rows(),
+        board.cols(),
+        |c| board.cell(c) != Cell::Wall,
+        |_, _| 1.0,
+    )
+    .ok()?;
+    let g = &grid.graph;
+    let n = g.vertex_count();
+    if n < 3 || g.components().1 != 1 {
+        return None;
+    }
+    let say = |verdict, reason: String| Some(Solvability { verdict, reason });
+    if (0..n).all(|v| g.degree(v) == 2) {
+        // Walk the cycle once and compare the tiles' cyclic orders.
+        let mut order = vec![0usize];
+        let mut prev = usize::MAX;
+        while order.len() < n {
+            let x = *order.last().expect("non-empty");
+            let next = g.neighbors(x).map(|nb| nb.vertex).find(|&y| y != prev)?;
+            prev = x;
+            order.push(next);
+        }
+        let tiles = |b: &Board| -> Vec<Cell> {
+            order
+                .iter()
+                .map(|&v| b.cell(grid.cell(v)))
+                .filter(|c| matches!(c, Cell::Tile(_)))
+                .collect()
+        };
+        let (a, b) = (tiles(&p.start), tiles(&p.goal));
+        let rotation =
+            a.is_empty() || (0..a.len()).any(|k| a[k..].iter().chain(&a[..k]).eq(b.iter()));
+        return if rotation {
+            say(Verdict::Solvable, "the open cells form a cycle and the goal's tiles are a rotation of the start's cyclic order".into())
+        } else {
+            say(Verdict::Unsolvable, "the open cells form a cycle, where tiles keep their cyclic order, and the goal's order is different".into())
+        };
+    }
+    if !two_connected(g) {
+        return None;
+    }
+    let blanks = p.blank_count();
+    if blanks >= 2 {
+        return say(
+            Verdict::Solvable,
+            format!(
+                "the open cells form a 2-connected graph that is not a cycle, and with {blanks} blanks every arrangement is reachable (Kornhauser, Miller and Spirakis 1984)"
+            ),
+        );
+    }
+    let (perm, blank) = permutation_parity(p);
+    if perm == blank {
+        say(
+            Verdict::Solvable,
+            format!(
+                "one blank on a 2-connected open region that is not a cycle: the permutation parity ({}) equals the parity of the blank's displacement ({}) (Wilson 1974)",
+                parity_name(perm),
+                parity_name(blank)
+            ),
+        )
+    } else {
+        say(
+            Verdict::Unsolvable,
+            format!(
+                "one blank on a 2-connected bipartite region: the permutation parity ({}) differs from the parity of the blank's displacement ({}), and every move changes both",
+                parity_name(perm),
+                parity_name(blank)
+            ),
+        )
+    }
+}
+
+/// True when the connected graph `g` has no cut vertex (Tarjan's low-link, iteratively).
+/// `O(V + E)`.
+fn two_connected(g: &crate::graph::Graph) -> bool {
+    let n = g.vertex_count();
+    let mut depth = vec![usize::MAX; n];
+    let mut low = vec![0usize; n];
+    let mut parent = vec![usize::MAX; n];
+    let mut next_child = vec![0usize; n];
+    let neighbors: Vec<Vec<usize>> = (0..n)
+        .map(|v| g.neighbors(v).map(|nb| nb.vertex).collect())
+        .collect();
+    depth[0] = 0;
+    low[0] = 0;
+    let mut root_children = 0;
+    let mut stack = vec![0usize];
+    while let Some(&x) = stack.last() {
+        if next_child[x] < neighbors[x].len() {
+            let y = neighbors[x][next_child[x]];
+            next_child[x] += 1;
+            if depth[y] == usize::MAX {
+                depth[y] = depth[x] + 1;
+                low[y] = depth[y];
+                parent[y] = x;
+                if x == 0 {
+                    root_children += 1;
+                }
+                stack.push(y);
+            } else if y != parent[x] {
+                low[x] = low[x].min(depth[y]);
+            }
+        } else {
+            stack.pop();
+            let p = parent[x];
+            if p != usize::MAX {
+                low[p] = low[p].min(low[x]);
+                if p != 0 && low[x] >= depth[p] {
+                    return false;
+                }
+            }
+        }
+    }
+    root_children <= 1
 }
 
 fn parity_name(odd: bool) -> &'static str {
