@@ -1,5 +1,5 @@
 //! Planners on weighted graphs. [`dijkstra`] is the reference every other planner is checked
-//! against; [`mstar`] and [`astar`] are the paper's §4 and §5, [`routing`] its §6, and
+//! against; [`mstar`](mod@mstar) and [`astar`](mod@astar) are the paper's §4 and §5, [`routing`] its §6, and
 //! [`study`] measures them on random graph families.
 
 pub mod astar;
