@@ -72,3 +72,23 @@ pub fn descent_path(
     }
     path
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::field::PairSolver;
+
+    /// Props. 3 and 4 hold for vertices that carry flow. A dead end carries none: the pendant
+    /// vertex 3 hangs off vertex 1 of the path 0 – 1 – 2, so its potential equals vertex 1's
+    /// and there is no positive outflow to follow from it.
+    #[test]
+    fn a_dead_end_has_no_outflow_to_follow() {
+        let g = Graph::from_edges(4, [(0, 1, 1.0), (1, 2, 1.0), (1, 3, 1.0)]).unwrap();
+        let f = PairSolver::new(&g).unwrap().field(0, 2).unwrap().field;
+        assert!((f.potentials[3] - f.potentials[1]).abs() < 1e-12);
+        assert!(net_outflow(&g, &f, 3).abs() < 1e-12);
+        assert_eq!(descent_path(&g, &f, 0, |v| v == 2), vec![0, 1, 2]);
+        let stuck = descent_path(&g, &f, 3, |v| v == 2);
+        assert_eq!(stuck, vec![3], "no strictly positive flow out of a dead end");
+    }
+}
