@@ -2,7 +2,9 @@
 //! resizes redraw, `q`/Esc/Ctrl-C and a panic all leave the terminal on the main screen with
 //! echo on), and `--plain` / no-terminal behaviour through pipes.
 //!
-//! tmux is required: these tests fail, loudly, when it is missing.
+//! These tests need tmux and script(1); where one is missing they say so on stderr and skip.
+//! `cli_animate_pty.rs` makes its own pseudo-terminal and covers frames, `q`, Ctrl-C and the
+//! restored terminal without any outside program, so nothing essential depends on them.
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -12,6 +14,23 @@ use std::time::{Duration, Instant};
 
 const SBP: &str = env!("CARGO_BIN_EXE_sbp");
 const TIMEOUT: Duration = Duration::from_secs(15);
+
+/// True when `program` runs (`program --version` or `-V` succeeds); otherwise says which test
+/// is skipped and why.
+fn installed(program: &str, test: &str) -> bool {
+    let ok = ["-V", "--version"].iter().any(|flag| {
+        Command::new(program)
+            .arg(flag)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .status()
+            .is_ok_and(|s| s.success())
+    });
+    if !ok {
+        eprintln!("skipping {test}: `{program}` is not installed");
+    }
+    ok
+}
 
 fn sbp(args: &[&str]) -> Output {
     Command::new(SBP)
@@ -208,6 +227,12 @@ fn move_index(pane: &str) -> Option<usize> {
 
 #[test]
 fn animation_shows_frames_obeys_keys_and_q_restores_the_terminal() {
+    if !installed(
+        "tmux",
+        "animation_shows_frames_obeys_keys_and_q_restores_the_terminal",
+    ) {
+        return;
+    }
     let dir = scratch("q");
     let t = Tmux::start(
         "q",
@@ -256,6 +281,9 @@ fn animation_shows_frames_obeys_keys_and_q_restores_the_terminal() {
 
 #[test]
 fn escape_quits_and_restores_the_terminal() {
+    if !installed("tmux", "escape_quits_and_restores_the_terminal") {
+        return;
+    }
     let dir = scratch("esc");
     let t = Tmux::start(
         "esc",
@@ -273,6 +301,9 @@ fn escape_quits_and_restores_the_terminal() {
 
 #[test]
 fn ctrl_c_quits_and_restores_the_terminal() {
+    if !installed("tmux", "ctrl_c_quits_and_restores_the_terminal") {
+        return;
+    }
     let dir = scratch("ctrlc");
     let t = Tmux::start(
         "ctrlc",
@@ -288,6 +319,9 @@ fn ctrl_c_quits_and_restores_the_terminal() {
 
 #[test]
 fn a_panic_restores_the_terminal_and_still_reports() {
+    if !installed("tmux", "a_panic_restores_the_terminal_and_still_reports") {
+        return;
+    }
     if !cfg!(debug_assertions) {
         eprintln!("the panic injection exists in debug builds only; nothing to test here");
         return;
@@ -398,6 +432,12 @@ fn plain_frames_to_a_closed_pipe_end_quietly() {
 
 #[test]
 fn unsolvable_prints_the_verdict_without_the_alternate_screen() {
+    if !installed(
+        "script",
+        "unsolvable_prints_the_verdict_without_the_alternate_screen",
+    ) {
+        return;
+    }
     let dir = scratch("unsolvable");
     let log = dir.join("typescript");
     let cmd = format!("'{SBP}' solve puzzles/15-unsolvable.txt --animate");
@@ -427,6 +467,12 @@ fn unsolvable_prints_the_verdict_without_the_alternate_screen() {
 
 #[test]
 fn plain_frames_on_a_terminal_are_paced_and_escape_free() {
+    if !installed(
+        "script",
+        "plain_frames_on_a_terminal_are_paced_and_escape_free",
+    ) {
+        return;
+    }
     let dir = scratch("plain-tty");
     let log = dir.join("typescript");
     let cmd = format!("'{SBP}' solve puzzles/8-1blank.txt --animate --plain --fps 100");

@@ -285,11 +285,11 @@ fn an_interrupted_batch_keeps_every_finished_record() {
         assert!(started.elapsed().as_secs() < 60, "no records appeared");
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
-    let status = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
+    nix::sys::signal::kill(
+        nix::unistd::Pid::from_raw(child.id() as i32),
+        nix::sys::signal::Signal::SIGINT,
+    )
+    .unwrap();
     let exit = child.wait().unwrap();
     assert!(!exit.success(), "interrupted");
     assert!(!journal_out.exists(), "no half-written result file");

@@ -89,6 +89,10 @@ mod tests {
         assert!(net_outflow(&g, &f, 3).abs() < 1e-12);
         assert_eq!(descent_path(&g, &f, 0, |v| v == 2), vec![0, 1, 2]);
         let stuck = descent_path(&g, &f, 3, |v| v == 2);
-        assert_eq!(stuck, vec![3], "no strictly positive flow out of a dead end");
+        assert_eq!(
+            stuck,
+            vec![3],
+            "no strictly positive flow out of a dead end"
+        );
     }
 }
