@@ -98,26 +98,7 @@ pub fn solvability_and_search(p: &Puzzle) -> (Solvability, Option<Vec<super::Mov
                 ),
             );
         }
-        let (perm, blank) = permutation_parity(p);
-        return if perm == blank {
-            say(
-                Verdict::Solvable,
-                format!(
-                    "one blank: the permutation parity ({}) equals the parity of the blank's displacement ({})",
-                    parity_name(perm),
-                    parity_name(blank)
-                ),
-            )
-        } else {
-            say(
-                Verdict::Unsolvable,
-                format!(
-                    "one blank: the permutation parity ({}) differs from the parity of the blank's displacement ({}); every move changes both",
-                    parity_name(perm),
-                    parity_name(blank)
-                ),
-            )
-        };
+        return (parity_verdict(p, "one blank", ""), None);
     }
     if let Some(reason) = region_mismatch(p) {
         return say(Verdict::Unsolvable, reason);
@@ -229,26 +210,11 @@ pub fn structural_verdict(p: &Puzzle) -> Option<Solvability> {
             ),
         );
     }
-    let (perm, blank) = permutation_parity(p);
-    if perm == blank {
-        say(
-            Verdict::Solvable,
-            format!(
-                "one blank on a 2-connected open region that is not a cycle: the permutation parity ({}) equals the parity of the blank's displacement ({}) (Wilson 1974)",
-                parity_name(perm),
-                parity_name(blank)
-            ),
-        )
-    } else {
-        say(
-            Verdict::Unsolvable,
-            format!(
-                "one blank on a 2-connected bipartite region: the permutation parity ({}) differs from the parity of the blank's displacement ({}), and every move changes both",
-                parity_name(perm),
-                parity_name(blank)
-            ),
-        )
-    }
+    Some(parity_verdict(
+        p,
+        "one blank on a 2-connected open region that is not a cycle",
+        " (Wilson 1974)",
+    ))
 }
 
 /// True when the connected graph `g` has no cut vertex (Tarjan's low-link, iteratively).
@@ -293,6 +259,28 @@ fn two_connected(g: &crate::graph::Graph) -> bool {
         }
     }
     root_children <= 1
+}
+
+/// The one-blank parity rule: reachable iff the permutation parity (blank counted as a piece)
+/// equals the parity of the blank's displacement; `setting` and `source` frame the reason.
+fn parity_verdict(p: &Puzzle, setting: &str, source: &str) -> Solvability {
+    let (perm, blank) = permutation_parity(p);
+    let (pn, bn) = (parity_name(perm), parity_name(blank));
+    if perm == blank {
+        Solvability {
+            verdict: Verdict::Solvable,
+            reason: format!(
+                "{setting}: the permutation parity ({pn}) equals the parity of the blank's displacement ({bn}){source}"
+            ),
+        }
+    } else {
+        Solvability {
+            verdict: Verdict::Unsolvable,
+            reason: format!(
+                "{setting}: the permutation parity ({pn}) differs from the parity of the blank's displacement ({bn}); every move changes both"
+            ),
+        }
+    }
 }
 
 fn parity_name(odd: bool) -> &'static str {
