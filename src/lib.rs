@@ -13,11 +13,14 @@
 //! - [`mapf`]: multi-agent path finding: parallel plans, their validation and plan files.
 //! - [`agents`]: the multi-agent planners (field stepper, complete serialization) and [`agents::solve`].
 //! - [`text`]: located parse errors shared by the readers.
-//! - [`tui`]: terminal animation of solutions (pure renderer, playback, crossterm loop).
+//! - [`tui`]: terminal animation of solutions (pure renderer, playback, crossterm loop) and
+//!   its asciicast recording.
+//! - [`draw`]: pictures as SVG: experiment charts, field images, animated solutions.
 
 #![warn(missing_docs)]
 
 pub mod agents;
+pub mod draw;
 pub mod experiment;
 pub mod field;
 pub mod graph;

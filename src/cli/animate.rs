@@ -10,6 +10,8 @@
 //!   moves stay in the scrollback.
 //! - `--plain`: one frame per move, paced by `--fps` on a terminal and written without delay
 //!   otherwise, then the usual result.
+//! - `--cast FILE`: the frames as an asciicast v2 recording (no terminal needed), then the
+//!   usual result.
 //!
 //! The exit code is the solve's: 0 solved, 1 not solved, 3 unsolvable.
 
@@ -31,7 +33,7 @@ pub fn check(args: &SolveArgs) -> anyhow::Result<()> {
             args.fps
         );
     }
-    if !args.plain && !std::io::stdout().is_terminal() {
+    if !args.plain && args.cast.is_none() && !std::io::stdout().is_terminal() {
         bail!(
             "--animate needs a terminal on standard output, which is redirected here; \
              use --animate --plain for plain-text frames"
@@ -46,7 +48,14 @@ pub fn run(puzzle: &Puzzle, sol: &Solution, args: &SolveArgs) -> anyhow::Result<
     if sol.status == Status::Unsolvable {
         return write_result(&mut stdout.lock(), args, puzzle, sol);
     }
+    if let Some(path) = &args.cast {
+        super::pictures::write_cast_file(path, puzzle, sol, args)?;
+        return write_result(&mut stdout.lock(), args, puzzle, sol);
+    }
     let mut player = Player::new(puzzle, sol, args.fps).context("cannot animate the solution")?;
+    if args.heat {
+        player.handle(sbp::tui::Key::ToggleHeat);
+    }
     if args.plain {
         let delay = stdout.is_terminal().then(|| player.interval());
         let mut out = stdout.lock();

@@ -89,6 +89,8 @@ struct RunArgs {
     /// or a Korf-format file such as data/korf100.txt.
     #[arg(long)]
     input: Option<PathBuf>,
+    #[command(flatten)]
+    plots: super::pictures::PlotArgs,
 }
 
 #[derive(Debug, Args)]
@@ -102,6 +104,8 @@ struct MergeArgs {
     /// Write the output here (atomically).
     #[arg(long)]
     out: Option<PathBuf>,
+    #[command(flatten)]
+    plots: super::pictures::PlotArgs,
 }
 
 fn parse_shard(s: &str) -> Result<(usize, usize), String> {
@@ -238,6 +242,8 @@ fn run_batch(a: RunArgs) -> anyhow::Result<u8> {
                 .is_some_and(|s| s.starts_with("REPLAY FAILED"))
         })
         .count();
+    let stats = summarize(&records);
+    super::pictures::write_batch_plots(&a.plots, &stats, &records)?;
     if a.format != BatchFormat::Jsonl {
         let config = json!({
             "sizes": a.size.iter().map(|(r, c)| format!("{r}x{c}")).collect::<Vec<_>>(),
@@ -254,7 +260,7 @@ fn run_batch(a: RunArgs) -> anyhow::Result<u8> {
             "input": a.input.as_ref().map(|p| p.display().to_string()),
             "instances": instances.len(),
         });
-        emit(a.format, &config, &summarize(&records), a.out.as_deref())?;
+        emit(a.format, &config, &stats, a.out.as_deref())?;
         if let Some(p) = &stream_path {
             let _ = std::fs::remove_file(p);
         }
@@ -280,7 +286,9 @@ fn merge(m: MergeArgs) -> anyhow::Result<u8> {
         "merged": m.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
         "records": records.len(),
     });
-    emit(m.format, &config, &summarize(&records), m.out.as_deref())?;
+    let stats = summarize(&records);
+    super::pictures::write_batch_plots(&m.plots, &stats, &records)?;
+    emit(m.format, &config, &stats, m.out.as_deref())?;
     Ok(EXIT_OK)
 }
 

@@ -20,8 +20,14 @@ use sbp::text::source_name;
 pub enum GraphCommand {
     /// Potentials, flows and equivalent cost of the field with SOURCE at 1 and TARGET at 0.
     Field {
-        /// Graph file: edge list `u v cost` or DIMACS `.gr`.
-        graph: PathBuf,
+        /// Graph file: edge list `u v cost` or DIMACS `.gr` (or give a grid with --grid).
+        #[arg(required_unless_present = "grid", conflicts_with = "grid")]
+        graph: Option<PathBuf>,
+        /// A four-neighbour grid with unit costs instead of a graph file: `RxC` (open), a
+        /// MovingAI `.map` file or a puzzle file (its walls). Vertices are the open cells
+        /// connected to the source, named `row,col` (0-based), e.g. `--source 0,0`.
+        #[arg(long, value_name = "RxC|FILE")]
+        grid: Option<String>,
         /// Vertex held at potential 1.
         #[arg(long)]
         source: String,
@@ -34,6 +40,10 @@ pub enum GraphCommand {
         /// Output format.
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
+        /// With --grid: draw the field as SVG — cells shaded by potential, positive flows as
+        /// arrows (width by flow), source and target marked, walls as walls.
+        #[arg(long, value_name = "FILE.svg", requires = "grid")]
+        svg: Option<PathBuf>,
     },
     /// M*: the cheapest path through the harmonic flow tree (paper §4). Optimal on many graphs,
     /// not on all (Prop. 6 is false; see puzzles/graphs/prop6-counterexample.txt).
@@ -151,11 +161,22 @@ pub fn run(cmd: GraphCommand) -> anyhow::Result<u8> {
     match cmd {
         GraphCommand::Field {
             graph,
+            grid,
             source,
             target,
             method,
             format,
-        } => field_command(&graph, &source, &target, method, format),
+            svg,
+        } => {
+            let input = match (&graph, &grid) {
+                (_, Some(spec)) => {
+                    FieldInput::Grid(super::pictures::load_grid(spec, &source, &target)?)
+                }
+                (Some(path), None) => FieldInput::File(path),
+                (None, None) => bail!("give a graph file or --grid"),
+            };
+            field_command(&input, &source, &target, method, format, svg.as_deref())
+        }
         GraphCommand::Mstar {
             graph,
             source,
@@ -218,24 +239,48 @@ pub fn vertex(g: &LabeledGraph, label: &str, role: &str, path: &Path) -> anyhow:
     }
 }
 
+/// The graph of `sbp graph field`: a graph file, or a grid (which can also be drawn).
+enum FieldInput<'a> {
+    File(&'a Path),
+    Grid(super::pictures::GridGraph),
+}
+
 fn field_command(
-    path: &Path,
+    input: &FieldInput,
     source: &str,
     target: &str,
     method: MethodArg,
     format: Format,
+    svg: Option<&Path>,
 ) -> anyhow::Result<u8> {
-    let g = load(path)?;
-    let (s, t) = endpoints(&g, source, target, path)?;
+    let (loaded, grid_name);
+    let (g, path): (&LabeledGraph, &Path) = match input {
+        FieldInput::File(path) => {
+            loaded = load(path)?;
+            (&loaded, path)
+        }
+        FieldInput::Grid(grid) => {
+            grid_name = PathBuf::from(&grid.name);
+            (&grid.labeled, &grid_name)
+        }
+    };
+    let (s, t) = endpoints(g, source, target, path)?;
     let method = match method {
         MethodArg::Cholesky => Method::Cholesky,
         MethodArg::GaussSeidel => Method::GaussSeidel,
     };
     let f = field::solve(&g.graph, &[(s, 1.0), (t, 0.0)], method)
-        .map_err(|e| anyhow::anyhow!(describe_field_error(&g, &e)))
+        .map_err(|e| anyhow::anyhow!(describe_field_error(g, &e)))
         .with_context(|| format!("{}: cannot solve the field", source_name(path)))?;
     let outflow = field::net_outflow(&g.graph, &f, s);
     let ceq = 1.0 / outflow;
+    if let (Some(out), FieldInput::Grid(grid)) = (svg, input) {
+        let title = format!(
+            "{}: field with source {source} at 1, target {target} at 0 (Ceq {ceq:.3})",
+            grid.name
+        );
+        super::pictures::write_grid_field(out, grid, &f.potentials, s, t, title)?;
+    }
     // Each edge once, oriented so that the flow is non-negative.
     let flows: Vec<(usize, usize, f64)> = g
         .graph

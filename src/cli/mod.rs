@@ -3,8 +3,10 @@
 mod animate;
 mod batch;
 mod graph;
+mod pictures;
 mod puzzle;
 mod route;
+mod shell;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
@@ -40,6 +42,10 @@ enum Command {
     Graph(graph::GraphCommand),
     /// Routing on the fly through failing routers (paper §6).
     Route(route::RouteArgs),
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
+    Completions(shell::CompletionsArgs),
+    /// Print the manual page (roff), or write one page per command into a directory.
+    Man(shell::ManArgs),
 }
 
 /// Output format of the single-result commands.
@@ -61,6 +67,8 @@ pub fn run(cli: Cli) -> anyhow::Result<u8> {
         Command::Batch(args) => batch::run(*args),
         Command::Graph(cmd) => graph::run(cmd),
         Command::Route(args) => route::run(args),
+        Command::Completions(args) => shell::completions(&args),
+        Command::Man(args) => shell::man(&args),
     }
 }
 

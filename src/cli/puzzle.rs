@@ -33,6 +33,7 @@ impl From<PlannerArg> for Planner {
 
 /// Arguments of `sbp solve`.
 #[derive(Debug, Args)]
+#[command(group(clap::ArgGroup::new("motion").args(["animate", "svg"]).multiple(true)))]
 pub struct SolveArgs {
     /// Puzzle file (start board, optional goal board).
     pub file: PathBuf,
@@ -62,14 +63,39 @@ pub struct SolveArgs {
     /// pause, ← → step, + − speed, f heat map, q quit). Afterwards the usual result is printed.
     #[arg(long)]
     pub animate: bool,
-    /// Moves per second of the animation (0.1 to 1000). With --plain: the pace of the frames
-    /// on a terminal; when standard output is not a terminal the frames are written at once.
-    #[arg(long, default_value_t = 8.0, requires = "animate")]
+    /// Moves per second of the animation (0.1 to 1000), of a --cast recording and of an
+    /// animated --svg. With --plain: the pace of the frames on a terminal; when standard output
+    /// is not a terminal the frames are written at once.
+    #[arg(long, default_value_t = 8.0, requires = "motion")]
     pub fps: f64,
     /// With --animate: write plain-text frames (no escape codes), one per move, instead of a
     /// full-screen animation; works on terminals, pipes and files.
     #[arg(long, requires = "animate")]
     pub plain: bool,
+    /// With --animate: record the animation as an asciicast v2 file (what asciinema plays)
+    /// instead of playing it; needs no terminal. The usual result is printed afterwards.
+    #[arg(
+        long,
+        value_name = "FILE.cast",
+        requires = "animate",
+        conflicts_with = "plain"
+    )]
+    pub cast: Option<PathBuf>,
+    /// With --animate: start with the heat map on (the moving tile's purpose field).
+    #[arg(long, requires = "animate")]
+    pub heat: bool,
+    /// Write the solution as an animated SVG (loops in any browser); with --field TILE, that
+    /// tile's purpose field on the start board instead.
+    #[arg(long, value_name = "FILE.svg")]
+    pub svg: Option<PathBuf>,
+    /// With --svg: draw the purpose field of the tile with this label on the start board —
+    /// cells shaded by potential, positive flows as arrows, the tile's cell (1) and goal cell
+    /// (0) marked — and stop (the board is not solved).
+    #[arg(long, value_name = "TILE", requires = "svg", conflicts_with_all = ["animate", "svg_frames"])]
+    pub field: Option<String>,
+    /// Write one still SVG per frame into DIR: frame-0000.svg (the start) to frame-N.svg.
+    #[arg(long, value_name = "DIR")]
+    pub svg_frames: Option<PathBuf>,
 }
 
 /// Reads a puzzle file, reporting errors as file:line:column: reason.
@@ -107,11 +133,16 @@ pub fn exit_code(status: Status) -> u8 {
 pub fn run_solve(args: SolveArgs) -> anyhow::Result<u8> {
     let puzzle = load(&args.file)?;
     let opts = options(&args)?;
+    if args.field.is_some() {
+        return super::pictures::write_tile_field(&puzzle, &args);
+    }
+    super::pictures::check_solve_pictures(&args)?;
     if args.animate {
         // Bad --fps or no terminal: say so before spending time on the solve.
         super::animate::check(&args)?;
     }
     let sol = solve(&puzzle, &opts);
+    super::pictures::write_solve_pictures(&puzzle, &sol, &args)?;
     if args.animate {
         return super::animate::run(&puzzle, &sol, &args).map(|()| exit_code(sol.status));
     }

@@ -44,6 +44,9 @@ pub struct RouteArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
+    /// Draw the hops to delivery per trial and their histogram (the paper's Fig. 14) as SVG.
+    #[arg(long, value_name = "FILE.svg")]
+    plot: Option<PathBuf>,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -89,6 +92,18 @@ pub fn run(args: RouteArgs) -> anyhow::Result<u8> {
         .find(|t| t.delivered)
         .unwrap_or(&report.trials[0]);
     let waits: usize = report.trials.iter().map(|t| t.waits).sum();
+    if let Some(plot) = &args.plot {
+        let title = format!(
+            "routing {} → {} on {}: {delivered}/{} delivered, {} fault(s) per hop, {mode_name}",
+            args.source,
+            args.target,
+            source_name(path),
+            report.trials.len(),
+            args.faults_per_hop
+        );
+        let hops = report.trials.iter().map(|t| t.delivered.then_some(t.hops));
+        super::pictures::write_hop_plot(plot, title, hops.collect())?;
+    }
     let mut out = std::io::stdout().lock();
     match args.format {
         Format::Json => {

@@ -8,12 +8,14 @@
 //!   that always restore the terminal, drawing, the interactive event loop
 //!   ([`run_interactive`](term::run_interactive)) and plain-text frames
 //!   ([`write_plain`](term::write_plain)).
+//! - [`cast`]: the same frames as an asciicast v2 recording ([`write_cast`](cast::write_cast)).
 //!
 //! The heat map shades each open cell by the moving tile's purpose field: the DHPF on the
 //! non-wall cells with the tile's cell at potential 1 and its goal cell at 0, unit costs (the
 //! tile "as if alone in the workspace"). Hotter shades mean higher potential; the tile follows
 //! the flow from hot to cold.
 
+pub mod cast;
 pub mod player;
 pub mod render;
 pub mod style;

@@ -1,0 +1,352 @@
+//! The pictures the commands write: batch charts (`--plot`, `--plot-moves`), the routing
+//! figure (`route --plot`), field images (`graph field --grid ... --svg`, `solve --field
+//! TILE --svg`), animated solutions (`solve --svg`, `--svg-frames`) and asciicast recordings
+//! (`solve --animate --cast`). Every file is written atomically.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use clap::Args;
+
+use super::puzzle::{SolveArgs, parse_size};
+use super::write_atomically;
+use sbp::agents::{Solution, Status};
+use sbp::draw::board::{Timing, animation_svg, frame_svg};
+use sbp::draw::field::FieldPicture;
+use sbp::draw::hops::{HopPlot, hops_svg};
+use sbp::draw::{batch, chart};
+use sbp::experiment::{GroupStats, Record};
+use sbp::graph::{Graph, Grid, LabeledGraph};
+use sbp::puzzle::movingai::read_map;
+use sbp::puzzle::{Board, Cell, Puzzle};
+use sbp::text::{read_text, source_name};
+use sbp::tui::Player;
+use sbp::tui::cast::write_cast;
+use sbp::tui::player::{MAX_FPS, MIN_FPS, check_fps};
+
+/// The chart options of `sbp batch` and `sbp batch merge`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// Draw the success rate against the board side as SVG: one line per planner (and blank
+    /// count and CRF weight when the batch has several), 95% Wilson intervals as error bars.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+    /// Draw the mean moves of solved instances against the board side as SVG, on log–log axes,
+    /// with the mean Manhattan lower bound (and the optimum, for Korf-format input) dashed and
+    /// an n³ reference line.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot_moves: Option<PathBuf>,
+}
+
+/// Writes the charts `args` asks for from a batch's statistics and records.
+pub fn write_batch_plots(
+    args: &PlotArgs,
+    stats: &[GroupStats],
+    records: &[Record],
+) -> anyhow::Result<()> {
+    if let Some(path) = &args.plot {
+        let svg = chart::rate_svg(&batch::rate_chart(stats))
+            .with_context(|| format!("cannot draw {}", path.display()))?;
+        write_atomically(path, svg.as_bytes())?;
+    }
+    if let Some(path) = &args.plot_moves {
+        let svg = chart::moves_svg(&batch::moves_chart(stats, records))
+            .with_context(|| format!("cannot draw {} (no instance was solved?)", path.display()))?;
+        write_atomically(path, svg.as_bytes())?;
+    }
+    Ok(())
+}
+
+/// Writes the routing figure: hops per trial and their histogram (`None` = not delivered).
+pub fn write_hop_plot(path: &Path, title: String, hops: Vec<Option<usize>>) -> anyhow::Result<()> {
+    let svg = hops_svg(&HopPlot { title, hops })
+        .with_context(|| format!("cannot draw {}", path.display()))?;
+    write_atomically(path, svg.as_bytes())
+}
+
+/// A grid graph for `sbp graph field --grid`: the open cells connected to the source, vertices
+/// named `row,col`.
+pub struct GridGraph {
+    /// The board of walls and open cells the grid came from.
+    pub board: Board,
+    /// The grid on the source's connected open cells, unit costs.
+    pub grid: Grid,
+    /// The same graph with `row,col` labels.
+    pub labeled: LabeledGraph,
+    /// The name of the grid in messages.
+    pub name: String,
+}
+
+/// Reads `row,col` (0-based).
+fn parse_cell(label: &str, role: &str, board: &Board) -> anyhow::Result<usize> {
+    let parsed = label.split_once(',').and_then(|(r, c)| {
+        Some((
+            r.trim().parse::<usize>().ok()?,
+            c.trim().parse::<usize>().ok()?,
+        ))
+    });
+    let Some((r, c)) = parsed else {
+        bail!("the {role} `{label}` is not a grid cell `row,col` (0-based)");
+    };
+    if r >= board.rows() || c >= board.cols() {
+        bail!(
+            "the {role} {r},{c} is outside the {}×{} grid",
+            board.rows(),
+            board.cols()
+        );
+    }
+    let cell = r * board.cols() + c;
+    if board.cell(cell) == Cell::Wall {
+        bail!("the {role} {r},{c} is a wall");
+    }
+    Ok(cell)
+}
+
+/// The board of a `--grid` argument: `RxC` (an open grid), a MovingAI `.map` file, or a
+/// puzzle file (its start board's walls; tiles and blanks are open cells).
+fn grid_board(spec: &str) -> anyhow::Result<(Board, String)> {
+    let path = Path::new(spec);
+    if !path.exists() && spec != "-" {
+        if let Ok((rows, cols)) = parse_size(spec) {
+            let board = Board::new(rows, cols, vec![Cell::Blank; rows * cols]);
+            return Ok((board, format!("{rows}×{cols} grid")));
+        }
+    }
+    let name = source_name(path);
+    let text = read_text(path)?;
+    let first = text
+        .lines()
+        .map(str::trim)
+        .find(|l| !l.is_empty())
+        .unwrap_or("");
+    let is_map = first
+        .split_whitespace()
+        .next()
+        .is_some_and(|w| w.eq_ignore_ascii_case("type"));
+    let board = if is_map {
+        read_map(&text, &name)?
+    } else {
+        Puzzle::parse(&text, &name)
+            .with_context(|| format!("{name}: not a size RxC, a .map file or a puzzle file"))?
+            .start
+    };
+    Ok((board, name))
+}
+
+/// Loads the grid of `--grid SPEC` restricted to the open cells connected to `source`.
+///
+/// # Errors
+/// Unreadable or malformed grids; a source or target that is not an open cell `row,col` of
+/// the grid; a target not connected to the source.
+pub fn load_grid(spec: &str, source: &str, target: &str) -> anyhow::Result<GridGraph> {
+    let (board, name) = grid_board(spec)?;
+    let s = parse_cell(source, "source", &board).with_context(|| name.clone())?;
+    let t = parse_cell(target, "target", &board).with_context(|| name.clone())?;
+    let open = |cell: usize| board.cell(cell) != Cell::Wall;
+    let full = Grid::new(board.rows(), board.cols(), open, |_, _| 1.0)?;
+    let (comp, _) = full.graph.components();
+    let home = comp[full.vertex(s).expect("the source is open")];
+    let connected = |cell: usize| full.vertex(cell).is_some_and(|v| comp[v] == home);
+    if !connected(t) {
+        bail!("{name}: the target {target} is not connected to the source {source}");
+    }
+    let grid = Grid::new(board.rows(), board.cols(), connected, |_, _| 1.0)?;
+    let labels = (0..grid.graph.vertex_count())
+        .map(|v| {
+            let cell = grid.cell(v);
+            format!("{},{}", cell / board.cols(), cell % board.cols())
+        })
+        .collect();
+    let labeled = LabeledGraph::new(grid.graph.clone(), labels);
+    Ok(GridGraph {
+        board,
+        grid,
+        labeled,
+        name,
+    })
+}
+
+/// Writes the image of a field on a `--grid` graph: `potentials` per vertex of
+/// `g.grid`, source `s` and target `t` as vertices.
+pub fn write_grid_field(
+    path: &Path,
+    g: &GridGraph,
+    potentials: &[f64],
+    s: usize,
+    t: usize,
+    title: String,
+) -> anyhow::Result<()> {
+    let (rows, cols) = (g.board.rows(), g.board.cols());
+    let per_cell: Vec<Option<f64>> = (0..rows * cols)
+        .map(|cell| g.grid.vertex(cell).map(|v| potentials[v]))
+        .collect();
+    let graph: &Graph = &g.grid.graph;
+    let cost = |a: usize, b: usize| {
+        let (va, vb) = (g.grid.vertex(a), g.grid.vertex(b));
+        va.zip(vb)
+            .and_then(|(x, y)| graph.find_edge(x, y))
+            .map_or(f64::NAN, |e| graph.edge(e).cost)
+    };
+    let picture = FieldPicture::new(
+        rows,
+        cols,
+        |cell| g.board.cell(cell) != Cell::Wall,
+        &per_cell,
+        cost,
+        g.grid.cell(s),
+        g.grid.cell(t),
+    )
+    .with_context(|| format!("cannot draw {}", path.display()))?
+    .with_title(title);
+    write_atomically(path, picture.to_svg().as_bytes())
+}
+
+/// `sbp solve FILE --field TILE --svg OUT`: draws the tile's purpose field on the start board
+/// (without solving) and returns exit code 0.
+pub fn write_tile_field(puzzle: &Puzzle, args: &SolveArgs) -> anyhow::Result<u8> {
+    let name = source_name(&args.file);
+    let (Some(label), Some(path)) = (&args.field, &args.svg) else {
+        bail!("--field needs --svg FILE");
+    };
+    let svg = tile_field(puzzle, label, &name)?.to_svg();
+    write_atomically(path, svg.as_bytes())?;
+    Ok(super::EXIT_OK)
+}
+
+/// Checks the picture options of `sbp solve` before solving: the speed of an animated SVG.
+pub fn check_solve_pictures(args: &SolveArgs) -> anyhow::Result<()> {
+    if args.svg.is_some() && check_fps(args.fps).is_err() {
+        bail!(
+            "--fps must be between {MIN_FPS} and {MAX_FPS} moves per second, got {}",
+            args.fps
+        );
+    }
+    Ok(())
+}
+
+/// Writes the solution pictures `sbp solve` asks for: `--svg` (the animated solution) and
+/// `--svg-frames DIR`.
+pub fn write_solve_pictures(
+    puzzle: &Puzzle,
+    sol: &Solution,
+    args: &SolveArgs,
+) -> anyhow::Result<()> {
+    let name = source_name(&args.file);
+    if let Some(path) = &args.svg {
+        let timing = Timing {
+            seconds_per_move: 1.0 / args.fps,
+            ..Timing::default()
+        };
+        let svg = animation_svg(
+            puzzle,
+            &sol.moves,
+            timing,
+            &solution_caption(puzzle, sol, &name),
+        )
+        .with_context(|| format!("cannot draw {}", path.display()))?;
+        write_atomically(path, svg.as_bytes())?;
+    }
+    if let Some(dir) = &args.svg_frames {
+        write_frames(dir, puzzle, sol, &name)?;
+    }
+    Ok(())
+}
+
+/// `walls-ring.txt · hybrid · 24 moves` (or `not solved`, `unsolvable`).
+fn solution_caption(puzzle: &Puzzle, sol: &Solution, name: &str) -> String {
+    let outcome = match sol.status {
+        Status::Solved => format!("{} moves", sol.moves.len()),
+        Status::Failed => format!("not solved ({} moves made)", sol.moves.len()),
+        Status::Unsolvable => "unsolvable".to_string(),
+    };
+    format!(
+        "{name} · {}×{} · {} · {outcome}",
+        puzzle.rows(),
+        puzzle.cols(),
+        sol.planner.name()
+    )
+}
+
+/// The purpose field of the tile labelled `label` on the start board: the DHPF on the open
+/// cells with unit costs, the tile's cell at 1 and its goal cell at 0 (the field the
+/// animation's heat map shows).
+fn tile_field(puzzle: &Puzzle, label: &str, name: &str) -> anyhow::Result<FieldPicture> {
+    let tile = puzzle
+        .tile(label)
+        .with_context(|| format!("{name}: the board has no tile `{label}`"))?;
+    let board = &puzzle.start;
+    let (source, sink) = (
+        board.position(tile).expect("every tile is on the board"),
+        puzzle.goal.position(tile).expect("every tile has a goal"),
+    );
+    if source == sink {
+        bail!("{name}: tile {label} is on its goal cell already, so it has no purpose field");
+    }
+    let potentials = sbp::tui::render::purpose_field(puzzle, board, tile)
+        .with_context(|| format!("{name}: tile {label} cannot reach its goal cell"))?;
+    let labels = board
+        .cells()
+        .iter()
+        .map(|c| match c {
+            Cell::Tile(t) => Some(puzzle.labels[*t as usize].clone()),
+            _ => None,
+        })
+        .collect();
+    let (rows, cols) = (board.rows(), board.cols());
+    let goal = (sink / cols, sink % cols);
+    Ok(FieldPicture::new(
+        rows,
+        cols,
+        |cell| board.cell(cell) != Cell::Wall,
+        &potentials,
+        |_, _| 1.0,
+        source,
+        sink,
+    )?
+    .with_labels(labels)
+    .with_title(format!(
+        "{name}: purpose field of tile {label} (goal {},{})",
+        goal.0, goal.1
+    )))
+}
+
+/// One still SVG per frame: `DIR/frame-0000.svg` (the start) to `frame-N.svg` (after N moves).
+fn write_frames(dir: &Path, puzzle: &Puzzle, sol: &Solution, name: &str) -> anyhow::Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let digits = sol.moves.len().to_string().len().max(4);
+    let mut board = puzzle.start.clone();
+    let n = sol.moves.len();
+    for i in 0..=n {
+        if i > 0 {
+            board
+                .apply(sol.moves[i - 1])
+                .with_context(|| format!("move {i} of the solution does not replay"))?;
+        }
+        let moving = (i > 0).then(|| sol.moves[i - 1].tile);
+        let what = match i {
+            0 => "start".to_string(),
+            _ => {
+                let m = sol.moves[i - 1];
+                format!("{}{}", puzzle.labels[m.tile as usize], m.dir.letter())
+            }
+        };
+        let caption = format!("{name} · move {i}/{n} · {what}");
+        let svg = frame_svg(puzzle, &board, moving, &caption);
+        write_atomically(&dir.join(format!("frame-{i:0digits$}.svg")), svg.as_bytes())?;
+    }
+    Ok(())
+}
+
+/// Records the animation of `sol` as an asciicast v2 file (`--animate --cast FILE`).
+pub fn write_cast_file(
+    path: &Path,
+    puzzle: &Puzzle,
+    sol: &Solution,
+    args: &SolveArgs,
+) -> anyhow::Result<()> {
+    let mut player = Player::new(puzzle, sol, args.fps).context("cannot animate the solution")?;
+    let mut buf = Vec::new();
+    let title = format!("sbp solve {}", source_name(&args.file));
+    write_cast(&mut buf, &mut player, args.heat, &title)?;
+    write_atomically(path, &buf)
+}
