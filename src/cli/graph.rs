@@ -42,7 +42,7 @@ pub enum GraphCommand {
         format: Format,
         /// With --grid: draw the field as SVG — cells shaded by potential, positive flows as
         /// arrows (width by flow), source and target marked, walls as walls.
-        #[arg(long, value_name = "FILE.svg", requires = "grid")]
+        #[arg(long, value_name = "FILE.svg")]
         svg: Option<PathBuf>,
     },
     /// M*: the cheapest path through the harmonic flow tree (paper §4). Optimal on many graphs,
@@ -168,6 +168,11 @@ pub fn run(cmd: GraphCommand) -> anyhow::Result<u8> {
             format,
             svg,
         } => {
+            if svg.is_some() && grid.is_none() {
+                bail!(
+                    "--svg draws fields on grids: give the grid with --grid (RxC, a .map file or a puzzle file)"
+                );
+            }
             let input = match (&graph, &grid) {
                 (_, Some(spec)) => {
                     FieldInput::Grid(super::pictures::load_grid(spec, &source, &target)?)

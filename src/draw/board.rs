@@ -377,7 +377,8 @@ mod tests {
                 .descendants()
                 .find(|n| n.has_tag_name("text"))
                 .and_then(|n| n.text())
-                .unwrap();
+                .unwrap()
+                .trim();
             let goal = p.goal.position(p.tile(label).unwrap()).unwrap();
             let (gx, gy) = f.at(goal);
             let last = match g.children().find(|n| n.has_tag_name("animateTransform")) {

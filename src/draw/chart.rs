@@ -10,7 +10,9 @@
 //! series order. Points of different series at the same `x` are spread sideways a little
 //! ("dodged") so that their error bars do not hide each other.
 
-use plotters::coord::combinators::IntoLogRange;
+use std::ops::Range;
+
+use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
 use plotters::prelude::*;
 
 use super::palette::series_rgb;
@@ -142,12 +144,66 @@ fn min_gap(xs: impl Iterator<Item = f64>) -> f64 {
     if gap.is_finite() { gap } else { 1.0 }
 }
 
-/// Tick label of an x position: integers only (the positions are sizes or counts).
-fn integer_tick(x: &f64) -> String {
+/// The distinct x positions, in increasing order: the x axis is labelled at the data.
+fn distinct_xs(xs: impl Iterator<Item = f64>) -> Vec<f64> {
+    let mut v: Vec<f64> = xs.collect();
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    v
+}
+
+/// A linear axis with tick marks exactly at the given positions (plotters' own key-point
+/// decorator on a linear `f64` axis does not accept a label formatter).
+struct TicksAt {
+    range: Range<f64>,
+    ticks: Vec<f64>,
+}
+
+impl Ranged for TicksAt {
+    type ValueType = f64;
+    type FormatOption = DefaultFormatting;
+
+    fn map(&self, v: &f64, (lo, hi): (i32, i32)) -> i32 {
+        let t = (v - self.range.start) / (self.range.end - self.range.start);
+        (f64::from(lo) + t * f64::from(hi - lo)).round() as i32
+    }
+
+    fn key_points<H: KeyPointHint>(&self, hint: H) -> Vec<f64> {
+        if hint.max_num_points() == 0 {
+            Vec::new()
+        } else {
+            self.ticks.clone()
+        }
+    }
+
+    fn range(&self) -> Range<f64> {
+        self.range.clone()
+    }
+}
+
+/// Ticks 1, 2, 5 × 10^k inside `[lo, hi]` (only the powers of ten when those are too many).
+fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let (a, b) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    let pick = |mantissas: &[f64]| -> Vec<f64> {
+        (a..=b)
+            .flat_map(|k| mantissas.iter().map(move |m| m * 10f64.powi(k)))
+            .filter(|&v| lo <= v && v <= hi)
+            .collect()
+    };
+    let dense = pick(&[1.0, 2.0, 5.0]);
+    if dense.len() <= 10 {
+        dense
+    } else {
+        pick(&[1.0])
+    }
+}
+
+/// Tick label of an x position: an integer when it is one (sizes, counts), else one decimal.
+fn x_tick(x: &f64) -> String {
     if (x - x.round()).abs() < 1e-9 {
         format!("{}", x.round())
     } else {
-        String::new()
+        format!("{x:.1}")
     }
 }
 
@@ -214,13 +270,18 @@ pub fn rate_svg(chart: &RateChart) -> Result<String, DrawError> {
             .margin(12)
             .x_label_area_size(46)
             .y_label_area_size(62)
-            .build_cartesian_2d(x0..x1, -0.03f64..1.03)
+            .build_cartesian_2d(
+                TicksAt {
+                    range: x0..x1,
+                    ticks: distinct_xs(points().map(|p| p.x)),
+                },
+                -0.03f64..1.03,
+            )
             .map_err(plot_error)?;
         ch.configure_mesh()
             .x_desc(&chart.x_label)
             .y_desc("success rate (95% Wilson interval)")
-            .x_labels(((x1 - x0).ceil() as usize + 1).clamp(2, 14))
-            .x_label_formatter(&integer_tick)
+            .x_label_formatter(&x_tick)
             .y_labels(11)
             .y_label_formatter(&|v| format!("{:.0}%", 100.0 * v))
             .label_style((FONT, 13))
@@ -314,12 +375,17 @@ pub fn moves_svg(chart: &MovesChart) -> Result<String, DrawError> {
             .margin(12)
             .x_label_area_size(46)
             .y_label_area_size(62)
-            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+            .build_cartesian_2d(
+                (x0..x1)
+                    .log_scale()
+                    .with_key_points(distinct_xs(all().map(|p| p.x))),
+                (y0..y1).log_scale().with_key_points(log_ticks(y0, y1)),
+            )
             .map_err(plot_error)?;
         ch.configure_mesh()
             .x_desc(&chart.x_label)
             .y_desc(&chart.y_label)
-            .x_label_formatter(&integer_tick)
+            .x_label_formatter(&x_tick)
             .y_label_formatter(&moves_tick)
             .label_style((FONT, 13))
             .axis_desc_style((FONT, 14))
@@ -403,7 +469,7 @@ mod tests {
         let doc = roxmltree::Document::parse(svg).unwrap();
         doc.descendants()
             .filter(|n| n.has_tag_name("text"))
-            .map(|n| n.text().unwrap_or_default().to_string())
+            .map(|n| n.text().unwrap_or_default().trim().to_string())
             .collect()
     }
 
@@ -471,8 +537,13 @@ mod tests {
 
     #[test]
     fn ticks_are_short() {
-        assert_eq!(integer_tick(&4.0), "4");
-        assert_eq!(integer_tick(&4.5), "");
+        assert_eq!(x_tick(&4.0), "4");
+        assert_eq!(x_tick(&12f64.sqrt()), "3.5");
+        assert_eq!(
+            log_ticks(15.0, 900.0),
+            vec![20.0, 50.0, 100.0, 200.0, 500.0]
+        );
+        assert_eq!(log_ticks(3.0, 3e6).len(), 6);
         assert_eq!(moves_tick(&950.0), "950");
         assert_eq!(moves_tick(&12000.0), "12k");
         assert_eq!(moves_tick(&3_400_000.0), "3.4M");
