@@ -174,9 +174,9 @@ pub fn run(cmd: GraphCommand) -> anyhow::Result<u8> {
                 );
             }
             let input = match (&graph, &grid) {
-                (_, Some(spec)) => {
-                    FieldInput::Grid(super::pictures::load_grid(spec, &source, &target)?)
-                }
+                (_, Some(spec)) => FieldInput::Grid(Box::new(super::pictures::load_grid(
+                    spec, &source, &target,
+                )?)),
                 (Some(path), None) => FieldInput::File(path),
                 (None, None) => bail!("give a graph file or --grid"),
             };
@@ -247,7 +247,7 @@ pub fn vertex(g: &LabeledGraph, label: &str, role: &str, path: &Path) -> anyhow:
 /// The graph of `sbp graph field`: a graph file, or a grid (which can also be drawn).
 enum FieldInput<'a> {
     File(&'a Path),
-    Grid(super::pictures::GridGraph),
+    Grid(Box<super::pictures::GridGraph>),
 }
 
 fn field_command(

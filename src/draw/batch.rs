@@ -171,9 +171,11 @@ fn bound_series(
     name: &str,
     value: impl Fn(&Record) -> Option<usize>,
 ) -> Vec<MovesSeries> {
-    // (blanks, rows, cols) -> distinct instances -> value
+    // Per blank count, per (rows, cols): the sum and count of the value over distinct
+    // instances.
+    type Sums = BTreeMap<(usize, usize), (f64, usize)>;
     let mut seen: BTreeSet<(usize, usize, usize, usize, &str, usize)> = BTreeSet::new();
-    let mut sums: BTreeMap<usize, BTreeMap<(usize, usize), (f64, usize)>> = BTreeMap::new();
+    let mut sums: BTreeMap<usize, Sums> = BTreeMap::new();
     for r in records {
         let Some(v) = value(r) else { continue };
         if v == 0 || !seen.insert((r.blanks, r.rows, r.cols, r.index, r.source.as_str(), v)) {

@@ -241,6 +241,19 @@ fn check_finite(what: &str, values: impl Iterator<Item = f64>) -> Result<(), Dra
 ///
 /// # Complexity
 /// `O(points)`.
+///
+/// # Example
+/// ```
+/// use sbp::draw::{RateChart, RatePoint, RateSeries};
+/// let point = RatePoint { x: 3.0, rate: 1.0, ci_low: 0.96, ci_high: 1.0 };
+/// let chart = RateChart {
+///     title: "success rate".into(),
+///     x_label: "board side n".into(),
+///     series: vec![RateSeries { name: "hybrid".into(), points: vec![point] }],
+/// };
+/// let svg = sbp::draw::chart::rate_svg(&chart).unwrap();
+/// assert!(svg.starts_with("<svg") && svg.contains("hybrid"));
+/// ```
 pub fn rate_svg(chart: &RateChart) -> Result<String, DrawError> {
     let points = || chart.series.iter().flat_map(|s| s.points.iter());
     if points().next().is_none() {
@@ -314,6 +327,31 @@ pub fn rate_svg(chart: &RateChart) -> Result<String, DrawError> {
     Ok(svg)
 }
 
+/// The smallest and largest value.
+fn span(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    })
+}
+
+/// The points of `c·x^k` from `lo` to `hi` (evenly spaced on a log axis), `c` chosen so the
+/// line passes through the measured point of largest `x`; `None` without measured points.
+fn power_line(law: &PowerLaw, series: &[MovesSeries], lo: f64, hi: f64) -> Option<Vec<(f64, f64)>> {
+    let anchor = series
+        .iter()
+        .filter_map(|s| s.points.last())
+        .reduce(|a, b| if b.x > a.x { b } else { a })?;
+    let c = anchor.moves / anchor.x.powf(law.exponent);
+    Some(
+        (0..=40)
+            .map(|i| {
+                let x = lo * (hi / lo).powf(f64::from(i) / 40.0);
+                (x, c * x.powf(law.exponent))
+            })
+            .collect(),
+    )
+}
+
 /// The moves chart as an SVG document (log–log axes).
 ///
 /// # Errors
@@ -336,31 +374,16 @@ pub fn moves_svg(chart: &MovesChart) -> Result<String, DrawError> {
             p.moves, p.x
         )));
     }
-    let reference = chart.reference.as_ref().and_then(|law| {
-        let anchor = chart
-            .series
-            .iter()
-            .filter_map(|s| s.points.last())
-            .reduce(|a, b| if b.x > a.x { b } else { a })?;
-        let c = anchor.moves / anchor.x.powf(law.exponent);
-        let (lo, hi) = all().fold((f64::INFINITY, 0.0f64), |(a, b), p| {
-            (a.min(p.x), b.max(p.x))
-        });
-        let line: Vec<(f64, f64)> = (0..=40)
-            .map(|i| {
-                let x = lo * (hi / lo).powf(f64::from(i) / 40.0);
-                (x, c * x.powf(law.exponent))
-            })
-            .collect();
-        Some((law, line))
-    });
-    let (xlo, xhi) = all().fold((f64::INFINITY, 0.0f64), |(a, b), p| {
-        (a.min(p.x), b.max(p.x))
-    });
-    let ys = all()
-        .map(|p| p.moves)
-        .chain(reference.iter().flat_map(|(_, l)| l.iter().map(|p| p.1)));
-    let (ylo, yhi) = ys.fold((f64::INFINITY, 0.0f64), |(a, b), y| (a.min(y), b.max(y)));
+    let (xlo, xhi) = span(all().map(|p| p.x));
+    let reference = chart
+        .reference
+        .as_ref()
+        .and_then(|law| Some((law, power_line(law, &chart.series, xlo, xhi)?)));
+    let (ylo, yhi) = span(
+        all()
+            .map(|p| p.moves)
+            .chain(reference.iter().flat_map(|(_, l)| l.iter().map(|p| p.1))),
+    );
     let (x0, x1) = (xlo / 1.15, xhi * 1.15);
     let (y0, y1) = (ylo / 1.6, yhi * 1.6);
     let log_gap = min_gap(all().map(|p| p.x.ln()));

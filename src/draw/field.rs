@@ -74,6 +74,17 @@ impl FieldPicture {
     ///
     /// # Complexity
     /// `O(R·C)`.
+    ///
+    /// # Example
+    /// ```
+    /// use sbp::draw::FieldPicture;
+    /// // A 1×3 corridor from 1 down to 0: two arrows of flow 1/2 pointing right.
+    /// let p = [Some(1.0), Some(0.5), Some(0.0)];
+    /// let pic = FieldPicture::new(1, 3, |_| true, &p, |_, _| 1.0, 0, 2).unwrap();
+    /// assert_eq!(pic.arrows.len(), 2);
+    /// assert!(pic.arrows.iter().all(|a| a.to == a.from + 1 && a.flow == 0.5));
+    /// assert_eq!(pic.to_svg().matches(r#"class="cell""#).count(), 3);
+    /// ```
     pub fn new(
         rows: usize,
         cols: usize,
@@ -117,39 +128,7 @@ impl FieldPicture {
                 )));
             }
         }
-        let mut arrows = Vec::new();
-        for a in 0..n {
-            let (r, c) = (a / cols, a % cols);
-            let right = (c + 1 < cols).then_some(a + 1);
-            let down = (r + 1 < rows).then_some(a + cols);
-            for b in [right, down].into_iter().flatten() {
-                let (Shade::Potential(va), Shade::Potential(vb)) = (shades[a], shades[b]) else {
-                    continue;
-                };
-                let w = cost(a, b);
-                if !(w.is_finite() && w > 0.0) {
-                    return Err(DrawError::BadValue(format!(
-                        "cost {w} between {} and {}",
-                        cell_name(a, cols),
-                        cell_name(b, cols)
-                    )));
-                }
-                let flow = (va - vb) / w;
-                if flow > 0.0 {
-                    arrows.push(Arrow {
-                        from: a,
-                        to: b,
-                        flow,
-                    });
-                } else if flow < 0.0 {
-                    arrows.push(Arrow {
-                        from: b,
-                        to: a,
-                        flow: -flow,
-                    });
-                }
-            }
-        }
+        let arrows = positive_flows(rows, cols, &shades, cost)?;
         Ok(FieldPicture {
             rows,
             cols,
@@ -314,6 +293,50 @@ impl FieldPicture {
         }
         g
     }
+}
+
+/// Every positive flow `(V_a − V_b) / cost(a, b)` between adjacent cells of the field,
+/// oriented downhill. `O(R·C)`.
+fn positive_flows(
+    rows: usize,
+    cols: usize,
+    shades: &[Shade],
+    cost: impl Fn(usize, usize) -> f64,
+) -> Result<Vec<Arrow>, DrawError> {
+    let mut arrows = Vec::new();
+    for a in 0..rows * cols {
+        let (r, c) = (a / cols, a % cols);
+        let right = (c + 1 < cols).then_some(a + 1);
+        let down = (r + 1 < rows).then_some(a + cols);
+        for b in [right, down].into_iter().flatten() {
+            let (Shade::Potential(va), Shade::Potential(vb)) = (shades[a], shades[b]) else {
+                continue;
+            };
+            let w = cost(a, b);
+            if !(w.is_finite() && w > 0.0) {
+                return Err(DrawError::BadValue(format!(
+                    "cost {w} between {} and {}",
+                    cell_name(a, cols),
+                    cell_name(b, cols)
+                )));
+            }
+            let flow = (va - vb) / w;
+            if flow > 0.0 {
+                arrows.push(Arrow {
+                    from: a,
+                    to: b,
+                    flow,
+                });
+            } else if flow < 0.0 {
+                arrows.push(Arrow {
+                    from: b,
+                    to: a,
+                    flow: -flow,
+                });
+            }
+        }
+    }
+    Ok(arrows)
 }
 
 const MARGIN: f64 = 10.0;
