@@ -264,6 +264,27 @@ fn route_plot_has_one_bar_per_histogram_bin() {
         assert!(t.contains(&want.to_string()), "{want} missing from {t:?}");
     }
     assert!(t.iter().any(|x| x.contains("300/300 delivered")), "{t:?}");
+    // No packet delivered (the ping-pong graph with settled fields): the results are printed,
+    // but there is nothing to draw, no file, and exit code 2.
+    let none = fresh("route-none.svg");
+    let out = sbp(&[
+        "route",
+        "puzzles/graphs/routing-pingpong.txt",
+        "--source",
+        "P",
+        "--target",
+        "T",
+        "--sweeps",
+        "2",
+        "--trials",
+        "20",
+        "--plot",
+        s(&none),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("delivered 0 / 20"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no packet was delivered"));
+    assert!(!none.exists());
 }
 
 /// `row,col: potential x` titles of the field cells, by cell name.
@@ -380,6 +401,10 @@ fn open_grids_and_bad_grid_arguments() {
     let doc = Document::parse(&text).unwrap();
     assert_eq!(with_class(&doc, "cell").len(), 54);
     for (args, needle) in [
+        (
+            vec!["--grid", "0x3", "--source", "0,0", "--target", "0,1"],
+            "--grid 0x3: size 0x3 is out of range",
+        ),
         (
             vec!["--grid", "4x4", "--source", "0,0", "--target", "4,0"],
             "outside the 4×4 grid",
@@ -683,6 +708,14 @@ fn cast_is_an_asciicast_v2_recording_of_every_frame() {
         s(&cast),
     ]);
     assert_eq!(plain.status.code(), Some(2));
+    let heat_plain = sbp(&[
+        "solve",
+        "puzzles/8-1blank.txt",
+        "--animate",
+        "--plain",
+        "--heat",
+    ]);
+    assert_eq!(heat_plain.status.code(), Some(2));
     let slow = sbp(&[
         "solve",
         "puzzles/8-1blank.txt",

@@ -106,11 +106,14 @@ fn parse_cell(label: &str, role: &str, board: &Board) -> anyhow::Result<usize> {
 /// puzzle file (its start board's walls; tiles and blanks are open cells).
 fn grid_board(spec: &str) -> anyhow::Result<(Board, String)> {
     let path = Path::new(spec);
-    if !path.exists() && spec != "-" {
-        if let Ok((rows, cols)) = parse_size(spec) {
-            let board = Board::new(rows, cols, vec![Cell::Blank; rows * cols]);
-            return Ok((board, format!("{rows}×{cols} grid")));
-        }
+    let looks_like_size = spec.contains(['x', 'X', '×'])
+        && spec
+            .chars()
+            .all(|c| c.is_ascii_digit() || " xX×".contains(c));
+    if looks_like_size && !path.exists() {
+        let (rows, cols) = parse_size(spec).map_err(|e| anyhow::anyhow!("--grid {spec}: {e}"))?;
+        let board = Board::new(rows, cols, vec![Cell::Blank; rows * cols]);
+        return Ok((board, format!("{rows}×{cols} grid")));
     }
     let name = source_name(path);
     let text = read_text(path)?;

@@ -81,8 +81,9 @@ pub struct SolveArgs {
         conflicts_with = "plain"
     )]
     pub cast: Option<PathBuf>,
-    /// With --animate: start with the heat map on (the moving tile's purpose field).
-    #[arg(long, requires = "animate")]
+    /// With --animate: start with the heat map on (the moving tile's purpose field); not with
+    /// --plain, whose frames have no colours.
+    #[arg(long, requires = "animate", conflicts_with = "plain")]
     pub heat: bool,
     /// Write the solution as an animated SVG (loops in any browser); with --field TILE, that
     /// tile's purpose field on the start board instead.

@@ -92,18 +92,6 @@ pub fn run(args: RouteArgs) -> anyhow::Result<u8> {
         .find(|t| t.delivered)
         .unwrap_or(&report.trials[0]);
     let waits: usize = report.trials.iter().map(|t| t.waits).sum();
-    if let Some(plot) = &args.plot {
-        let title = format!(
-            "routing {} → {} on {}: {delivered}/{} delivered, {} fault(s) per hop, {mode_name}",
-            args.source,
-            args.target,
-            source_name(path),
-            report.trials.len(),
-            args.faults_per_hop
-        );
-        let hops = report.trials.iter().map(|t| t.delivered.then_some(t.hops));
-        super::pictures::write_hop_plot(plot, title, hops.collect())?;
-    }
     let mut out = std::io::stdout().lock();
     match args.format {
         Format::Json => {
@@ -177,6 +165,18 @@ pub fn run(args: RouteArgs) -> anyhow::Result<u8> {
                 writeln!(out, "   ... {} more distinct paths", paths.len() - 10)?;
             }
         }
+    }
+    if let Some(plot) = &args.plot {
+        let title = format!(
+            "routing {} → {} on {}: {delivered}/{} delivered, {} fault(s) per hop, {mode_name}",
+            args.source,
+            args.target,
+            source_name(path),
+            report.trials.len(),
+            args.faults_per_hop
+        );
+        let hops = report.trials.iter().map(|t| t.delivered.then_some(t.hops));
+        super::pictures::write_hop_plot(plot, title, hops.collect())?;
     }
     Ok(EXIT_OK)
 }
