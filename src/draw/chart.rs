@@ -4,7 +4,8 @@
 //! The input is a small set of named series, so any experiment — boards by size, maps or MAPF
 //! by number of agents — can feed the same charts: [`RateChart`] takes points
 //! `{x, rate, ci_low, ci_high}`, [`MovesChart`] points `{x, moves}` plus dashed reference
-//! series (a lower bound, a known optimum) and an optional power-law line `c·x^k`.
+//! series with crosses on their points (a lower bound, a known optimum) and an optional
+//! power-law line `c·x^k`.
 //!
 //! Layout: the chart on the left, a legend panel on the right with one entry per series in
 //! series order. Points of different series at the same `x` are spread sideways a little
@@ -429,7 +430,10 @@ pub fn moves_svg(chart: &MovesChart) -> Result<String, DrawError> {
         for (j, s) in chart.bounds.iter().enumerate() {
             let c = color(chart.series.len() + j);
             let pts: Vec<(f64, f64)> = s.points.iter().map(|p| (p.x, p.moves)).collect();
-            ch.draw_series(DashedLineSeries::new(pts, 8, 5, c.stroke_width(2)))
+            ch.draw_series(DashedLineSeries::new(pts.clone(), 8, 5, c.stroke_width(2)))
+                .map_err(plot_error)?;
+            // Crosses mark the points, so that a bound at a single size shows too.
+            ch.draw_series(pts.into_iter().map(|p| Cross::new(p, 4, c.stroke_width(2))))
                 .map_err(plot_error)?;
             entries.push((s.name.clone(), c, Stroke::Dashed));
         }
@@ -465,10 +469,12 @@ fn draw_legend<DB: DrawingBackend>(
                 .map_err(plot_error)?;
             x = end + gap.max(1);
         }
-        if matches!(stroke, Stroke::Solid) {
-            area.draw(&Circle::new(((x0 + x1) / 2, y), 3, c.filled()))
-                .map_err(plot_error)?;
+        match stroke {
+            Stroke::Solid => area.draw(&Circle::new(((x0 + x1) / 2, y), 3, c.filled())),
+            Stroke::Dashed => area.draw(&Cross::new(((x0 + x1) / 2, y), 4, c.stroke_width(2))),
+            Stroke::Dotted => Ok(()),
         }
+        .map_err(plot_error)?;
         area.draw(&Text::new(name.clone(), (x1 + 8, y - 7), style.clone()))
             .map_err(plot_error)?;
     }
@@ -556,6 +562,51 @@ mod tests {
             reference: None,
         };
         assert!(matches!(moves_svg(&moves), Err(DrawError::BadValue(_))));
+    }
+
+    #[test]
+    fn moves_chart_marks_bounds_even_at_a_single_size() {
+        let series = |name: &str, points: &[(f64, f64)]| MovesSeries {
+            name: name.into(),
+            points: points
+                .iter()
+                .map(|&(x, moves)| MovesPoint { x, moves })
+                .collect(),
+        };
+        let chart = MovesChart {
+            title: "t".into(),
+            x_label: "board side n".into(),
+            y_label: "mean moves".into(),
+            series: vec![series("hybrid", &[(4.0, 114.0)])],
+            bounds: vec![series("optimum", &[(4.0, 53.0)])],
+            reference: Some(PowerLaw {
+                exponent: 3.0,
+                name: "∝ n³".into(),
+            }),
+        };
+        let svg = moves_svg(&chart).unwrap();
+        let t = texts(&svg);
+        for want in [
+            "board side n",
+            "mean moves",
+            "hybrid",
+            "optimum",
+            "∝ n³",
+            "4",
+            "50",
+            "100",
+        ] {
+            assert!(t.iter().any(|x| x == want), "{want} missing from {t:?}");
+        }
+        // The bound's cross: two strokes on the chart and two in the legend.
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        let (r, g, b) = series_rgb(1);
+        let stroke = format!("#{r:02X}{g:02X}{b:02X}");
+        let strokes = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("line") && n.attribute("stroke") == Some(stroke.as_str()))
+            .count();
+        assert_eq!(strokes, 4);
     }
 
     #[test]
