@@ -3,6 +3,7 @@
 mod animate;
 mod batch;
 mod graph;
+mod mapf;
 mod puzzle;
 mod route;
 
@@ -40,6 +41,8 @@ enum Command {
     Graph(graph::GraphCommand),
     /// Routing on the fly through failing routers (paper §6).
     Route(route::RouteArgs),
+    /// Multi-agent path finding on a MovingAI map (all agents move at once), or check a plan.
+    Mapf(Box<mapf::MapfArgs>),
 }
 
 /// Output format of the single-result commands.
@@ -61,6 +64,7 @@ pub fn run(cli: Cli) -> anyhow::Result<u8> {
         Command::Batch(args) => batch::run(*args),
         Command::Graph(cmd) => graph::run(cmd),
         Command::Route(args) => route::run(args),
+        Command::Mapf(args) => mapf::run(*args),
     }
 }
 

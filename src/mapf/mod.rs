@@ -1,7 +1,21 @@
 //! Multi-agent path finding: all agents move at once on a grid map.
 //!
 //! - [`plan`]: parallel plans, their validity rules and costs, and the lacam plan file.
+//! - [`instance`]: the open cells of a map as vertices, with the agents' starts and goals.
+//! - [`guide`]: per-agent guides (harmonic field, equivalent cost, breadth-first distance).
+//! - [`pibt`]: one step of all agents by priority inheritance with backtracking.
+//! - [`lacam`]: the complete search over configurations (LaCAM, LaCAM*).
+//! - [`solve`](mod@solve): the planner end to end, every plan validated.
 
+pub mod guide;
+pub mod instance;
+pub mod lacam;
+pub mod pibt;
 pub mod plan;
+pub mod solve;
 
+pub use guide::{GuideKind, Guides};
+pub use instance::Instance;
+pub use lacam::{Objective, SearchOptions, SearchStatus};
 pub use plan::{Plan, PlanCosts, PlanError, Rules, validate};
+pub use solve::{FoundPlan, MapfError, MapfOptions, MapfReport, MapfStatus, solve};

@@ -1,0 +1,359 @@
+//! `sbp mapf`: plan all agents of a MovingAI scenario at once, or check a plan file.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use anyhow::{Context, bail};
+use clap::{Args, ValueEnum};
+use serde_json::json;
+
+use super::{EXIT_NOT_SOLVED, EXIT_OK, EXIT_UNSOLVABLE, Format, write_atomically};
+use sbp::mapf::plan::{PlanHeader, read_plan_file, write_plan_file};
+use sbp::mapf::{
+    FoundPlan, GuideKind, MapfOptions, MapfReport, MapfStatus, Objective, Rules, solve, validate,
+};
+use sbp::puzzle::Board;
+use sbp::puzzle::movingai::{Agents, read_map_file, read_scen_file, xy};
+use sbp::text::source_name;
+
+/// Guide choice on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum GuideArg {
+    /// Harmonic potential, start at 1, goal at 0 (ties: breadth-first distance).
+    Field,
+    /// Equivalent cost (effective resistance) to the goal.
+    Ceq,
+    /// Breadth-first distance to the goal (the baseline).
+    Distance,
+}
+
+impl From<GuideArg> for GuideKind {
+    fn from(g: GuideArg) -> GuideKind {
+        match g {
+            GuideArg::Field => GuideKind::Field,
+            GuideArg::Ceq => GuideKind::Ceq,
+            GuideArg::Distance => GuideKind::Distance,
+        }
+    }
+}
+
+/// Objective choice on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ObjectiveArg {
+    /// Sum of costs (the search minimises the steps agents spend off their goals).
+    Soc,
+    /// Makespan.
+    Makespan,
+}
+
+impl From<ObjectiveArg> for Objective {
+    fn from(o: ObjectiveArg) -> Objective {
+        match o {
+            ObjectiveArg::Soc => Objective::Soc,
+            ObjectiveArg::Makespan => Objective::Makespan,
+        }
+    }
+}
+
+/// Arguments of `sbp mapf`.
+#[derive(Debug, Args)]
+pub struct MapfArgs {
+    /// MovingAI `.map` file.
+    pub map: PathBuf,
+    /// MovingAI `.scen` file; its first N agents make the instance.
+    #[arg(long)]
+    pub scen: PathBuf,
+    /// Number of agents N (default: all agents of the scenario; with --check: as many as the
+    /// plan has).
+    #[arg(long)]
+    pub agents: Option<usize>,
+    /// Time limit in seconds for guides and search together.
+    #[arg(long, default_value_t = 10.0)]
+    pub time_limit: f64,
+    /// Seed of the planner's tie-breaking.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// The guide each agent ranks its candidate cells by.
+    #[arg(long, value_enum, default_value_t = GuideArg::Field)]
+    pub guide: GuideArg,
+    /// What --refine minimises.
+    #[arg(long, value_enum, default_value_t = ObjectiveArg::Soc)]
+    pub objective: ObjectiveArg,
+    /// Keep improving the solution until the time limit (LaCAM*); without it the planner
+    /// stops at its first solution.
+    #[arg(long)]
+    pub refine: bool,
+    /// Forbid rotations (cycles of three or more agents each moving into the next one's cell).
+    #[arg(long)]
+    pub no_rotations: bool,
+    /// Turn off PIBT's swap operation.
+    #[arg(long)]
+    pub no_swap: bool,
+    /// Write the plan here in the lacam / mapf-visualizer format (atomically).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+    /// Do not plan: validate this plan file against the instance (exit 0 valid, 1 invalid).
+    #[arg(long, conflicts_with_all = ["out", "refine"])]
+    pub check: Option<PathBuf>,
+}
+
+/// Reads a map and the first `n` agents of a scenario (all when `n` is `None`).
+pub fn load_instance(
+    map: &Path,
+    scen: &Path,
+    n: Option<usize>,
+) -> anyhow::Result<(Board, Agents, String)> {
+    let board = read_map_file(map)?;
+    let scenario = read_scen_file(scen)?;
+    let n = n.unwrap_or(scenario.agents.len());
+    let agents = scenario.agents(&board, n)?;
+    Ok((board, agents, scenario.map_file))
+}
+
+fn time_limit(seconds: f64) -> anyhow::Result<Duration> {
+    if !(seconds.is_finite() && seconds > 0.0) {
+        bail!("--time-limit must be a positive number of seconds, got {seconds}");
+    }
+    Ok(Duration::from_secs_f64(seconds))
+}
+
+pub fn run(args: MapfArgs) -> anyhow::Result<u8> {
+    if let Some(plan) = &args.check {
+        return run_check(&args, plan);
+    }
+    let limit = time_limit(args.time_limit)?;
+    let (board, agents, _) = load_instance(&args.map, &args.scen, args.agents)?;
+    let options = MapfOptions {
+        guide: args.guide.into(),
+        objective: args.objective.into(),
+        rules: Rules {
+            rotations: !args.no_rotations,
+        },
+        time_limit: Some(limit),
+        seed: args.seed,
+        refine: args.refine,
+        swap: !args.no_swap,
+    };
+    let report = run_with_big_stack(move || solve(&board, &agents, &options).map(|r| (r, board, agents)))?;
+    let (report, board, agents) = report;
+    if let Some(out) = &args.out {
+        let text = plan_file(&args, &board, &agents, &report);
+        write_atomically(out, text.as_bytes())?;
+    }
+    let mut stdout = std::io::stdout().lock();
+    match args.format {
+        Format::Text => write_text(&mut stdout, &args, &report)?,
+        Format::Json => {
+            let mut s = serde_json::to_string_pretty(&report_json(&args, &board, &report))?;
+            s.push('\n');
+            stdout.write_all(s.as_bytes())?;
+        }
+    }
+    Ok(match report.status {
+        MapfStatus::Solved => EXIT_OK,
+        MapfStatus::Failed => EXIT_NOT_SOLVED,
+        MapfStatus::Unsolvable => EXIT_UNSOLVABLE,
+    })
+}
+
+/// Runs `f` on a thread with a large stack: PIBT's priority inheritance recurses once per
+/// agent it pushes.
+pub fn run_with_big_stack<T: Send + 'static>(
+    f: impl FnOnce() -> Result<T, sbp::mapf::MapfError> + Send + 'static,
+) -> anyhow::Result<T> {
+    let handle = std::thread::Builder::new()
+        .name("mapf".into())
+        .stack_size(512 << 20)
+        .spawn(f)
+        .context("cannot start the planner thread")?;
+    match handle.join() {
+        Ok(r) => Ok(r?),
+        Err(panic) => std::panic::resume_unwind(panic),
+    }
+}
+
+fn ratio(x: usize, lb: usize) -> Option<f64> {
+    (lb > 0).then(|| x as f64 / lb as f64)
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1000.0
+}
+
+fn write_text(w: &mut impl Write, args: &MapfArgs, r: &MapfReport) -> anyhow::Result<()> {
+    let status = match r.status {
+        MapfStatus::Solved => "solved",
+        MapfStatus::Failed => "not solved",
+        MapfStatus::Unsolvable => "unsolvable",
+    };
+    let n = r.best.as_ref().map_or(0, |b| b.plan.agents());
+    writeln!(w, "status: {status}")?;
+    if let Some(reason) = &r.reason {
+        writeln!(w, "reason: {reason}")?;
+    }
+    writeln!(
+        w,
+        "guide: {}  objective: {}  rotations: {}  seed: {}",
+        GuideKind::from(args.guide).name(),
+        Objective::from(args.objective).name(),
+        if args.no_rotations { "no" } else { "yes" },
+        args.seed
+    )?;
+    let line = |w: &mut dyn Write, name: &str, p: &FoundPlan| -> std::io::Result<()> {
+        writeln!(
+            w,
+            "{name}: {:.1} ms  soc {} (lb {}, ×{:.3})  makespan {} (lb {}, ×{:.3})",
+            ms(p.elapsed),
+            p.costs.soc,
+            r.soc_lb,
+            ratio(p.costs.soc, r.soc_lb).unwrap_or(1.0),
+            p.costs.makespan,
+            r.makespan_lb,
+            ratio(p.costs.makespan, r.makespan_lb).unwrap_or(1.0),
+        )
+    };
+    if let Some(first) = &r.first {
+        line(w, "first solution", first)?;
+    }
+    if let (Some(best), true) = (&r.best, args.refine) {
+        line(w, "best solution", best)?;
+    }
+    writeln!(
+        w,
+        "agents: {n}  guides: {:.1} ms  total: {:.1} ms  nodes: {}  iterations: {}{}",
+        ms(r.setup),
+        ms(r.elapsed),
+        r.nodes,
+        r.iterations,
+        if r.exhausted && r.status == MapfStatus::Solved {
+            "  (search space exhausted: optimal for the objective's cost model)"
+        } else {
+            ""
+        }
+    )?;
+    if let Some(out) = &args.out {
+        writeln!(w, "plan written to {}", out.display())?;
+    }
+    Ok(())
+}
+
+fn costs_json(p: &FoundPlan, r: &MapfReport) -> serde_json::Value {
+    json!({
+        "time_ms": ms(p.elapsed),
+        "soc": p.costs.soc,
+        "makespan": p.costs.makespan,
+        "soc_over_lb": ratio(p.costs.soc, r.soc_lb),
+        "makespan_over_lb": ratio(p.costs.makespan, r.makespan_lb),
+    })
+}
+
+fn report_json(args: &MapfArgs, board: &Board, r: &MapfReport) -> serde_json::Value {
+    let cols = board.cols();
+    let plan = r.best.as_ref().map(|b| {
+        b.plan
+            .steps
+            .iter()
+            .map(|s| s.iter().map(|&c| xy(c, cols)).collect::<Vec<_>>())
+            .collect::<Vec<_>>()
+    });
+    json!({
+        "status": r.status,
+        "reason": r.reason,
+        "solver": solver_name(args),
+        "map": args.map.display().to_string(),
+        "scen": args.scen.display().to_string(),
+        "agents": r.best.as_ref().map(|b| b.plan.agents()),
+        "guide": GuideKind::from(args.guide).name(),
+        "objective": Objective::from(args.objective).name(),
+        "rotations": !args.no_rotations,
+        "seed": args.seed,
+        "soc": r.best.as_ref().map(|b| b.costs.soc),
+        "soc_lb": r.soc_lb,
+        "soc_over_lb": r.best.as_ref().and_then(|b| ratio(b.costs.soc, r.soc_lb)),
+        "makespan": r.best.as_ref().map(|b| b.costs.makespan),
+        "makespan_lb": r.makespan_lb,
+        "makespan_over_lb": r.best.as_ref().and_then(|b| ratio(b.costs.makespan, r.makespan_lb)),
+        "first": r.first.as_ref().map(|p| costs_json(p, r)),
+        "best": r.best.as_ref().map(|p| costs_json(p, r)),
+        "stats": {
+            "time_ms": ms(r.elapsed),
+            "setup_ms": ms(r.setup),
+            "nodes": r.nodes,
+            "iterations": r.iterations,
+            "exhausted": r.exhausted,
+            "flat_share": r.flat_share,
+            "improvements": r.improvements.iter().map(|&(t, c)| json!([ms(t), c])).collect::<Vec<_>>(),
+        },
+        "plan": plan,
+    })
+}
+
+fn solver_name(args: &MapfArgs) -> String {
+    format!("sbp-lacam-{}", GuideKind::from(args.guide).name())
+}
+
+fn plan_file(args: &MapfArgs, board: &Board, agents: &Agents, r: &MapfReport) -> String {
+    let best = r.best.as_ref();
+    let header = PlanHeader {
+        map_file: source_name(&args.map),
+        solver: solver_name(args),
+        solved: best.is_some(),
+        soc: best.map_or(0, |b| b.costs.soc),
+        soc_lb: r.soc_lb,
+        makespan: best.map_or(0, |b| b.costs.makespan),
+        makespan_lb: r.makespan_lb,
+        comp_time_ms: best.map_or(ms(r.elapsed), |b| ms(b.elapsed)),
+    };
+    let empty = sbp::mapf::Plan::default();
+    write_plan_file(
+        &header,
+        board.cols(),
+        &agents.starts,
+        &agents.goals,
+        best.map_or(&empty, |b| &b.plan),
+    )
+}
+
+fn run_check(args: &MapfArgs, plan_path: &Path) -> anyhow::Result<u8> {
+    let text = sbp::text::read_text(plan_path)?;
+    let file = read_plan_file(&text, &source_name(plan_path))?;
+    let n = match args.agents {
+        Some(n) => Some(n),
+        None => file.steps.first().map(Vec::len),
+    };
+    let (board, agents, _) = load_instance(&args.map, &args.scen, n)?;
+    let rules = Rules {
+        rotations: !args.no_rotations,
+    };
+    let verdict = file
+        .plan(board.cols(), board.rows())
+        .and_then(|plan| validate(&board, &agents.starts, &agents.goals, &plan, rules));
+    let mut stdout = std::io::stdout().lock();
+    match args.format {
+        Format::Text => match &verdict {
+            Ok(c) => writeln!(
+                stdout,
+                "valid: {} agents, {} steps, soc {}, makespan {}",
+                agents.starts.len(),
+                file.steps.len(),
+                c.soc,
+                c.makespan
+            )?,
+            Err(e) => writeln!(stdout, "invalid: {e}")?,
+        },
+        Format::Json => {
+            let v = match &verdict {
+                Ok(c) => json!({"valid": true, "agents": agents.starts.len(),
+                    "steps": file.steps.len(), "soc": c.soc, "makespan": c.makespan}),
+                Err(e) => json!({"valid": false, "agents": agents.starts.len(),
+                    "steps": file.steps.len(), "error": e.to_string()}),
+            };
+            writeln!(stdout, "{}", serde_json::to_string_pretty(&v)?)?;
+        }
+    }
+    Ok(if verdict.is_ok() { EXIT_OK } else { EXIT_NOT_SOLVED })
+}

@@ -1,0 +1,520 @@
+//! Per-agent guides: how each agent ranks the cells around it on the way to its goal.
+//!
+//! Three guides, one interface, so the planner is the same code with the guide swapped:
+//!
+//! - [`GuideKind::Field`]: the agent's discrete harmonic potential, its start held at 1 and its
+//!   goal at 0 (Kirchhoff's current law everywhere else). One grounded factorization of the
+//!   map's Laplacian per connected component ([`PairSolver`] on a [`Grid`]), then one pair of
+//!   triangular solves per agent. An agent whose start is its goal takes as source the vertex
+//!   farthest (breadth-first) from the goal.
+//! - [`GuideKind::Ceq`]: the equivalent cost (effective resistance) from each cell to the goal,
+//!   `R(v, t) = d(v) − d(t) + 2·V(v)·R(r, t)`, where `r` is a fixed reference vertex of the
+//!   component, `d(v) = R(v, r)` (one solve per vertex, once per map) and `V` the field with
+//!   `r` at 1 and `t` at 0 (one solve per agent).
+//! - [`GuideKind::Distance`]: the breadth-first distance to the goal (the baseline).
+//!
+//! **Ties and flat regions.** A harmonic potential is exactly constant on a pocket that hangs
+//! off the rest of the map by a single cell (a dead end carries no flow), and in a dead end two
+//! cells wide it varies only by a term that decays exponentially with the depth; computed
+//! values there differ by rounding. By default ([`Ties::Additive`]) a harmonic guide ranks
+//! cells by `value + DISTANCE_WEIGHT · distance`: where the potential resolves the order, it
+//! decides; where it is flat to rounding, the breadth-first distance does; greedy descent
+//! decreases one function and never cycles. [`Ties::Snap`] (values within a tolerance are
+//! equal, then distance) and [`Ties::Raw`] (values alone) are kept for measurement;
+//! [`Guides::flat_share`] measures how often rounding decides.
+
+use rayon::prelude::*;
+
+use super::instance::Instance;
+use crate::field::{FieldError, PairSolver};
+use crate::graph::Grid;
+
+/// Relative tolerance below which two guide values count as equal under [`Ties::Snap`].
+pub const FLAT_TOLERANCE: f64 = 1e-9;
+
+/// Weight of the breadth-first distance added to a harmonic guide under [`Ties::Additive`].
+pub const DISTANCE_WEIGHT: f64 = 1e-9;
+
+/// Largest memory the per-agent tables may take (bytes).
+pub const MAX_GUIDE_BYTES: usize = 8 << 30;
+
+/// Which guide the agents follow.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum GuideKind {
+    /// Harmonic potential, start at 1, goal at 0.
+    Field,
+    /// Equivalent cost (effective resistance) to the goal.
+    Ceq,
+    /// Breadth-first distance to the goal.
+    Distance,
+}
+
+impl GuideKind {
+    /// Every guide, in the order the experiments list them.
+    pub const ALL: [GuideKind; 3] = [GuideKind::Field, GuideKind::Ceq, GuideKind::Distance];
+
+    /// The name used on the command line and in records.
+    pub fn name(self) -> &'static str {
+        match self {
+            GuideKind::Field => "field",
+            GuideKind::Ceq => "ceq",
+            GuideKind::Distance => "distance",
+        }
+    }
+}
+
+/// How a harmonic guide (field, Ceq) resolves flat regions and ties; the distance guide
+/// ignores it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Ties {
+    /// Rank by `value + DISTANCE_WEIGHT · distance`: where the potential is flat to rounding
+    /// the distance decides, elsewhere the potential. Greedy descent strictly decreases one
+    /// function, so it never cycles.
+    #[default]
+    Additive,
+    /// Values within [`FLAT_TOLERANCE`] × (the agent's largest value) of the current cell's
+    /// count as equal, and then the distance decides.
+    Snap,
+    /// The raw values; exact ties at random.
+    Raw,
+}
+
+impl Ties {
+    /// Every mode.
+    pub const ALL: [Ties; 3] = [Ties::Additive, Ties::Snap, Ties::Raw];
+
+    /// The mode's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Ties::Additive => "additive",
+            Ties::Snap => "snap",
+            Ties::Raw => "raw",
+        }
+    }
+}
+
+/// Why guides could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GuideError {
+    /// The per-agent tables would not fit [`MAX_GUIDE_BYTES`].
+    #[error(
+        "{agents} agents × {vertices} cells need {bytes} bytes of guide tables, more than the {limit}-byte limit"
+    )]
+    TooLarge {
+        /// Agents.
+        agents: usize,
+        /// Open cells.
+        vertices: usize,
+        /// Bytes needed.
+        bytes: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// A field could not be computed.
+    #[error("field computation failed: {0}")]
+    Field(#[from] FieldError),
+}
+
+/// Every agent's guide over every vertex: breadth-first distances to the goal (always; they
+/// also give the lower bounds and the search heuristic) and, for the field and Ceq guides, the
+/// guide values. Memory `N·V·4` bytes, plus `N·V·8` for field and Ceq.
+#[derive(Debug, Clone)]
+pub struct Guides {
+    kind: GuideKind,
+    ties: Ties,
+    vertices: usize,
+    dist: Vec<u32>,
+    value: Vec<f64>,
+    tolerance: Vec<f64>,
+}
+
+impl Guides {
+    /// Builds `kind` guides for every agent of `inst`, flat regions resolved the default way
+    /// ([`Ties::Additive`]). Agents run in parallel (rayon).
+    ///
+    /// # Complexity
+    /// Distance: `O(N·V)`. Field: one factorization per component with agents, then one solve
+    /// (`O(nnz)` of the factor) per agent. Ceq: the field's work plus one solve per vertex.
+    ///
+    /// # Errors
+    /// [`GuideError::TooLarge`] above [`MAX_GUIDE_BYTES`]; a factorization failure.
+    pub fn new(inst: &Instance, kind: GuideKind) -> Result<Guides, GuideError> {
+        Guides::with_ties(inst, kind, Ties::default())
+    }
+
+    /// As [`new`](Self::new) with flat regions resolved by `ties`.
+    ///
+    /// # Errors
+    /// As [`new`](Self::new).
+    pub fn with_ties(inst: &Instance, kind: GuideKind, ties: Ties) -> Result<Guides, GuideError> {
+        let (n, v) = (inst.agents(), inst.vertex_count());
+        let per_cell = if kind == GuideKind::Distance { 4 } else { 12 };
+        let bytes = n.saturating_mul(v).saturating_mul(per_cell);
+        if bytes > MAX_GUIDE_BYTES {
+            return Err(GuideError::TooLarge {
+                agents: n,
+                vertices: v,
+                bytes,
+                limit: MAX_GUIDE_BYTES,
+            });
+        }
+        let rows: Vec<Vec<u32>> = (0..n)
+            .into_par_iter()
+            .map(|i| inst.distances_from(inst.goals[i]))
+            .collect();
+        let dist: Vec<u32> = rows.concat();
+        let mut value = match kind {
+            GuideKind::Distance => Vec::new(),
+            GuideKind::Field | GuideKind::Ceq => harmonic_values(inst, kind, &dist)?,
+        };
+        let tolerance = (0..n)
+            .map(|i| {
+                let row = if value.is_empty() {
+                    &[][..]
+                } else {
+                    &value[i * v..(i + 1) * v]
+                };
+                let max = row
+                    .iter()
+                    .filter(|x| x.is_finite())
+                    .fold(0.0_f64, |m, &x| m.max(x.abs()));
+                FLAT_TOLERANCE * max
+            })
+            .collect();
+        if ties == Ties::Additive {
+            for (x, &d) in value.iter_mut().zip(&dist) {
+                if d != u32::MAX {
+                    *x += DISTANCE_WEIGHT * f64::from(d);
+                }
+            }
+        }
+        Ok(Guides {
+            kind,
+            ties,
+            vertices: v,
+            dist,
+            value,
+            tolerance,
+        })
+    }
+
+    /// The guide's kind.
+    pub fn kind(&self) -> GuideKind {
+        self.kind
+    }
+
+    /// How flat regions are resolved.
+    pub fn ties(&self) -> Ties {
+        self.ties
+    }
+
+    /// Breadth-first distance from `v` to agent `i`'s goal (`u32::MAX` if unreachable).
+    #[inline]
+    pub fn distance(&self, i: usize, v: u32) -> u32 {
+        self.dist[i * self.vertices + v as usize]
+    }
+
+    /// Agent `i`'s guide value at `v` (with [`Ties::Additive`], the distance term included;
+    /// the distance itself for the distance guide).
+    #[inline]
+    pub fn value(&self, i: usize, v: u32) -> f64 {
+        if self.value.is_empty() {
+            f64::from(self.distance(i, v))
+        } else {
+            self.value[i * self.vertices + v as usize]
+        }
+    }
+
+    /// The difference `value(a) − value(b)`; under [`Ties::Snap`] zero when within the
+    /// agent's flat tolerance.
+    #[inline]
+    fn difference(&self, i: usize, a: u32, b: u32) -> f64 {
+        if self.value.is_empty() {
+            return 0.0;
+        }
+        let d = self.value(i, a) - self.value(i, b);
+        if self.ties == Ties::Snap && d.abs() <= self.tolerance[i] {
+            0.0
+        } else {
+            d
+        }
+    }
+
+    /// The ranking key of cell `u` for agent `i` standing on `from`: (guide difference from
+    /// `from`, breadth-first distance under [`Ties::Snap`] and for the distance guide, else
+    /// 0). Smaller is better; it is a function of `u` alone for a given `from`.
+    #[inline]
+    pub fn key(&self, i: usize, from: u32, u: u32) -> (f64, u32) {
+        let secondary = if self.value.is_empty() || self.ties == Ties::Snap {
+            self.distance(i, u)
+        } else {
+            0
+        };
+        (self.difference(i, u, from), secondary)
+    }
+
+    /// Whether agent `i` strictly prefers `a` to `b` (the order of [`key`](Self::key)).
+    #[inline]
+    pub fn prefers(&self, i: usize, a: u32, b: u32) -> bool {
+        let d = self.difference(i, a, b);
+        if d != 0.0 {
+            d < 0.0
+        } else if self.value.is_empty() || self.ties == Ties::Snap {
+            self.distance(i, a) < self.distance(i, b)
+        } else {
+            false
+        }
+    }
+
+    /// Share of (agent, vertex, neighbour) pairs of the goal's component where the harmonic
+    /// value (without the distance term) changes by at most [`FLAT_TOLERANCE`] × the agent's
+    /// largest value: there rounding, not the field, orders the two cells, and the tie rule
+    /// decides. 0 for the distance guide. `O(N·V)`.
+    pub fn flat_share(&self, inst: &Instance) -> f64 {
+        if self.value.is_empty() {
+            return 0.0;
+        }
+        let n = inst.agents();
+        let (flat, total) = (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let (mut flat, mut total) = (0u64, 0u64);
+                let c = inst.component(inst.goals[i]);
+                let raw = |v: u32| {
+                    let x = self.value(i, v);
+                    if self.ties == Ties::Additive {
+                        x - DISTANCE_WEIGHT * f64::from(self.distance(i, v))
+                    } else {
+                        x
+                    }
+                };
+                for v in 0..inst.vertex_count() as u32 {
+                    if inst.component(v) != c {
+                        continue;
+                    }
+                    for &u in inst.neighbors(v) {
+                        if u > v {
+                            total += 1;
+                            flat += u64::from((raw(u) - raw(v)).abs() <= self.tolerance[i]);
+                        }
+                    }
+                }
+                (flat, total)
+            })
+            .reduce(|| (0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+        if total == 0 {
+            0.0
+        } else {
+            flat as f64 / total as f64
+        }
+    }
+}
+
+/// One connected component as a graph of its own: its grid (vertices in cell order), the
+/// instance vertex of each grid vertex, and the factored Laplacian.
+struct ComponentField {
+    grid: Grid,
+    instance_vertex: Vec<u32>,
+    solver: PairSolver,
+}
+
+impl ComponentField {
+    fn new(inst: &Instance, component: u32) -> Result<ComponentField, FieldError> {
+        let open = |cell: usize| inst.vertex(cell).is_some_and(|v| inst.component(v) == component);
+        let grid = Grid::new(inst.rows(), inst.cols(), open, |_, _| 1.0)
+            .map_err(|e| FieldError::Factorization(e.to_string()))?;
+        let instance_vertex = (0..grid.graph.vertex_count())
+            .map(|k| inst.vertex(grid.cell(k)).expect("open cell"))
+            .collect();
+        let solver = PairSolver::new(&grid.graph)?;
+        Ok(ComponentField {
+            grid,
+            instance_vertex,
+            solver,
+        })
+    }
+
+    fn local(&self, inst: &Instance, v: u32) -> usize {
+        self.grid.vertex(inst.cell(v)).expect("vertex in component")
+    }
+
+    /// Local potentials of the field with `source` at 1 and `sink` at 0.
+    fn potentials(&self, source: usize, sink: usize) -> Result<(Vec<f64>, f64), FieldError> {
+        let f = self.solver.field(source, sink)?;
+        Ok((f.field.potentials, f.equivalent_cost))
+    }
+}
+
+/// Field or Ceq values for every agent (agent-major, `N·V`; `+∞` outside the goal's component).
+fn harmonic_values(inst: &Instance, kind: GuideKind, dist: &[u32]) -> Result<Vec<f64>, FieldError> {
+    let (n, nv) = (inst.agents(), inst.vertex_count());
+    let mut by_component: Vec<Vec<usize>> = Vec::new();
+    for i in 0..n {
+        let c = inst.component(inst.goals[i]) as usize;
+        if by_component.len() <= c {
+            by_component.resize(c + 1, Vec::new());
+        }
+        by_component[c].push(i);
+    }
+    let mut value = vec![f64::INFINITY; n * nv];
+    for (c, agents) in by_component.iter().enumerate() {
+        if agents.is_empty() {
+            continue;
+        }
+        let comp = ComponentField::new(inst, c as u32)?;
+        let size = comp.instance_vertex.len();
+        // Ceq: resistance from every vertex to the reference vertex 0 of the component.
+        let to_reference: Vec<f64> = if kind == GuideKind::Ceq && size > 1 {
+            (0..size)
+                .into_par_iter()
+                .map(|k| {
+                    if k == 0 {
+                        Ok(0.0)
+                    } else {
+                        comp.solver.equivalent_cost(k, 0)
+                    }
+                })
+                .collect::<Result<_, _>>()?
+        } else {
+            vec![0.0; size]
+        };
+        let rows: Vec<(usize, Vec<f64>)> = agents
+            .par_iter()
+            .map(|&i| {
+                let row = agent_values(inst, &comp, kind, i, &dist[i * nv..(i + 1) * nv], &to_reference)?;
+                Ok((i, row))
+            })
+            .collect::<Result<_, FieldError>>()?;
+        for (i, row) in rows {
+            for (k, x) in row.into_iter().enumerate() {
+                value[i * nv + comp.instance_vertex[k] as usize] = x;
+            }
+        }
+    }
+    Ok(value)
+}
+
+/// One agent's field or Ceq values on its component's local vertices.
+fn agent_values(
+    inst: &Instance,
+    comp: &ComponentField,
+    kind: GuideKind,
+    agent: usize,
+    dist: &[u32],
+    to_reference: &[f64],
+) -> Result<Vec<f64>, FieldError> {
+    let size = comp.instance_vertex.len();
+    if size == 1 {
+        return Ok(vec![0.0]);
+    }
+    let goal = comp.local(inst, inst.goals[agent]);
+    match kind {
+        GuideKind::Field => {
+            let start = inst.starts[agent];
+            let source = if start != inst.goals[agent] {
+                comp.local(inst, start)
+            } else {
+                // The farthest vertex of the component from the goal (lowest index on ties).
+                let far = comp
+                    .instance_vertex
+                    .iter()
+                    .enumerate()
+                    .max_by_key(|&(k, &v)| (dist[v as usize], std::cmp::Reverse(k)))
+                    .map(|(k, _)| k)
+                    .expect("non-empty component");
+                far
+            };
+            Ok(comp.potentials(source, goal)?.0)
+        }
+        GuideKind::Ceq => {
+            if goal == 0 {
+                return Ok(to_reference.to_vec());
+            }
+            let (v, r) = comp.potentials(0, goal)?;
+            let dt = to_reference[goal];
+            let mut out: Vec<f64> = (0..size)
+                .map(|k| (to_reference[k] - dt + 2.0 * v[k] * r).max(0.0))
+                .collect();
+            out[goal] = 0.0;
+            Ok(out)
+        }
+        GuideKind::Distance => unreachable!("distance guides store no values"),
+    }
+    .map(|mut row: Vec<f64>| {
+        debug_assert_eq!(row.len(), size);
+        row.shrink_to_fit();
+        row
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::puzzle::movingai::{Agents, read_map};
+
+    fn corridor_with_pocket() -> (crate::puzzle::Board, Agents) {
+        // Row 0: a corridor; row 1: a pocket below column 2.
+        let map = read_map("type octile\nheight 2\nwidth 5\nmap\n.....\n@@.@@\n", "m").unwrap();
+        let agents = Agents {
+            starts: vec![0],
+            goals: vec![4],
+        };
+        (map, agents)
+    }
+
+    #[test]
+    fn field_is_harmonic_and_flat_in_the_pocket() {
+        let (map, agents) = corridor_with_pocket();
+        let inst = Instance::new(&map, &agents);
+        let raw = Guides::with_ties(&inst, GuideKind::Field, Ties::Raw).unwrap();
+        let v = |cell| raw.value(0, inst.vertex(cell).unwrap());
+        assert_eq!(v(0), 1.0);
+        assert_eq!(v(4), 0.0);
+        assert!((v(2) - 0.5).abs() < 1e-12);
+        // The pocket cell 7 carries no flow: the same potential as its entrance 2.
+        assert!((v(7) - v(2)).abs() < 1e-12);
+        assert!(raw.flat_share(&inst) > 0.0);
+        // Both tie rules send an agent in the pocket back out (shorter distance).
+        let (pocket, entrance) = (inst.vertex(7).unwrap(), inst.vertex(2).unwrap());
+        for ties in [Ties::Additive, Ties::Snap] {
+            let g = Guides::with_ties(&inst, GuideKind::Field, ties).unwrap();
+            assert!(g.prefers(0, entrance, pocket), "{ties:?}");
+            assert!(!g.prefers(0, pocket, entrance), "{ties:?}");
+            assert_eq!(g.flat_share(&inst), raw.flat_share(&inst));
+        }
+    }
+
+    #[test]
+    fn ceq_matches_pairwise_effective_resistance() {
+        let map = read_map("type octile\nheight 3\nwidth 3\nmap\n...\n.@.\n...\n", "m").unwrap();
+        let agents = Agents {
+            starts: vec![0],
+            goals: vec![8],
+        };
+        let inst = Instance::new(&map, &agents);
+        let g = Guides::with_ties(&inst, GuideKind::Ceq, Ties::Raw).unwrap();
+        let grid = Grid::new(3, 3, |c| c != 4, |_, _| 1.0).unwrap();
+        let solver = PairSolver::new(&grid.graph).unwrap();
+        for cell in [0, 1, 2, 3, 5, 6, 7] {
+            let want = solver
+                .equivalent_cost(grid.vertex(cell).unwrap(), grid.vertex(8).unwrap())
+                .unwrap();
+            let got = g.value(0, inst.vertex(cell).unwrap());
+            assert!((want - got).abs() < 1e-12, "cell {cell}: {got} vs {want}");
+        }
+        assert_eq!(g.value(0, inst.goals[0]), 0.0);
+    }
+
+    #[test]
+    fn distance_guide_ranks_by_distance() {
+        let (map, agents) = corridor_with_pocket();
+        let inst = Instance::new(&map, &agents);
+        let g = Guides::new(&inst, GuideKind::Distance).unwrap();
+        let (a, b) = (inst.vertex(3).unwrap(), inst.vertex(2).unwrap());
+        assert!(g.prefers(0, a, b));
+        assert_eq!(g.flat_share(&inst), 0.0);
+        assert_eq!(g.distance(0, inst.starts[0]), 4);
+    }
+}

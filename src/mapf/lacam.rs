@@ -1,0 +1,462 @@
+//! LaCAM, lazy constraints addition search (Okumura, AAAI 2023), with the LaCAM* refinements
+//! (Okumura, IJCAI 2023): a depth-first search over *configurations* (one cell per agent)
+//! whose successors are generated lazily, one at a time, by [`Pibt`] under constraints.
+//!
+//! Each search node keeps a breadth-first queue of constraint sets ("agent `order[0]` goes to
+//! `u`, agent `order[1]` to `w`, ..."), growing by one agent per level. A node is revisited
+//! until its queue is empty; the queue of a node eventually holds every full assignment, so
+//! every successor configuration is eventually generated. Hence the search is **complete**:
+//! a solvable instance is eventually solved, and an unsolvable one is proven so when no node
+//! is left (only feasible for small instances: the queues grow like `5^N`).
+//!
+//! After the first solution, LaCAM* keeps searching when asked to ([`SearchOptions::refine`]):
+//! revisiting a known configuration rewires the search graph (a Dijkstra update of the cost
+//! from the start), nodes whose cost plus heuristic cannot beat the best solution are pruned,
+//! and with a small probability the search restarts from the start configuration. If the
+//! search space runs out, the solution is optimal for the search's cost model.
+//!
+//! Cost models ([`Objective`]): `Soc` counts, per step, the agents not resting on their goal
+//! (LaCAM*'s "sum of loss"; the plan's sum of costs is at least this); `Makespan` counts steps.
+
+use std::collections::VecDeque;
+use std::rc::Rc;
+use std::time::{Duration, Instant};
+
+use ahash::AHashMap;
+use rand::seq::SliceRandom;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::guide::Guides;
+use super::instance::{Instance, NONE};
+use super::pibt::Pibt;
+use super::plan::Rules;
+
+/// What the search minimises after its first solution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Objective {
+    /// Sum over steps of the agents not resting on their goals (sum of loss).
+    #[default]
+    Soc,
+    /// Number of steps.
+    Makespan,
+}
+
+impl Objective {
+    /// The name used on the command line and in records.
+    pub fn name(self) -> &'static str {
+        match self {
+            Objective::Soc => "soc",
+            Objective::Makespan => "makespan",
+        }
+    }
+}
+
+/// How to search.
+#[derive(Debug, Clone)]
+pub struct SearchOptions {
+    /// Stop when this instant passes (checked once per iteration).
+    pub deadline: Option<Instant>,
+    /// Seed of the tie-breaking and constraint-order randomness.
+    pub seed: u64,
+    /// Whether rotations are allowed.
+    pub rules: Rules,
+    /// Cost model of the refinement.
+    pub objective: Objective,
+    /// Keep improving after the first solution until the deadline or exhaustion (LaCAM*).
+    pub refine: bool,
+    /// Use PIBT's swap operation.
+    pub swap: bool,
+    /// Probability of restarting from the start node when a known configuration comes up.
+    pub restart_rate: f64,
+    /// Stop (keeping any solution found) when the search nodes' memory passes this many bytes.
+    pub memory_limit: usize,
+}
+
+impl Default for SearchOptions {
+    fn default() -> Self {
+        SearchOptions {
+            deadline: None,
+            seed: 0,
+            rules: Rules::default(),
+            objective: Objective::Soc,
+            refine: false,
+            swap: true,
+            restart_rate: 0.001,
+            memory_limit: 4 << 30,
+        }
+    }
+}
+
+/// How a search ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SearchStatus {
+    /// A solution was found.
+    Solved,
+    /// Every reachable configuration was explored without reaching the goals: no solution.
+    Unsolvable,
+    /// The deadline passed before a solution was found.
+    TimedOut,
+    /// The memory limit was reached before a solution was found.
+    OutOfMemory,
+}
+
+/// A solution: the configurations from the starts to the goals.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Solution {
+    /// `configs[t][i]`: agent `i`'s vertex at step `t`.
+    pub configs: Vec<Vec<u32>>,
+    /// Time from the start of the search.
+    pub elapsed: Duration,
+    /// Cost in the search's model ([`Objective`]).
+    pub cost: u64,
+}
+
+/// What a search found.
+#[derive(Debug, Clone)]
+pub struct SearchResult {
+    /// How it ended.
+    pub status: SearchStatus,
+    /// The first solution.
+    pub first: Option<Solution>,
+    /// The best solution when the search stopped (the first one unless refined).
+    pub best: Option<Solution>,
+    /// Whether the search space was exhausted (then `best` is optimal for the cost model).
+    pub exhausted: bool,
+    /// `(time, cost)` each time the best cost improved, the first solution included.
+    pub improvements: Vec<(Duration, u64)>,
+    /// Search iterations.
+    pub iterations: u64,
+    /// Configurations generated.
+    pub nodes: usize,
+    /// PIBT calls that failed under their constraints.
+    pub pibt_failures: u64,
+}
+
+/// A low-level node: one constraint (agent, vertex) on top of its parent's.
+#[derive(Debug, Clone, Copy)]
+struct Constraint {
+    parent: u32,
+    agent: u32,
+    vertex: u32,
+    depth: u32,
+}
+
+/// A high-level node: a configuration and its lazily expanded constraint queue.
+#[derive(Debug)]
+struct Node {
+    config: Rc<[u32]>,
+    parent: u32,
+    successors: Vec<u32>,
+    g: u64,
+    h: u64,
+    priorities: Vec<f32>,
+    order: Vec<u32>,
+    pending: VecDeque<u32>,
+}
+
+impl Node {
+    fn f(&self) -> u64 {
+        self.g + self.h
+    }
+}
+
+struct Search<'a> {
+    inst: &'a Instance,
+    guides: &'a Guides,
+    options: &'a SearchOptions,
+    nodes: Vec<Node>,
+    constraints: Vec<Constraint>,
+    explored: AHashMap<Rc<[u32]>, u32>,
+    open: Vec<u32>,
+    goal: Option<u32>,
+    rng: ChaCha8Rng,
+    bytes: usize,
+}
+
+/// Runs LaCAM (LaCAM* with [`SearchOptions::refine`]) on `inst` with `guides` ranking each
+/// agent's candidate cells.
+///
+/// # Complexity
+/// Per iteration one PIBT step (`O(N·Δ)`) and one hash of a configuration (`O(N)`); memory
+/// `O(N)` per configuration generated.
+pub fn search(inst: &Instance, guides: &Guides, options: &SearchOptions) -> SearchResult {
+    let started = Instant::now();
+    let n = inst.agents();
+    let mut s = Search {
+        inst,
+        guides,
+        options,
+        nodes: Vec::new(),
+        constraints: vec![Constraint {
+            parent: NONE,
+            agent: NONE,
+            vertex: NONE,
+            depth: 0,
+        }],
+        explored: AHashMap::new(),
+        open: Vec::new(),
+        goal: None,
+        rng: ChaCha8Rng::seed_from_u64(options.seed ^ 0x1a_ca_3d),
+        bytes: 0,
+    };
+    let mut pibt = Pibt::new(inst, guides, options.rules, options.swap, options.seed);
+    let root = s.add_node(inst.starts.clone().into(), NONE);
+    s.open.push(root);
+    let mut result = SearchResult {
+        status: SearchStatus::TimedOut,
+        first: None,
+        best: None,
+        exhausted: false,
+        improvements: Vec::new(),
+        iterations: 0,
+        nodes: 0,
+        pibt_failures: 0,
+    };
+    let mut to = vec![NONE; n];
+    let mut out_of_memory = false;
+    while let Some(&top) = s.open.last() {
+        if options.deadline.is_some_and(|d| Instant::now() >= d) {
+            break;
+        }
+        if s.bytes > options.memory_limit {
+            out_of_memory = true;
+            break;
+        }
+        result.iterations += 1;
+        if s.nodes[top as usize].pending.is_empty() {
+            s.open.pop();
+            s.release(top);
+            continue;
+        }
+        if let Some(goal) = s.goal {
+            if s.nodes[top as usize].f() >= s.nodes[goal as usize].g {
+                s.open.pop();
+                continue;
+            }
+        } else if *s.nodes[top as usize].config == *inst.goals {
+            s.goal = Some(top);
+            let sol = s.solution(top, started);
+            result.improvements.push((sol.elapsed, sol.cost));
+            result.first = Some(sol);
+            if !options.refine {
+                break;
+            }
+            continue;
+        }
+        let l = s.nodes[top as usize].pending.pop_front().expect("non-empty");
+        s.expand_constraint(top, l);
+        to.fill(NONE);
+        let mut c = l;
+        while s.constraints[c as usize].depth > 0 {
+            let k = s.constraints[c as usize];
+            to[k.agent as usize] = k.vertex;
+            c = k.parent;
+        }
+        let order = std::mem::take(&mut s.nodes[top as usize].order);
+        let ok = pibt.step(&s.nodes[top as usize].config, &mut to, &order);
+        s.nodes[top as usize].order = order;
+        if !ok {
+            result.pibt_failures += 1;
+            continue;
+        }
+        let known = s.explored.get(&to[..]).copied();
+        match known {
+            Some(existing) => {
+                let before = s.goal.map(|g| s.nodes[g as usize].g);
+                s.rewrite(top, existing);
+                if let (Some(b), Some(g)) = (before, s.goal)
+                    && s.nodes[g as usize].g < b
+                {
+                    result
+                        .improvements
+                        .push((started.elapsed(), s.nodes[g as usize].g));
+                }
+                let insert = if s.rng.random_bool(options.restart_rate) {
+                    root
+                } else {
+                    existing
+                };
+                if s.goal.is_none_or(|g| s.nodes[insert as usize].f() < s.nodes[g as usize].g) {
+                    s.open.push(insert);
+                }
+            }
+            None => {
+                let new = s.add_node(to.as_slice().into(), top);
+                s.nodes[top as usize].successors.push(new);
+                if s.goal.is_none_or(|g| s.nodes[new as usize].f() < s.nodes[g as usize].g) {
+                    s.open.push(new);
+                }
+            }
+        }
+    }
+    result.nodes = s.nodes.len();
+    result.exhausted = s.open.is_empty();
+    if let Some(goal) = s.goal {
+        result.status = SearchStatus::Solved;
+        let mut best = s.solution(goal, started);
+        if let Some(first) = &result.first
+            && first.cost <= best.cost
+        {
+            best = first.clone();
+        }
+        result.best = Some(best);
+    } else if result.exhausted {
+        result.status = SearchStatus::Unsolvable;
+    } else if out_of_memory {
+        result.status = SearchStatus::OutOfMemory;
+    }
+    result
+}
+
+impl Search<'_> {
+    fn edge_cost(&self, a: &[u32], b: &[u32]) -> u64 {
+        match self.options.objective {
+            Objective::Soc => {
+                let goals = &self.inst.goals;
+                (0..a.len())
+                    .filter(|&i| a[i] != goals[i] || b[i] != goals[i])
+                    .count() as u64
+            }
+            Objective::Makespan => 1,
+        }
+    }
+
+    fn heuristic(&self, q: &[u32]) -> u64 {
+        let d = q
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| u64::from(self.guides.distance(i, v)));
+        match self.options.objective {
+            Objective::Soc => d.sum(),
+            Objective::Makespan => d.max().unwrap_or(0),
+        }
+    }
+
+    /// Adds a node for `config` reached from `parent` (`NONE` for the root).
+    fn add_node(&mut self, config: Rc<[u32]>, parent: u32) -> u32 {
+        let n = config.len();
+        let priorities: Vec<f32> = if parent == NONE {
+            (0..n)
+                .map(|i| self.guides.distance(i, config[i]) as f32 / n as f32)
+                .collect()
+        } else {
+            let p = &self.nodes[parent as usize].priorities;
+            (0..n)
+                .map(|i| {
+                    if config[i] != self.inst.goals[i] {
+                        p[i] + 1.0
+                    } else {
+                        p[i] - p[i].floor()
+                    }
+                })
+                .collect()
+        };
+        let mut order: Vec<u32> = (0..n as u32).collect();
+        order.sort_by(|&a, &b| priorities[b as usize].total_cmp(&priorities[a as usize]));
+        let g = if parent == NONE {
+            0
+        } else {
+            let p = &self.nodes[parent as usize];
+            p.g + self.edge_cost(&p.config, &config)
+        };
+        let h = self.heuristic(&config);
+        let id = self.nodes.len() as u32;
+        self.explored.insert(config.clone(), id);
+        self.bytes += 16 * n + 160;
+        self.nodes.push(Node {
+            config,
+            parent,
+            successors: Vec::new(),
+            g,
+            h,
+            priorities,
+            order,
+            pending: VecDeque::from([0]),
+        });
+        id
+    }
+
+    /// Drops what an exhausted node no longer needs (its agent order and priorities).
+    fn release(&mut self, id: u32) {
+        let node = &mut self.nodes[id as usize];
+        if !node.order.is_empty() {
+            self.bytes = self.bytes.saturating_sub(8 * node.order.len());
+            node.order = Vec::new();
+            node.priorities = Vec::new();
+            node.pending = VecDeque::new();
+        }
+    }
+
+    /// Queues the children of constraint `l` of node `id`: the next agent in the node's order
+    /// at each of its candidate cells, in random order.
+    fn expand_constraint(&mut self, id: u32, l: u32) {
+        let depth = self.constraints[l as usize].depth;
+        let node = &self.nodes[id as usize];
+        if depth as usize >= node.config.len() {
+            return;
+        }
+        let agent = node.order[depth as usize];
+        let v = node.config[agent as usize];
+        let mut cands: Vec<u32> = self.inst.neighbors(v).to_vec();
+        cands.push(v);
+        cands.shuffle(&mut self.rng);
+        for u in cands {
+            let c = self.constraints.len() as u32;
+            self.constraints.push(Constraint {
+                parent: l,
+                agent,
+                vertex: u,
+                depth: depth + 1,
+            });
+            self.nodes[id as usize].pending.push_back(c);
+        }
+        self.bytes += 5 * 20;
+    }
+
+    /// LaCAM*'s rewiring: records the edge `from → to` and propagates any cost decrease
+    /// (Dijkstra over the known edges; positive edge costs keep the parent links acyclic).
+    fn rewrite(&mut self, from: u32, to: u32) {
+        if !self.nodes[from as usize].successors.contains(&to) {
+            self.nodes[from as usize].successors.push(to);
+        }
+        let mut queue = VecDeque::from([from]);
+        while let Some(a) = queue.pop_front() {
+            let succ = self.nodes[a as usize].successors.clone();
+            for b in succ {
+                let g = self.nodes[a as usize].g
+                    + self.edge_cost(&self.nodes[a as usize].config, &self.nodes[b as usize].config);
+                if g < self.nodes[b as usize].g {
+                    let nb = &mut self.nodes[b as usize];
+                    nb.g = g;
+                    nb.parent = a;
+                    queue.push_back(b);
+                    if let Some(goal) = self.goal
+                        && b != goal
+                        && self.nodes[b as usize].f() < self.nodes[goal as usize].g
+                    {
+                        self.open.push(b);
+                    }
+                }
+            }
+        }
+    }
+
+    /// The configurations from the root to node `id`.
+    fn solution(&self, id: u32, started: Instant) -> Solution {
+        let mut configs = Vec::new();
+        let mut k = id;
+        while k != NONE {
+            configs.push(self.nodes[k as usize].config.to_vec());
+            k = self.nodes[k as usize].parent;
+        }
+        configs.reverse();
+        Solution {
+            configs,
+            elapsed: started.elapsed(),
+            cost: self.nodes[id as usize].g,
+        }
+    }
+}

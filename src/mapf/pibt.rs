@@ -1,0 +1,275 @@
+//! PIBT, priority inheritance with backtracking (Okumura et al., AIJ 2022): one step of all
+//! agents at once. Agents in priority order take their best free candidate cell by their
+//! guide; an agent that wants a cell held by an undecided agent lends it its priority, and that
+//! agent must move out of the way first (recursively), or the first agent tries its next
+//! candidate. With the swap operation of LaCAM* (Okumura, IJCAI 2023) an agent that meets
+//! another head-on in a corridor backs off and pulls the other along until they can pass.
+//!
+//! The step honours the rules of [`Rules`]: no vertex or swap conflicts, and no rotations when
+//! they are forbidden. Cells already fixed by the caller (LaCAM's constraints) are respected.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::guide::Guides;
+use super::instance::{Instance, NONE};
+use super::plan::Rules;
+
+/// Reusable PIBT state for one instance: occupancy tables (`O(V)`) and a random stream for
+/// tie-breaking.
+#[derive(Debug, Clone)]
+pub struct Pibt<'a> {
+    inst: &'a Instance,
+    guides: &'a Guides,
+    rules: Rules,
+    swap: bool,
+    occupied_now: Vec<u32>,
+    occupied_next: Vec<u32>,
+    rng: ChaCha8Rng,
+}
+
+impl<'a> Pibt<'a> {
+    /// PIBT on `inst` with `guides`, under `rules`, with or without the swap operation, ties
+    /// broken by a stream seeded with `seed`.
+    pub fn new(inst: &'a Instance, guides: &'a Guides, rules: Rules, swap: bool, seed: u64) -> Self {
+        let v = inst.vertex_count();
+        Pibt {
+            inst,
+            guides,
+            rules,
+            swap,
+            occupied_now: vec![NONE; v],
+            occupied_next: vec![NONE; v],
+            rng: ChaCha8Rng::seed_from_u64(seed),
+        }
+    }
+
+    /// One step from configuration `from`: fills every `NONE` entry of `to` (entries already
+    /// set are constraints), agents taken in `order`. Returns `false` when the constraints
+    /// conflict with each other or leave some agent no cell; `to` is then unspecified.
+    ///
+    /// # Complexity
+    /// `O(N·Δ)` cell choices plus the corridor walks of the swap test, `O(V)` at worst each.
+    pub fn step(&mut self, from: &[u32], to: &mut [u32], order: &[u32]) -> bool {
+        let n = from.len();
+        for (i, &v) in from.iter().enumerate() {
+            self.occupied_now[v as usize] = i as u32;
+        }
+        let mut ok = true;
+        for i in 0..n {
+            let u = to[i];
+            if u == NONE {
+                continue;
+            }
+            if self.occupied_next[u as usize] != NONE {
+                ok = false;
+                break;
+            }
+            let j = self.occupied_now[u as usize];
+            if j != NONE && j as usize != i && to[j as usize] == from[i] {
+                ok = false;
+                break;
+            }
+            if !self.rules.rotations && u != from[i] && self.closes_cycle(i as u32, u, from, to) {
+                ok = false;
+                break;
+            }
+            self.occupied_next[u as usize] = i as u32;
+        }
+        if ok {
+            for &i in order {
+                if to[i as usize] == NONE && !self.plan_agent(i, from, to) {
+                    ok = false;
+                    break;
+                }
+            }
+        }
+        for i in 0..n {
+            self.occupied_now[from[i] as usize] = NONE;
+            if to[i] != NONE {
+                self.occupied_next[to[i] as usize] = NONE;
+            }
+        }
+        debug_assert!(self.occupied_next.iter().all(|&a| a == NONE));
+        ok
+    }
+
+    /// Whether agent `mover` moving into `u` closes a cycle of agents each moving into the next
+    /// one's cell (a rotation; a swap is the cycle of two). Follows the decided movers from
+    /// `u`'s occupant. `O(chain length)`.
+    fn closes_cycle(&self, mover: u32, u: u32, from: &[u32], to: &[u32]) -> bool {
+        let mut w = self.occupied_now[u as usize];
+        for _ in 0..from.len() {
+            if w == NONE {
+                return false;
+            }
+            let next = to[w as usize];
+            if next == NONE || next == from[w as usize] {
+                return false;
+            }
+            w = self.occupied_now[next as usize];
+            if w == mover {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// Agent `i`'s candidates (its neighbours and its own cell), best first by its guide,
+    /// random among exact ties. Returns them and how many there are.
+    fn candidates(&mut self, i: usize, v: u32) -> ([u32; 5], usize) {
+        let inst = self.inst;
+        let nb = inst.neighbors(v);
+        let k = nb.len() + 1;
+        let mut keyed = [((0.0f64, 0u32), 0u32, NONE); 5];
+        for (slot, &u) in keyed.iter_mut().zip(nb.iter().chain(std::iter::once(&v))) {
+            *slot = (self.guides.key(i, v, u), self.rng.next_u32(), u);
+        }
+        keyed[..k].sort_unstable_by(|a, b| {
+            a.0.0
+                .total_cmp(&b.0.0)
+                .then(a.0.1.cmp(&b.0.1))
+                .then(a.1.cmp(&b.1))
+        });
+        let mut out = [NONE; 5];
+        for (o, s) in out.iter_mut().zip(&keyed[..k]) {
+            *o = s.2;
+        }
+        (out, k)
+    }
+
+    /// PIBT for agent `i` (undecided): reserves its next cell, recursing into the agents it
+    /// pushes. `false` if it had to stay although its cell was needed.
+    fn plan_agent(&mut self, i: u32, from: &[u32], to: &mut [u32]) -> bool {
+        let iu = i as usize;
+        let v = from[iu];
+        let (mut cands, k) = self.candidates(iu, v);
+        let partner = if self.swap {
+            self.swap_partner(iu, from, to, cands[0])
+        } else {
+            NONE
+        };
+        if partner != NONE {
+            cands[..k].reverse();
+        }
+        for (idx, &u) in cands[..k].iter().enumerate() {
+            if self.occupied_next[u as usize] != NONE {
+                continue;
+            }
+            let j = self.occupied_now[u as usize];
+            if j != NONE && j != i && to[j as usize] == v {
+                continue;
+            }
+            if !self.rules.rotations && u != v && self.closes_cycle(i, u, from, to) {
+                continue;
+            }
+            self.occupied_next[u as usize] = i;
+            to[iu] = u;
+            if j != NONE && j != i && to[j as usize] == NONE && !self.plan_agent(j, from, to) {
+                continue;
+            }
+            if idx == 0
+                && partner != NONE
+                && to[partner as usize] == NONE
+                && self.occupied_next[v as usize] == NONE
+                && (self.rules.rotations || !self.closes_cycle(partner, v, from, to))
+            {
+                to[partner as usize] = v;
+                self.occupied_next[v as usize] = partner;
+            }
+            return true;
+        }
+        self.occupied_next[v as usize] = i;
+        to[iu] = v;
+        false
+    }
+
+    /// The agent `i` should swap with, if any: the undecided agent on `i`'s best cell when the
+    /// two meet head-on in a corridor, or a neighbour that `i` must let pass ("clear"). `NONE`
+    /// otherwise.
+    fn swap_partner(&self, i: usize, from: &[u32], to: &[u32], best: u32) -> u32 {
+        let v = from[i];
+        if best == v {
+            return NONE;
+        }
+        let j = self.occupied_now[best as usize];
+        if j != NONE
+            && to[j as usize] == NONE
+            && self.swap_required(i, j as usize, v, best)
+            && self.swap_possible(best, v)
+        {
+            return j;
+        }
+        for &u in self.inst.neighbors(v) {
+            let k = self.occupied_now[u as usize];
+            if k == NONE || from[k as usize] == best {
+                continue;
+            }
+            if self.swap_required(k as usize, i, v, best) && self.swap_possible(best, v) {
+                return k;
+            }
+        }
+        NONE
+    }
+
+    /// Open cells around `at`, not counting `came_from` nor dead ends held by agents parked on
+    /// their goals; and the last such cell.
+    fn passages(&self, at: u32, came_from: u32) -> (usize, u32) {
+        let mut n = 0;
+        let mut last = NONE;
+        for &u in self.inst.neighbors(at) {
+            let occ = self.occupied_now[u as usize];
+            let parked =
+                self.inst.degree(u) == 1 && occ != NONE && self.inst.goals[occ as usize] == u;
+            if u != came_from && !parked {
+                n += 1;
+                last = u;
+            }
+        }
+        (n, last)
+    }
+
+    /// Whether `pusher` (on `v_pusher`, wanting `v_puller`) and `puller` (on `v_puller`,
+    /// wanting `v_pusher`) meet in a corridor too narrow to pass: walking ahead while the
+    /// pusher keeps improving finds no branch. `O(corridor length)`.
+    fn swap_required(&self, pusher: usize, puller: usize, v_pusher: u32, v_puller: u32) -> bool {
+        let g = self.guides;
+        let (mut a, mut b) = (v_pusher, v_puller);
+        for _ in 0..self.inst.vertex_count() {
+            if !g.prefers(pusher, b, a) {
+                break;
+            }
+            let (n, next) = self.passages(b, a);
+            if n >= 2 {
+                return false;
+            }
+            if n == 0 {
+                break;
+            }
+            a = b;
+            b = next;
+        }
+        g.prefers(puller, a, b) && (a == self.inst.goals[pusher] || g.prefers(pusher, b, a))
+    }
+
+    /// Whether backing off from `v_puller` away from `v_pusher` reaches a branch where the two
+    /// can pass. `O(corridor length)`.
+    fn swap_possible(&self, v_pusher: u32, v_puller: u32) -> bool {
+        let (mut a, mut b) = (v_pusher, v_puller);
+        for _ in 0..self.inst.vertex_count() {
+            if b == v_pusher {
+                return false;
+            }
+            let (n, next) = self.passages(b, a);
+            if n >= 2 {
+                return true;
+            }
+            if n == 0 {
+                return false;
+            }
+            a = b;
+            b = next;
+        }
+        false
+    }
+}

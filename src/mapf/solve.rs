@@ -1,0 +1,209 @@
+//! The MAPF planner end to end: the instance, the guides, the LaCAM search, and the plans it
+//! found, each checked by [`validate`] before it is returned.
+
+use std::time::{Duration, Instant};
+
+use super::guide::{GuideError, GuideKind, Guides};
+use super::instance::Instance;
+use super::lacam::{Objective, SearchOptions, SearchStatus, Solution, search};
+use super::plan::{Plan, PlanCosts, PlanError, Rules, validate};
+use crate::puzzle::Board;
+use crate::puzzle::movingai::Agents;
+
+/// What the planner is asked to do.
+#[derive(Debug, Clone)]
+pub struct MapfOptions {
+    /// The guide each agent ranks its cells by.
+    pub guide: GuideKind,
+    /// What the refinement minimises.
+    pub objective: Objective,
+    /// Whether rotations are allowed.
+    pub rules: Rules,
+    /// Total time for guides and search (`None`: no limit).
+    pub time_limit: Option<Duration>,
+    /// Seed of the planner's randomness.
+    pub seed: u64,
+    /// Keep improving after the first solution until the time limit (LaCAM*).
+    pub refine: bool,
+    /// Use PIBT's swap operation.
+    pub swap: bool,
+}
+
+impl Default for MapfOptions {
+    fn default() -> Self {
+        MapfOptions {
+            guide: GuideKind::Field,
+            objective: Objective::Soc,
+            rules: Rules::default(),
+            time_limit: Some(Duration::from_secs(10)),
+            seed: 0,
+            refine: false,
+            swap: true,
+        }
+    }
+}
+
+/// How a MAPF run ended (the exit-code contract: solved 0, not solved 1, unsolvable 3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MapfStatus {
+    /// A validated plan was found.
+    Solved,
+    /// The time or memory ran out first.
+    Failed,
+    /// Proven unsolvable.
+    Unsolvable,
+}
+
+/// A validated plan and its costs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FoundPlan {
+    /// The plan (cells, row-major).
+    pub plan: Plan,
+    /// Its sum of costs and makespan.
+    pub costs: PlanCosts,
+    /// Time from the start of the run (guides included).
+    pub elapsed: Duration,
+}
+
+/// The outcome of [`solve`].
+#[derive(Debug, Clone)]
+pub struct MapfReport {
+    /// How it ended.
+    pub status: MapfStatus,
+    /// Why it is unsolvable or failed, in words.
+    pub reason: Option<String>,
+    /// The first plan found.
+    pub first: Option<FoundPlan>,
+    /// The best plan found (the first unless refined).
+    pub best: Option<FoundPlan>,
+    /// Sum over agents of the breadth-first distance from start to goal.
+    pub soc_lb: usize,
+    /// The largest such distance.
+    pub makespan_lb: usize,
+    /// Time spent building the guides.
+    pub setup: Duration,
+    /// Total time.
+    pub elapsed: Duration,
+    /// The search explored everything (a solution is then optimal for the cost model).
+    pub exhausted: bool,
+    /// Search iterations.
+    pub iterations: u64,
+    /// Configurations generated.
+    pub nodes: usize,
+    /// Share of neighbouring cell pairs on which the guide was flat (see
+    /// [`Guides::flat_share`]).
+    pub flat_share: f64,
+    /// `(time, cost)` in the search's cost model each time the best solution improved.
+    pub improvements: Vec<(Duration, u64)>,
+}
+
+/// Why [`solve`] could not run or produced an invalid plan.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MapfError {
+    /// Guides could not be built.
+    #[error(transparent)]
+    Guide(#[from] GuideError),
+    /// The planner produced a plan the checker rejects (a bug; never reported as solved).
+    #[error("internal error: the planner's plan is invalid: {0}")]
+    InvalidPlan(PlanError),
+}
+
+/// Plans `agents` on `map` (LaCAM over PIBT with the chosen guide) and validates every plan
+/// with [`validate`] before returning it.
+///
+/// # Errors
+/// [`MapfError::Guide`] when guides do not fit in memory or a field fails;
+/// [`MapfError::InvalidPlan`] if a plan fails validation.
+pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<MapfReport, MapfError> {
+    let started = Instant::now();
+    let deadline = options.time_limit.map(|t| started + t);
+    let inst = Instance::new(map, agents);
+    let mut report = MapfReport {
+        status: MapfStatus::Failed,
+        reason: None,
+        first: None,
+        best: None,
+        soc_lb: 0,
+        makespan_lb: 0,
+        setup: Duration::ZERO,
+        elapsed: Duration::ZERO,
+        exhausted: false,
+        iterations: 0,
+        nodes: 0,
+        flat_share: 0.0,
+        improvements: Vec::new(),
+    };
+    if let Some(i) = inst.disconnected_agent() {
+        let (x, y) = crate::puzzle::movingai::xy(agents.goals[i], map.cols());
+        report.status = MapfStatus::Unsolvable;
+        report.reason = Some(format!(
+            "agent {i}'s goal ({x}, {y}) is not reachable from its start"
+        ));
+        report.elapsed = started.elapsed();
+        return Ok(report);
+    }
+    let guides = Guides::new(&inst, options.guide)?;
+    report.setup = started.elapsed();
+    let distances = (0..inst.agents()).map(|i| guides.distance(i, inst.starts[i]) as usize);
+    report.soc_lb = distances.clone().sum();
+    report.makespan_lb = distances.max().unwrap_or(0);
+    report.flat_share = guides.flat_share(&inst);
+    let search_options = SearchOptions {
+        deadline,
+        seed: options.seed,
+        rules: options.rules,
+        objective: options.objective,
+        refine: options.refine,
+        swap: options.swap,
+        ..SearchOptions::default()
+    };
+    let result = search(&inst, &guides, &search_options);
+    report.iterations = result.iterations;
+    report.nodes = result.nodes;
+    report.exhausted = result.exhausted;
+    let offset = report.setup;
+    report.improvements = result
+        .improvements
+        .iter()
+        .map(|&(t, c)| (t + offset, c))
+        .collect();
+    let check = |s: &Solution| -> Result<FoundPlan, MapfError> {
+        let plan = to_plan(&inst, s);
+        let costs = validate(map, &agents.starts, &agents.goals, &plan, options.rules)
+            .map_err(MapfError::InvalidPlan)?;
+        Ok(FoundPlan {
+            plan,
+            costs,
+            elapsed: s.elapsed + offset,
+        })
+    };
+    report.first = result.first.as_ref().map(check).transpose()?;
+    report.best = result.best.as_ref().map(check).transpose()?;
+    report.status = match result.status {
+        SearchStatus::Solved => MapfStatus::Solved,
+        SearchStatus::Unsolvable => {
+            report.reason = Some("every reachable configuration was explored".into());
+            MapfStatus::Unsolvable
+        }
+        SearchStatus::TimedOut => {
+            report.reason = Some("time limit reached".into());
+            MapfStatus::Failed
+        }
+        SearchStatus::OutOfMemory => {
+            report.reason = Some("search memory limit reached".into());
+            MapfStatus::Failed
+        }
+    };
+    report.elapsed = started.elapsed();
+    Ok(report)
+}
+
+/// The plan of a solution: vertices back to row-major cells, trailing idle steps dropped.
+fn to_plan(inst: &Instance, s: &Solution) -> Plan {
+    let mut plan = Plan {
+        steps: s.configs.iter().map(|q| inst.cells_of(q)).collect(),
+    };
+    plan.trim();
+    plan
+}
