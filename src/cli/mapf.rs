@@ -9,6 +9,7 @@ use clap::{Args, ValueEnum};
 use serde_json::json;
 
 use super::{EXIT_NOT_SOLVED, EXIT_OK, EXIT_UNSOLVABLE, Format, write_atomically};
+use sbp::mapf::guide::Ties;
 use sbp::mapf::plan::{PlanHeader, read_plan_file, write_plan_file};
 use sbp::mapf::{
     FoundPlan, GuideKind, MapfOptions, MapfReport, MapfStatus, Objective, Rules, solve, validate,
@@ -34,6 +35,27 @@ impl From<GuideArg> for GuideKind {
             GuideArg::Field => GuideKind::Field,
             GuideArg::Ceq => GuideKind::Ceq,
             GuideArg::Distance => GuideKind::Distance,
+        }
+    }
+}
+
+/// Tie rule of the harmonic guides on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TiesArg {
+    /// Rank by value + 1e-9 × breadth-first distance.
+    Additive,
+    /// Values within 1e-9 (relative) are equal; then the distance decides.
+    Snap,
+    /// Values alone, exact ties at random.
+    Raw,
+}
+
+impl From<TiesArg> for Ties {
+    fn from(t: TiesArg) -> Ties {
+        match t {
+            TiesArg::Additive => Ties::Additive,
+            TiesArg::Snap => Ties::Snap,
+            TiesArg::Raw => Ties::Raw,
         }
     }
 }
@@ -77,6 +99,9 @@ pub struct MapfArgs {
     /// The guide each agent ranks its candidate cells by.
     #[arg(long, value_enum, default_value_t = GuideArg::Field)]
     pub guide: GuideArg,
+    /// How the field and ceq guides break ties and flat regions.
+    #[arg(long, value_enum, default_value_t = TiesArg::Additive)]
+    pub ties: TiesArg,
     /// What --refine minimises.
     #[arg(long, value_enum, default_value_t = ObjectiveArg::Soc)]
     pub objective: ObjectiveArg,
@@ -129,6 +154,7 @@ pub fn run(args: MapfArgs) -> anyhow::Result<u8> {
     let (board, agents, _) = load_instance(&args.map, &args.scen, args.agents)?;
     let options = MapfOptions {
         guide: args.guide.into(),
+        ties: args.ties.into(),
         objective: args.objective.into(),
         rules: Rules {
             rotations: !args.no_rotations,

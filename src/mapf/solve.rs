@@ -3,7 +3,7 @@
 
 use std::time::{Duration, Instant};
 
-use super::guide::{GuideError, GuideKind, Guides};
+use super::guide::{GuideError, GuideKind, Guides, Ties};
 use super::instance::Instance;
 use super::lacam::{Objective, SearchOptions, SearchStatus, Solution, search};
 use super::plan::{Plan, PlanCosts, PlanError, Rules, validate};
@@ -15,6 +15,8 @@ use crate::puzzle::movingai::Agents;
 pub struct MapfOptions {
     /// The guide each agent ranks its cells by.
     pub guide: GuideKind,
+    /// How a harmonic guide's flat regions are resolved.
+    pub ties: Ties,
     /// What the refinement minimises.
     pub objective: Objective,
     /// Whether rotations are allowed.
@@ -33,6 +35,7 @@ impl Default for MapfOptions {
     fn default() -> Self {
         MapfOptions {
             guide: GuideKind::Field,
+            ties: Ties::default(),
             objective: Objective::Soc,
             rules: Rules::default(),
             time_limit: Some(Duration::from_secs(10)),
@@ -143,7 +146,7 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
         report.elapsed = started.elapsed();
         return Ok(report);
     }
-    let guides = Guides::new(&inst, options.guide)?;
+    let guides = Guides::with_ties(&inst, options.guide, options.ties)?;
     report.setup = started.elapsed();
     let distances = (0..inst.agents()).map(|i| guides.distance(i, inst.starts[i]) as usize);
     report.soc_lb = distances.clone().sum();
