@@ -7,7 +7,9 @@ use std::collections::{HashMap, VecDeque};
 use proptest::prelude::*;
 use sbp::mapf::guide::Ties;
 use sbp::mapf::lacam::{Objective, SearchOptions, SearchStatus, search};
-use sbp::mapf::{GuideKind, Guides, Instance, MapfOptions, MapfStatus, Plan, Rules, solve};
+use sbp::mapf::{
+    GuideKind, Guides, Instance, MapfOptions, MapfStatus, Plan, Rules, sequentialize, solve,
+};
 use sbp::puzzle::movingai::{Agents, read_map};
 use sbp::puzzle::{Board, Cell};
 
@@ -380,4 +382,72 @@ fn dense_sweep_covers_both_verdicts() {
         agree_with_exhaustive(&m, &ag, rotations);
     }
     assert!(solvable >= 20 && unsolvable >= 20, "{solvable} / {unsolvable}");
+}
+
+/// A random map (5×5 to 8×8, about 15% walls) with agents whose goals are where a random walk
+/// of single-agent slides takes them: solvable by construction, rotations or not.
+fn reachable_instance() -> impl Strategy<Value = (Board, Agents)> {
+    (5usize..=8, 5usize..=8, 2usize..=10, any::<u64>()).prop_filter_map(
+        "too few open cells",
+        |(r, c, n, seed)| {
+            let mut s = seed | 1;
+            let mut next = move |k: usize| {
+                s ^= s << 13;
+                s ^= s >> 7;
+                s ^= s << 17;
+                (s % k as u64) as usize
+            };
+            let rows: Vec<String> = (0..r)
+                .map(|_| (0..c).map(|_| if next(7) == 0 { '@' } else { '.' }).collect())
+                .collect();
+            let refs: Vec<&str> = rows.iter().map(String::as_str).collect();
+            let m = map(&refs);
+            let mut open: Vec<usize> = (0..r * c).filter(|&k| m.cell(k) != Cell::Wall).collect();
+            if open.len() < n + 2 {
+                return None;
+            }
+            for k in (1..open.len()).rev() {
+                open.swap(k, next(k + 1));
+            }
+            let starts = open[..n].to_vec();
+            let mut cur = starts.clone();
+            for _ in 0..200 {
+                let i = next(n);
+                let free: Vec<usize> = open_neighbours(&m, cur[i])
+                    .into_iter()
+                    .filter(|u| !cur.contains(u))
+                    .collect();
+                if !free.is_empty() {
+                    cur[i] = free[next(free.len())];
+                }
+            }
+            Some((m, Agents { starts, goals: cur }))
+        },
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(40))]
+
+    /// Solvable instances are solved; plans without rotations become one-at-a-time slides
+    /// that replay on the sliding puzzle of the same agents.
+    #[test]
+    fn reachable_instances_are_solved_and_sequentialize(
+        (m, ag) in reachable_instance(),
+        guide in prop::sample::select(GuideKind::ALL.to_vec()),
+        rotations in any::<bool>(),
+    ) {
+        let o = MapfOptions {
+            time_limit: Some(std::time::Duration::from_secs(20)),
+            ..options(guide, rotations)
+        };
+        let r = solve(&m, &ag, &o).unwrap();
+        prop_assert_eq!(r.status, MapfStatus::Solved, "{:?}", r.reason);
+        let plan = &r.best.as_ref().unwrap().plan;
+        check_plan(&m, &ag, plan, rotations);
+        if !rotations {
+            let moves = sequentialize(plan, m.cols()).unwrap();
+            ag.puzzle(&m).unwrap().verify(&moves).unwrap();
+        }
+    }
 }

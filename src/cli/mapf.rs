@@ -23,6 +23,8 @@ use sbp::text::source_name;
 pub enum GuideArg {
     /// Harmonic potential, start at 1, goal at 0 (ties: breadth-first distance).
     Field,
+    /// Harmonic potential with every cell weakly tied to a reservoir at 1, goal at 0.
+    FieldAll,
     /// Equivalent cost (effective resistance) to the goal.
     Ceq,
     /// Breadth-first distance to the goal (the baseline).
@@ -33,6 +35,7 @@ impl From<GuideArg> for GuideKind {
     fn from(g: GuideArg) -> GuideKind {
         match g {
             GuideArg::Field => GuideKind::Field,
+            GuideArg::FieldAll => GuideKind::FieldAll,
             GuideArg::Ceq => GuideKind::Ceq,
             GuideArg::Distance => GuideKind::Distance,
         }

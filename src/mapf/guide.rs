@@ -35,15 +35,22 @@ pub const FLAT_TOLERANCE: f64 = 1e-9;
 /// Weight of the breadth-first distance added to a harmonic guide under [`Ties::Additive`].
 pub const DISTANCE_WEIGHT: f64 = 1e-9;
 
+/// Total conductance (× V) tying the cells of a component to the reservoir of
+/// [`GuideKind::FieldAll`]: each of the `V` cells gets `RESERVOIR_CONDUCTANCE / V²`, so the
+/// screening length (about `V / sqrt(RESERVOIR_CONDUCTANCE)` cells) exceeds the component.
+pub const RESERVOIR_CONDUCTANCE: f64 = 1e-2;
+
 /// Largest memory the per-agent tables may take (bytes).
 pub const MAX_GUIDE_BYTES: usize = 8 << 30;
 
 /// Which guide the agents follow.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[serde(rename_all = "kebab-case")]
 pub enum GuideKind {
     /// Harmonic potential, start at 1, goal at 0.
     Field,
+    /// Harmonic potential with every cell weakly tied to a reservoir at 1, goal at 0.
+    FieldAll,
     /// Equivalent cost (effective resistance) to the goal.
     Ceq,
     /// Breadth-first distance to the goal.
@@ -52,12 +59,18 @@ pub enum GuideKind {
 
 impl GuideKind {
     /// Every guide, in the order the experiments list them.
-    pub const ALL: [GuideKind; 3] = [GuideKind::Field, GuideKind::Ceq, GuideKind::Distance];
+    pub const ALL: [GuideKind; 4] = [
+        GuideKind::Field,
+        GuideKind::FieldAll,
+        GuideKind::Ceq,
+        GuideKind::Distance,
+    ];
 
     /// The name used on the command line and in records.
     pub fn name(self) -> &'static str {
         match self {
             GuideKind::Field => "field",
+            GuideKind::FieldAll => "field-all",
             GuideKind::Ceq => "ceq",
             GuideKind::Distance => "distance",
         }
@@ -167,7 +180,9 @@ impl Guides {
         let dist: Vec<u32> = rows.concat();
         let mut value = match kind {
             GuideKind::Distance => Vec::new(),
-            GuideKind::Field | GuideKind::Ceq => harmonic_values(inst, kind, &dist)?,
+            GuideKind::Field | GuideKind::FieldAll | GuideKind::Ceq => {
+                harmonic_values(inst, kind, &dist)?
+            }
         };
         let tolerance = (0..n)
             .map(|i| {
@@ -242,12 +257,17 @@ impl Guides {
         }
     }
 
-    /// The ranking key of cell `u` for agent `i` standing on `from`: (guide difference from
-    /// `from`, breadth-first distance under [`Ties::Snap`] and for the distance guide, else
-    /// 0). Smaller is better; it is a function of `u` alone for a given `from`.
+    /// The ranking key of cell `u` for agent `i` standing on `from`: the guide's difference
+    /// `value(u) − value(from)` (the distance difference for the distance guide; snapped under
+    /// [`Ties::Snap`]) and a secondary key (the distance under [`Ties::Snap`], else 0).
+    /// Smaller is better.
     #[inline]
     pub fn key(&self, i: usize, from: u32, u: u32) -> (f64, u32) {
-        let secondary = if self.value.is_empty() || self.ties == Ties::Snap {
+        if self.value.is_empty() {
+            let d = f64::from(self.distance(i, u)) - f64::from(self.distance(i, from));
+            return (d, 0);
+        }
+        let secondary = if self.ties == Ties::Snap {
             self.distance(i, u)
         } else {
             0
@@ -321,14 +341,30 @@ struct ComponentField {
 }
 
 impl ComponentField {
-    fn new(inst: &Instance, component: u32) -> Result<ComponentField, FieldError> {
+    /// The component's grid; with `reservoir`, one more vertex (the last, so the one the
+    /// solver grounds) tied to every cell by a conductance of `RESERVOIR_CONDUCTANCE / V²`.
+    fn new(inst: &Instance, component: u32, reservoir: bool) -> Result<ComponentField, FieldError> {
         let open = |cell: usize| inst.vertex(cell).is_some_and(|v| inst.component(v) == component);
         let grid = Grid::new(inst.rows(), inst.cols(), open, |_, _| 1.0)
             .map_err(|e| FieldError::Factorization(e.to_string()))?;
         let instance_vertex = (0..grid.graph.vertex_count())
             .map(|k| inst.vertex(grid.cell(k)).expect("open cell"))
             .collect();
-        let solver = PairSolver::new(&grid.graph)?;
+        let solver = if reservoir {
+            let n = grid.graph.vertex_count();
+            let cost = (n * n) as f64 / RESERVOIR_CONDUCTANCE;
+            let edges = grid
+                .graph
+                .edges()
+                .iter()
+                .map(|e| (e.u, e.v, e.cost))
+                .chain((0..n).map(|k| (k, n, cost)));
+            let g = crate::graph::Graph::from_edges(n + 1, edges)
+                .map_err(|e| FieldError::Factorization(e.to_string()))?;
+            PairSolver::new(&g)?
+        } else {
+            PairSolver::new(&grid.graph)?
+        };
         Ok(ComponentField {
             grid,
             instance_vertex,
@@ -363,7 +399,7 @@ fn harmonic_values(inst: &Instance, kind: GuideKind, dist: &[u32]) -> Result<Vec
         if agents.is_empty() {
             continue;
         }
-        let comp = ComponentField::new(inst, c as u32)?;
+        let comp = ComponentField::new(inst, c as u32, kind == GuideKind::FieldAll)?;
         let size = comp.instance_vertex.len();
         // Ceq: resistance from every vertex to the reference vertex 0 of the component.
         let to_reference: Vec<f64> = if kind == GuideKind::Ceq && size > 1 {
@@ -427,6 +463,11 @@ fn agent_values(
                 far
             };
             Ok(comp.potentials(source, goal)?.0)
+        }
+        GuideKind::FieldAll => {
+            let mut v = comp.potentials(size, goal)?.0;
+            v.truncate(size);
+            Ok(v)
         }
         GuideKind::Ceq => {
             if goal == 0 {

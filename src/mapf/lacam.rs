@@ -2,8 +2,9 @@
 //! (Okumura, IJCAI 2023): a depth-first search over *configurations* (one cell per agent)
 //! whose successors are generated lazily, one at a time, by [`Pibt`] under constraints.
 //!
-//! Each search node keeps a breadth-first queue of constraint sets ("agent `order[0]` goes to
-//! `u`, agent `order[1]` to `w`, ..."), growing by one agent per level. A node is revisited
+//! Each search node keeps a breadth-first queue of constraint sets ("agent `a` goes to `u`,
+//! agent `b` to `w`, ..."), growing by one agent per level: first the agents off their goals
+//! in priority order, then those on their goals next to them, then the rest. A node is revisited
 //! until its queue is empty; the queue of a node eventually holds every full assignment, so
 //! every successor configuration is eventually generated. Hence the search is **complete**:
 //! a solvable instance is eventually solved, and an unsolvable one is proven so when no node
@@ -154,6 +155,7 @@ struct Node {
     h: u64,
     priorities: Vec<f32>,
     order: Vec<u32>,
+    constrain: Vec<u32>,
     pending: VecDeque<u32>,
 }
 
@@ -174,6 +176,7 @@ struct Search<'a> {
     goal: Option<u32>,
     rng: ChaCha8Rng,
     bytes: usize,
+    holder: Vec<u32>,
 }
 
 /// Runs LaCAM (LaCAM* with [`SearchOptions::refine`]) on `inst` with `guides` ranking each
@@ -201,6 +204,7 @@ pub fn search(inst: &Instance, guides: &Guides, options: &SearchOptions) -> Sear
         goal: None,
         rng: ChaCha8Rng::seed_from_u64(options.seed ^ 0x1a_ca_3d),
         bytes: 0,
+        holder: vec![NONE; inst.vertex_count()],
     };
     let mut pibt = Pibt::new(inst, guides, options.rules, options.swap, options.seed);
     let root = s.add_node(inst.starts.clone().into(), NONE);
@@ -356,6 +360,7 @@ impl Search<'_> {
         };
         let mut order: Vec<u32> = (0..n as u32).collect();
         order.sort_by(|&a, &b| priorities[b as usize].total_cmp(&priorities[a as usize]));
+        let constrain = self.constraint_order(&config, &order);
         let g = if parent == NONE {
             0
         } else {
@@ -365,7 +370,7 @@ impl Search<'_> {
         let h = self.heuristic(&config);
         let id = self.nodes.len() as u32;
         self.explored.insert(config.clone(), id);
-        self.bytes += 16 * n + 160;
+        self.bytes += 20 * n + 160;
         self.nodes.push(Node {
             config,
             parent,
@@ -374,17 +379,49 @@ impl Search<'_> {
             h,
             priorities,
             order,
+            constrain,
             pending: VecDeque::from([0]),
         });
         id
+    }
+
+    /// The order in which the constraint queue fixes agents: the agents off their goals (by
+    /// priority), then the agents on their goals next to one of them (the ones PIBT is likely
+    /// to push aside), then the rest. Any order keeps the search complete; this one reaches
+    /// the agents that block others at a shallow depth. `O(N)`.
+    fn constraint_order(&mut self, config: &[u32], order: &[u32]) -> Vec<u32> {
+        let goals = &self.inst.goals;
+        for (i, &v) in config.iter().enumerate() {
+            self.holder[v as usize] = i as u32;
+        }
+        let class = |i: u32| -> u8 {
+            let i = i as usize;
+            if config[i] != goals[i] {
+                return 0;
+            }
+            let blocking = self.inst.neighbors(config[i]).iter().any(|&u| {
+                let j = self.holder[u as usize];
+                j != NONE && config[j as usize] != goals[j as usize]
+            });
+            if blocking { 1 } else { 2 }
+        };
+        let mut out = Vec::with_capacity(order.len());
+        for c in 0..3 {
+            out.extend(order.iter().copied().filter(|&i| class(i) == c));
+        }
+        for &v in config {
+            self.holder[v as usize] = NONE;
+        }
+        out
     }
 
     /// Drops what an exhausted node no longer needs (its agent order and priorities).
     fn release(&mut self, id: u32) {
         let node = &mut self.nodes[id as usize];
         if !node.order.is_empty() {
-            self.bytes = self.bytes.saturating_sub(8 * node.order.len());
+            self.bytes = self.bytes.saturating_sub(12 * node.order.len());
             node.order = Vec::new();
+            node.constrain = Vec::new();
             node.priorities = Vec::new();
             node.pending = VecDeque::new();
         }
@@ -398,7 +435,7 @@ impl Search<'_> {
         if depth as usize >= node.config.len() {
             return;
         }
-        let agent = node.order[depth as usize];
+        let agent = node.constrain[depth as usize];
         let v = node.config[agent as usize];
         let mut cands: Vec<u32> = self.inst.neighbors(v).to_vec();
         cands.push(v);

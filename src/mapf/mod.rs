@@ -17,5 +17,5 @@ pub mod solve;
 pub use guide::{GuideKind, Guides};
 pub use instance::Instance;
 pub use lacam::{Objective, SearchOptions, SearchStatus};
-pub use plan::{Plan, PlanCosts, PlanError, Rules, validate};
+pub use plan::{Plan, PlanCosts, PlanError, Rules, sequentialize, validate};
 pub use solve::{FoundPlan, MapfError, MapfOptions, MapfReport, MapfStatus, solve};

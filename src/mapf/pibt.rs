@@ -115,25 +115,48 @@ impl<'a> Pibt<'a> {
         false
     }
 
-    /// Agent `i`'s candidates (its neighbours and its own cell), best first by its guide,
-    /// random among exact ties. Returns them and how many there are.
+    /// Agent `i`'s candidates (its neighbours and its own cell), best first. The guide's
+    /// differences from the current cell are rounded to levels one step wide,
+    /// `floor(Δ / s + ρ)` with `s` the steepest drop among the candidates (the smallest rise
+    /// where there is none) and one `ρ ~ U(0, 1)` per call; levels, then the guide's secondary
+    /// key, then a random number order the candidates. Two candidates whose guide values differ
+    /// by a fraction `f < 1` of a step share a level with probability `1 − f`. For the
+    /// distance guide (`Δ ∈ {−1, 0, 1}`, `s = 1`) this is exactly LaCAM's ranking: distance
+    /// first, ties at random.
     fn candidates(&mut self, i: usize, v: u32) -> ([u32; 5], usize) {
         let inst = self.inst;
         let nb = inst.neighbors(v);
         let k = nb.len() + 1;
-        let mut keyed = [((0.0f64, 0u32), 0u32, NONE); 5];
+        let mut keyed = [(0.0f64, 0u32, 0u32, NONE); 5];
         for (slot, &u) in keyed.iter_mut().zip(nb.iter().chain(std::iter::once(&v))) {
-            *slot = (self.guides.key(i, v, u), self.rng.next_u32(), u);
+            let (delta, secondary) = self.guides.key(i, v, u);
+            *slot = (delta, secondary, self.rng.next_u32(), u);
         }
-        keyed[..k].sort_unstable_by(|a, b| {
-            a.0.0
-                .total_cmp(&b.0.0)
-                .then(a.0.1.cmp(&b.0.1))
+        let cands = &mut keyed[..k];
+        let drop = cands.iter().map(|c| -c.0).fold(0.0f64, f64::max);
+        let step = if drop > 0.0 {
+            drop
+        } else {
+            cands
+                .iter()
+                .map(|c| c.0)
+                .filter(|&d| d > 0.0)
+                .fold(f64::INFINITY, f64::min)
+        };
+        if step.is_finite() {
+            let rho = f64::from(self.rng.next_u32()) / 4_294_967_296.0;
+            for c in cands.iter_mut() {
+                c.0 = (c.0 / step + rho).floor();
+            }
+        }
+        cands.sort_unstable_by(|a, b| {
+            a.0.total_cmp(&b.0)
                 .then(a.1.cmp(&b.1))
+                .then(a.2.cmp(&b.2))
         });
         let mut out = [NONE; 5];
-        for (o, s) in out.iter_mut().zip(&keyed[..k]) {
-            *o = s.2;
+        for (o, c) in out.iter_mut().zip(cands.iter()) {
+            *o = c.3;
         }
         (out, k)
     }

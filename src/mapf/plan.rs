@@ -336,6 +336,67 @@ pub fn validate(
     Ok(plan.plan_costs(goals))
 }
 
+/// The one-at-a-time sliding moves of a plan without rotations: within each step the movers
+/// form chains (each following the one ahead into the cell it leaves), and each chain slides
+/// head first into the blank it ends at. Tile `i` is agent `i`, as in
+/// [`Agents::puzzle`](crate::puzzle::movingai::Agents::puzzle), so the result replays with
+/// [`Puzzle::verify`](crate::puzzle::Puzzle::verify). `O(T·N)`.
+///
+/// # Errors
+/// [`PlanError::Jump`] for a move between cells that are not neighbours and
+/// [`PlanError::Rotation`] for a cycle of movers (a swap included); the plan is otherwise
+/// assumed valid (see [`validate`]).
+pub fn sequentialize(plan: &Plan, cols: usize) -> Result<Vec<crate::puzzle::Move>, PlanError> {
+    use crate::puzzle::{Dir, Move, TileId};
+    let mut moves = Vec::new();
+    let mut into: ahash::AHashMap<usize, usize> = ahash::AHashMap::new();
+    let mut held: ahash::AHashSet<usize> = ahash::AHashSet::new();
+    for step in 1..plan.steps.len() {
+        let (prev, cells) = (&plan.steps[step - 1], &plan.steps[step]);
+        into.clear();
+        held.clear();
+        held.extend(prev.iter().copied());
+        let movers: Vec<usize> = (0..prev.len()).filter(|&i| prev[i] != cells[i]).collect();
+        for &i in &movers {
+            into.insert(cells[i], i);
+        }
+        let before = moves.len();
+        for &head in movers.iter().filter(|&&i| !held.contains(&cells[i])) {
+            let mut agent = head;
+            loop {
+                let (a, b) = (prev[agent], cells[agent]);
+                let dir = Dir::between(a, b, cols).ok_or(PlanError::Jump {
+                    step,
+                    agent,
+                    from: xy(a, cols),
+                    to: xy(b, cols),
+                })?;
+                moves.push(Move {
+                    tile: agent as TileId,
+                    dir,
+                });
+                match into.get(&a) {
+                    Some(&next) => agent = next,
+                    None => break,
+                }
+            }
+        }
+        if moves.len() - before != movers.len() {
+            let stuck: Vec<usize> = movers
+                .iter()
+                .copied()
+                .filter(|&i| held.contains(&cells[i]))
+                .filter(|&i| !moves[before..].iter().any(|m| m.tile as usize == i))
+                .collect();
+            return Err(PlanError::Rotation {
+                step,
+                agents: stuck,
+            });
+        }
+    }
+    Ok(moves)
+}
+
 /// The header fields of a plan file, in the order the lacam tools write them.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct PlanHeader {
@@ -634,6 +695,28 @@ mod tests {
             )
             .is_ok()
         );
+    }
+
+    #[test]
+    fn sequential_moves_replay_on_the_puzzle() {
+        use crate::puzzle::movingai::Agents;
+        // A chain of three agents along the top row and the right column, then back.
+        let p = plan(&[&[0, 1, 2], &[1, 2, 5], &[0, 1, 2]]);
+        let moves = sequentialize(&p, 3).unwrap();
+        assert_eq!(moves.len(), 6);
+        let agents = Agents {
+            starts: vec![0, 1, 2],
+            goals: vec![0, 1, 2],
+        };
+        agents.puzzle(&map()).unwrap().verify(&moves).unwrap();
+        // A rotation has no sequential form.
+        let ring = [0, 1, 2, 5, 8, 7, 6, 3];
+        let after: Vec<usize> = (0..8).map(|k| ring[(k + 1) % 8]).collect();
+        let r = plan(&[&ring, &after]);
+        assert!(matches!(
+            sequentialize(&r, 3),
+            Err(PlanError::Rotation { step: 1, .. })
+        ));
     }
 
     #[test]
