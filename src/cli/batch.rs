@@ -39,6 +39,8 @@ pub struct BatchArgs {
 enum BatchSub {
     /// Recompute the statistics of `jsonl` record files (e.g. the shards of one run).
     Merge(MergeArgs),
+    /// Multi-agent path finding runs: maps × scenarios × agent counts × guides.
+    Mapf(Box<super::mapf_batch::MapfBatchArgs>),
 }
 
 #[derive(Debug, Args)]
@@ -125,6 +127,7 @@ fn parse_shard(s: &str) -> Result<(usize, usize), String> {
 pub fn run(args: BatchArgs) -> anyhow::Result<u8> {
     match args.sub {
         Some(BatchSub::Merge(m)) => merge(m),
+        Some(BatchSub::Mapf(m)) => super::mapf_batch::run(*m),
         None => run_batch(args.run),
     }
 }

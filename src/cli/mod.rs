@@ -4,6 +4,7 @@ mod animate;
 mod batch;
 mod graph;
 mod mapf;
+mod mapf_batch;
 mod puzzle;
 mod route;
 

@@ -6,7 +6,9 @@
 //! - [`pibt`]: one step of all agents by priority inheritance with backtracking.
 //! - [`lacam`]: the complete search over configurations (LaCAM, LaCAM*).
 //! - [`solve`](mod@solve): the planner end to end, every plan validated.
+//! - [`experiment`]: records and statistics of `sbp batch mapf`.
 
+pub mod experiment;
 pub mod guide;
 pub mod instance;
 pub mod lacam;

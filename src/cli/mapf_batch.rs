@@ -1,0 +1,408 @@
+//! `sbp batch mapf`: MAPF runs over maps × scenarios × agent counts × guides, with the
+//! success-rate-against-agents statistics.
+
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, bail};
+use clap::Args;
+use rayon::prelude::*;
+use serde_json::json;
+
+use super::batch::BatchFormat;
+use super::mapf::{GuideArg, ObjectiveArg, TiesArg};
+use super::{EXIT_NOT_SOLVED, EXIT_OK, write_atomically};
+use sbp::mapf::experiment::{MapfGroup, MapfRecord, RunKey, summarize_mapf};
+use sbp::mapf::{GuideKind, MapfError, MapfOptions, Objective, Rules, solve};
+use sbp::puzzle::Board;
+use sbp::puzzle::movingai::{Scenario, read_map_file, read_scen_file};
+use sbp::text::source_name;
+
+/// Arguments of `sbp batch mapf`.
+#[derive(Debug, Args)]
+pub struct MapfBatchArgs {
+    /// `.map` files or directories of them (default: the directory of each scenario and its
+    /// parent). A scenario runs on the map its file names.
+    #[arg(long, value_delimiter = ',')]
+    map: Vec<PathBuf>,
+    /// `.scen` files or directories of them.
+    #[arg(long, value_delimiter = ',', required = true)]
+    scen: Vec<PathBuf>,
+    /// Agent counts; counts above a scenario's size are skipped for it.
+    #[arg(long, value_delimiter = ',', default_value = "50,100,200,400")]
+    agents: Vec<usize>,
+    /// Guides to sweep.
+    #[arg(long, value_delimiter = ',', value_enum, default_value = "field-all,distance")]
+    guide: Vec<GuideArg>,
+    /// Time limit per run, seconds (guides included).
+    #[arg(long, default_value_t = 10.0)]
+    time_limit: f64,
+    /// Seed of the planner.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Keep improving each solution until the time limit (LaCAM*).
+    #[arg(long)]
+    refine: bool,
+    /// What --refine minimises.
+    #[arg(long, value_enum, default_value_t = ObjectiveArg::Soc)]
+    objective: ObjectiveArg,
+    /// Forbid rotations.
+    #[arg(long)]
+    no_rotations: bool,
+    /// Turn off PIBT's swap operation.
+    #[arg(long)]
+    no_swap: bool,
+    /// How the harmonic guides break ties and flat regions.
+    #[arg(long, value_enum, default_value_t = TiesArg::Additive)]
+    ties: TiesArg,
+    /// Runs at once (default 1: timings are the point of the experiment).
+    #[arg(long, default_value_t = 1)]
+    jobs: usize,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = BatchFormat::Table)]
+    format: BatchFormat,
+    /// Write the output here (table/json/csv atomically, records streaming to
+    /// `FILE.partial.jsonl` meanwhile; jsonl streams into FILE).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+/// One scenario file and the map it runs on.
+struct Case {
+    map_name: String,
+    scen_name: String,
+    map: Board,
+    scen: Scenario,
+}
+
+fn file_name(p: &Path) -> String {
+    p.file_name()
+        .map_or_else(|| source_name(p), |n| n.to_string_lossy().into_owned())
+}
+
+fn files_with(paths: &[PathBuf], ext: &str) -> anyhow::Result<Vec<PathBuf>> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            let mut found: Vec<PathBuf> = std::fs::read_dir(p)
+                .with_context(|| format!("cannot read directory {}", p.display()))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|f| f.extension().is_some_and(|e| e == ext))
+                .collect();
+            found.sort();
+            out.extend(found);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    Ok(out)
+}
+
+/// Pairs each scenario with its map: a listed map of the name the scenario gives, or that
+/// file beside the scenario or one directory up.
+fn cases(a: &MapfBatchArgs) -> anyhow::Result<Vec<Case>> {
+    let maps = files_with(&a.map, "map")?;
+    let mut cases = Vec::new();
+    for scen_path in files_with(&a.scen, "scen")? {
+        let scen = read_scen_file(&scen_path)?;
+        let listed = maps
+            .iter()
+            .find(|m| m.file_name().is_some_and(|n| n.to_string_lossy() == scen.map_file));
+        let map_path = match listed {
+            Some(m) => m.clone(),
+            None if !a.map.is_empty() => continue,
+            None => {
+                let dir = scen_path.parent().unwrap_or(Path::new("."));
+                let here = dir.join(&scen.map_file);
+                let up = dir.join("..").join(&scen.map_file);
+                if here.is_file() {
+                    here
+                } else if up.is_file() {
+                    up
+                } else {
+                    bail!(
+                        "{}: its map {} is neither beside it nor one directory up (give --map)",
+                        scen_path.display(),
+                        scen.map_file
+                    );
+                }
+            }
+        };
+        cases.push(Case {
+            map_name: file_name(&map_path),
+            scen_name: file_name(&scen_path),
+            map: read_map_file(&map_path)?,
+            scen,
+        });
+    }
+    if cases.is_empty() {
+        bail!("no scenario matches the given maps");
+    }
+    Ok(cases)
+}
+
+pub fn run(a: MapfBatchArgs) -> anyhow::Result<u8> {
+    if !(a.time_limit.is_finite() && a.time_limit > 0.0) {
+        bail!("--time-limit must be a positive number of seconds");
+    }
+    if a.jobs == 0 {
+        bail!("--jobs must be at least 1");
+    }
+    if a.agents.contains(&0) {
+        bail!("--agents values must be at least 1");
+    }
+    let cases = cases(&a)?;
+    // Every (case, agents, guide) run, in a fixed order.
+    let mut runs: Vec<(usize, usize, GuideKind)> = Vec::new();
+    for (c, case) in cases.iter().enumerate() {
+        for &n in &a.agents {
+            if n > case.scen.agents.len() {
+                continue;
+            }
+            // Check the agents once, before any run, so bad input fails fast.
+            case.scen
+                .agents(&case.map, n)
+                .with_context(|| format!("{} on {}", case.scen_name, case.map_name))?;
+            for &g in &a.guide {
+                runs.push((c, n, g.into()));
+            }
+        }
+    }
+    let stream_path = match (&a.out, a.format) {
+        (Some(out), BatchFormat::Jsonl) => Some(out.clone()),
+        (Some(out), _) => Some(PathBuf::from(format!("{}.partial.jsonl", out.display()))),
+        (None, _) => None,
+    };
+    let sink: Mutex<Box<dyn Write + Send>> = Mutex::new(match (&stream_path, a.format) {
+        (Some(p), _) => Box::new(
+            std::fs::File::create(p).with_context(|| format!("cannot create {}", p.display()))?,
+        ),
+        (None, BatchFormat::Jsonl) => Box::new(std::io::stdout()),
+        (None, _) => Box::new(std::io::sink()),
+    });
+    let bar = if std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new(runs.len() as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {elapsed} elapsed, {eta} left")
+                .expect("valid template"),
+        );
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let write_error: Mutex<Option<std::io::Error>> = Mutex::new(None);
+    let limit = Duration::from_secs_f64(a.time_limit);
+    let objective: Objective = a.objective.into();
+    let rules = Rules {
+        rotations: !a.no_rotations,
+    };
+    let run_one = |index: usize| -> MapfRecord {
+        let (c, n, guide) = runs[index];
+        let case = &cases[c];
+        let key = RunKey {
+            index,
+            map: case.map_name.clone(),
+            scen: case.scen_name.clone(),
+            agents: n,
+            guide,
+            objective,
+            rotations: rules.rotations,
+            seed: a.seed,
+        };
+        let agents = case.scen.agents(&case.map, n).expect("checked above");
+        let options = MapfOptions {
+            guide,
+            ties: a.ties.into(),
+            objective,
+            rules,
+            time_limit: Some(limit),
+            seed: a.seed,
+            refine: a.refine,
+            swap: !a.no_swap,
+        };
+        let started = Instant::now();
+        let record = match solve(&case.map, &agents, &options) {
+            Ok(report) => MapfRecord::new(key, &report),
+            Err(e @ MapfError::InvalidPlan(_)) => MapfRecord::failed(
+                key,
+                format!("INVALID PLAN: {e}"),
+                started.elapsed().as_secs_f64() * 1000.0,
+            ),
+            Err(e) => MapfRecord::failed(key, e.to_string(), started.elapsed().as_secs_f64() * 1000.0),
+        };
+        let mut line = serde_json::to_string(&record).expect("records serialize");
+        line.push('\n');
+        let mut sink = sink.lock().expect("sink lock");
+        if let Err(e) = sink.write_all(line.as_bytes()).and_then(|()| sink.flush()) {
+            write_error.lock().expect("error lock").get_or_insert(e);
+        }
+        bar.inc(1);
+        record
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(a.jobs)
+        .stack_size(512 << 20)
+        .build()
+        .context("cannot start the worker threads")?;
+    let records: Vec<MapfRecord> =
+        pool.install(|| (0..runs.len()).into_par_iter().map(run_one).collect());
+    bar.finish_and_clear();
+    if let Some(e) = write_error.into_inner().expect("error lock") {
+        return Err(anyhow::Error::new(e).context("cannot write the records"));
+    }
+    let invalid = records
+        .iter()
+        .filter(|r| r.reason.as_deref().is_some_and(|s| s.starts_with("INVALID PLAN")))
+        .count();
+    for r in records.iter().filter(|r| r.reason.as_deref().is_some_and(|s| s.starts_with("INVALID PLAN"))) {
+        eprintln!("sbp: {} ({} agents, {}): {}", r.scen, r.agents, r.guide.name(), r.reason.as_deref().unwrap_or(""));
+    }
+    if a.format != BatchFormat::Jsonl {
+        let config = json!({
+            "maps": cases.iter().map(|c| c.map_name.clone()).collect::<std::collections::BTreeSet<_>>(),
+            "scenarios": cases.len(),
+            "agents": a.agents,
+            "guides": a.guide.iter().map(|&g| GuideKind::from(g).name()).collect::<Vec<_>>(),
+            "time_limit_s": a.time_limit,
+            "seed": a.seed,
+            "refine": a.refine,
+            "objective": objective.name(),
+            "rotations": rules.rotations,
+            "swap": !a.no_swap,
+            "jobs": a.jobs,
+            "runs": runs.len(),
+        });
+        emit(a.format, &config, &summarize_mapf(&records), a.out.as_deref())?;
+        if let Some(p) = &stream_path {
+            let _ = std::fs::remove_file(p);
+        }
+    }
+    Ok(if invalid > 0 { EXIT_NOT_SOLVED } else { EXIT_OK })
+}
+
+fn emit(
+    format: BatchFormat,
+    config: &serde_json::Value,
+    groups: &[MapfGroup],
+    out: Option<&Path>,
+) -> anyhow::Result<()> {
+    let text = match format {
+        BatchFormat::Json => {
+            let mut s = serde_json::to_string_pretty(&json!({"config": config, "results": groups}))?;
+            s.push('\n');
+            s
+        }
+        BatchFormat::Csv => csv_text(groups)?,
+        BatchFormat::Table | BatchFormat::Jsonl => table(groups),
+    };
+    match out {
+        Some(path) => write_atomically(path, text.as_bytes()),
+        None => Ok(std::io::stdout().lock().write_all(text.as_bytes())?),
+    }
+}
+
+fn csv_text(groups: &[MapfGroup]) -> anyhow::Result<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record([
+        "map",
+        "agents",
+        "guide",
+        "instances",
+        "solved",
+        "failed",
+        "unsolvable",
+        "success_rate",
+        "success_ci95_lo",
+        "success_ci95_hi",
+        "first_ms_mean",
+        "first_ms_median",
+        "first_ms_max",
+        "first_soc_over_lb",
+        "first_makespan_over_lb",
+        "soc_over_lb",
+        "makespan_over_lb",
+    ])?;
+    let f = |x: Option<f64>| x.map_or_else(String::new, |v| v.to_string());
+    for g in groups {
+        w.write_record([
+            g.map.clone(),
+            g.agents.to_string(),
+            g.guide.name().to_string(),
+            g.instances.to_string(),
+            g.solved.to_string(),
+            g.failed.to_string(),
+            g.unsolvable.to_string(),
+            f(g.success_rate),
+            f(g.success_ci95.map(|c| c[0])),
+            f(g.success_ci95.map(|c| c[1])),
+            f(g.first_ms_mean),
+            f(g.first_ms_median),
+            f(g.first_ms_max),
+            f(g.first_soc_over_lb),
+            f(g.first_makespan_over_lb),
+            f(g.soc_over_lb),
+            f(g.makespan_over_lb),
+        ])?;
+    }
+    Ok(String::from_utf8(
+        w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?,
+    )?)
+}
+
+fn opt(x: Option<f64>, digits: usize) -> String {
+    x.map_or_else(|| "-".to_string(), |v| format!("{v:.digits$}"))
+}
+
+/// An aligned plain-text table (map and guide left-aligned).
+fn table(groups: &[MapfGroup]) -> String {
+    let header = [
+        "map", "agents", "guide", "n", "solved", "failed", "unsolv.", "success", "95% CI",
+        "first ms", "median", "max", "SOC/LB", "MS/LB", "best SOC/LB", "best MS/LB",
+    ];
+    let mut rows: Vec<Vec<String>> = vec![header.iter().map(|s| s.to_string()).collect()];
+    for g in groups {
+        rows.push(vec![
+            g.map.clone(),
+            g.agents.to_string(),
+            g.guide.name().to_string(),
+            g.instances.to_string(),
+            g.solved.to_string(),
+            g.failed.to_string(),
+            g.unsolvable.to_string(),
+            g.success_rate
+                .map_or("-".into(), |r| format!("{:.0}%", 100.0 * r)),
+            g.success_ci95.map_or("-".into(), |[lo, hi]| {
+                format!("{:.0}–{:.0}%", 100.0 * lo, 100.0 * hi)
+            }),
+            opt(g.first_ms_mean, 1),
+            opt(g.first_ms_median, 1),
+            opt(g.first_ms_max, 1),
+            opt(g.first_soc_over_lb, 3),
+            opt(g.first_makespan_over_lb, 3),
+            opt(g.soc_over_lb, 3),
+            opt(g.makespan_over_lb, 3),
+        ]);
+    }
+    let widths: Vec<usize> = (0..header.len())
+        .map(|k| rows.iter().map(|r| r[k].chars().count()).max().unwrap_or(0))
+        .collect();
+    let mut out = String::new();
+    for row in &rows {
+        let cells: Vec<String> = row
+            .iter()
+            .enumerate()
+            .map(|(k, c)| {
+                if k == 0 || k == 2 {
+                    format!("{c:<w$}", w = widths[k])
+                } else {
+                    format!("{c:>w$}", w = widths[k])
+                }
+            })
+            .collect();
+        out.push_str(cells.join("  ").trim_end());
+        out.push('\n');
+    }
+    out
+}
