@@ -2,99 +2,19 @@
 //! breadth-first search over joint configurations written here, and every plan checked by an
 //! independent checker written here (not `sbp::mapf::plan::validate`).
 
+mod mapf_check;
+
 use std::collections::{HashMap, VecDeque};
 
+use mapf_check::{check_plan, legal_step, map, open_neighbours};
 use proptest::prelude::*;
 use sbp::mapf::guide::Ties;
 use sbp::mapf::lacam::{Objective, SearchOptions, SearchStatus, search};
 use sbp::mapf::{
     GuideKind, Guides, Instance, MapfOptions, MapfStatus, Plan, Rules, sequentialize, solve,
 };
-use sbp::puzzle::movingai::{Agents, read_map};
+use sbp::puzzle::movingai::Agents;
 use sbp::puzzle::{Board, Cell};
-
-/// A map from rows of `.` (open) and `@` (wall).
-fn map(rows: &[&str]) -> Board {
-    let text = format!(
-        "type octile\nheight {}\nwidth {}\nmap\n{}\n",
-        rows.len(),
-        rows[0].len(),
-        rows.join("\n")
-    );
-    read_map(&text, "test.map").unwrap()
-}
-
-/// Open 4-neighbours of `c`.
-fn open_neighbours(m: &Board, c: usize) -> Vec<usize> {
-    let (r, col) = (c / m.cols(), c % m.cols());
-    let mut out = Vec::new();
-    if r > 0 {
-        out.push(c - m.cols());
-    }
-    if r + 1 < m.rows() {
-        out.push(c + m.cols());
-    }
-    if col > 0 {
-        out.push(c - 1);
-    }
-    if col + 1 < m.cols() {
-        out.push(c + 1);
-    }
-    out.retain(|&u| m.cell(u) != Cell::Wall);
-    out
-}
-
-/// Whether one joint step `a → b` is legal: everyone stays or moves to an open neighbour, no
-/// shared cell, no swap, and (without `rotations`) no cycle of movers.
-fn legal_step(m: &Board, a: &[usize], b: &[usize], rotations: bool) -> Result<(), String> {
-    let n = a.len();
-    for i in 0..n {
-        if m.cell(b[i]) == Cell::Wall {
-            return Err(format!("agent {i} on a wall"));
-        }
-        if a[i] != b[i] && !open_neighbours(m, a[i]).contains(&b[i]) {
-            return Err(format!("agent {i} jumps"));
-        }
-        for j in 0..i {
-            if b[i] == b[j] {
-                return Err(format!("agents {j} and {i} collide"));
-            }
-            if a[i] == b[j] && a[j] == b[i] && a[i] != b[i] {
-                return Err(format!("agents {j} and {i} swap"));
-            }
-        }
-    }
-    if !rotations {
-        // Agent i moves into the cell agent `next[i]` leaves.
-        let holder: HashMap<usize, usize> = (0..n).map(|i| (a[i], i)).collect();
-        for start in 0..n {
-            let mut k = start;
-            for _ in 0..n {
-                if a[k] == b[k] {
-                    break;
-                }
-                match holder.get(&b[k]) {
-                    Some(&next) if next == start => return Err("rotation".into()),
-                    Some(&next) => k = next,
-                    None => break,
-                }
-            }
-        }
-    }
-    Ok(())
-}
-
-/// The independent plan checker: starts, legal steps, goals at the end.
-fn check_plan(m: &Board, ag: &Agents, plan: &Plan, rotations: bool) {
-    assert!(!plan.steps.is_empty(), "empty plan");
-    assert_eq!(plan.steps[0], ag.starts, "plan does not start at the starts");
-    for t in 1..plan.steps.len() {
-        if let Err(e) = legal_step(m, &plan.steps[t - 1], &plan.steps[t], rotations) {
-            panic!("step {t}: {e}");
-        }
-    }
-    assert_eq!(plan.steps.last().unwrap(), &ag.goals, "plan does not end at the goals");
-}
 
 /// All legal successors of a joint configuration.
 fn successors(m: &Board, q: &[usize], rotations: bool) -> Vec<Vec<usize>> {

@@ -100,7 +100,7 @@ pub struct MapfArgs {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// The guide each agent ranks its candidate cells by.
-    #[arg(long, value_enum, default_value_t = GuideArg::Field)]
+    #[arg(long, value_enum, default_value_t = GuideArg::Distance)]
     pub guide: GuideArg,
     /// How the field and ceq guides break ties and flat regions.
     #[arg(long, value_enum, default_value_t = TiesArg::Additive)]
@@ -118,6 +118,10 @@ pub struct MapfArgs {
     /// Turn off PIBT's swap operation.
     #[arg(long)]
     pub no_swap: bool,
+    /// PIBT draws per successor configuration; the one of least cost plus heuristic is kept
+    /// (LaCAM3's Monte-Carlo generation; better first solutions, proportionally slower steps).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=64))]
+    pub samples: u64,
     /// Write the plan here in the lacam / mapf-visualizer format (atomically).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -166,6 +170,7 @@ pub fn run(args: MapfArgs) -> anyhow::Result<u8> {
         seed: args.seed,
         refine: args.refine,
         swap: !args.no_swap,
+        samples: args.samples as usize,
     };
     let report = run_with_big_stack(move || solve(&board, &agents, &options).map(|r| (r, board, agents)))?;
     let (report, board, agents) = report;

@@ -15,6 +15,7 @@ use super::batch::BatchFormat;
 use super::mapf::{GuideArg, ObjectiveArg, TiesArg};
 use super::{EXIT_NOT_SOLVED, EXIT_OK, write_atomically};
 use sbp::mapf::experiment::{MapfGroup, MapfRecord, RunKey, summarize_mapf};
+use sbp::mapf::guide::Ties;
 use sbp::mapf::{GuideKind, MapfError, MapfOptions, Objective, Rules, solve};
 use sbp::puzzle::Board;
 use sbp::puzzle::movingai::{Scenario, read_map_file, read_scen_file};
@@ -28,13 +29,17 @@ pub struct MapfBatchArgs {
     #[arg(long, value_delimiter = ',')]
     map: Vec<PathBuf>,
     /// `.scen` files or directories of them.
-    #[arg(long, value_delimiter = ',', required = true)]
+    #[arg(long, value_delimiter = ',', required_unless_present = "merge")]
     scen: Vec<PathBuf>,
+    /// Run nothing: recompute the statistics of these `jsonl` record files (e.g. the shards
+    /// of one experiment, or a stored run).
+    #[arg(long, value_delimiter = ',', conflicts_with_all = ["scen", "map"])]
+    merge: Vec<PathBuf>,
     /// Agent counts; counts above a scenario's size are skipped for it.
     #[arg(long, value_delimiter = ',', default_value = "50,100,200,400")]
     agents: Vec<usize>,
     /// Guides to sweep.
-    #[arg(long, value_delimiter = ',', value_enum, default_value = "field-all,distance")]
+    #[arg(long, value_delimiter = ',', value_enum, default_value = "distance,field-all")]
     guide: Vec<GuideArg>,
     /// Time limit per run, seconds (guides included).
     #[arg(long, default_value_t = 10.0)]
@@ -54,6 +59,9 @@ pub struct MapfBatchArgs {
     /// Turn off PIBT's swap operation.
     #[arg(long)]
     no_swap: bool,
+    /// PIBT draws per successor configuration (see `sbp mapf --samples`).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=64))]
+    samples: u64,
     /// How the harmonic guides break ties and flat regions.
     #[arg(long, value_enum, default_value_t = TiesArg::Additive)]
     ties: TiesArg,
@@ -143,7 +151,53 @@ fn cases(a: &MapfBatchArgs) -> anyhow::Result<Vec<Case>> {
     Ok(cases)
 }
 
+/// Reads `jsonl` MAPF records. A last line cut short (an interrupted run) is skipped with a
+/// warning; any other bad line is an error naming it.
+fn read_records(path: &Path) -> anyhow::Result<Vec<MapfRecord>> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    let lines: Vec<&str> = text.lines().collect();
+    let mut out = Vec::new();
+    for (i, line) in lines.iter().enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        match serde_json::from_str::<MapfRecord>(line) {
+            Ok(r) => out.push(r),
+            Err(e) if i + 1 == lines.len() && e.is_eof() => {
+                eprintln!("sbp: {}:{}: skipping a truncated last record", path.display(), i + 1)
+            }
+            Err(e) => bail!(
+                "{}:{}:{}: not a MAPF batch record: {e}",
+                path.display(),
+                i + 1,
+                e.column()
+            ),
+        }
+    }
+    Ok(out)
+}
+
+fn merge(a: &MapfBatchArgs) -> anyhow::Result<u8> {
+    if a.format == BatchFormat::Jsonl {
+        bail!("--merge writes statistics: use --format table, json or csv");
+    }
+    let mut records = Vec::new();
+    for f in &a.merge {
+        records.extend(read_records(f)?);
+    }
+    let config = json!({
+        "merged": a.merge.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
+        "records": records.len(),
+    });
+    emit(a.format, &config, &summarize_mapf(&records), a.out.as_deref())?;
+    Ok(EXIT_OK)
+}
+
 pub fn run(a: MapfBatchArgs) -> anyhow::Result<u8> {
+    if !a.merge.is_empty() {
+        return merge(&a);
+    }
     if !(a.time_limit.is_finite() && a.time_limit > 0.0) {
         bail!("--time-limit must be a positive number of seconds");
     }
@@ -221,6 +275,7 @@ pub fn run(a: MapfBatchArgs) -> anyhow::Result<u8> {
             seed: a.seed,
             refine: a.refine,
             swap: !a.no_swap,
+            samples: a.samples as usize,
         };
         let started = Instant::now();
         let record = match solve(&case.map, &agents, &options) {
@@ -271,6 +326,8 @@ pub fn run(a: MapfBatchArgs) -> anyhow::Result<u8> {
             "objective": objective.name(),
             "rotations": rules.rotations,
             "swap": !a.no_swap,
+            "samples": a.samples,
+            "ties": Ties::from(a.ties).name(),
             "jobs": a.jobs,
             "runs": runs.len(),
         });

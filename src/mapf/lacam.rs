@@ -73,6 +73,8 @@ pub struct SearchOptions {
     pub restart_rate: f64,
     /// Stop (keeping any solution found) when the search nodes' memory passes this many bytes.
     pub memory_limit: usize,
+    /// PIBT draws per successor; the one of least edge cost plus heuristic is kept.
+    pub samples: usize,
 }
 
 impl Default for SearchOptions {
@@ -86,6 +88,7 @@ impl Default for SearchOptions {
             swap: true,
             restart_rate: 0.001,
             memory_limit: 4 << 30,
+            samples: 1,
         }
     }
 }
@@ -260,7 +263,30 @@ pub fn search(inst: &Instance, guides: &Guides, options: &SearchOptions) -> Sear
             c = k.parent;
         }
         let order = std::mem::take(&mut s.nodes[top as usize].order);
-        let ok = pibt.step(&s.nodes[top as usize].config, &mut to, &order);
+        let ok = if options.samples <= 1 {
+            pibt.step(&s.nodes[top as usize].config, &mut to, &order)
+        } else {
+            // Several PIBT draws under the same constraints; keep the one of least
+            // edge cost + heuristic (LaCAM3's Monte-Carlo configuration generation).
+            let base = to.clone();
+            let mut best: Option<(u64, Vec<u32>)> = None;
+            for _ in 0..options.samples {
+                let mut cand = base.clone();
+                if pibt.step(&s.nodes[top as usize].config, &mut cand, &order) {
+                    let f = s.edge_cost(&s.nodes[top as usize].config, &cand) + s.heuristic(&cand);
+                    if best.as_ref().is_none_or(|(bf, _)| f < *bf) {
+                        best = Some((f, cand));
+                    }
+                }
+            }
+            match best {
+                Some((_, cand)) => {
+                    to.copy_from_slice(&cand);
+                    true
+                }
+                None => false,
+            }
+        };
         s.nodes[top as usize].order = order;
         if !ok {
             result.pibt_failures += 1;

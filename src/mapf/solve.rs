@@ -29,12 +29,14 @@ pub struct MapfOptions {
     pub refine: bool,
     /// Use PIBT's swap operation.
     pub swap: bool,
+    /// PIBT draws per successor (the best by edge cost plus heuristic is kept).
+    pub samples: usize,
 }
 
 impl Default for MapfOptions {
     fn default() -> Self {
         MapfOptions {
-            guide: GuideKind::Field,
+            guide: GuideKind::Distance,
             ties: Ties::default(),
             objective: Objective::Soc,
             rules: Rules::default(),
@@ -42,6 +44,7 @@ impl Default for MapfOptions {
             seed: 0,
             refine: false,
             swap: true,
+            samples: 1,
         }
     }
 }
@@ -159,6 +162,7 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
         objective: options.objective,
         refine: options.refine,
         swap: options.swap,
+        samples: options.samples.max(1),
         ..SearchOptions::default()
     };
     let result = search(&inst, &guides, &search_options);

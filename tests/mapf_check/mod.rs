@@ -1,0 +1,121 @@
+//! An independent MAPF plan checker for the tests (it shares no code with
+//! `sbp::mapf::plan::validate`), and small helpers.
+#![allow(dead_code)]
+
+use std::collections::HashMap;
+
+use sbp::mapf::Plan;
+use sbp::puzzle::movingai::{Agents, read_map};
+use sbp::puzzle::{Board, Cell};
+
+/// A map from rows of `.` (open) and `@` (wall).
+pub fn map(rows: &[&str]) -> Board {
+    let text = format!(
+        "type octile\nheight {}\nwidth {}\nmap\n{}\n",
+        rows.len(),
+        rows[0].len(),
+        rows.join("\n")
+    );
+    read_map(&text, "test.map").unwrap()
+}
+
+/// Open 4-neighbours of `c`.
+pub fn open_neighbours(m: &Board, c: usize) -> Vec<usize> {
+    let (r, col) = (c / m.cols(), c % m.cols());
+    let mut out = Vec::new();
+    if r > 0 {
+        out.push(c - m.cols());
+    }
+    if r + 1 < m.rows() {
+        out.push(c + m.cols());
+    }
+    if col > 0 {
+        out.push(c - 1);
+    }
+    if col + 1 < m.cols() {
+        out.push(c + 1);
+    }
+    out.retain(|&u| m.cell(u) != Cell::Wall);
+    out
+}
+
+/// Whether one joint step `a → b` is legal: everyone stays or moves to an open neighbour, no
+/// shared cell, no swap, and (without `rotations`) no cycle of movers.
+pub fn legal_step(m: &Board, a: &[usize], b: &[usize], rotations: bool) -> Result<(), String> {
+    let n = a.len();
+    for i in 0..n {
+        if m.cell(b[i]) == Cell::Wall {
+            return Err(format!("agent {i} on a wall"));
+        }
+        if a[i] != b[i] && !open_neighbours(m, a[i]).contains(&b[i]) {
+            return Err(format!("agent {i} jumps"));
+        }
+        for j in 0..i {
+            if b[i] == b[j] {
+                return Err(format!("agents {j} and {i} collide"));
+            }
+            if a[i] == b[j] && a[j] == b[i] && a[i] != b[i] {
+                return Err(format!("agents {j} and {i} swap"));
+            }
+        }
+    }
+    if !rotations {
+        // Agent i moves into the cell agent `next[i]` leaves.
+        let holder: HashMap<usize, usize> = (0..n).map(|i| (a[i], i)).collect();
+        for start in 0..n {
+            let mut k = start;
+            for _ in 0..n {
+                if a[k] == b[k] {
+                    break;
+                }
+                match holder.get(&b[k]) {
+                    Some(&next) if next == start => return Err("rotation".into()),
+                    Some(&next) => k = next,
+                    None => break,
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The independent plan checker: starts, legal steps, goals at the end.
+pub fn check_plan(m: &Board, ag: &Agents, plan: &Plan, rotations: bool) {
+    assert!(!plan.steps.is_empty(), "empty plan");
+    assert_eq!(plan.steps[0], ag.starts, "plan does not start at the starts");
+    for t in 1..plan.steps.len() {
+        if let Err(e) = legal_step(m, &plan.steps[t - 1], &plan.steps[t], rotations) {
+            panic!("step {t}: {e}");
+        }
+    }
+    assert_eq!(plan.steps.last().unwrap(), &ag.goals, "plan does not end at the goals");
+}
+
+
+/// Parses the `t:(x,y),...` lines of a plan file by hand (independently of
+/// `read_plan_file`) into row-major cells.
+pub fn parse_plan_lines(text: &str, cols: usize) -> Plan {
+    let mut steps = Vec::new();
+    let mut in_solution = false;
+    for line in text.lines() {
+        if line == "solution=" {
+            in_solution = true;
+            continue;
+        }
+        if !in_solution || line.trim().is_empty() {
+            continue;
+        }
+        let (_, rest) = line.split_once(':').expect("t:");
+        let cells: Vec<usize> = rest
+            .split("),")
+            .filter(|t| !t.trim().is_empty())
+            .map(|t| {
+                let t = t.trim_start_matches('(');
+                let (x, y) = t.split_once(',').expect("x,y");
+                y.parse::<usize>().unwrap() * cols + x.parse::<usize>().unwrap()
+            })
+            .collect();
+        steps.push(cells);
+    }
+    Plan { steps }
+}
