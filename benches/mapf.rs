@@ -76,12 +76,17 @@ fn first_solution(c: &mut Criterion) {
                 ratio,
                 case.soc_floor,
                 first.costs.makespan as f64 / report.makespan_lb as f64,
-                if meets { "meets the floors" } else { "MISSES a floor" },
+                if meets {
+                    "meets the floors"
+                } else {
+                    "MISSES a floor"
+                },
             );
             let name = format!("{}/{}-x{samples}", case.name, guide.name());
             group.bench_function(name, |b| {
                 b.iter(|| {
-                    let r = solve(&case.map, &case.agents, &options(guide, samples)).expect("solve");
+                    let r =
+                        solve(&case.map, &case.agents, &options(guide, samples)).expect("solve");
                     assert_eq!(r.status, MapfStatus::Solved);
                     r.first.map(|f| f.elapsed)
                 })

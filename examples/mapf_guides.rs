@@ -95,7 +95,15 @@ fn main() {
         }
         println!(
             "{:<18} {:>8.1}  {:>10.4}  {:>12.6}  {:>19.3}  {:>23.3}  {:>5}",
-            format!("{}/{}", kind.name(), if kind == GuideKind::Distance { "-" } else { ties.name() }),
+            format!(
+                "{}/{}",
+                kind.name(),
+                if kind == GuideKind::Distance {
+                    "-"
+                } else {
+                    ties.name()
+                }
+            ),
             build,
             flat,
             minima as f64 / cells as f64,

@@ -11,7 +11,7 @@ use proptest::prelude::*;
 use sbp::mapf::guide::Ties;
 use sbp::mapf::lacam::{Objective, SearchOptions, SearchStatus, search};
 use sbp::mapf::{
-    GuideKind, Guides, Instance, MapfOptions, MapfStatus, Plan, Rules, sequentialize, solve,
+    GuideKind, Guides, Instance, MapfOptions, MapfStatus, Rules, sequentialize, solve,
 };
 use sbp::puzzle::movingai::Agents;
 use sbp::puzzle::{Board, Cell};
@@ -274,7 +274,11 @@ fn dense_sweep_covers_both_verdicts() {
     for case in 0..120 {
         let (r, c) = [(1, 4), (2, 2), (2, 3), (3, 3), (1, 5), (2, 4)][case % 6];
         let rows: Vec<String> = (0..r)
-            .map(|_| (0..c).map(|_| if next(6) == 0 { '@' } else { '.' }).collect())
+            .map(|_| {
+                (0..c)
+                    .map(|_| if next(6) == 0 { '@' } else { '.' })
+                    .collect()
+            })
             .collect();
         let refs: Vec<&str> = rows.iter().map(String::as_str).collect();
         let m = map(&refs);
@@ -301,7 +305,10 @@ fn dense_sweep_covers_both_verdicts() {
         }
         agree_with_exhaustive(&m, &ag, rotations);
     }
-    assert!(solvable >= 20 && unsolvable >= 20, "{solvable} / {unsolvable}");
+    assert!(
+        solvable >= 20 && unsolvable >= 20,
+        "{solvable} / {unsolvable}"
+    );
 }
 
 /// A random map (5×5 to 8×8, about 15% walls) with agents whose goals are where a random walk
@@ -318,7 +325,11 @@ fn reachable_instance() -> impl Strategy<Value = (Board, Agents)> {
                 (s % k as u64) as usize
             };
             let rows: Vec<String> = (0..r)
-                .map(|_| (0..c).map(|_| if next(7) == 0 { '@' } else { '.' }).collect())
+                .map(|_| {
+                    (0..c)
+                        .map(|_| if next(7) == 0 { '@' } else { '.' })
+                        .collect()
+                })
                 .collect();
             let refs: Vec<&str> = rows.iter().map(String::as_str).collect();
             let m = map(&refs);

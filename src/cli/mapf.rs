@@ -172,7 +172,8 @@ pub fn run(args: MapfArgs) -> anyhow::Result<u8> {
         swap: !args.no_swap,
         samples: args.samples as usize,
     };
-    let report = run_with_big_stack(move || solve(&board, &agents, &options).map(|r| (r, board, agents)))?;
+    let report =
+        run_with_big_stack(move || solve(&board, &agents, &options).map(|r| (r, board, agents)))?;
     let (report, board, agents) = report;
     if let Some(out) = &args.out {
         let text = plan_file(&args, &board, &agents, &report);
@@ -389,5 +390,9 @@ fn run_check(args: &MapfArgs, plan_path: &Path) -> anyhow::Result<u8> {
             writeln!(stdout, "{}", serde_json::to_string_pretty(&v)?)?;
         }
     }
-    Ok(if verdict.is_ok() { EXIT_OK } else { EXIT_NOT_SOLVED })
+    Ok(if verdict.is_ok() {
+        EXIT_OK
+    } else {
+        EXIT_NOT_SOLVED
+    })
 }

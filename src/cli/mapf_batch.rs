@@ -39,7 +39,12 @@ pub struct MapfBatchArgs {
     #[arg(long, value_delimiter = ',', default_value = "50,100,200,400")]
     agents: Vec<usize>,
     /// Guides to sweep.
-    #[arg(long, value_delimiter = ',', value_enum, default_value = "distance,field-all")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_enum,
+        default_value = "distance,field-all"
+    )]
     guide: Vec<GuideArg>,
     /// Time limit per run, seconds (guides included).
     #[arg(long, default_value_t = 10.0)]
@@ -115,9 +120,10 @@ fn cases(a: &MapfBatchArgs) -> anyhow::Result<Vec<Case>> {
     let mut cases = Vec::new();
     for scen_path in files_with(&a.scen, "scen")? {
         let scen = read_scen_file(&scen_path)?;
-        let listed = maps
-            .iter()
-            .find(|m| m.file_name().is_some_and(|n| n.to_string_lossy() == scen.map_file));
+        let listed = maps.iter().find(|m| {
+            m.file_name()
+                .is_some_and(|n| n.to_string_lossy() == scen.map_file)
+        });
         let map_path = match listed {
             Some(m) => m.clone(),
             None if !a.map.is_empty() => continue,
@@ -154,8 +160,8 @@ fn cases(a: &MapfBatchArgs) -> anyhow::Result<Vec<Case>> {
 /// Reads `jsonl` MAPF records. A last line cut short (an interrupted run) is skipped with a
 /// warning; any other bad line is an error naming it.
 fn read_records(path: &Path) -> anyhow::Result<Vec<MapfRecord>> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read {}", path.display()))?;
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
     let lines: Vec<&str> = text.lines().collect();
     let mut out = Vec::new();
     for (i, line) in lines.iter().enumerate() {
@@ -165,7 +171,11 @@ fn read_records(path: &Path) -> anyhow::Result<Vec<MapfRecord>> {
         match serde_json::from_str::<MapfRecord>(line) {
             Ok(r) => out.push(r),
             Err(e) if i + 1 == lines.len() && e.is_eof() => {
-                eprintln!("sbp: {}:{}: skipping a truncated last record", path.display(), i + 1)
+                eprintln!(
+                    "sbp: {}:{}: skipping a truncated last record",
+                    path.display(),
+                    i + 1
+                )
             }
             Err(e) => bail!(
                 "{}:{}:{}: not a MAPF batch record: {e}",
@@ -190,7 +200,12 @@ fn merge(a: &MapfBatchArgs) -> anyhow::Result<u8> {
         "merged": a.merge.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
         "records": records.len(),
     });
-    emit(a.format, &config, &summarize_mapf(&records), a.out.as_deref())?;
+    emit(
+        a.format,
+        &config,
+        &summarize_mapf(&records),
+        a.out.as_deref(),
+    )?;
     Ok(EXIT_OK)
 }
 
@@ -239,8 +254,10 @@ pub fn run(a: MapfBatchArgs) -> anyhow::Result<u8> {
     let bar = if std::io::stderr().is_terminal() {
         let bar = indicatif::ProgressBar::new(runs.len() as u64);
         bar.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {elapsed} elapsed, {eta} left")
-                .expect("valid template"),
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} runs  {elapsed} elapsed, {eta} left",
+            )
+            .expect("valid template"),
         );
         bar
     } else {
@@ -285,7 +302,9 @@ pub fn run(a: MapfBatchArgs) -> anyhow::Result<u8> {
                 format!("INVALID PLAN: {e}"),
                 started.elapsed().as_secs_f64() * 1000.0,
             ),
-            Err(e) => MapfRecord::failed(key, e.to_string(), started.elapsed().as_secs_f64() * 1000.0),
+            Err(e) => {
+                MapfRecord::failed(key, e.to_string(), started.elapsed().as_secs_f64() * 1000.0)
+            }
         };
         let mut line = serde_json::to_string(&record).expect("records serialize");
         line.push('\n');
@@ -309,10 +328,24 @@ pub fn run(a: MapfBatchArgs) -> anyhow::Result<u8> {
     }
     let invalid = records
         .iter()
-        .filter(|r| r.reason.as_deref().is_some_and(|s| s.starts_with("INVALID PLAN")))
+        .filter(|r| {
+            r.reason
+                .as_deref()
+                .is_some_and(|s| s.starts_with("INVALID PLAN"))
+        })
         .count();
-    for r in records.iter().filter(|r| r.reason.as_deref().is_some_and(|s| s.starts_with("INVALID PLAN"))) {
-        eprintln!("sbp: {} ({} agents, {}): {}", r.scen, r.agents, r.guide.name(), r.reason.as_deref().unwrap_or(""));
+    for r in records.iter().filter(|r| {
+        r.reason
+            .as_deref()
+            .is_some_and(|s| s.starts_with("INVALID PLAN"))
+    }) {
+        eprintln!(
+            "sbp: {} ({} agents, {}): {}",
+            r.scen,
+            r.agents,
+            r.guide.name(),
+            r.reason.as_deref().unwrap_or("")
+        );
     }
     if a.format != BatchFormat::Jsonl {
         let config = json!({
@@ -331,12 +364,21 @@ pub fn run(a: MapfBatchArgs) -> anyhow::Result<u8> {
             "jobs": a.jobs,
             "runs": runs.len(),
         });
-        emit(a.format, &config, &summarize_mapf(&records), a.out.as_deref())?;
+        emit(
+            a.format,
+            &config,
+            &summarize_mapf(&records),
+            a.out.as_deref(),
+        )?;
         if let Some(p) = &stream_path {
             let _ = std::fs::remove_file(p);
         }
     }
-    Ok(if invalid > 0 { EXIT_NOT_SOLVED } else { EXIT_OK })
+    Ok(if invalid > 0 {
+        EXIT_NOT_SOLVED
+    } else {
+        EXIT_OK
+    })
 }
 
 fn emit(
@@ -347,7 +389,8 @@ fn emit(
 ) -> anyhow::Result<()> {
     let text = match format {
         BatchFormat::Json => {
-            let mut s = serde_json::to_string_pretty(&json!({"config": config, "results": groups}))?;
+            let mut s =
+                serde_json::to_string_pretty(&json!({"config": config, "results": groups}))?;
             s.push('\n');
             s
         }
@@ -415,8 +458,22 @@ fn opt(x: Option<f64>, digits: usize) -> String {
 /// An aligned plain-text table (map and guide left-aligned).
 fn table(groups: &[MapfGroup]) -> String {
     let header = [
-        "map", "agents", "guide", "n", "solved", "failed", "unsolv.", "success", "95% CI",
-        "first ms", "median", "max", "SOC/LB", "MS/LB", "best SOC/LB", "best MS/LB",
+        "map",
+        "agents",
+        "guide",
+        "n",
+        "solved",
+        "failed",
+        "unsolv.",
+        "success",
+        "95% CI",
+        "first ms",
+        "median",
+        "max",
+        "SOC/LB",
+        "MS/LB",
+        "best SOC/LB",
+        "best MS/LB",
     ];
     let mut rows: Vec<Vec<String>> = vec![header.iter().map(|s| s.to_string()).collect()];
     for g in groups {

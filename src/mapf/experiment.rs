@@ -253,7 +253,12 @@ fn group(rs: &[&MapfRecord]) -> MapfGroup {
 mod tests {
     use super::*;
 
-    fn record(index: usize, guide: GuideKind, status: MapfStatus, soc: Option<usize>) -> MapfRecord {
+    fn record(
+        index: usize,
+        guide: GuideKind,
+        status: MapfStatus,
+        soc: Option<usize>,
+    ) -> MapfRecord {
         let key = RunKey {
             index,
             map: "m.map".into(),

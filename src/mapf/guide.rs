@@ -344,7 +344,10 @@ impl ComponentField {
     /// The component's grid; with `reservoir`, one more vertex (the last, so the one the
     /// solver grounds) tied to every cell by a conductance of `RESERVOIR_CONDUCTANCE / V²`.
     fn new(inst: &Instance, component: u32, reservoir: bool) -> Result<ComponentField, FieldError> {
-        let open = |cell: usize| inst.vertex(cell).is_some_and(|v| inst.component(v) == component);
+        let open = |cell: usize| {
+            inst.vertex(cell)
+                .is_some_and(|v| inst.component(v) == component)
+        };
         let grid = Grid::new(inst.rows(), inst.cols(), open, |_, _| 1.0)
             .map_err(|e| FieldError::Factorization(e.to_string()))?;
         let instance_vertex = (0..grid.graph.vertex_count())
@@ -419,7 +422,14 @@ fn harmonic_values(inst: &Instance, kind: GuideKind, dist: &[u32]) -> Result<Vec
         let rows: Vec<(usize, Vec<f64>)> = agents
             .par_iter()
             .map(|&i| {
-                let row = agent_values(inst, &comp, kind, i, &dist[i * nv..(i + 1) * nv], &to_reference)?;
+                let row = agent_values(
+                    inst,
+                    &comp,
+                    kind,
+                    i,
+                    &dist[i * nv..(i + 1) * nv],
+                    &to_reference,
+                )?;
                 Ok((i, row))
             })
             .collect::<Result<_, FieldError>>()?;
@@ -453,14 +463,12 @@ fn agent_values(
                 comp.local(inst, start)
             } else {
                 // The farthest vertex of the component from the goal (lowest index on ties).
-                let far = comp
-                    .instance_vertex
+                comp.instance_vertex
                     .iter()
                     .enumerate()
                     .max_by_key(|&(k, &v)| (dist[v as usize], std::cmp::Reverse(k)))
                     .map(|(k, _)| k)
-                    .expect("non-empty component");
-                far
+                    .expect("non-empty component")
             };
             Ok(comp.potentials(source, goal)?.0)
         }

@@ -150,7 +150,10 @@ impl Instance {
 
     /// The vertex of a cell, `None` for a wall or a cell off the map.
     pub fn vertex(&self, cell: usize) -> Option<u32> {
-        self.vertex_of_cell.get(cell).copied().filter(|&v| v != NONE)
+        self.vertex_of_cell
+            .get(cell)
+            .copied()
+            .filter(|&v| v != NONE)
     }
 
     /// The connected component of vertex `v` (components numbered from 0 in vertex order).

@@ -253,7 +253,10 @@ pub fn search(inst: &Instance, guides: &Guides, options: &SearchOptions) -> Sear
             }
             continue;
         }
-        let l = s.nodes[top as usize].pending.pop_front().expect("non-empty");
+        let l = s.nodes[top as usize]
+            .pending
+            .pop_front()
+            .expect("non-empty");
         s.expand_constraint(top, l);
         to.fill(NONE);
         let mut c = l;
@@ -309,14 +312,18 @@ pub fn search(inst: &Instance, guides: &Guides, options: &SearchOptions) -> Sear
                 } else {
                     existing
                 };
-                if s.goal.is_none_or(|g| s.nodes[insert as usize].f() < s.nodes[g as usize].g) {
+                if s.goal
+                    .is_none_or(|g| s.nodes[insert as usize].f() < s.nodes[g as usize].g)
+                {
                     s.open.push(insert);
                 }
             }
             None => {
                 let new = s.add_node(to.as_slice().into(), top);
                 s.nodes[top as usize].successors.push(new);
-                if s.goal.is_none_or(|g| s.nodes[new as usize].f() < s.nodes[g as usize].g) {
+                if s.goal
+                    .is_none_or(|g| s.nodes[new as usize].f() < s.nodes[g as usize].g)
+                {
                     s.open.push(new);
                 }
             }
@@ -490,7 +497,10 @@ impl Search<'_> {
             let succ = self.nodes[a as usize].successors.clone();
             for b in succ {
                 let g = self.nodes[a as usize].g
-                    + self.edge_cost(&self.nodes[a as usize].config, &self.nodes[b as usize].config);
+                    + self.edge_cost(
+                        &self.nodes[a as usize].config,
+                        &self.nodes[b as usize].config,
+                    );
                 if g < self.nodes[b as usize].g {
                     let nb = &mut self.nodes[b as usize];
                     nb.g = g;

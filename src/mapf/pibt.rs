@@ -31,7 +31,13 @@ pub struct Pibt<'a> {
 impl<'a> Pibt<'a> {
     /// PIBT on `inst` with `guides`, under `rules`, with or without the swap operation, ties
     /// broken by a stream seeded with `seed`.
-    pub fn new(inst: &'a Instance, guides: &'a Guides, rules: Rules, swap: bool, seed: u64) -> Self {
+    pub fn new(
+        inst: &'a Instance,
+        guides: &'a Guides,
+        rules: Rules,
+        swap: bool,
+        seed: u64,
+    ) -> Self {
         let v = inst.vertex_count();
         Pibt {
             inst,
@@ -149,11 +155,7 @@ impl<'a> Pibt<'a> {
                 c.0 = (c.0 / step + rho).floor();
             }
         }
-        cands.sort_unstable_by(|a, b| {
-            a.0.total_cmp(&b.0)
-                .then(a.1.cmp(&b.1))
-                .then(a.2.cmp(&b.2))
-        });
+        cands.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
         let mut out = [NONE; 5];
         for (o, c) in out.iter_mut().zip(cands.iter()) {
             *o = c.3;

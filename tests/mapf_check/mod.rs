@@ -82,15 +82,21 @@ pub fn legal_step(m: &Board, a: &[usize], b: &[usize], rotations: bool) -> Resul
 /// The independent plan checker: starts, legal steps, goals at the end.
 pub fn check_plan(m: &Board, ag: &Agents, plan: &Plan, rotations: bool) {
     assert!(!plan.steps.is_empty(), "empty plan");
-    assert_eq!(plan.steps[0], ag.starts, "plan does not start at the starts");
+    assert_eq!(
+        plan.steps[0], ag.starts,
+        "plan does not start at the starts"
+    );
     for t in 1..plan.steps.len() {
         if let Err(e) = legal_step(m, &plan.steps[t - 1], &plan.steps[t], rotations) {
             panic!("step {t}: {e}");
         }
     }
-    assert_eq!(plan.steps.last().unwrap(), &ag.goals, "plan does not end at the goals");
+    assert_eq!(
+        plan.steps.last().unwrap(),
+        &ag.goals,
+        "plan does not end at the goals"
+    );
 }
-
 
 /// Parses the `t:(x,y),...` lines of a plan file by hand (independently of
 /// `read_plan_file`) into row-major cells.
