@@ -334,10 +334,10 @@ fn solver_name(args: &MapfArgs) -> String {
 fn plan_file(args: &MapfArgs, board: &Board, agents: &Agents, r: &MapfReport) -> String {
     let best = r.best.as_ref();
     let header = PlanHeader {
-        map_file: args
-            .map
-            .file_name()
-            .map_or_else(|| source_name(&args.map), |n| n.to_string_lossy().into_owned()),
+        map_file: args.map.file_name().map_or_else(
+            || source_name(&args.map),
+            |n| n.to_string_lossy().into_owned(),
+        ),
         solver: solver_name(args),
         solved: best.is_some(),
         soc: best.map_or(0, |b| b.costs.soc),

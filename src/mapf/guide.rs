@@ -5,8 +5,8 @@
 //! - [`GuideKind::Field`]: the agent's discrete harmonic potential, its start held at 1 and its
 //!   goal at 0 (Kirchhoff's current law everywhere else). One grounded factorization of the
 //!   map's Laplacian per connected component ([`PairSolver`] on a [`Grid`]), then one pair of
-//!   triangular solves per agent. An agent whose start is its goal takes as source the vertex
-//!   farthest (breadth-first) from the goal.
+//!   triangular solves per agent. An agent whose start is its goal (or not in its goal's region)
+//!   takes as source the vertex farthest (breadth-first) from the goal.
 //! - [`GuideKind::Ceq`]: the equivalent cost (effective resistance) from each cell to the goal,
 //!   `R(v, t) = d(v) − d(t) + 2·V(v)·R(r, t)`, where `r` is a fixed reference vertex of the
 //!   component, `d(v) = R(v, r)` (one solve per vertex, once per map) and `V` the field with
@@ -459,7 +459,9 @@ fn agent_values(
     match kind {
         GuideKind::Field => {
             let start = inst.starts[agent];
-            let source = if start != inst.goals[agent] {
+            let source = if start != inst.goals[agent]
+                && inst.component(start) == inst.component(inst.goals[agent])
+            {
                 comp.local(inst, start)
             } else {
                 // The farthest vertex of the component from the goal (lowest index on ties).

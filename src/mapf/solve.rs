@@ -154,7 +154,6 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
     let distances = (0..inst.agents()).map(|i| guides.distance(i, inst.starts[i]) as usize);
     report.soc_lb = distances.clone().sum();
     report.makespan_lb = distances.max().unwrap_or(0);
-    report.flat_share = guides.flat_share(&inst);
     let search_options = SearchOptions {
         deadline,
         seed: options.seed,
@@ -165,11 +164,12 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
         samples: options.samples.max(1),
         ..SearchOptions::default()
     };
+    let offset = started.elapsed();
     let result = search(&inst, &guides, &search_options);
+    report.flat_share = guides.flat_share(&inst);
     report.iterations = result.iterations;
     report.nodes = result.nodes;
     report.exhausted = result.exhausted;
-    let offset = report.setup;
     report.improvements = result
         .improvements
         .iter()
