@@ -11,6 +11,7 @@
 //! - [`plan`]: graph planners; Dijkstra as the reference.
 //! - [`puzzle`]: sliding-block boards, the file format, solvability, exact search, generators.
 //! - [`mapf`]: multi-agent path finding: parallel plans, their validation and plan files.
+//! - [`pebble`]: pebble motion on any board: exact verdicts and the complete planner.
 //! - [`agents`]: the multi-agent planners (field stepper, complete serialization) and [`agents::solve`].
 //! - [`text`]: located parse errors shared by the readers.
 //! - [`tui`]: terminal animation of solutions (pure renderer, playback, crossterm loop).
@@ -22,6 +23,7 @@ pub mod experiment;
 pub mod field;
 pub mod graph;
 pub mod mapf;
+pub mod pebble;
 pub mod plan;
 pub mod puzzle;
 pub mod text;

@@ -1,10 +1,14 @@
 //! The solvability verdict against exhaustive search: for every arrangement of small boards,
-//! "solvable" must mean "in the set reachable from the goal".
+//! "solvable" must mean "in the set reachable from the goal" — on rectangles and on walled
+//! boards of every structure the pebble-motion rules distinguish (trees, corridors, cut
+//! vertices, several regions, cycles, 2-connected blocks), with one to three blanks.
 
 use std::collections::{HashSet, VecDeque};
 
-use sbp::puzzle::generate::solved;
-use sbp::puzzle::solvability::structural_verdict;
+use proptest::prelude::*;
+use rand::SeedableRng;
+use sbp::pebble::verdict::decide;
+use sbp::puzzle::generate::{random_walk, solved};
 use sbp::puzzle::{Board, Cell, Puzzle, Verdict, solvability};
 
 /// Every board reachable from `goal`.
@@ -23,24 +27,22 @@ fn reachable(goal: &Board) -> HashSet<Vec<Cell>> {
     seen
 }
 
+fn key(c: &Cell) -> i64 {
+    match c {
+        Cell::Blank => -1,
+        Cell::Tile(t) => *t as i64,
+        Cell::Wall => unreachable!(),
+    }
+}
+
 /// All arrangements of the goal's pieces over its open cells (distinct up to blank order).
 fn arrangements(goal: &Board) -> Vec<Vec<Cell>> {
     let open: Vec<usize> = (0..goal.cells().len())
         .filter(|&i| goal.cell(i) != Cell::Wall)
         .collect();
     let mut pieces: Vec<Cell> = open.iter().map(|&i| goal.cell(i)).collect();
-    pieces.sort_by_key(|c| match c {
-        Cell::Blank => -1,
-        Cell::Tile(t) => *t as i32,
-        Cell::Wall => unreachable!(),
-    });
+    pieces.sort_by_key(key);
     let mut out = Vec::new();
-    // Heap-free lexicographic next-permutation enumeration handles repeated blanks.
-    let key = |c: &Cell| match c {
-        Cell::Blank => -1,
-        Cell::Tile(t) => *t as i32,
-        Cell::Wall => unreachable!(),
-    };
     loop {
         let mut cells = goal.cells().to_vec();
         for (&i, &c) in open.iter().zip(&pieces) {
@@ -63,24 +65,26 @@ fn arrangements(goal: &Board) -> Vec<Vec<Cell>> {
     out
 }
 
-fn check_all(rows: usize, cols: usize, blanks: usize, walls: &[usize]) -> (usize, usize) {
-    let goal = solved(rows, cols, blanks, walls);
-    let reach = reachable(&goal.goal);
+/// Checks the verdict of every arrangement against the goal `goal`; returns (solvable,
+/// unsolvable) counts.
+fn check_against(labels: &[String], goal: &Board) -> (usize, usize) {
+    let reach = reachable(goal);
     let mut counted = (0, 0);
-    for cells in arrangements(&goal.goal) {
+    for cells in arrangements(goal) {
         let p = Puzzle {
-            labels: goal.labels.clone(),
-            start: Board::new(rows, cols, cells.clone()),
-            goal: goal.goal.clone(),
+            labels: labels.to_vec(),
+            start: Board::new(goal.rows(), goal.cols(), cells.clone()),
+            goal: goal.clone(),
         };
         let v = solvability(&p);
         let truth = reach.contains(&cells);
-        assert_ne!(v.verdict, Verdict::Unknown, "{rows}x{cols} decided");
+        assert_ne!(v.verdict, Verdict::Unknown, "decided");
         assert_eq!(
             v.verdict == Verdict::Solvable,
             truth,
-            "{rows}x{cols} b={blanks} walls={walls:?}:\n{}\n{}",
+            "\n{}\n{}\n{}",
             p.to_text(false),
+            p.to_text(true).split("\n\n").nth(1).unwrap_or(""),
             v.reason
         );
         if truth {
@@ -90,6 +94,61 @@ fn check_all(rows: usize, cols: usize, blanks: usize, walls: &[usize]) -> (usize
         }
     }
     counted
+}
+
+fn check_all(rows: usize, cols: usize, blanks: usize, walls: &[usize]) -> (usize, usize) {
+    let goal = solved(rows, cols, blanks, walls);
+    check_against(&goal.labels, &goal.goal)
+}
+
+/// A board shape drawn with `#` for walls and `.` for open cells, one line per row.
+fn shape(text: &str) -> (usize, usize, Vec<usize>) {
+    let rows: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect();
+    let cols = rows[0].len();
+    let mut walls = Vec::new();
+    for (r, line) in rows.iter().enumerate() {
+        assert_eq!(line.len(), cols, "ragged shape");
+        for (c, ch) in line.chars().enumerate() {
+            if ch == '#' {
+                walls.push(r * cols + c);
+            }
+        }
+    }
+    (rows.len(), cols, walls)
+}
+
+/// Every arrangement of `text`'s shape with 1, 2 and 3 blanks, against three goals each: the
+/// solved one, its reverse (blanks first), and a random walk away from it.
+fn check_shape(text: &str) -> usize {
+    let (rows, cols, walls) = shape(text);
+    let open = rows * cols - walls.len();
+    let mut checked = 0;
+    for blanks in 1..=3.min(open - 1) {
+        let solved_goal = solved(rows, cols, blanks, &walls);
+        let mut goals = vec![solved_goal.goal.clone()];
+        // The reverse: the same pieces in reverse cell order.
+        let open_cells: Vec<usize> = (0..rows * cols)
+            .filter(|c| solved_goal.goal.cell(*c) != Cell::Wall)
+            .collect();
+        let mut cells = solved_goal.goal.cells().to_vec();
+        for (k, &c) in open_cells.iter().enumerate() {
+            cells[c] = solved_goal.goal.cell(open_cells[open_cells.len() - 1 - k]);
+        }
+        goals.push(Board::new(rows, cols, cells));
+        let mut walked = solved_goal.goal.clone();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(blanks as u64);
+        random_walk(&mut walked, 37, &mut rng);
+        goals.push(walked);
+        for goal in &goals {
+            let (yes, no) = check_against(&solved_goal.labels, goal);
+            checked += yes + no;
+        }
+    }
+    checked
 }
 
 #[test]
@@ -113,53 +172,125 @@ fn three_by_three() {
 }
 
 #[test]
-fn lines_and_walled_boards() {
+fn lines() {
     // 1×4 with one or two blanks: only the tile order matters.
     assert_eq!(check_all(1, 4, 1, &[]), (4, 20));
     assert_eq!(check_all(1, 4, 2, &[]), (6, 6));
-    // 2×3 with one wall, and a 3×3 ring (centre wall).
-    let (yes, no) = check_all(2, 3, 1, &[1]);
-    assert!(yes > 0 && no > 0);
-    let (yes, no) = check_all(3, 3, 1, &[4]);
-    assert!(yes > 0 && no > 0);
-}
-
-/// The structural rules (cycles; Wilson's theorem on 2-connected regions) against exhaustive
-/// search, on every arrangement of walled boards small enough to enumerate.
-fn check_structural(rows: usize, cols: usize, blanks: usize, walls: &[usize]) -> usize {
-    let goal = solved(rows, cols, blanks, walls);
-    let reach = reachable(&goal.goal);
-    let mut decided = 0;
-    for cells in arrangements(&goal.goal) {
-        let p = Puzzle {
-            labels: goal.labels.clone(),
-            start: Board::new(rows, cols, cells.clone()),
-            goal: goal.goal.clone(),
-        };
-        let v = structural_verdict(&p).expect("a cycle or a 2-connected region");
-        assert_eq!(
-            v.verdict == Verdict::Solvable,
-            reach.contains(&cells),
-            "{}\n{}",
-            p.to_text(false),
-            v.reason
-        );
-        decided += 1;
-    }
-    decided
 }
 
 #[test]
-fn structural_rules_match_exhaustive_search() {
-    // A ring (3×3 around a centre wall): a cycle.
-    assert_eq!(check_structural(3, 3, 1, &[4]), 40_320);
-    assert_eq!(check_structural(3, 3, 2, &[4]), 20_160);
-    // 3×3 without a corner, and 3×4 without one inner cell: 2-connected, not cycles.
-    assert_eq!(check_structural(3, 3, 1, &[0]), 40_320);
-    assert_eq!(check_structural(3, 3, 2, &[0]), 20_160);
-    assert_eq!(check_structural(3, 3, 3, &[0]), 6_720);
-    assert_eq!(check_structural(3, 4, 5, &[5]), 332_640);
-    // A region with a cut vertex gets no structural verdict.
-    let p = solved(2, 3, 1, &[1]);
-    assert!(structural_verdict(&p).is_none());
+fn corridors_and_trees() {
+    for text in [
+        // A corridor with a bend.
+        "....\n##..\n",
+        // A T-junction with arms of two.
+        "#.#\n...\n#.#\n#.#\n",
+        // A plus.
+        "#.#\n...\n#.#\n",
+        // Two junctions (an H lying down).
+        ".#.\n...\n.#.\n",
+        // A comb: a spine with three teeth.
+        "...\n.#.\n..#\n",
+        // A junction with a long arm.
+        "#.##\n....\n#.##\n",
+    ] {
+        assert!(check_shape(text) > 0, "{text}");
+    }
+}
+
+#[test]
+fn cut_vertices_and_blocks() {
+    for text in [
+        // A 2×2 square with a tail of two.
+        "....\n..##\n",
+        // A square with a tail on each side.
+        "#..#\n....\n",
+        // Two squares sharing a cell (a bowtie).
+        "..#\n...\n#..\n",
+        // Two squares joined by a corridor of one cell.
+        "..#..\n.....\n",
+        // A 2×3 block (two squares sharing an edge) with a tail.
+        "...#\n....\n",
+        // A square with a square-shaped loop hanging off a corner.
+        "..##\n....\n##..\n",
+    ] {
+        assert!(check_shape(text) > 0, "{text}");
+    }
+}
+
+#[test]
+fn cycles_and_two_connected_regions() {
+    for text in [
+        // A ring around a wall.
+        "...\n.#.\n...\n",
+        // A ring with a tail.
+        "...\n.#.\n...\n#.#\n",
+        // 3×3 without a corner: 2-connected, not a cycle.
+        "#..\n...\n...\n",
+    ] {
+        assert!(check_shape(text) > 0, "{text}");
+    }
+}
+
+#[test]
+fn several_regions() {
+    for text in [
+        // A square and a corridor separated by a wall column.
+        "..#...\n..####\n",
+        // A ring piece and a dead end.
+        "..#.\n..#.\n##..\n",
+        // Three pieces: a square, a pair and a single cell.
+        "..#..\n..###\n###.#\n",
+    ] {
+        assert!(check_shape(text) > 0, "{text}");
+    }
+}
+
+#[test]
+fn several_regions_with_crossing_tiles_are_unsolvable() {
+    let p = Puzzle::parse("1 . # 2 .\n\n2 . # 1 .\n", "p").unwrap();
+    let v = decide(&p);
+    assert_eq!(v.verdict, Verdict::Unsolvable);
+    assert!(v.reason.contains("cross"), "{}", v.reason);
+}
+
+/// A walled board: random walls on an R×C grid (cells may end up in several regions).
+fn walled_board(rows: usize, cols: usize, mask: u32, blanks: usize) -> Option<Puzzle> {
+    let walls: Vec<usize> = (0..rows * cols).filter(|&c| mask >> c & 1 == 1).collect();
+    let open = rows * cols - walls.len();
+    if open < 2 || blanks >= open {
+        return None;
+    }
+    Some(solved(rows, cols, blanks, &walls))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// On random walled boards up to 3×4 (any walls, so several regions and trees too), the
+    /// verdict for a random arrangement against the goal agrees with exhaustive search.
+    #[test]
+    fn random_walled_boards(rows in 2usize..=3, cols in 2usize..=4, mask in 0u32..4096,
+                            blanks in 1usize..=3, perm_seed in 0u64..1000) {
+        let Some(goal) = walled_board(rows, cols, mask & ((1 << (rows * cols)) - 1), blanks) else {
+            return Ok(());
+        };
+        let open: Vec<usize> = (0..rows * cols).filter(|&c| goal.goal.cell(c) != Cell::Wall).collect();
+        prop_assume!(open.len() <= 9);
+        // A uniformly shuffled arrangement of the pieces.
+        let mut pieces: Vec<Cell> = open.iter().map(|&c| goal.goal.cell(c)).collect();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(perm_seed);
+        for i in (1..pieces.len()).rev() {
+            let j = rand::RngExt::random_range(&mut rng, 0..=i);
+            pieces.swap(i, j);
+        }
+        let mut cells = goal.goal.cells().to_vec();
+        for (&c, &x) in open.iter().zip(&pieces) {
+            cells[c] = x;
+        }
+        let p = Puzzle { labels: goal.labels.clone(), start: Board::new(rows, cols, cells.clone()), goal: goal.goal.clone() };
+        let truth = reachable(&goal.goal).contains(&cells);
+        let v = decide(&p);
+        prop_assert_eq!(v.verdict == Verdict::Solvable, truth, "{}\n{}", p.to_text(true), v.reason);
+    }
 }

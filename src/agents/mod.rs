@@ -55,6 +55,25 @@ pub enum Phase {
     Serial,
     /// Completion by exhaustive search of a small block or board.
     Search,
+    /// Pebble planner: blanks carried to where the goal has them (unlabelled motion; which
+    /// tile ends where does not matter yet).
+    Transport,
+    /// Pebble planner: exchanges by conjugation — two tiles swapped or three cycled in a small
+    /// window, everything else restored — and cycles turned.
+    Exchange,
+}
+
+impl Phase {
+    /// The phase's name in text output and the animation.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Phase::Stepper => "field stepper",
+            Phase::Serial => "serialization",
+            Phase::Search => "search",
+            Phase::Transport => "transport",
+            Phase::Exchange => "exchange",
+        }
+    }
 }
 
 /// Outcome of a solve.
@@ -114,6 +133,10 @@ pub struct Stats {
     pub serial_moves: usize,
     /// Of the completion's, made by exhaustive search.
     pub search_moves: usize,
+    /// Of the completion's, blanks carried by the pebble planner.
+    pub transport_moves: usize,
+    /// Of the completion's, exchanges by conjugation of the pebble planner.
+    pub exchange_moves: usize,
     /// Moves before waste was stripped.
     pub raw_moves: usize,
     /// Harmonic fields solved.
@@ -224,11 +247,13 @@ pub fn solve(puzzle: &Puzzle, options: &SolveOptions) -> Solution {
                 moves.extend(found.into_iter().map(|m| (m, Phase::Search)));
             }
             None => {
-                failure = field_run(
-                    &mut moves,
-                    &mut fields,
-                    "walls make this board too large to search and outside the complete planner's reach; ",
-                )
+                match crate::pebble::plan::complete(puzzle, &puzzle.start, options.crf_weight) {
+                    Ok((done, f)) => {
+                        fields += f;
+                        moves.extend(done);
+                    }
+                    Err(e) => failure = Some(format!("the pebble planner got stuck: {e}")),
+                }
             }
         },
     }
@@ -266,7 +291,18 @@ pub fn solve(puzzle: &Puzzle, options: &SolveOptions) -> Solution {
     sol.stats.stepper_moves = kept_phases.iter().filter(|&&p| p == Phase::Stepper).count();
     sol.stats.serial_moves = kept_phases.iter().filter(|&&p| p == Phase::Serial).count();
     sol.stats.search_moves = kept_phases.iter().filter(|&&p| p == Phase::Search).count();
-    sol.stats.completion_moves = sol.stats.serial_moves + sol.stats.search_moves;
+    sol.stats.transport_moves = kept_phases
+        .iter()
+        .filter(|&&p| p == Phase::Transport)
+        .count();
+    sol.stats.exchange_moves = kept_phases
+        .iter()
+        .filter(|&&p| p == Phase::Exchange)
+        .count();
+    sol.stats.completion_moves = sol.stats.serial_moves
+        + sol.stats.search_moves
+        + sol.stats.transport_moves
+        + sol.stats.exchange_moves;
     sol.moves = kept;
     sol.phases = kept_phases;
     sol.stats.time_ms = started.elapsed().as_secs_f64() * 1e3;
@@ -275,7 +311,7 @@ pub fn solve(puzzle: &Puzzle, options: &SolveOptions) -> Solution {
 
 /// Completes an open rectangle from `board` to the puzzle's goal: lines directly, 2×2 by
 /// search, everything else by serialization to the normalized goal and back.
-fn complete_rectangle(
+pub(crate) fn complete_rectangle(
     puzzle: &Puzzle,
     board: &Board,
     rect: Rect,

@@ -180,6 +180,8 @@ pub fn phase_name(phase: Phase) -> &'static str {
         Phase::Stepper => "field stepper",
         Phase::Serial => "serialization",
         Phase::Search => "search",
+        Phase::Transport => "transport",
+        Phase::Exchange => "exchange",
     }
 }
 

@@ -1,0 +1,359 @@
+//! Exchanges by conjugation. To swap two tiles (or cycle three), bring them into a small
+//! window where a short search finds the exchange, make it, and play the moves that brought
+//! them there backwards by position: every other cell returns to what it held, so the net effect
+//! is exactly the exchange (`σ⁻¹ γ σ`).
+//!
+//! - With two or more blanks: a transposition on a *star* (a cell with three open neighbours:
+//!   the tiles on the centre and one neighbour, blanks on two others) or a 2×2 *square* (the two
+//!   tiles and two blanks). Any two tiles of one reachability class can be swapped this way or
+//!   through a third tile of the class.
+//! - With one blank, inside a 2-connected block: a 3-cycle on a 2×3 window holding the blank
+//!   (its five tiles admit every even permutation; Wilson 1974).
+//!
+//! Tiles are brought into the window one after the other by the exact single-tile mover,
+//! earlier ones held in place.
+
+use super::mover::move_tile;
+use super::structure::CellGraph;
+use super::work::{Stuck, Work};
+use crate::puzzle::search::{SearchOutcome, bfs_within};
+use crate::puzzle::{Cell, TileId};
+
+/// How many windows, nearest first, an exchange tries before giving up.
+const WINDOWS_TRIED: usize = 24;
+
+/// A window: vertices of the region graph.
+#[derive(Debug, Clone)]
+struct Window {
+    cells: Vec<usize>,
+    /// Slot choices worth trying, as window indices, for the first and second tile; a star's
+    /// centre is index 0.
+    star: bool,
+}
+
+/// The open 2×2 squares and stars of `g`.
+fn swap_windows(g: &CellGraph) -> Vec<Window> {
+    let cols = g.board_cols();
+    let mut out = Vec::new();
+    for v in 0..g.len() {
+        let c = g.cell(v);
+        if c % cols + 1 < cols
+            && let (Some(a), Some(b), Some(d)) =
+                (g.vertex(c + 1), g.vertex(c + cols), g.vertex(c + cols + 1))
+        {
+            out.push(Window {
+                cells: vec![v, a, b, d],
+                star: false,
+            });
+        }
+        let nb: Vec<usize> = g.neighbors(v).collect();
+        if nb.len() >= 3 {
+            for skip in 0..nb.len() {
+                if nb.len() == 3 && skip > 0 {
+                    break;
+                }
+                let mut cells = vec![v];
+                cells.extend(
+                    nb.iter()
+                        .enumerate()
+                        .filter(|&(k, _)| nb.len() == 3 || k != skip)
+                        .map(|(_, &w)| w),
+                );
+                out.push(Window { cells, star: true });
+            }
+        }
+    }
+    out
+}
+
+/// The open 2×3 and 3×2 rectangles of `g`.
+fn cycle_windows(g: &CellGraph) -> Vec<Window> {
+    let cols = g.board_cols();
+    let mut out = Vec::new();
+    for v in 0..g.len() {
+        let c = g.cell(v);
+        let (r0, c0) = (c / cols, c % cols);
+        for (h, w) in [(2, 3), (3, 2)] {
+            if c0 + w > cols {
+                continue;
+            }
+            let cells: Option<Vec<usize>> = (0..h)
+                .flat_map(|i| (0..w).map(move |j| (r0 + i) * cols + c0 + j))
+                .map(|cell| g.vertex(cell))
+                .collect();
+            if let Some(cells) = cells {
+                out.push(Window { cells, star: false });
+            }
+        }
+    }
+    out
+}
+
+fn pos(work: &Work, g: &CellGraph, t: TileId) -> Result<usize, Stuck> {
+    work.board
+        .position(t)
+        .and_then(|c| g.vertex(c))
+        .ok_or_else(|| Stuck::Internal(format!("tile {t} is not in the region")))
+}
+
+/// The graph `g` without the vertices in `held`, restricted to the component of `keep`.
+fn without(g: &CellGraph, held: &[usize], keep: usize) -> Option<CellGraph> {
+    let rows = g
+        .cells()
+        .iter()
+        .max()
+        .map_or(0, |&m| m / g.board_cols() + 1);
+    let sub = CellGraph::new(
+        rows,
+        g.board_cols(),
+        (0..g.len())
+            .filter(|v| !held.contains(v))
+            .map(|v| g.cell(v))
+            .collect(),
+    );
+    let k = sub.vertex(g.cell(keep))?;
+    let (comp, _) = sub.components();
+    let cells: Vec<usize> = (0..sub.len())
+        .filter(|&v| comp[v] == comp[k])
+        .map(|v| sub.cell(v))
+        .collect();
+    Some(CellGraph::new(rows, g.board_cols(), cells))
+}
+
+/// Brings `tiles[k]` to window vertex `slots[k]` in turn, holding the earlier ones, then blanks
+/// onto `blanks` (window vertices) — or, with `blank_anywhere`, one blank onto any other window
+/// vertex — without moving the held tiles.
+fn gather(
+    work: &mut Work,
+    g: &CellGraph,
+    tiles: &[TileId],
+    slots: &[usize],
+    window: &[usize],
+    blanks_needed: usize,
+) -> Result<(), Stuck> {
+    for k in 0..tiles.len() {
+        let at = pos(work, g, tiles[k])?;
+        let sub =
+            without(g, &slots[..k], at).ok_or_else(|| Stuck::Blocked("tile cut off".into()))?;
+        let target = sub
+            .vertex(g.cell(slots[k]))
+            .ok_or_else(|| Stuck::Blocked("slot cut off".into()))?;
+        move_tile(work, &sub, tiles[k], target)?;
+    }
+    // Blanks onto the other window cells, nearest spare blank first.
+    let free: Vec<usize> = window
+        .iter()
+        .copied()
+        .filter(|v| !slots.contains(v))
+        .collect();
+    let blank = |work: &Work, v: usize| work.board.cell(g.cell(v)) == Cell::Blank;
+    let mut placed = free.iter().filter(|&&v| blank(work, v)).count();
+    for &c in &free {
+        if placed >= blanks_needed {
+            break;
+        }
+        if blank(work, c) {
+            continue;
+        }
+        let path = g
+            .path_to(
+                c,
+                |v| !slots.contains(&v),
+                |v| blank(work, v) && !free.contains(&v),
+            )
+            .ok_or_else(|| Stuck::Blocked("no blank reaches the window".into()))?;
+        let cells: Vec<usize> = path.iter().rev().map(|&v| g.cell(v)).collect();
+        work.carry_blank(&cells)?;
+        placed += 1;
+    }
+    if placed < blanks_needed {
+        return Err(Stuck::Blocked("too few blanks in the window".into()));
+    }
+    Ok(())
+}
+
+/// Searches the window for the moves that put `after[k]` on window vertex `k`, and makes
+/// them; then plays `mark..` (the gathering) backwards.
+fn exchange_in_window(
+    work: &mut Work,
+    g: &CellGraph,
+    window: &[usize],
+    after: &[Cell],
+    mark: usize,
+) -> Result<(), Stuck> {
+    let cells: Vec<usize> = window.iter().map(|&v| g.cell(v)).collect();
+    let gathered = work.mark();
+    match bfs_within(&work.board, &cells, |c| c == after, 100_000) {
+        SearchOutcome::Found(moves) => {
+            for mv in moves {
+                work.apply(mv)?;
+            }
+        }
+        _ => return Err(Stuck::Blocked("the window admits no such exchange".into())),
+    }
+    work.replay_backwards(mark, gathered)
+}
+
+/// Swaps tiles `x` and `y` of the region `g` (two or more blanks; the two must be in one
+/// reachability class): afterwards each is where the other was and nothing else has changed.
+///
+/// # Errors
+/// [`Stuck::Blocked`] when no window near them works.
+pub fn swap(work: &mut Work, g: &CellGraph, x: TileId, y: TileId) -> Result<(), Stuck> {
+    let dx = g.distances(pos(work, g, x)?, |_| true);
+    let dy = g.distances(pos(work, g, y)?, |_| true);
+    let mut windows = swap_windows(g);
+    let near = |d: &[usize], w: &Window| w.cells.iter().map(|&v| d[v]).min().unwrap_or(usize::MAX);
+    windows.sort_by_key(|w| near(&dx, w).saturating_add(near(&dy, w)));
+    for w in windows.iter().take(WINDOWS_TRIED) {
+        let pairs: Vec<(usize, usize)> = if w.star {
+            (1..w.cells.len()).flat_map(|k| [(0, k), (k, 0)]).collect()
+        } else {
+            (0..4)
+                .flat_map(|a| (0..4).filter(move |&b| b != a).map(move |b| (a, b)))
+                .collect()
+        };
+        let mut tried = 0;
+        let mut pairs = pairs;
+        pairs.sort_by_key(|&(a, b)| dx[w.cells[a]] + dy[w.cells[b]]);
+        for (a, b) in pairs {
+            tried += 1;
+            if tried > 4 {
+                break;
+            }
+            let mark = work.mark();
+            let slots = [w.cells[a], w.cells[b]];
+            let attempt = gather(work, g, &[x, y], &slots, &w.cells, 2).and_then(|()| {
+                let mut after: Vec<Cell> = w
+                    .cells
+                    .iter()
+                    .map(|&v| work.board.cell(g.cell(v)))
+                    .collect();
+                after.swap(a, b);
+                exchange_in_window(work, g, &w.cells, &after, mark)
+            });
+            match attempt {
+                Ok(()) => return Ok(()),
+                Err(Stuck::Blocked(_)) => work.undo_since(mark),
+                Err(e) => return Err(e),
+            }
+        }
+    }
+    Err(Stuck::Blocked(format!("no window swaps tiles {x} and {y}")))
+}
+
+/// Cycles three tiles of a 2-connected block `g` with one blank: `x` goes where `y` was, `y`
+/// where `z` was, `z` where `x` was; nothing else changes.
+///
+/// # Errors
+/// [`Stuck::Blocked`] when no 2×3 window near them works.
+pub fn cycle3(
+    work: &mut Work,
+    g: &CellGraph,
+    x: TileId,
+    y: TileId,
+    z: TileId,
+) -> Result<(), Stuck> {
+    let tiles = [x, y, z];
+    let dist: Vec<Vec<usize>> = tiles
+        .iter()
+        .map(|&t| pos(work, g, t).map(|p| g.distances(p, |_| true)))
+        .collect::<Result<_, _>>()?;
+    let mut windows = cycle_windows(g);
+    let near = |d: &[usize], w: &Window| w.cells.iter().map(|&v| d[v]).min().unwrap_or(usize::MAX);
+    windows.sort_by_key(|w| {
+        dist.iter()
+            .map(|d| near(d, w))
+            .fold(0usize, |a, b| a.saturating_add(b))
+    });
+    const ORDERS: [[usize; 3]; 6] = [
+        [0, 1, 2],
+        [0, 2, 1],
+        [1, 0, 2],
+        [1, 2, 0],
+        [2, 0, 1],
+        [2, 1, 0],
+    ];
+    for w in windows.iter().take(WINDOWS_TRIED) {
+        for order in ORDERS {
+            // Each tile, in this order, takes the free window cell nearest to it.
+            let mut slot = [usize::MAX; 3];
+            let mut used = Vec::new();
+            for &k in &order {
+                let best = (0..w.cells.len())
+                    .filter(|i| !used.contains(i))
+                    .min_by_key(|&i| dist[k][w.cells[i]])
+                    .expect("six cells");
+                used.push(best);
+                slot[k] = best;
+            }
+            let mark = work.mark();
+            let ordered_tiles: Vec<TileId> = order.iter().map(|&k| tiles[k]).collect();
+            let ordered_slots: Vec<usize> = order.iter().map(|&k| w.cells[slot[k]]).collect();
+            let attempt =
+                gather(work, g, &ordered_tiles, &ordered_slots, &w.cells, 1).and_then(|()| {
+                    let mut after: Vec<Cell> = w
+                        .cells
+                        .iter()
+                        .map(|&v| work.board.cell(g.cell(v)))
+                        .collect();
+                    // x to y's slot, y to z's, z to x's.
+                    after[slot[1]] = Cell::Tile(x);
+                    after[slot[2]] = Cell::Tile(y);
+                    after[slot[0]] = Cell::Tile(z);
+                    exchange_in_window(work, g, &w.cells, &after, mark)
+                });
+            match attempt {
+                Ok(()) => return Ok(()),
+                Err(Stuck::Blocked(_)) => work.undo_since(mark),
+                Err(e) => return Err(e),
+            }
+        }
+    }
+    Err(Stuck::Blocked(format!(
+        "no 2×3 window cycles tiles {x}, {y} and {z}"
+    )))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::agents::Phase;
+    use crate::puzzle::Puzzle;
+
+    #[test]
+    fn swaps_leave_everything_else_in_place() {
+        let p = Puzzle::parse("1 2 3 # 4\n5 # 6 7 8\n9 10 11 . .\n", "p").unwrap();
+        let g = CellGraph::open_cells(&p.start);
+        for (x, y) in [(0, 10), (3, 8), (4, 5), (1, 2)] {
+            let mut w = Work::new(p.start.clone(), Phase::Serial);
+            swap(&mut w, &g, x, y).unwrap();
+            let mut want = p.start.cells().to_vec();
+            let (a, b) = (p.start.position(x).unwrap(), p.start.position(y).unwrap());
+            want.swap(a, b);
+            assert_eq!(w.board.cells(), &want[..], "swap {x} {y}");
+            p.start.replay(&w.moves_since(0)).unwrap();
+        }
+    }
+
+    #[test]
+    fn three_cycles_in_a_block_with_one_blank() {
+        // The 2-connected block of this board leaves out the pendant cell 8.
+        let p = Puzzle::parse("1 2 3 4\n5 6 7 8\n9 # 10 .\n", "p").unwrap();
+        let g = CellGraph::of_board(&p.start, |c| p.start.cell(c) != Cell::Wall && c != 8);
+        for (x, y, z) in [(0, 9, 4), (7, 1, 6), (2, 3, 7)] {
+            let mut w = Work::new(p.start.clone(), Phase::Serial);
+            cycle3(&mut w, &g, x, y, z).unwrap();
+            let mut want = p.start.cells().to_vec();
+            let (a, b, c) = (
+                p.start.position(x).unwrap(),
+                p.start.position(y).unwrap(),
+                p.start.position(z).unwrap(),
+            );
+            want[b] = Cell::Tile(x);
+            want[c] = Cell::Tile(y);
+            want[a] = Cell::Tile(z);
+            assert_eq!(w.board.cells(), &want[..], "cycle {x} {y} {z}");
+        }
+    }
+}

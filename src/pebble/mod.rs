@@ -1,0 +1,21 @@
+//! Pebble motion: the sliding puzzle on the open cells of any board — walls anywhere, any
+//! number of regions, any number of blanks. Exact verdicts and a complete planner.
+//!
+//! - [`structure`]: the open cells as a graph; cut vertices and what they separate; blocks.
+//! - [`reach`]: exact single-tile reachability (which states of one tile are mutually
+//!   reachable when the others are unlabelled).
+//! - [`verdict`]: the exact solvability verdict on any board.
+//! - [`work`]: the board being solved, moves, undo, conjugation, carrying a blank.
+//! - [`mover`]: moving one tile to a chosen cell whenever that is possible.
+//! - [`transport`]: unlabelled motion (blanks to their goal cells) and turning cycles.
+//! - [`gadget`]: swaps and 3-cycles by conjugation in small windows.
+//! - [`plan`]: the complete planner, region by region.
+
+pub mod gadget;
+pub mod mover;
+pub mod plan;
+pub mod reach;
+pub mod structure;
+pub mod transport;
+pub mod verdict;
+pub mod work;

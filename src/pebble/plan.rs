@@ -1,0 +1,274 @@
+//! The complete planner for any board: region by region, put the blanks where the goal has
+//! them (unlabelled motion), then put every tile home by exchanges that disturb nothing else.
+//!
+//! - A region that is an open rectangle: the field-guided serialization of [`crate::agents`]
+//!   (complete there, and fast).
+//! - A cycle: turn it.
+//! - One blank: carry it to the goal's blank; then each 2-connected block that is wrong gets
+//!   the blank (carried in from the goal's blank and back afterwards) and is solved on its own
+//!   — a cycle by turning, a rectangle by serialization, a small block by exhaustive search,
+//!   any other by 3-cycles on 2×3 windows ([`super::gadget::cycle3`]).
+//! - Two or more blanks: every misplaced tile is swapped with the tile on its goal cell
+//!   ([`super::gadget::swap`]).
+//!
+//! Every exchange is a conjugation that restores all other cells, so tiles placed earlier stay
+//! placed and the order of placement does not matter for completeness.
+
+use super::gadget::{cycle3, swap};
+use super::structure::CellGraph;
+use super::transport::{align_cycle, transport};
+use super::verdict::{OwnedBlock, block_cycle, regions, rooted_blocks};
+use super::work::{Stuck, Work};
+use crate::agents::Phase;
+use crate::agents::fields::Rect;
+use crate::puzzle::search::{SearchOutcome, arrangement_count, bfs_within};
+use crate::puzzle::{Board, Cell, Move, Puzzle, TileId};
+
+/// Blocks with at most this many arrangements are solved by exhaustive search.
+const BLOCK_SEARCH: u64 = 100_000;
+
+/// Moves from `board` to `puzzle.goal` on every region, or why the planner got stuck (which,
+/// for a solvable puzzle, is a bug: the caller reports it). The moves carry their phases.
+///
+/// # Errors
+/// [`Stuck`] from a region's planner.
+pub fn complete(
+    puzzle: &Puzzle,
+    board: &Board,
+    crf_weight: f64,
+) -> Result<(Vec<(Move, Phase)>, usize), Stuck> {
+    let mut work = Work::new(board.clone(), Phase::Transport);
+    for region in regions(board) {
+        solve_region(&mut work, puzzle, &region.graph, crf_weight)?;
+    }
+    Ok((work.moves, work.fields))
+}
+
+fn goal_of(puzzle: &Puzzle, g: &CellGraph) -> Vec<Cell> {
+    g.cells().iter().map(|&c| puzzle.goal.cell(c)).collect()
+}
+
+fn is_done(work: &Work, g: &CellGraph, goal: &[Cell]) -> bool {
+    (0..g.len()).all(|v| work.board.cell(g.cell(v)) == goal[v])
+}
+
+/// The rectangle the cells fill, if they fill one.
+fn rectangle(g: &CellGraph) -> Option<Rect> {
+    let cols = g.board_cols();
+    let cells = g.cells();
+    let r0 = cells.iter().map(|c| c / cols).min()?;
+    let r1 = cells.iter().map(|c| c / cols).max()?;
+    let c0 = cells.iter().map(|c| c % cols).min()?;
+    let c1 = cells.iter().map(|c| c % cols).max()?;
+    let rect = Rect {
+        r0,
+        c0,
+        rows: r1 - r0 + 1,
+        cols: c1 - c0 + 1,
+    };
+    (rect.rows * rect.cols == cells.len()).then_some(rect)
+}
+
+fn solve_region(work: &mut Work, puzzle: &Puzzle, g: &CellGraph, crf: f64) -> Result<(), Stuck> {
+    let goal = goal_of(puzzle, g);
+    if is_done(work, g, &goal) {
+        return Ok(());
+    }
+    let holes = (0..g.len())
+        .filter(|&v| work.board.cell(g.cell(v)) == Cell::Blank)
+        .count();
+    if holes == 0 {
+        return Err(Stuck::Internal(
+            "a full region differs from its goal".into(),
+        ));
+    }
+    if let Some(rect) = rectangle(g)
+        && g.len() > 1
+    {
+        let sub = with_goal(puzzle, &work.board, g, &goal);
+        return serialize_rectangle(work, &sub, rect, crf);
+    }
+    if g.is_cycle() {
+        work.phase = Phase::Exchange;
+        return align_cycle(work, g, &goal);
+    }
+    if holes == 1 {
+        return one_blank(work, puzzle, g, &goal, crf);
+    }
+    work.phase = Phase::Transport;
+    let target: Vec<bool> = goal.iter().map(|&c| c == Cell::Blank).collect();
+    transport(work, g, &target)?;
+    work.phase = Phase::Exchange;
+    for v in 0..g.len() {
+        let Cell::Tile(t) = goal[v] else { continue };
+        if let Cell::Tile(s) = work.board.cell(g.cell(v))
+            && s != t
+        {
+            swap(work, g, t, s)?;
+        }
+    }
+    if is_done(work, g, &goal) {
+        Ok(())
+    } else {
+        Err(Stuck::Internal("exchanges left the region unsolved".into()))
+    }
+}
+
+/// A puzzle whose start is `board` and whose goal is `board` with the region's cells set to
+/// `goal` (a permutation of what they hold now).
+fn with_goal(puzzle: &Puzzle, board: &Board, g: &CellGraph, goal: &[Cell]) -> Puzzle {
+    let mut cells = board.cells().to_vec();
+    for v in 0..g.len() {
+        cells[g.cell(v)] = goal[v];
+    }
+    Puzzle {
+        labels: puzzle.labels.clone(),
+        start: board.clone(),
+        goal: Board::new(board.rows(), board.cols(), cells),
+    }
+}
+
+fn serialize_rectangle(work: &mut Work, sub: &Puzzle, rect: Rect, crf: f64) -> Result<(), Stuck> {
+    let (moves, fields) = crate::agents::complete_rectangle(sub, &work.board, rect, crf)
+        .map_err(|e| Stuck::Internal(format!("rectangle serialization: {e}")))?;
+    work.fields += fields;
+    for (mv, phase) in moves {
+        work.phase = phase;
+        work.apply(mv)?;
+    }
+    Ok(())
+}
+
+fn one_blank(
+    work: &mut Work,
+    puzzle: &Puzzle,
+    g: &CellGraph,
+    goal: &[Cell],
+    crf: f64,
+) -> Result<(), Stuck> {
+    let omega = (0..g.len())
+        .find(|&v| goal[v] == Cell::Blank)
+        .ok_or_else(|| Stuck::Internal("no goal blank".into()))?;
+    work.phase = Phase::Transport;
+    let mut target = vec![false; g.len()];
+    target[omega] = true;
+    transport(work, g, &target)?;
+    for block in rooted_blocks(g, omega) {
+        if block.owned.len() <= 1 {
+            continue;
+        }
+        if block
+            .owned
+            .iter()
+            .all(|&v| work.board.cell(g.cell(v)) == goal[v])
+        {
+            continue;
+        }
+        // Carry the blank to the block's root, solve the block, carry it back.
+        work.phase = Phase::Transport;
+        let path = g
+            .path_to(omega, |_| true, |v| v == block.root)
+            .ok_or_else(|| Stuck::Internal("a block out of reach".into()))?;
+        let cells: Vec<usize> = path.iter().map(|&v| g.cell(v)).collect();
+        work.carry_blank(&cells)?;
+        solve_block(work, puzzle, g, &block, goal, crf)?;
+        work.phase = Phase::Transport;
+        let back: Vec<usize> = cells.iter().rev().copied().collect();
+        work.carry_blank(&back)?;
+    }
+    if is_done(work, g, goal) {
+        Ok(())
+    } else {
+        Err(Stuck::Internal("blocks left the region unsolved".into()))
+    }
+}
+
+/// Solves one block with the blank on its root: its owned vertices get their goal tiles and
+/// the blank returns to the root.
+fn solve_block(
+    work: &mut Work,
+    puzzle: &Puzzle,
+    g: &CellGraph,
+    block: &OwnedBlock,
+    goal: &[Cell],
+    crf: f64,
+) -> Result<(), Stuck> {
+    let cells: Vec<usize> = block.vertices.iter().map(|&v| g.cell(v)).collect();
+    let bg = CellGraph::new(work.board.rows(), work.board.cols(), cells.clone());
+    let block_goal: Vec<Cell> = (0..bg.len())
+        .map(|u| {
+            let v = g.vertex(bg.cell(u)).expect("block cell in region");
+            if v == block.root {
+                Cell::Blank
+            } else {
+                goal[v]
+            }
+        })
+        .collect();
+    if block_cycle(g, block).is_some() {
+        work.phase = Phase::Exchange;
+        return align_cycle(work, &bg, &block_goal);
+    }
+    if let Some(rect) = rectangle(&bg) {
+        let sub = with_goal(puzzle, &work.board, &bg, &block_goal);
+        return serialize_rectangle(work, &sub, rect, crf);
+    }
+    if arrangement_count(bg.len(), 1) <= BLOCK_SEARCH {
+        work.phase = Phase::Search;
+        let want = block_goal.clone();
+        let moves = match bfs_within(
+            &work.board,
+            &cells,
+            |c| c == want.as_slice(),
+            BLOCK_SEARCH as usize + 1,
+        ) {
+            SearchOutcome::Found(m) => m,
+            _ => {
+                return Err(Stuck::Internal(
+                    "a block the verdict called solvable is not".into(),
+                ));
+            }
+        };
+        for mv in moves {
+            work.apply(mv)?;
+        }
+        return Ok(());
+    }
+    work.phase = Phase::Exchange;
+    sort_by_cycles(work, &bg, &block_goal)
+}
+
+/// Puts every tile of a 2-connected block with one blank home by 3-cycles.
+fn sort_by_cycles(work: &mut Work, g: &CellGraph, goal: &[Cell]) -> Result<(), Stuck> {
+    let goal_at = |t: TileId| -> Option<usize> { (0..g.len()).find(|&v| goal[v] == Cell::Tile(t)) };
+    loop {
+        let wrong: Vec<usize> = (0..g.len())
+            .filter(|&v| matches!(goal[v], Cell::Tile(_)) && work.board.cell(g.cell(v)) != goal[v])
+            .collect();
+        let Some(&v) = wrong.first() else {
+            return Ok(());
+        };
+        let Cell::Tile(t) = goal[v] else {
+            unreachable!()
+        };
+        let Cell::Tile(s) = work.board.cell(g.cell(v)) else {
+            return Err(Stuck::Internal("a blank on a tile's goal".into()));
+        };
+        // The third tile: the one on s's goal cell (placing s too), else any other misplaced.
+        let on = |c: usize| match work.board.cell(g.cell(c)) {
+            Cell::Tile(r) => Some(r),
+            _ => None,
+        };
+        let r = goal_at(s)
+            .and_then(on)
+            .filter(|&r| r != t && r != s)
+            .or_else(|| {
+                wrong
+                    .iter()
+                    .filter_map(|&u| on(u))
+                    .find(|&r| r != t && r != s)
+            })
+            .ok_or_else(|| Stuck::Internal("an odd permutation left in a block".into()))?;
+        cycle3(work, g, t, s, r)?;
+    }
+}
