@@ -213,33 +213,164 @@ pub fn swap(work: &mut Work, g: &CellGraph, x: TileId, y: TileId) -> Result<(), 
                 .flat_map(|a| (0..4).filter(move |&b| b != a).map(move |b| (a, b)))
                 .collect()
         };
-        let mut tried = 0;
         let mut pairs = pairs;
         pairs.sort_by_key(|&(a, b)| dx[w.cells[a]] + dy[w.cells[b]]);
-        for (a, b) in pairs {
-            tried += 1;
-            if tried > 4 {
-                break;
-            }
-            let mark = work.mark();
-            let slots = [w.cells[a], w.cells[b]];
-            let attempt = gather(work, g, &[x, y], &slots, &w.cells, 2).and_then(|()| {
-                let mut after: Vec<Cell> = w
-                    .cells
-                    .iter()
-                    .map(|&v| work.board.cell(g.cell(v)))
-                    .collect();
-                after.swap(a, b);
-                exchange_in_window(work, g, &w.cells, &after, mark)
-            });
-            match attempt {
-                Ok(()) => return Ok(()),
-                Err(Stuck::Blocked(_)) => work.undo_since(mark),
-                Err(e) => return Err(e),
+        for &(a, b) in pairs.iter().take(4) {
+            // Either tile may go first: the second is routed around the first.
+            for first_x in [true, false] {
+                let mark = work.mark();
+                let (tiles, slots) = if first_x {
+                    ([x, y], [w.cells[a], w.cells[b]])
+                } else {
+                    ([y, x], [w.cells[b], w.cells[a]])
+                };
+                let attempt = gather(work, g, &tiles, &slots, &w.cells, 2).and_then(|()| {
+                    let mut after: Vec<Cell> = w
+                        .cells
+                        .iter()
+                        .map(|&v| work.board.cell(g.cell(v)))
+                        .collect();
+                    after.swap(a, b);
+                    exchange_in_window(work, g, &w.cells, &after, mark)
+                });
+                match attempt {
+                    Ok(()) => return Ok(()),
+                    Err(Stuck::Blocked(_)) => work.undo_since(mark),
+                    Err(e) => return Err(e),
+                }
             }
         }
     }
     Err(Stuck::Blocked(format!("no window swaps tiles {x} and {y}")))
+}
+
+/// States an exact search for a swap may visit.
+const PAIR_STATES: usize = 3_000_000;
+
+/// Swaps `x` and `y` by an exact search: breadth first over the states that matter for two
+/// marked tiles — their cells and the set of blank cells (the other tiles unlabelled) — to any
+/// state where they sit in a star or square with the blanks it needs; then the exchange and
+/// the way back. Complete for directly swappable pairs; limited to regions of at most 128
+/// cells and [`PAIR_STATES`] states.
+///
+/// # Errors
+/// [`Stuck::Blocked`] when no such state is reachable or the limits are exceeded.
+pub fn swap_exact(work: &mut Work, g: &CellGraph, x: TileId, y: TileId) -> Result<(), Stuck> {
+    let n = g.len();
+    if n > 128 {
+        return Err(Stuck::Blocked(
+            "region too large for the exact swap search".into(),
+        ));
+    }
+    let blanks = (0..n)
+        .filter(|&v| work.board.cell(g.cell(v)) == Cell::Blank)
+        .count();
+    let mut binom: u128 = 1;
+    for k in 0..blanks {
+        binom = binom * (n - 2 - k) as u128 / (k + 1) as u128;
+    }
+    if (n * (n - 1)) as u128 * binom > PAIR_STATES as u128 {
+        return Err(Stuck::Blocked(
+            "too many states for the exact swap search".into(),
+        ));
+    }
+    let windows = swap_windows(g);
+    let mut at_vertex: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for (k, w) in windows.iter().enumerate() {
+        for &v in &w.cells {
+            at_vertex[v].push(k);
+        }
+    }
+    // A state: (x's vertex, y's vertex, blank set).
+    type State = (u8, u8, u128);
+    let fits = |(ux, uy, holes): State| -> Option<(usize, usize, usize)> {
+        let (ux, uy) = (ux as usize, uy as usize);
+        for &k in &at_vertex[ux] {
+            let w = &windows[k];
+            let Some(a) = w.cells.iter().position(|&v| v == ux) else {
+                continue;
+            };
+            let Some(b) = w.cells.iter().position(|&v| v == uy) else {
+                continue;
+            };
+            if w.star && a != 0 && b != 0 {
+                continue;
+            }
+            let free = w
+                .cells
+                .iter()
+                .filter(|&&v| v != ux && v != uy && holes >> v & 1 == 1)
+                .count();
+            if free >= 2 {
+                return Some((k, a, b));
+            }
+        }
+        None
+    };
+    let mut holes0: u128 = 0;
+    for v in 0..n {
+        if work.board.cell(g.cell(v)) == Cell::Blank {
+            holes0 |= 1 << v;
+        }
+    }
+    let start: State = (pos(work, g, x)? as u8, pos(work, g, y)? as u8, holes0);
+    let mut parent: ahash::AHashMap<State, (State, u8, u8)> = ahash::AHashMap::new();
+    parent.insert(start, (start, 0, 0));
+    let mut queue = std::collections::VecDeque::from([start]);
+    let mut found = fits(start).map(|f| (start, f));
+    while found.is_none() {
+        let Some(st) = queue.pop_front() else { break };
+        let (ux, uy, holes) = st;
+        let mut hs = holes;
+        while hs != 0 {
+            let b = hs.trailing_zeros() as usize;
+            hs &= hs - 1;
+            for a in g.neighbors(b) {
+                if holes >> a & 1 == 1 {
+                    continue;
+                }
+                let nx = if a == ux as usize { b as u8 } else { ux };
+                let ny = if a == uy as usize { b as u8 } else { uy };
+                let next: State = (nx, ny, (holes & !(1 << b)) | (1 << a));
+                if let std::collections::hash_map::Entry::Vacant(e) = parent.entry(next) {
+                    e.insert((st, a as u8, b as u8));
+                    if let Some(f) = fits(next) {
+                        found = Some((next, f));
+                        break;
+                    }
+                    if parent.len() > PAIR_STATES {
+                        return Err(Stuck::Blocked("exact swap search limit".into()));
+                    }
+                    queue.push_back(next);
+                }
+            }
+            if found.is_some() {
+                break;
+            }
+        }
+    }
+    let (end, (k, a, b)) = found
+        .ok_or_else(|| Stuck::Blocked(format!("tiles {x} and {y} are not directly swappable")))?;
+    let mut slides = Vec::new();
+    let mut at = end;
+    while at != start {
+        let (prev, from, to) = parent[&at];
+        slides.push((from as usize, to as usize));
+        at = prev;
+    }
+    slides.reverse();
+    let mark = work.mark();
+    for (from, to) in slides {
+        work.slide(g.cell(from), g.cell(to))?;
+    }
+    let w = &windows[k];
+    let mut after: Vec<Cell> = w
+        .cells
+        .iter()
+        .map(|&v| work.board.cell(g.cell(v)))
+        .collect();
+    after.swap(a, b);
+    exchange_in_window(work, g, &w.cells, &after, mark)
 }
 
 /// Cycles three tiles of a 2-connected block `g` with one blank: `x` goes where `y` was, `y`

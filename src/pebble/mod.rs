@@ -9,12 +9,14 @@
 //! - [`mover`]: moving one tile to a chosen cell whenever that is possible.
 //! - [`transport`]: unlabelled motion (blanks to their goal cells) and turning cycles.
 //! - [`gadget`]: swaps and 3-cycles by conjugation in small windows.
+//! - [`rotation`]: 3-cycles from the blank's closed walks in any 2-connected block (fallback).
 //! - [`plan`]: the complete planner, region by region.
 
 pub mod gadget;
 pub mod mover;
 pub mod plan;
 pub mod reach;
+pub mod rotation;
 pub mod structure;
 pub mod transport;
 pub mod verdict;

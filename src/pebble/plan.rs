@@ -14,7 +14,8 @@
 //! Every exchange is a conjugation that restores all other cells, so tiles placed earlier stay
 //! placed and the order of placement does not matter for completeness.
 
-use super::gadget::{cycle3, swap};
+use super::gadget::{cycle3, swap, swap_exact};
+use super::rotation::Rotations;
 use super::structure::CellGraph;
 use super::transport::{align_cycle, transport};
 use super::verdict::{OwnedBlock, block_cycle, regions, rooted_blocks};
@@ -104,7 +105,7 @@ fn solve_region(work: &mut Work, puzzle: &Puzzle, g: &CellGraph, crf: f64) -> Re
         if let Cell::Tile(s) = work.board.cell(g.cell(v))
             && s != t
         {
-            swap(work, g, t, s)?;
+            swap_or_chain(work, g, t, s)?;
         }
     }
     if is_done(work, g, &goal) {
@@ -112,6 +113,46 @@ fn solve_region(work: &mut Work, puzzle: &Puzzle, g: &CellGraph, crf: f64) -> Re
     } else {
         Err(Stuck::Internal("exchanges left the region unsolved".into()))
     }
+}
+
+/// Swaps `x` and `y`, directly or as `(x z)(z y)(x z)` through a third tile `z` of the class
+/// that each can be swapped with.
+fn swap_or_chain(work: &mut Work, g: &CellGraph, x: TileId, y: TileId) -> Result<(), Stuck> {
+    match swap(work, g, x, y) {
+        Err(Stuck::Blocked(_)) => {}
+        other => return other,
+    }
+    match swap_exact(work, g, x, y) {
+        Err(Stuck::Blocked(_)) => {}
+        other => return other,
+    }
+    let from = work
+        .board
+        .position(x)
+        .and_then(|c| g.vertex(c))
+        .ok_or_else(|| Stuck::Internal("tile left its region".into()))?;
+    let dist = g.distances(from, |_| true);
+    let mut others: Vec<(usize, TileId)> = (0..g.len())
+        .filter_map(|v| match work.board.cell(g.cell(v)) {
+            Cell::Tile(z) if z != x && z != y => Some((dist[v], z)),
+            _ => None,
+        })
+        .collect();
+    others.sort_unstable();
+    for &(_, z) in others.iter().take(16) {
+        let mark = work.mark();
+        let chain = swap(work, g, x, z)
+            .and_then(|()| swap(work, g, z, y))
+            .and_then(|()| swap(work, g, x, z));
+        match chain {
+            Ok(()) => return Ok(()),
+            Err(Stuck::Blocked(_)) => work.undo_since(mark),
+            Err(e) => return Err(e),
+        }
+    }
+    Err(Stuck::Blocked(format!(
+        "tiles {x} and {y} could not be swapped"
+    )))
 }
 
 /// A puzzle whose start is `board` and whose goal is `board` with the region's cells set to
@@ -238,8 +279,13 @@ fn solve_block(
     sort_by_cycles(work, &bg, &block_goal)
 }
 
-/// Puts every tile of a 2-connected block with one blank home by 3-cycles.
+/// Puts every tile of a 2-connected block with one blank home by 3-cycles: on 2×3 windows
+/// where one fits, else by words in the blank's closed walks ([`Rotations`]).
 fn sort_by_cycles(work: &mut Work, g: &CellGraph, goal: &[Cell]) -> Result<(), Stuck> {
+    let base = (0..g.len())
+        .find(|&v| work.board.cell(g.cell(v)) == Cell::Blank)
+        .ok_or_else(|| Stuck::Internal("a block without its blank".into()))?;
+    let mut rotations: Option<Rotations> = None;
     let goal_at = |t: TileId| -> Option<usize> { (0..g.len()).find(|&v| goal[v] == Cell::Tile(t)) };
     loop {
         let wrong: Vec<usize> = (0..g.len())
@@ -269,6 +315,28 @@ fn sort_by_cycles(work: &mut Work, g: &CellGraph, goal: &[Cell]) -> Result<(), S
                     .find(|&r| r != t && r != s)
             })
             .ok_or_else(|| Stuck::Internal("an odd permutation left in a block".into()))?;
-        cycle3(work, g, t, s, r)?;
+        match cycle3(work, g, t, s, r) {
+            Ok(()) => {}
+            Err(Stuck::Blocked(_)) => {
+                if rotations.is_none() {
+                    rotations = Some(
+                        Rotations::new(g, base)
+                            .ok_or_else(|| Stuck::Internal("a block without 3-cycles".into()))?,
+                    );
+                }
+                let at = |t: TileId| {
+                    work.board
+                        .position(t)
+                        .and_then(|c| g.vertex(c))
+                        .ok_or_else(|| Stuck::Internal("tile left its block".into()))
+                };
+                let (a, b, c) = (at(t)?, at(s)?, at(r)?);
+                rotations
+                    .as_ref()
+                    .expect("built")
+                    .cycle3(work, g, a, b, c)?;
+            }
+            Err(e) => return Err(e),
+        }
     }
 }

@@ -28,7 +28,7 @@ pub struct Solvability {
 
 /// Walled boards with at most this many arrangements of their pieces are also searched
 /// exhaustively by [`solvability_and_search`], for a shortest solution.
-pub const SEARCH_LIMIT: usize = 200_000;
+pub const SEARCH_LIMIT: usize = 60_000;
 
 /// The bounding box `(r0, c0, rows, cols)` of the open cells when every cell inside it is open.
 pub fn open_rectangle(board: &Board) -> Option<(usize, usize, usize, usize)> {
