@@ -13,7 +13,7 @@
 //! Tiles are brought into the window one after the other by the exact single-tile mover,
 //! earlier ones held in place.
 
-use super::mover::move_tile;
+use super::mover::{move_tile, move_tile_leaving};
 use super::structure::CellGraph;
 use super::work::{Stuck, Work};
 use crate::puzzle::search::{SearchOutcome, bfs_within};
@@ -138,7 +138,18 @@ fn gather(
         let target = sub
             .vertex(g.cell(slots[k]))
             .ok_or_else(|| Stuck::Blocked("slot cut off".into()))?;
-        move_tile(work, &sub, tiles[k], target)?;
+        if k + 1 == tiles.len() {
+            // The last tile must leave blanks where the window needs them.
+            let needs: Vec<usize> = window
+                .iter()
+                .filter(|v| !slots.contains(v))
+                .take(blanks_needed)
+                .filter_map(|&v| sub.vertex(g.cell(v)))
+                .collect();
+            move_tile_leaving(work, &sub, tiles[k], target, &needs)?;
+        } else {
+            move_tile(work, &sub, tiles[k], target)?;
+        }
     }
     // Blanks onto the other window cells, nearest spare blank first.
     let free: Vec<usize> = window

@@ -10,10 +10,12 @@
 //! - [`transport`]: unlabelled motion (blanks to their goal cells) and turning cycles.
 //! - [`gadget`]: swaps and 3-cycles by conjugation in small windows.
 //! - [`rotation`]: 3-cycles from the blank's closed walks in any 2-connected block (fallback).
+//! - [`peel`]: field-guided serialization on any region (the fast first pass).
 //! - [`plan`]: the complete planner, region by region.
 
 pub mod gadget;
 pub mod mover;
+pub mod peel;
 pub mod plan;
 pub mod reach;
 pub mod rotation;

@@ -40,12 +40,28 @@ fn counts_at(work: &Work, g: &CellGraph, layout: &Layout, u: usize, holes: usize
 /// One search over the reachability keys (linear in them), then per abstract step a few blank
 /// transports of `O(|g|)` each.
 pub fn move_tile(work: &mut Work, g: &CellGraph, tile: TileId, target: usize) -> Result<(), Stuck> {
+    move_tile_leaving(work, g, tile, target, &[])
+}
+
+/// [`move_tile`], ending in a state where every vertex of `needs` can be made blank without
+/// moving the tile again: each component of `g − target` holds at least as many blanks as it
+/// has vertices in `needs`.
+///
+/// # Errors
+/// [`Stuck::Blocked`] when no such state is reachable inside `g`.
+pub fn move_tile_leaving(
+    work: &mut Work,
+    g: &CellGraph,
+    tile: TileId,
+    target: usize,
+    needs: &[usize],
+) -> Result<(), Stuck> {
     let start = work
         .board
         .position(tile)
         .and_then(|c| g.vertex(c))
         .ok_or_else(|| Stuck::Internal(format!("tile {tile} is not in the graph")))?;
-    if start == target {
+    if start == target && needs.is_empty() {
         return Ok(());
     }
     let holes = (0..g.len()).filter(|&v| is_blank(work, g, v)).count();
@@ -53,18 +69,62 @@ pub fn move_tile(work: &mut Work, g: &CellGraph, tile: TileId, target: usize) ->
         return Err(Stuck::Blocked("no blank to move with".into()));
     }
     let layout = Layout::new(g, holes).map_err(|e| Stuck::Blocked(e.to_string()))?;
+    let sep = &layout.sep;
+    // Blanks needed per component of g − target.
+    let m = sep.components(target);
+    let mut need = vec![0usize; m.max(1)];
+    for &v in needs {
+        if v == target {
+            return Err(Stuck::Blocked("the target itself cannot be blank".into()));
+        }
+        need[if m <= 1 {
+            0
+        } else {
+            sep.component_of(target, v)
+        }] += 1;
+    }
+    let sizes: Vec<usize> = (0..m).map(|j| sep.component_size(target, j)).collect();
+    let accept = |u: usize, i: usize, k: usize| -> bool {
+        if u != target {
+            return false;
+        }
+        if m <= 1 {
+            return need[0] <= holes;
+        }
+        let others: usize = (0..m).filter(|&j| j != i).map(|j| need[j]).sum();
+        k >= need[i] && others <= holes - k && (0..m).all(|j| need[j] <= sizes[j])
+    };
     let counts = counts_at(work, g, &layout, start, holes);
     let key0 = layout
         .key_of(start, &counts)
         .ok_or_else(|| Stuck::Internal("a state without a key".into()))?;
-    let path = search(g, &layout, key0, target)
+    let satisfied = |work: &Work| -> bool {
+        m <= 1 || {
+            let c = counts_at(work, g, &layout, target, holes);
+            (0..m).all(|j| c[j] >= need[j])
+        }
+    };
+    if start == target && satisfied(work) {
+        return Ok(());
+    }
+    let path = search(g, &layout, key0, &accept)
         .ok_or_else(|| Stuck::Blocked(format!("tile {tile} cannot reach vertex {target}")))?;
+    let mut last = key0;
     for (from, to, via) in path {
         match via {
             Via::Step(w) => step(work, g, &layout, from, to, w)?,
             Via::Bounce(i) => bounce(work, g, &layout, from, to, i)?,
             Via::Start => {}
         }
+        last = to;
+    }
+    if !satisfied(work) {
+        // The accepted key fixes one component's blanks; a bounce into it sets the others.
+        let (u, i, _) = layout.decode(last);
+        debug_assert_eq!(u, target);
+        let mut min = need.clone();
+        min[i] = 0;
+        bounce_with(work, g, &layout, u, i, vec![usize::MAX; m], min)?;
     }
     Ok(())
 }
@@ -74,7 +134,7 @@ fn search(
     g: &CellGraph,
     layout: &Layout,
     key0: usize,
-    target: usize,
+    accept: &impl Fn(usize, usize, usize) -> bool,
 ) -> Option<Vec<(usize, usize, Via)>> {
     let total = layout.total;
     let mut jump: Vec<u32> = (0..total as u32).collect();
@@ -90,8 +150,14 @@ fn search(
     let mut targets = Vec::new();
     let sep = &layout.sep;
     let h = layout.holes;
-    let mut found = None;
+    let mut found = {
+        let (u, i, k) = layout.decode(key0);
+        accept(u, i, k).then_some(key0)
+    };
     'bfs: while let Some(key) = queue.pop_front() {
+        if found.is_some() {
+            break;
+        }
         let (u, i, k) = layout.decode(key);
         let mut visit = |fam_key_lo: usize,
                          fam_key_hi: usize,
@@ -104,7 +170,8 @@ fn search(
                 parent[x] = key as u32;
                 via[x] = how;
                 jump[x] = (x + 1).min(total) as u32;
-                if layout.decode(x).0 == target {
+                let (xu, xi, xk) = layout.decode(x);
+                if accept(xu, xi, xk) {
                     return Some(x);
                 }
                 queue.push_back(x);
@@ -229,9 +296,27 @@ fn bounce(
     to: usize,
     i: usize,
 ) -> Result<(), Stuck> {
-    let sep = &layout.sep;
     let (u, _, _) = layout.decode(from);
     let (_, j, b) = layout.decode(to);
+    let m = layout.sep.components(u);
+    let mut desired = vec![usize::MAX; m];
+    desired[j] = b;
+    bounce_with(work, g, layout, u, i, desired, vec![0; m])
+}
+
+/// The tile on `u` steps into component `i` and back; meanwhile the blanks of the other
+/// components of `G − u` are rearranged to `desired` (entries `usize::MAX` free, at least
+/// `min`; component `i` keeps its count).
+fn bounce_with(
+    work: &mut Work,
+    g: &CellGraph,
+    layout: &Layout,
+    u: usize,
+    i: usize,
+    mut desired: Vec<usize>,
+    min: Vec<usize>,
+) -> Result<(), Stuck> {
+    let sep = &layout.sep;
     // Step into component i, preferring a neighbour that is already blank.
     let w = g
         .neighbors(u)
@@ -266,42 +351,50 @@ fn bounce(
         }
     }
     let total: usize = cur.iter().sum::<usize>() + usize::from(is_blank(work, g, u));
-    let mut desired = vec![usize::MAX; m];
     desired[i] = cur[i];
-    desired[j] = b;
-    fill(&mut desired, &cur, &cap, total - 1)?;
+    fill_at_least(&mut desired, &min, &cur, &cap, total - 1)?;
     arrange(work, g, &part, &desired, Some(u))?;
     work.slide(g.cell(w), g.cell(u))
 }
 
 /// Completes `desired` (entries `usize::MAX` are free) so that it sums to `total` within the
-/// capacities, keeping free entries near their current values.
-fn fill(desired: &mut [usize], cur: &[usize], cap: &[usize], total: usize) -> Result<(), Stuck> {
-    let fixed: usize = desired.iter().filter(|&&d| d != usize::MAX).sum();
-    if fixed > total {
-        return Err(Stuck::Internal("infeasible blank counts".into()));
-    }
+/// capacities and at least `min`, keeping free entries near their current values.
+fn fill_at_least(
+    desired: &mut [usize],
+    min: &[usize],
+    cur: &[usize],
+    cap: &[usize],
+    total: usize,
+) -> Result<(), Stuck> {
     let free: Vec<usize> = (0..desired.len())
         .filter(|&p| desired[p] == usize::MAX)
         .collect();
     for &p in &free {
-        desired[p] = cur[p].min(cap[p]);
+        desired[p] = cur[p].max(min[p]).min(cap[p]);
     }
     let mut sum: usize = desired.iter().sum();
     for &p in &free {
-        while sum > total && desired[p] > 0 {
+        while sum > total && desired[p] > min[p] {
             desired[p] -= 1;
             sum -= 1;
         }
+    }
+    for &p in &free {
         while sum < total && desired[p] < cap[p] {
             desired[p] += 1;
             sum += 1;
         }
     }
-    if sum != total || desired.iter().zip(cap).any(|(d, c)| d > c) {
+    if sum != total || (0..desired.len()).any(|p| desired[p] > cap[p] || desired[p] < min[p]) {
         return Err(Stuck::Internal("infeasible blank counts".into()));
     }
     Ok(())
+}
+
+/// [`fill_at_least`] without lower bounds.
+fn fill(desired: &mut [usize], cur: &[usize], cap: &[usize], total: usize) -> Result<(), Stuck> {
+    let zero = vec![0; desired.len()];
+    fill_at_least(desired, &zero, cur, cap, total)
 }
 
 /// Moves blanks among the vertices with a part (`part[v] != u32::MAX`) until part `p` holds

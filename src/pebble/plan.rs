@@ -15,6 +15,7 @@
 //! placed and the order of placement does not matter for completeness.
 
 use super::gadget::{cycle3, swap, swap_exact};
+use super::peel::peel;
 use super::rotation::Rotations;
 use super::structure::CellGraph;
 use super::transport::{align_cycle, transport};
@@ -93,12 +94,17 @@ fn solve_region(work: &mut Work, puzzle: &Puzzle, g: &CellGraph, crf: f64) -> Re
         work.phase = Phase::Exchange;
         return align_cycle(work, g, &goal);
     }
+    // The fast pass: field-guided serialization; exchanges finish what it leaves.
+    let frozen = peel(work, g, &goal, crf);
+    let open = open_part(work, g, &frozen);
     if holes == 1 {
-        return one_blank(work, puzzle, g, &goal, crf);
+        return one_blank(work, puzzle, g, &open, &goal, crf);
     }
     work.phase = Phase::Transport;
-    let target: Vec<bool> = goal.iter().map(|&c| c == Cell::Blank).collect();
-    transport(work, g, &target)?;
+    let target: Vec<bool> = (0..open.len())
+        .map(|u| goal[g.vertex(open.cell(u)).expect("open part of the region")] == Cell::Blank)
+        .collect();
+    transport(work, &open, &target)?;
     work.phase = Phase::Exchange;
     for v in 0..g.len() {
         let Cell::Tile(t) = goal[v] else { continue };
@@ -180,10 +186,24 @@ fn serialize_rectangle(work: &mut Work, sub: &Puzzle, rect: Rect, crf: f64) -> R
     Ok(())
 }
 
+/// The unfrozen part of region `g` as a graph of its own (connected: serialization only
+/// freezes cells whose removal keeps it so).
+fn open_part(work: &Work, g: &CellGraph, frozen: &[bool]) -> CellGraph {
+    CellGraph::new(
+        work.board.rows(),
+        work.board.cols(),
+        (0..g.len())
+            .filter(|&v| !frozen[v])
+            .map(|v| g.cell(v))
+            .collect(),
+    )
+}
+
 fn one_blank(
     work: &mut Work,
     puzzle: &Puzzle,
     g: &CellGraph,
+    open: &CellGraph,
     goal: &[Cell],
     crf: f64,
 ) -> Result<(), Stuck> {
@@ -191,9 +211,10 @@ fn one_blank(
         .find(|&v| goal[v] == Cell::Blank)
         .ok_or_else(|| Stuck::Internal("no goal blank".into()))?;
     work.phase = Phase::Transport;
-    let mut target = vec![false; g.len()];
-    target[omega] = true;
-    transport(work, g, &target)?;
+    let target: Vec<bool> = (0..open.len())
+        .map(|u| open.cell(u) == g.cell(omega))
+        .collect();
+    transport(work, open, &target)?;
     for block in rooted_blocks(g, omega) {
         if block.owned.len() <= 1 {
             continue;
