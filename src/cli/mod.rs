@@ -3,6 +3,7 @@
 mod animate;
 mod batch;
 mod graph;
+mod maps;
 mod puzzle;
 mod route;
 

@@ -34,8 +34,23 @@ impl From<PlannerArg> for Planner {
 /// Arguments of `sbp solve`.
 #[derive(Debug, Args)]
 pub struct SolveArgs {
-    /// Puzzle file (start board, optional goal board).
+    /// Puzzle file (start board, optional goal board), or a MovingAI map (`.map`) with
+    /// `--scen`.
     pub file: PathBuf,
+    /// MovingAI scenario (`.scen`) for a map: its first `--agents` agents are the tiles (labels
+    /// = agent indices), their goals the goal, every other passable cell blank.
+    #[arg(long)]
+    pub scen: Option<PathBuf>,
+    /// With --scen: how many agents, the first N of the scenario (default: all).
+    #[arg(long, requires = "scen")]
+    pub agents: Option<usize>,
+    /// Also schedule the solution as a parallel plan, validated (JSON carries it; text gives
+    /// its makespan and sum of costs). Always on for maps.
+    #[arg(long)]
+    pub plan: bool,
+    /// Write the parallel plan to FILE in the lacam / mapf-visualizer format (atomically).
+    #[arg(long, value_name = "FILE")]
+    pub out_plan: Option<PathBuf>,
     /// Planner.
     #[arg(long, value_enum, default_value_t = PlannerArg::Hybrid)]
     pub planner: PlannerArg,
@@ -72,11 +87,6 @@ pub struct SolveArgs {
     pub plain: bool,
 }
 
-/// Reads a puzzle file, reporting errors as file:line:column: reason.
-pub fn load(path: &Path) -> anyhow::Result<Puzzle> {
-    Ok(Puzzle::read_file(path)?)
-}
-
 /// The solve options the arguments ask for.
 pub fn options(args: &SolveArgs) -> anyhow::Result<SolveOptions> {
     if !(args.crf_weight.is_finite() && args.crf_weight >= 0.0) {
@@ -104,14 +114,32 @@ pub fn exit_code(status: Status) -> u8 {
     }
 }
 
+/// True when the output should carry a parallel plan: asked for, or a map instance.
+fn wants_plan(args: &SolveArgs) -> bool {
+    args.plan || args.out_plan.is_some() || args.scen.is_some() || super::maps::is_map(&args.file)
+}
+
 pub fn run_solve(args: SolveArgs) -> anyhow::Result<u8> {
-    let puzzle = load(&args.file)?;
+    let loaded = super::maps::load(&args.file, args.scen.as_deref(), args.agents)?;
+    let puzzle = loaded.puzzle;
     let opts = options(&args)?;
     if args.animate {
         // Bad --fps or no terminal: say so before spending time on the solve.
         super::animate::check(&args)?;
     }
     let sol = solve(&puzzle, &opts);
+    if let Some(path) = &args.out_plan {
+        let scheduled = match sol.status {
+            Status::Solved => Some(super::maps::schedule(&puzzle, &sol)?),
+            _ => None,
+        };
+        let name = loaded
+            .map_file
+            .clone()
+            .unwrap_or_else(|| source_name(&args.file));
+        let text = super::maps::plan_file(&puzzle, &name, &sol, scheduled.as_ref());
+        super::write_atomically(path, text.as_bytes())?;
+    }
     if args.animate {
         return super::animate::run(&puzzle, &sol, &args).map(|()| exit_code(sol.status));
     }
@@ -126,15 +154,32 @@ pub fn write_result(
     puzzle: &Puzzle,
     sol: &Solution,
 ) -> anyhow::Result<()> {
+    let scheduled = match sol.status {
+        Status::Solved if wants_plan(args) => Some(super::maps::schedule(puzzle, sol)?),
+        _ => None,
+    };
     match args.format {
         Format::Json => {
-            writeln!(
-                out,
-                "{}",
-                serde_json::to_string(&solution_json(puzzle, sol))?
-            )?;
+            let mut doc = solution_json(puzzle, sol);
+            if let Some(s) = &scheduled {
+                doc["plan"] = super::maps::plan_json(puzzle, s);
+            }
+            writeln!(out, "{}", serde_json::to_string(&doc)?)?;
         }
-        Format::Text => write_text(out, &args.file, puzzle, sol)?,
+        Format::Text => {
+            write_text(out, &args.file, puzzle, sol)?;
+            if let Some(s) = &scheduled {
+                writeln!(
+                    out,
+                    "plan: makespan {}, sum of costs {} (lower bounds {} and {}), {} agents, validated",
+                    s.costs.makespan,
+                    s.costs.soc,
+                    s.makespan_lb,
+                    s.soc_lb,
+                    s.starts.len()
+                )?;
+            }
+        }
     }
     out.flush()?;
     Ok(())
@@ -192,9 +237,26 @@ fn write_text(out: &mut impl Write, file: &Path, p: &Puzzle, sol: &Solution) -> 
                 parts.push(format!("field stepper {}", s.stepper_moves));
             }
             if s.completion_moves > 0 {
+                let named = [
+                    ("serialization", s.serial_moves),
+                    ("search", s.search_moves),
+                    ("transport", s.transport_moves),
+                    ("exchange", s.exchange_moves),
+                ];
+                let listed: Vec<String> = named
+                    .iter()
+                    .filter(|&&(name, n)| {
+                        n > 0
+                            || (name == "serialization"
+                                && s.search_moves == 0
+                                && s.transport_moves + s.exchange_moves == 0)
+                    })
+                    .map(|(name, n)| format!("{name} {n}"))
+                    .collect();
                 parts.push(format!(
-                    "completion {}: serialization {}, search {}",
-                    s.completion_moves, s.serial_moves, s.search_moves
+                    "completion {}: {}",
+                    s.completion_moves,
+                    listed.join(", ")
                 ));
             }
             writeln!(
@@ -224,15 +286,21 @@ fn write_text(out: &mut impl Write, file: &Path, p: &Puzzle, sol: &Solution) -> 
 /// Arguments of `sbp check`.
 #[derive(Debug, Args)]
 pub struct CheckArgs {
-    /// Puzzle file.
+    /// Puzzle file, or a MovingAI map with `--scen`.
     pub file: PathBuf,
+    /// MovingAI scenario for a map (see `sbp solve`).
+    #[arg(long)]
+    pub scen: Option<PathBuf>,
+    /// With --scen: the first N agents (default: all).
+    #[arg(long, requires = "scen")]
+    pub agents: Option<usize>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
 }
 
 pub fn run_check(args: CheckArgs) -> anyhow::Result<u8> {
-    let p = load(&args.file)?;
+    let p = super::maps::load(&args.file, args.scen.as_deref(), args.agents)?.puzzle;
     let v = solvability(&p);
     let mut out = std::io::stdout().lock();
     match args.format {
@@ -276,8 +344,18 @@ pub fn run_check(args: CheckArgs) -> anyhow::Result<u8> {
 #[derive(Debug, Args)]
 pub struct GenArgs {
     /// Board size, `RxC` (e.g. `4x4`).
-    #[arg(long, value_parser = parse_size)]
-    pub size: (usize, usize),
+    #[arg(long, value_parser = parse_size, required_unless_present = "map", conflicts_with = "map")]
+    pub size: Option<(usize, usize)>,
+    /// A MovingAI map: draw `--agents` random agents on it (a `.scen` on standard output, or
+    /// a puzzle file with `--puzzle`).
+    #[arg(long, requires = "agents")]
+    pub map: Option<PathBuf>,
+    /// With --map: the number of agents.
+    #[arg(long, requires = "map")]
+    pub agents: Option<usize>,
+    /// With --map: write a puzzle file (agents as tiles) instead of a scenario.
+    #[arg(long, requires = "map")]
+    pub puzzle: bool,
     /// Number of blanks.
     #[arg(long, default_value_t = 1)]
     pub blanks: usize,
@@ -316,7 +394,15 @@ pub fn parse_size(s: &str) -> Result<(usize, usize), String> {
 }
 
 pub fn run_gen(args: GenArgs) -> anyhow::Result<u8> {
-    let (rows, cols) = args.size;
+    if let (Some(map), Some(agents)) = (&args.map, args.agents) {
+        let text = super::maps::gen_on_map(map, agents, args.seed, args.puzzle)?;
+        match &args.out {
+            Some(path) => super::write_atomically(path, text.as_bytes())?,
+            None => std::io::stdout().lock().write_all(text.as_bytes())?,
+        }
+        return Ok(EXIT_OK);
+    }
+    let (rows, cols) = args.size.context("--size is required")?;
     let mut rng = instance_rng(args.seed, &[rows as u64, cols as u64, args.blanks as u64]);
     let walls = match &args.walls {
         None => Vec::new(),

@@ -1,0 +1,303 @@
+//! MovingAI maps as sliding puzzles on the command line: loading `MAP.map --scen FILE
+//! --agents N`, scheduling a solution as a parallel plan (validated), the plan in JSON and as a
+//! lacam plan file, and `sbp gen --map`.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::{Context, bail};
+use rand::RngExt;
+use serde_json::json;
+
+use sbp::agents::Solution;
+use sbp::mapf::plan::{PlanHeader, write_plan_file};
+use sbp::mapf::schedule::parallelize;
+use sbp::mapf::{Plan, PlanCosts, Rules, validate};
+use sbp::pebble::structure::CellGraph;
+use sbp::puzzle::movingai::{read_map_file, read_scen_file, xy};
+use sbp::puzzle::{Board, Cell, Puzzle};
+
+/// A puzzle as loaded from the command line, and where it came from.
+#[derive(Debug)]
+pub struct Loaded {
+    /// The puzzle (for a map: tile `i` is agent `i`, labelled `i`).
+    pub puzzle: Puzzle,
+    /// The map file's name as the scenario gives it, for a map instance.
+    pub map_file: Option<String>,
+}
+
+/// True when `path` names a MovingAI map (`.map`).
+pub fn is_map(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("map"))
+}
+
+/// Loads a puzzle file, or a map with the first `agents` agents of a scenario.
+///
+/// # Errors
+/// Unreadable or malformed files (located), a map without `--scen`, `--scen`/`--agents` on a
+/// puzzle file, agents that do not fit the map.
+pub fn load(file: &Path, scen: Option<&Path>, agents: Option<usize>) -> anyhow::Result<Loaded> {
+    if !is_map(file) && scen.is_none() {
+        if agents.is_some() {
+            bail!("--agents needs a map and its scenario (`MAP.map --scen FILE.scen`)");
+        }
+        return Ok(Loaded {
+            puzzle: Puzzle::read_file(file)?,
+            map_file: None,
+        });
+    }
+    let Some(scen) = scen else {
+        bail!(
+            "{}: a map needs its agents: add --scen FILE.scen (and --agents N)",
+            file.display()
+        );
+    };
+    let map = read_map_file(file)?;
+    let s = read_scen_file(scen)?;
+    let n = agents.unwrap_or(s.agents.len());
+    let a = s.agents(&map, n)?;
+    let puzzle = a.puzzle(&map)?;
+    let map_file = if s.map_file.is_empty() {
+        file.file_name().map_or_else(
+            || file.display().to_string(),
+            |f| f.to_string_lossy().into(),
+        )
+    } else {
+        s.map_file.clone()
+    };
+    Ok(Loaded {
+        puzzle,
+        map_file: Some(map_file),
+    })
+}
+
+/// A solution scheduled as a parallel plan and validated.
+#[derive(Debug, Clone)]
+pub struct Scheduled {
+    /// The plan, `steps[t][i]` the cell of agent (tile) `i` at step `t`.
+    pub plan: Plan,
+    /// Its sum of costs and makespan, from the validator.
+    pub costs: PlanCosts,
+    /// Sum over agents of the start–goal distance (4-connected, agents ignored).
+    pub soc_lb: usize,
+    /// The largest such distance.
+    pub makespan_lb: usize,
+    /// Start cells by agent.
+    pub starts: Vec<usize>,
+}
+
+/// Schedules `sol` (which must be solved) and validates the plan with rotations forbidden.
+///
+/// # Errors
+/// A plan that fails validation (a bug, reported rather than printed as a plan).
+pub fn schedule(puzzle: &Puzzle, sol: &Solution) -> anyhow::Result<Scheduled> {
+    let plan = parallelize(&puzzle.start, &sol.moves)
+        .context("internal error: the solution does not replay")?;
+    let n = puzzle.tile_count() as u32;
+    let starts: Vec<usize> = (0..n)
+        .map(|t| puzzle.start.position(t).expect("tile on start"))
+        .collect();
+    let goals: Vec<usize> = (0..n)
+        .map(|t| puzzle.goal.position(t).expect("tile on goal"))
+        .collect();
+    let costs = validate(
+        &puzzle.start,
+        &starts,
+        &goals,
+        &plan,
+        Rules { rotations: false },
+    )
+    .context("internal error: the parallel plan fails validation")?;
+    let (soc_lb, makespan_lb) = distance_bounds(&puzzle.start, &starts, &goals);
+    Ok(Scheduled {
+        plan,
+        costs,
+        soc_lb,
+        makespan_lb,
+        starts,
+    })
+}
+
+/// Sum and maximum over agents of the breadth-first distance from start to goal on the open
+/// cells. `O(agents · cells)`.
+fn distance_bounds(board: &Board, starts: &[usize], goals: &[usize]) -> (usize, usize) {
+    let g = CellGraph::open_cells(board);
+    let mut sum = 0;
+    let mut max = 0;
+    for (&s, &t) in starts.iter().zip(goals) {
+        let (Some(a), Some(b)) = (g.vertex(s), g.vertex(t)) else {
+            continue;
+        };
+        let d = if a == b {
+            0
+        } else {
+            g.distances(a, |_| true)[b]
+        };
+        if d != usize::MAX {
+            sum += d;
+            max = max.max(d);
+        }
+    }
+    (sum, max)
+}
+
+/// The plan as JSON: costs, bounds and the cells of every agent at every step as `[x, y]`.
+pub fn plan_json(puzzle: &Puzzle, s: &Scheduled) -> serde_json::Value {
+    let cols = puzzle.cols();
+    let steps: Vec<Vec<[usize; 2]>> = s
+        .plan
+        .steps
+        .iter()
+        .map(|row| {
+            row.iter()
+                .map(|&c| {
+                    let (x, y) = xy(c, cols);
+                    [x, y]
+                })
+                .collect()
+        })
+        .collect();
+    json!({
+        "agents": s.starts.len(),
+        "makespan": s.costs.makespan,
+        "soc": s.costs.soc,
+        "makespan_lb": s.makespan_lb,
+        "soc_lb": s.soc_lb,
+        "validated": true,
+        "steps": steps,
+    })
+}
+
+/// The plan in the lacam / mapf-visualizer text format; an unsolved instance gets `solved=0`
+/// and no steps.
+pub fn plan_file(
+    puzzle: &Puzzle,
+    map_file: &str,
+    sol: &Solution,
+    scheduled: Option<&Scheduled>,
+) -> String {
+    let n = puzzle.tile_count() as u32;
+    let starts: Vec<usize> = (0..n)
+        .map(|t| puzzle.start.position(t).expect("tile"))
+        .collect();
+    let goals: Vec<usize> = (0..n)
+        .map(|t| puzzle.goal.position(t).expect("tile"))
+        .collect();
+    let (soc_lb, makespan_lb) = distance_bounds(&puzzle.start, &starts, &goals);
+    let empty = Plan::default();
+    let header = PlanHeader {
+        map_file: map_file.to_string(),
+        solver: format!("sbp-{}", sol.planner.name()),
+        solved: scheduled.is_some(),
+        soc: scheduled.map_or(0, |s| s.costs.soc),
+        soc_lb,
+        makespan: scheduled.map_or(0, |s| s.costs.makespan),
+        makespan_lb,
+        comp_time_ms: sol.stats.time_ms,
+    };
+    write_plan_file(
+        &header,
+        puzzle.cols(),
+        &starts,
+        &goals,
+        scheduled.map_or(&empty, |s| &s.plan),
+    )
+}
+
+/// `sbp gen --map`: `agents` random agents on the map's passable cells, each goal a random
+/// free cell of its start's region, as a `.scen` file (the last column is the 4-connected
+/// start–goal distance, not an octile one) or, with `as_puzzle`, as a puzzle file.
+///
+/// # Errors
+/// An unreadable map, or more agents than passable cells minus one.
+pub fn gen_on_map(
+    map_path: &Path,
+    agents: usize,
+    seed: u64,
+    as_puzzle: bool,
+) -> anyhow::Result<String> {
+    let map = read_map_file(map_path)?;
+    let g = CellGraph::open_cells(&map);
+    if agents == 0 || agents >= g.len() {
+        bail!(
+            "--agents must be between 1 and {} (the map has {} passable cells and needs a blank)",
+            g.len().saturating_sub(1),
+            g.len()
+        );
+    }
+    let (comp, count) = g.components();
+    let mut by_region: Vec<Vec<usize>> = vec![Vec::new(); count];
+    for v in 0..g.len() {
+        by_region[comp[v]].push(v);
+    }
+    let mut rng = sbp::puzzle::generate::instance_rng(
+        seed,
+        &[map.rows() as u64, map.cols() as u64, agents as u64],
+    );
+    // Starts: a uniform sample of the passable cells.
+    let mut cells: Vec<usize> = (0..g.len()).collect();
+    for i in 0..agents {
+        let j = rng.random_range(i..cells.len());
+        cells.swap(i, j);
+    }
+    let starts = &cells[..agents];
+    // Goals: within each region a uniform sample of its cells, as many as it has agents.
+    let mut goal_of = vec![usize::MAX; agents];
+    for (r, region) in by_region.iter().enumerate() {
+        let mine: Vec<usize> = (0..agents).filter(|&i| comp[starts[i]] == r).collect();
+        let mut pool = region.clone();
+        for k in 0..mine.len() {
+            let j = rng.random_range(k..pool.len());
+            pool.swap(k, j);
+        }
+        // A region full of agents cannot move anything: keep its agents in place.
+        let full = mine.len() == region.len();
+        for (k, &i) in mine.iter().enumerate() {
+            goal_of[i] = if full { starts[i] } else { pool[k] };
+        }
+    }
+    if as_puzzle {
+        let place = |cells: &[usize]| {
+            let mut b = map.cells().to_vec();
+            for (i, &v) in cells.iter().enumerate() {
+                b[g.cell(v)] = Cell::Tile(i as u32);
+            }
+            Board::new(map.rows(), map.cols(), b)
+        };
+        let p = Puzzle {
+            labels: (0..agents).map(|i| i.to_string()).collect(),
+            start: place(starts),
+            goal: place(&goal_of),
+        };
+        let mut out = format!(
+            "; sbp gen --map {} --agents {agents} --seed {seed} --puzzle\n",
+            map_path.display()
+        );
+        out.push_str(&p.to_text(true));
+        return Ok(out);
+    }
+    let name = map_path.file_name().map_or_else(
+        || map_path.display().to_string(),
+        |f| f.to_string_lossy().into(),
+    );
+    let mut out = String::from("version 1\n");
+    for i in 0..agents {
+        let (s, t) = (starts[i], goal_of[i]);
+        let d = if s == t {
+            0
+        } else {
+            g.distances(s, |_| true)[t]
+        };
+        let (sx, sy) = xy(g.cell(s), map.cols());
+        let (gx, gy) = xy(g.cell(t), map.cols());
+        let _ = writeln!(
+            out,
+            "{}\t{name}\t{}\t{}\t{sx}\t{sy}\t{gx}\t{gy}\t{d}",
+            d / 4,
+            map.cols(),
+            map.rows()
+        );
+    }
+    Ok(out)
+}
