@@ -11,6 +11,7 @@ use serde_json::json;
 use super::puzzle::{PlannerArg, parse_size};
 use super::{EXIT_NOT_SOLVED, EXIT_OK, write_atomically};
 use sbp::agents::{Planner, SolveOptions};
+use sbp::experiment::boards::{self, Amount};
 use sbp::experiment::{self, GroupStats, Record, summarize};
 
 /// Output of a batch.
@@ -41,14 +42,71 @@ enum BatchSub {
     Merge(MergeArgs),
 }
 
+/// One `--size` item: `RxC`, or ranges `R1-R2xC1-C2` for every size in between.
+#[derive(Debug, Clone)]
+struct Sizes(Vec<(usize, usize)>);
+
+fn parse_sizes(s: &str) -> Result<Sizes, String> {
+    let (r, c) = s
+        .split_once(['x', 'X', '×'])
+        .ok_or_else(|| format!("`{s}` is not a size like 4x4 or 3-16x3-16"))?;
+    let range = |t: &str| -> Result<(usize, usize), String> {
+        let t = t.trim();
+        match t.split_once('-') {
+            Some((a, b)) => {
+                let a: usize = a
+                    .trim()
+                    .parse()
+                    .map_err(|_| format!("`{t}` is not a range like 3-16"))?;
+                let b: usize = b
+                    .trim()
+                    .parse()
+                    .map_err(|_| format!("`{t}` is not a range like 3-16"))?;
+                if a > b {
+                    return Err(format!("range `{t}` is empty"));
+                }
+                Ok((a, b))
+            }
+            None => {
+                let a: usize = t.parse().map_err(|_| format!("`{t}` is not a count"))?;
+                Ok((a, a))
+            }
+        }
+    };
+    let ((r0, r1), (c0, c1)) = (range(r)?, range(c)?);
+    let mut out = Vec::new();
+    for rows in r0..=r1 {
+        for cols in c0..=c1 {
+            out.push(parse_size(&format!("{rows}x{cols}"))?);
+        }
+    }
+    Ok(Sizes(out))
+}
+
 #[derive(Debug, Args)]
 struct RunArgs {
-    /// Board sizes, e.g. `3x3,4x4,5x5`.
-    #[arg(long, value_delimiter = ',', value_parser = parse_size, default_value = "4x4")]
-    size: Vec<(usize, usize)>,
-    /// Blank counts, e.g. `1,2`.
-    #[arg(long, value_delimiter = ',', default_value = "2")]
-    blanks: Vec<usize>,
+    /// Board sizes, e.g. `3x3,4x4,5x5`; `3-16x3-16` is every size from 3×3 to 16×16.
+    #[arg(long, value_delimiter = ',', value_parser = parse_sizes, default_value = "4x4")]
+    size: Vec<Sizes>,
+    /// Blanks, e.g. `1,2`; a percentage (`25%`) is of the open cells (at least 1).
+    #[arg(long, value_delimiter = ',', value_parser = Amount::parse, default_value = "2")]
+    blanks: Vec<Amount>,
+    /// Walls, e.g. `0,10%,25%`: random wall cells placed as `sbp gen --walls` places them (the
+    /// open cells kept connected); a percentage is of all cells.
+    #[arg(long, value_delimiter = ',', value_parser = Amount::parse, default_value = "0")]
+    walls: Vec<Amount>,
+    /// With `--input` of MovingAI scenarios (a `.scen` file or a directory of them): the
+    /// numbers of agents, e.g. `100,200,400` (default: all of each scenario).
+    #[arg(long, value_delimiter = ',')]
+    agents: Vec<usize>,
+    /// With scenarios: the map (default: the one the scenario names, next to it or one
+    /// directory up).
+    #[arg(long)]
+    map: Option<PathBuf>,
+    /// Schedule every solution as a parallel plan, validated, and report makespan and sum of
+    /// costs (always on for scenarios).
+    #[arg(long)]
+    plan: bool,
     /// Instances per (size, blanks); with --input, at most this many instances.
     #[arg(long)]
     count: Option<usize>,
@@ -85,8 +143,9 @@ struct RunArgs {
     /// Run only shard I of N (`I/N`, 1-based): the instances whose index is I−1 mod N.
     #[arg(long, value_parser = parse_shard)]
     shard: Option<(usize, usize)>,
-    /// Puzzle files instead of generated instances: a directory of `*.txt`, one puzzle file,
-    /// or a Korf-format file such as data/korf100.txt.
+    /// Inputs instead of generated instances: a directory of `*.txt` puzzles, one puzzle file,
+    /// a Korf-format file such as data/korf100.txt, or MovingAI scenarios (a `.scen` file or
+    /// a directory of them, with `--agents`).
     #[arg(long)]
     input: Option<PathBuf>,
 }
@@ -135,28 +194,65 @@ fn run_batch(a: RunArgs) -> anyhow::Result<u8> {
             bail!("--crf-weight values must be finite and >= 0, got {w}");
         }
     }
-    if a.blanks.is_empty() || a.size.is_empty() || a.planner.is_empty() || a.crf_weight.is_empty() {
+    let sizes: Vec<(usize, usize)> = a.size.iter().flat_map(|s| s.0.iter().copied()).collect();
+    if a.blanks.is_empty() || sizes.is_empty() || a.planner.is_empty() || a.crf_weight.is_empty() {
         bail!("--size, --blanks, --planner and --crf-weight need at least one value");
     }
+    let is_scen = |p: &Path| {
+        p.extension().is_some_and(|e| e == "scen")
+            || (p.is_dir()
+                && std::fs::read_dir(p).is_ok_and(|mut d| {
+                    d.any(|e| e.is_ok_and(|e| e.path().extension().is_some_and(|x| x == "scen")))
+                }))
+    };
+    let plain_rectangles = a.walls.iter().all(|w| *w == Amount::Count(0))
+        && a.blanks.iter().all(|b| matches!(b, Amount::Count(_)));
     let mut instances = match &a.input {
-        Some(path) => experiment::from_input(path, a.count, a.seed)?,
-        None => {
-            for &(r, c) in &a.size {
-                for &b in &a.blanks {
+        Some(path) if is_scen(path) => {
+            let mut v = boards::from_scenarios(path, &a.agents, a.map.as_deref(), a.seed)?;
+            if let Some(n) = a.count {
+                v.truncate(n);
+            }
+            v
+        }
+        Some(path) => {
+            if !a.agents.is_empty() {
+                bail!("--agents needs --input of MovingAI scenarios (.scen)");
+            }
+            experiment::from_input(path, a.count, a.seed)?
+        }
+        None if plain_rectangles => {
+            let counts: Vec<usize> = a.blanks.iter().map(|b| b.of(0)).collect();
+            for &(r, c) in &sizes {
+                for &b in &counts {
                     if b == 0 || b > r * c {
                         bail!("--blanks {b} does not fit a {r}x{c} board");
                     }
                 }
             }
-            experiment::generated(
-                &a.size,
+            experiment::generated(&sizes, &counts, a.count.unwrap_or(100), a.seed, a.scramble)
+        }
+        None => {
+            for &(r, c) in &sizes {
+                if r * c < 3 {
+                    bail!("a {r}x{c} board is too small for walls");
+                }
+            }
+            boards::walled(
+                &sizes,
                 &a.blanks,
+                &a.walls,
                 a.count.unwrap_or(100),
                 a.seed,
                 a.scramble,
             )
         }
     };
+    if a.plan {
+        for i in &mut instances {
+            i.parallel = true;
+        }
+    }
     if let Some((i, n)) = a.shard {
         instances = experiment::shard(instances, i, n);
     }
@@ -240,8 +336,11 @@ fn run_batch(a: RunArgs) -> anyhow::Result<u8> {
         .count();
     if a.format != BatchFormat::Jsonl {
         let config = json!({
-            "sizes": a.size.iter().map(|(r, c)| format!("{r}x{c}")).collect::<Vec<_>>(),
-            "blanks": a.blanks,
+            "sizes": sizes.iter().map(|(r, c)| format!("{r}x{c}")).collect::<Vec<_>>(),
+            "blanks": a.blanks.iter().map(|b| b.to_string()).collect::<Vec<_>>(),
+            "walls": a.walls.iter().map(|w| w.to_string()).collect::<Vec<_>>(),
+            "agents": a.agents,
+            "plan": a.plan,
             "count": a.count.unwrap_or(100),
             "seed": a.seed,
             "planners": configs.iter().map(|c| c.0.name()).collect::<std::collections::BTreeSet<_>>(),
@@ -368,6 +467,10 @@ fn csv_text(stats: &[GroupStats]) -> anyhow::Result<String> {
         "time_ms_mean",
         "time_ms_p95",
         "stepper_share",
+        "walls",
+        "group",
+        "makespan_mean",
+        "soc_mean",
     ])?;
     let f = |x: Option<f64>| x.map_or_else(String::new, |v| v.to_string());
     for s in stats {
@@ -393,6 +496,10 @@ fn csv_text(stats: &[GroupStats]) -> anyhow::Result<String> {
             f(s.time_ms_mean),
             f(s.time_ms_p95),
             f(s.stepper_share),
+            s.walls.to_string(),
+            s.group.clone(),
+            f(s.makespan_mean),
+            f(s.soc_mean),
         ])?;
     }
     Ok(String::from_utf8(
@@ -403,13 +510,19 @@ fn csv_text(stats: &[GroupStats]) -> anyhow::Result<String> {
 /// A plain aligned table (first column left-aligned, the rest right-aligned).
 fn table(stats: &[GroupStats]) -> String {
     let header = [
-        "size", "blanks", "planner", "crf", "n", "solved", "failed", "unsolv.", "success",
+        "size", "walls", "blanks", "planner", "crf", "n", "solved", "failed", "unsolv.", "success",
         "95% CI", "moves", "median", "p95", "max", "×manh.", "×opt.", "ms", "ms p95", "stepper",
+        "makespan", "soc",
     ];
     let mut rows: Vec<Vec<String>> = vec![header.iter().map(|s| s.to_string()).collect()];
     for s in stats {
         rows.push(vec![
-            format!("{}x{}", s.rows, s.cols),
+            if s.group.is_empty() {
+                format!("{}x{}", s.rows, s.cols)
+            } else {
+                format!("{} ({}x{})", s.group, s.rows, s.cols)
+            },
+            s.walls.to_string(),
             s.blanks.to_string(),
             s.planner.name().to_string(),
             format!("{}", s.crf_weight),
@@ -432,6 +545,8 @@ fn table(stats: &[GroupStats]) -> String {
             opt(s.time_ms_p95, 3),
             s.stepper_share
                 .map_or("-".into(), |r| format!("{:.0}%", 100.0 * r)),
+            opt(s.makespan_mean, 1),
+            opt(s.soc_mean, 0),
         ]);
     }
     let widths: Vec<usize> = (0..header.len())
@@ -443,7 +558,7 @@ fn table(stats: &[GroupStats]) -> String {
             .iter()
             .enumerate()
             .map(|(k, c)| {
-                if k == 0 || k == 2 {
+                if k == 0 || k == 3 {
                     format!("{c:<w$}", w = widths[k])
                 } else {
                     format!("{c:>w$}", w = widths[k])

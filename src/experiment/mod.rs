@@ -1,6 +1,7 @@
 //! Batch solvability experiments: deterministic instances, a parallel runner that
 //! replay-validates every solution, and statistics that merge across shards.
 
+pub mod boards;
 pub mod korf;
 pub mod stats;
 
@@ -29,6 +30,11 @@ pub struct Instance {
     pub optimal: Option<usize>,
     /// Seed for the planner's tie-breaking, derived from the instance.
     pub seed: u64,
+    /// The group the statistics put it in beyond its size, blanks and walls (`MAP N=n` for
+    /// scenario agents); empty otherwise.
+    pub group: String,
+    /// Schedule solutions as parallel plans and record their makespan and sum of costs.
+    pub parallel: bool,
 }
 
 /// Random instances: for each size, each blank count and `0..count`, a board drawn from the
@@ -65,6 +71,8 @@ pub fn generated(
                     puzzle,
                     optimal: None,
                     seed: rng.random_range(0..u64::MAX),
+                    group: String::new(),
+                    parallel: false,
                 });
             }
         }
@@ -92,6 +100,8 @@ pub fn from_input(
             puzzle,
             optimal,
             seed,
+            group: String::new(),
+            parallel: false,
         });
     };
     if path.is_dir() {
@@ -163,6 +173,21 @@ pub fn run_one(
         ),
         (s, _) => (s, sol.reason.clone()),
     };
+    // A solved instance's parallel plan, validated; a failed validation is a failure.
+    let (mut makespan, mut soc) = (None, None);
+    let (mut status, mut reason) = (status, reason);
+    if instance.parallel && status == Status::Solved {
+        match parallel_costs(p, &sol.moves) {
+            Ok(c) => {
+                makespan = Some(c.makespan);
+                soc = Some(c.soc);
+            }
+            Err(e) => {
+                status = Status::Failed;
+                reason = Some(format!("REPLAY FAILED: the parallel plan is invalid: {e}"));
+            }
+        }
+    }
     Record {
         index: instance.index,
         source: instance.source.clone(),
@@ -178,7 +203,34 @@ pub fn run_one(
         optimal: instance.optimal,
         time_ms: sol.stats.time_ms,
         reason,
+        walls: p.wall_count(),
+        group: instance.group.clone(),
+        makespan,
+        soc,
     }
+}
+
+/// The costs of `moves` scheduled as a parallel plan ([`crate::mapf::schedule::parallelize`]),
+/// checked by [`crate::mapf::validate`] with rotations forbidden.
+///
+/// # Errors
+/// The validator's complaint.
+pub fn parallel_costs(
+    p: &Puzzle,
+    moves: &[crate::puzzle::Move],
+) -> Result<crate::mapf::PlanCosts, String> {
+    let plan = crate::mapf::schedule::parallelize(&p.start, moves).map_err(|e| e.to_string())?;
+    let n = p.tile_count() as u32;
+    let starts: Vec<usize> = (0..n).map(|t| p.start.position(t).expect("tile")).collect();
+    let goals: Vec<usize> = (0..n).map(|t| p.goal.position(t).expect("tile")).collect();
+    crate::mapf::validate(
+        &p.start,
+        &starts,
+        &goals,
+        &plan,
+        crate::mapf::Rules { rotations: false },
+    )
+    .map_err(|e| e.to_string())
 }
 
 /// Runs every instance with every `(planner, crf weight)` configuration (other options from

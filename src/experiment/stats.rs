@@ -36,6 +36,19 @@ pub struct Record {
     pub time_ms: f64,
     /// Why it failed, when it did.
     pub reason: Option<String>,
+    /// Walls on the board.
+    #[serde(default)]
+    pub walls: usize,
+    /// The instance's group beyond size, walls and blanks (`MAP N=n` for scenario agents);
+    /// empty for generated boards.
+    #[serde(default)]
+    pub group: String,
+    /// Makespan of the solution scheduled as a parallel plan, when one was made.
+    #[serde(default)]
+    pub makespan: Option<usize>,
+    /// Sum of costs of that plan.
+    #[serde(default)]
+    pub soc: Option<usize>,
 }
 
 /// Statistics of one (size, blanks, planner, crf-weight) group.
@@ -82,6 +95,14 @@ pub struct GroupStats {
     pub time_ms_p95: Option<f64>,
     /// Share of the solved instances' moves made by the field stepper.
     pub stepper_share: Option<f64>,
+    /// Walls.
+    pub walls: usize,
+    /// The group (see [`Record::group`]).
+    pub group: String,
+    /// Mean makespan of the solved instances' parallel plans.
+    pub makespan_mean: Option<f64>,
+    /// Mean sum of costs of those plans.
+    pub soc_mean: Option<f64>,
 }
 
 /// The 95% Wilson score interval for `successes` out of `trials`. `None` for no trials.
@@ -138,14 +159,16 @@ fn sorted(mut v: Vec<f64>) -> Vec<f64> {
     v
 }
 
-/// Groups records by (rows, cols, blanks, planner, crf weight) in that order and summarises
-/// each group. Depends only on the set of records, not their order, so merging shards gives
+/// Groups records by (group, rows, cols, walls, blanks, planner, crf weight) in that order and
+/// summarises each group. Depends only on the set of records, not their order, so merging shards gives
 /// the statistics of the unsharded run. `O(R log R)`.
 pub fn summarize(records: &[Record]) -> Vec<GroupStats> {
     let key = |r: &Record| {
         (
+            r.group.clone(),
             r.rows,
             r.cols,
+            r.walls,
             r.blanks,
             r.planner.name(),
             r.crf_weight.to_bits(),
@@ -204,6 +227,10 @@ pub fn summarize(records: &[Record]) -> Vec<GroupStats> {
             time_ms_mean: mean(times.iter().copied()),
             time_ms_p95: percentile(&times, 0.95),
             stepper_share: (total_moves > 0).then(|| stepper as f64 / total_moves as f64),
+            walls: first.walls,
+            group: first.group.clone(),
+            makespan_mean: mean(ok.iter().filter_map(|r| r.makespan.map(|m| m as f64))),
+            soc_mean: mean(ok.iter().filter_map(|r| r.soc.map(|m| m as f64))),
         });
     }
     out
@@ -235,6 +262,10 @@ mod tests {
             optimal: (index == 0).then_some(10),
             time_ms,
             reason: None,
+            walls: 0,
+            group: String::new(),
+            makespan: None,
+            soc: None,
         }
     }
 
