@@ -316,3 +316,25 @@ fn an_interrupted_batch_keeps_every_finished_record() {
         complete
     );
 }
+
+#[test]
+fn walled_batches_solve_everything_and_count_walls() {
+    let out = sbp(&[
+        "batch", "--size", "4-5x4-5", "--blanks", "1,25%", "--walls", "0,20%", "--count", "3",
+        "--format", "json", "--plan",
+    ]);
+    let doc = json(&out);
+    let results = doc["results"].as_array().unwrap();
+    let total: u64 = results
+        .iter()
+        .map(|r| r["instances"].as_u64().unwrap())
+        .sum();
+    assert_eq!(total, 4 * 2 * 2 * 3);
+    for r in results {
+        assert_eq!(r["failed"], 0, "{r}");
+        assert_eq!(r["unsolvable"], 0, "{r}");
+        assert!(r["makespan_mean"].is_number());
+    }
+    assert!(results.iter().any(|r| r["walls"].as_u64().unwrap() > 0));
+    assert!(sbp(&["batch", "--walls", "200%"]).status.code() == Some(2));
+}

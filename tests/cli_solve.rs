@@ -45,16 +45,7 @@ fn every_bundled_solvable_puzzle_is_solved_and_replays() {
                 assert_eq!(out.status.code(), Some(3), "{file}");
                 assert!(file.contains("unsolvable"), "{file} should be solvable");
             }
-            "failed" => {
-                assert_eq!(out.status.code(), Some(1), "{file}");
-                // Only the walled board that is too large to search may fail.
-                assert!(
-                    file.contains("walls-5x5"),
-                    "{file} failed: {}",
-                    doc["reason"]
-                );
-            }
-            other => panic!("{file}: status {other}"),
+            other => panic!("{file}: status {other}: {}", doc["reason"]),
         }
     }
 }
