@@ -14,6 +14,7 @@
 //! disturb a frozen tile for good. On open areas it places nearly every tile at a fraction of
 //! the cost of exchanges.
 
+use super::mover::move_tile;
 use super::structure::CellGraph;
 use super::work::{Stuck, Work};
 use crate::agents::Phase;
@@ -189,7 +190,7 @@ fn root(g: &CellGraph) -> usize {
 }
 
 /// Runs the serialization pass on region `g` towards `goal` (contents by vertex) and returns
-/// which vertices it froze (each holding its goal tile). Moves are recorded with
+/// which vertices it froze (each holding its goal tile or blank). Moves are recorded with
 /// [`Phase::Serial`].
 pub fn peel(work: &mut Work, g: &CellGraph, goal: &[Cell], crf: f64) -> Vec<bool> {
     let cols = g.board_cols();
@@ -209,21 +210,54 @@ pub fn peel(work: &mut Work, g: &CellGraph, goal: &[Cell], crf: f64) -> Vec<bool
         bounds,
     };
     let dist = g.distances(root(g), |_| true);
-    let mut order: Vec<usize> = (0..g.len())
-        .filter(|&v| matches!(goal[v], Cell::Tile(_)))
-        .collect();
+    // Every goal cell, deepest first: the open cells are always those nearer the root (plus
+    // any skipped), so they stay connected.
+    let mut order: Vec<usize> = (0..g.len()).collect();
     order.sort_by_key(|&v| (std::cmp::Reverse(dist[v]), v));
     let phase = work.phase;
     work.phase = Phase::Serial;
+    let is_blank = |work: &Work, v: usize| work.board.cell(g.cell(v)) == Cell::Blank;
+    let mut open_blanks = (0..g.len()).filter(|&v| is_blank(work, v)).count();
+    let keep = open_blanks.min(2);
     for v in order {
-        let Cell::Tile(t) = goal[v] else { continue };
         if !p.may_freeze(v) {
             continue;
         }
         let mark = work.mark();
+        let Cell::Tile(t) = goal[v] else {
+            // A goal blank: bring a blank and keep it there, while others remain for routing.
+            if open_blanks <= keep {
+                continue;
+            }
+            match p.bring_blank(work, v, &[]) {
+                Ok(()) => {
+                    p.frozen[v] = true;
+                    open_blanks -= 1;
+                }
+                Err(_) => work.undo_since(mark),
+            }
+            continue;
+        };
         match p.place(work, t, v) {
             Ok(()) => p.frozen[v] = true,
-            Err(_) => work.undo_since(mark),
+            Err(_) => {
+                work.undo_since(mark);
+                // The field's route was blocked (blanks behind the leader in a corridor, say):
+                // the exact mover on the unfrozen cells knows whether and how the tile gets home.
+                let open = CellGraph::new(
+                    work.board.rows(),
+                    work.board.cols(),
+                    (0..g.len())
+                        .filter(|&u| !p.frozen[u])
+                        .map(|u| g.cell(u))
+                        .collect(),
+                );
+                let target = open.vertex(g.cell(v)).expect("v is open");
+                match move_tile(work, &open, t, target) {
+                    Ok(()) => p.frozen[v] = true,
+                    Err(_) => work.undo_since(mark),
+                }
+            }
         }
     }
     work.phase = phase;
