@@ -264,12 +264,12 @@ fn step(
     let mut cap = vec![0usize; mw];
     let mut cur = vec![0usize; mw];
     let mut part = vec![u32::MAX; g.len()];
-    for v in 0..g.len() {
+    for (v, slot) in part.iter_mut().enumerate() {
         if v == w || !in_k(v) {
             continue;
         }
         let p = sep.component_of(w, v);
-        part[v] = p as u32;
+        *slot = p as u32;
         cap[p] += 1;
         if is_blank(work, g, v) {
             cur[p] += 1;
@@ -339,12 +339,12 @@ fn bounce_with(
     let mut cap = vec![0usize; m];
     let mut cur = vec![0usize; m];
     let mut part = vec![u32::MAX; g.len()];
-    for v in 0..g.len() {
+    for (v, slot) in part.iter_mut().enumerate() {
         if v == u || v == w || sep.component_of(w, v) != cw {
             continue;
         }
         let p = sep.component_of(u, v);
-        part[v] = p as u32;
+        *slot = p as u32;
         cap[p] += 1;
         if is_blank(work, g, v) {
             cur[p] += 1;

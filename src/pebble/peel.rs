@@ -170,9 +170,9 @@ fn root(g: &CellGraph) -> usize {
     let n = g.len();
     let mut depth = vec![usize::MAX; n];
     let mut queue = std::collections::VecDeque::new();
-    for v in 0..n {
+    for (v, d) in depth.iter_mut().enumerate() {
         if g.degree(v) < 4 {
-            depth[v] = 0;
+            *d = 0;
             queue.push_back(v);
         }
     }

@@ -106,8 +106,8 @@ fn solve_region(work: &mut Work, puzzle: &Puzzle, g: &CellGraph, crf: f64) -> Re
         .collect();
     transport(work, &open, &target)?;
     work.phase = Phase::Exchange;
-    for v in 0..g.len() {
-        let Cell::Tile(t) = goal[v] else { continue };
+    for (v, &want) in goal.iter().enumerate() {
+        let Cell::Tile(t) = want else { continue };
         if let Cell::Tile(s) = work.board.cell(g.cell(v))
             && s != t
         {

@@ -316,8 +316,8 @@ fn one_blank_region(
     }
     // Where each tile's goal is.
     let mut goal_at = vec![usize::MAX; p.tile_count()];
-    for v in 0..g.len() {
-        if let Cell::Tile(t) = goal[v] {
+    for (v, &c) in goal.iter().enumerate() {
+        if let Cell::Tile(t) = c {
             goal_at[t as usize] = v;
         }
     }
