@@ -13,6 +13,7 @@
 //! - [`mapf`]: multi-agent path finding: parallel plans, their validation and plan files.
 //! - [`optimal`]: shortest and bounded-suboptimal solutions (pattern databases, IDA*,
 //!   weighted A*, exhaustive bidirectional search).
+//! - [`pebble`]: pebble motion on any board: exact verdicts and the complete planner.
 //! - [`agents`]: the multi-agent planners (field stepper, complete serialization) and [`agents::solve`].
 //! - [`text`]: located parse errors shared by the readers.
 //! - [`tui`]: terminal animation of solutions (pure renderer, playback, crossterm loop).
@@ -25,6 +26,7 @@ pub mod field;
 pub mod graph;
 pub mod mapf;
 pub mod optimal;
+pub mod pebble;
 pub mod plan;
 pub mod puzzle;
 pub mod text;

@@ -77,6 +77,25 @@ pub enum Phase {
     Serial,
     /// Completion by exhaustive search of a small block or board.
     Search,
+    /// Pebble planner: blanks carried to where the goal has them (unlabelled motion; which
+    /// tile ends where does not matter yet).
+    Transport,
+    /// Pebble planner: exchanges by conjugation — two tiles swapped or three cycled in a small
+    /// window, everything else restored — and cycles turned.
+    Exchange,
+}
+
+impl Phase {
+    /// The phase's name in text output and the animation.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Phase::Stepper => "field stepper",
+            Phase::Serial => "serialization",
+            Phase::Search => "search",
+            Phase::Transport => "transport",
+            Phase::Exchange => "exchange",
+        }
+    }
 }
 
 /// Outcome of a solve.
@@ -142,6 +161,10 @@ pub struct Stats {
     pub serial_moves: usize,
     /// Of the completion's, made by exhaustive search.
     pub search_moves: usize,
+    /// Of the completion's, blanks carried by the pebble planner.
+    pub transport_moves: usize,
+    /// Of the completion's, exchanges by conjugation of the pebble planner.
+    pub exchange_moves: usize,
     /// Moves before waste was stripped.
     pub raw_moves: usize,
     /// Harmonic fields solved.
@@ -324,10 +347,20 @@ fn plan(
             found.into_iter().for_each(|m| emit(m, Phase::Search));
             None
         }
-        (Planner::Hybrid, None, None) => field_run(
-            emit,
-            "walls make this board too large to search and outside the complete planner's reach; ",
-        ),
+        (Planner::Hybrid, None, None) => {
+            match crate::pebble::plan::complete(puzzle, &puzzle.start, options.crf_weight, deadline)
+            {
+                Ok((done, f)) => {
+                    fields.solved += f;
+                    done.into_iter().for_each(|(m, p)| emit(m, p));
+                    None
+                }
+                Err(crate::pebble::work::Stuck::TimeLimit) => {
+                    Some("the time limit was reached".to_string())
+                }
+                Err(e) => Some(format!("the pebble planner got stuck: {e}")),
+            }
+        }
     };
     (failure, fields)
 }
@@ -366,12 +399,14 @@ fn finalize(
         ));
     }
     sol.reason = failure;
-    let [stepper, serial, search] = replayed.by_phase;
+    let [stepper, serial, search, transport, exchange] = replayed.by_phase;
     sol.stats.moves = moves;
     sol.stats.stepper_moves = stepper;
     sol.stats.serial_moves = serial;
     sol.stats.search_moves = search;
-    sol.stats.completion_moves = serial + search;
+    sol.stats.transport_moves = transport;
+    sol.stats.exchange_moves = exchange;
+    sol.stats.completion_moves = serial + search + transport + exchange;
     sol.stats.lower_bound = crate::optimal::heuristic::manhattan_conflicts(puzzle);
     sol.stats.optimal = sol.status == Status::Solved && sol.stats.moves == sol.stats.lower_bound;
 }

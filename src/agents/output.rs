@@ -32,7 +32,7 @@ impl MoveSink for KeptMoves {
 pub(crate) struct Replayed<'a> {
     pub board: Board,
     pub moves: usize,
-    pub by_phase: [usize; 3],
+    pub by_phase: [usize; 5],
     pub illegal: Option<(usize, MoveError)>,
     sink: &'a mut dyn MoveSink,
 }
@@ -42,7 +42,7 @@ impl<'a> Replayed<'a> {
         Replayed {
             board: start.clone(),
             moves: 0,
-            by_phase: [0; 3],
+            by_phase: [0; 5],
             illegal: None,
             sink,
         }

@@ -1,6 +1,7 @@
 //! Batch solvability experiments: deterministic instances, a parallel runner that
 //! replay-validates every solution, and statistics that merge across shards.
 
+pub mod boards;
 pub mod korf;
 pub mod stats;
 
@@ -44,6 +45,11 @@ pub struct Instance {
     pub optimal: Option<usize>,
     /// Seed for the planner's tie-breaking, derived from the instance.
     pub seed: u64,
+    /// The group the statistics put it in beyond its size, blanks and walls (`MAP N=n` for
+    /// scenario agents); empty otherwise.
+    pub group: String,
+    /// Schedule solutions as parallel plans and record their makespan and sum of costs.
+    pub parallel: bool,
 }
 
 /// Random instances: for each size, each blank count and `0..count`, a board drawn from the
@@ -80,6 +86,8 @@ pub fn generated(
                     puzzle,
                     optimal: None,
                     seed: rng.random_range(0..u64::MAX),
+                    group: String::new(),
+                    parallel: false,
                 });
             }
         }
@@ -108,6 +116,8 @@ pub fn from_input(
             puzzle,
             optimal,
             seed,
+            group: String::new(),
+            parallel: false,
         });
     };
     if path.is_dir() {
@@ -199,6 +209,21 @@ pub fn run_one(
             }),
         ),
     };
+    // A solved instance's parallel plan, validated; a failed validation is a failure.
+    let (mut makespan, mut soc) = (None, None);
+    let (mut status, mut failure) = (status, failure);
+    if instance.parallel && status == Status::Solved {
+        match parallel_costs(p, &sol.moves) {
+            Ok(c) => {
+                makespan = Some(c.makespan);
+                soc = Some(c.soc);
+            }
+            Err(e) => {
+                status = Status::Failed;
+                failure = Some(Failure::InvalidPlan { error: e });
+            }
+        }
+    }
     Record {
         index: instance.index,
         source: instance.source.clone(),
@@ -218,6 +243,10 @@ pub fn run_one(
         time_ms: sol.stats.time_ms,
         reason: failure.as_ref().map(ToString::to_string),
         failure,
+        walls: p.wall_count(),
+        group: instance.group.clone(),
+        makespan,
+        soc,
     }
 }
 
@@ -285,6 +314,29 @@ pub fn prepare_tables(
         let _ = crate::optimal::tables(p, &base.optimal);
     }
     started.elapsed().as_secs_f64()
+}
+
+/// The costs of `moves` scheduled as a parallel plan ([`crate::mapf::schedule::parallelize`]),
+/// checked by [`crate::mapf::validate`] with rotations forbidden.
+///
+/// # Errors
+/// The validator's complaint.
+pub fn parallel_costs(
+    p: &Puzzle,
+    moves: &[crate::puzzle::Move],
+) -> Result<crate::mapf::PlanCosts, String> {
+    let plan = crate::mapf::schedule::parallelize(&p.start, moves).map_err(|e| e.to_string())?;
+    let n = p.tile_count() as u32;
+    let starts: Vec<usize> = (0..n).map(|t| p.start.position(t).expect("tile")).collect();
+    let goals: Vec<usize> = (0..n).map(|t| p.goal.position(t).expect("tile")).collect();
+    crate::mapf::validate(
+        &p.start,
+        &starts,
+        &goals,
+        &plan,
+        crate::mapf::Rules { rotations: false },
+    )
+    .map_err(|e| e.to_string())
 }
 
 /// Runs every instance with every `(planner, crf weight)` configuration (other options from

@@ -15,6 +15,12 @@ pub enum Failure {
         /// What the replay found.
         error: String,
     },
+    /// The solution, scheduled as a parallel plan, failed the plan checker.
+    #[error("REPLAY FAILED: the parallel plan is invalid: {error}")]
+    InvalidPlan {
+        /// The checker's complaint.
+        error: String,
+    },
     /// The planner gave up (its own sentence).
     #[error("{reason}")]
     GaveUp {
@@ -89,6 +95,19 @@ pub struct Record {
     pub time_ms: f64,
     /// Why it failed, when it did: the text of `failure`.
     pub reason: Option<String>,
+    /// Walls on the board.
+    #[serde(default)]
+    pub walls: usize,
+    /// The instance's group beyond size, walls and blanks (`MAP N=n` for scenario agents);
+    /// empty for generated boards.
+    #[serde(default)]
+    pub group: String,
+    /// Makespan of the solution scheduled as a parallel plan, when one was made.
+    #[serde(default)]
+    pub makespan: Option<usize>,
+    /// Sum of costs of that plan.
+    #[serde(default)]
+    pub soc: Option<usize>,
     /// Why it failed, typed (absent in records written before it existed).
     #[serde(default)]
     pub failure: Option<Failure>,
@@ -113,6 +132,7 @@ impl Record {
             self.failure,
             Some(
                 Failure::ReplayFailed { .. }
+                    | Failure::InvalidPlan { .. }
                     | Failure::WrongOptimum { .. }
                     | Failure::WrongBound { .. }
             )
@@ -195,6 +215,14 @@ pub struct GroupStats {
     pub time_ms_p95: Option<f64>,
     /// Share of the solved instances' moves made by the field stepper.
     pub stepper_share: Option<f64>,
+    /// Walls.
+    pub walls: usize,
+    /// The group (see [`Record::group`]).
+    pub group: String,
+    /// Mean makespan of the solved instances' parallel plans.
+    pub makespan_mean: Option<f64>,
+    /// Mean sum of costs of those plans.
+    pub soc_mean: Option<f64>,
 }
 
 /// The 95% Wilson score interval for `successes` out of `trials`. `None` for no trials.
@@ -251,14 +279,16 @@ fn sorted(mut v: Vec<f64>) -> Vec<f64> {
     v
 }
 
-/// Groups records by (rows, cols, blanks, planner, crf weight) in that order and summarises
-/// each group. Depends only on the set of records, not their order, so merging shards gives
+/// Groups records by (group, rows, cols, walls, blanks, planner, crf weight) in that order and
+/// summarises each group. Depends only on the set of records, not their order, so merging shards gives
 /// the statistics of the unsharded run. `O(R log R)`.
 pub fn summarize(records: &[Record]) -> Vec<GroupStats> {
     let key = |r: &Record| {
         (
+            r.group.clone(),
             r.rows,
             r.cols,
+            r.walls,
             r.blanks,
             r.planner.name(),
             r.crf_weight.to_bits(),
@@ -323,6 +353,10 @@ pub fn summarize(records: &[Record]) -> Vec<GroupStats> {
             time_ms_mean: mean(times.iter().copied()),
             time_ms_p95: percentile(&times, 0.95),
             stepper_share: (total_moves > 0).then(|| stepper as f64 / total_moves as f64),
+            walls: first.walls,
+            group: first.group.clone(),
+            makespan_mean: mean(ok.iter().filter_map(|r| r.makespan.map(|m| m as f64))),
+            soc_mean: mean(ok.iter().filter_map(|r| r.soc.map(|m| m as f64))),
         });
     }
     out
@@ -358,6 +392,10 @@ mod tests {
             reason: None,
             failure: None,
             seed: 0,
+            walls: 0,
+            group: String::new(),
+            makespan: None,
+            soc: None,
         }
     }
 
