@@ -1,17 +1,20 @@
 //! `sbp batch` and `sbp batch merge`.
 
-use std::io::{BufRead, IsTerminal, Write};
+use std::fs::File;
+use std::io::{IsTerminal, Seek, Write};
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+use std::sync::atomic::AtomicBool;
+use std::sync::{Arc, Mutex};
 
 use anyhow::{Context, bail};
 use clap::{Args, Subcommand, ValueEnum};
 use serde_json::json;
 
-use super::puzzle::{PlannerArg, parse_size};
-use super::{EXIT_NOT_SOLVED, EXIT_OK, write_atomically};
+use super::puzzle::{PlannerArg, SearchArgs, parse_size};
+use super::{EXIT_BAD_INPUT, EXIT_NOT_SOLVED, EXIT_OK, write_atomically};
 use sbp::agents::{Planner, SolveOptions};
-use sbp::experiment::{self, GroupStats, Record, summarize};
+use sbp::experiment::boards::{self, Amount};
+use sbp::experiment::{self, BatchControl, GroupStats, InputFormat, Record, summarize};
 
 /// Output of a batch.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -43,14 +46,71 @@ enum BatchSub {
     Mapf(Box<super::mapf_batch::MapfBatchArgs>),
 }
 
+/// One `--size` item: `RxC`, or ranges `R1-R2xC1-C2` for every size in between.
+#[derive(Debug, Clone)]
+struct Sizes(Vec<(usize, usize)>);
+
+fn parse_sizes(s: &str) -> Result<Sizes, String> {
+    let (r, c) = s
+        .split_once(['x', 'X', '×'])
+        .ok_or_else(|| format!("`{s}` is not a size like 4x4 or 3-16x3-16"))?;
+    let range = |t: &str| -> Result<(usize, usize), String> {
+        let t = t.trim();
+        match t.split_once('-') {
+            Some((a, b)) => {
+                let a: usize = a
+                    .trim()
+                    .parse()
+                    .map_err(|_| format!("`{t}` is not a range like 3-16"))?;
+                let b: usize = b
+                    .trim()
+                    .parse()
+                    .map_err(|_| format!("`{t}` is not a range like 3-16"))?;
+                if a > b {
+                    return Err(format!("range `{t}` is empty"));
+                }
+                Ok((a, b))
+            }
+            None => {
+                let a: usize = t.parse().map_err(|_| format!("`{t}` is not a count"))?;
+                Ok((a, a))
+            }
+        }
+    };
+    let ((r0, r1), (c0, c1)) = (range(r)?, range(c)?);
+    let mut out = Vec::new();
+    for rows in r0..=r1 {
+        for cols in c0..=c1 {
+            out.push(parse_size(&format!("{rows}x{cols}"))?);
+        }
+    }
+    Ok(Sizes(out))
+}
+
 #[derive(Debug, Args)]
 struct RunArgs {
-    /// Board sizes, e.g. `3x3,4x4,5x5`.
-    #[arg(long, value_delimiter = ',', value_parser = parse_size, default_value = "4x4")]
-    size: Vec<(usize, usize)>,
-    /// Blank counts, e.g. `1,2`.
-    #[arg(long, value_delimiter = ',', default_value = "2")]
-    blanks: Vec<usize>,
+    /// Board sizes, e.g. `3x3,4x4,5x5`; `3-16x3-16` is every size from 3×3 to 16×16.
+    #[arg(long, value_delimiter = ',', value_parser = parse_sizes, default_value = "4x4")]
+    size: Vec<Sizes>,
+    /// Blanks, e.g. `1,2`; a percentage (`25%`) is of the open cells (at least 1).
+    #[arg(long, value_delimiter = ',', value_parser = Amount::parse, default_value = "2")]
+    blanks: Vec<Amount>,
+    /// Walls, e.g. `0,10%,25%`: random wall cells placed as `sbp gen --walls` places them (the
+    /// open cells kept connected); a percentage is of all cells.
+    #[arg(long, value_delimiter = ',', value_parser = Amount::parse, default_value = "0")]
+    walls: Vec<Amount>,
+    /// With `--input` of MovingAI scenarios (a `.scen` file or a directory of them): the
+    /// numbers of agents, e.g. `100,200,400` (default: all of each scenario).
+    #[arg(long, value_delimiter = ',')]
+    agents: Vec<usize>,
+    /// With scenarios: the map (default: the one the scenario names, next to it or one
+    /// directory up).
+    #[arg(long)]
+    map: Option<PathBuf>,
+    /// Schedule every solution as a parallel plan, validated, and report makespan and sum of
+    /// costs (always on for scenarios).
+    #[arg(long)]
+    plan: bool,
     /// Instances per (size, blanks); with --input, at most this many instances.
     #[arg(long)]
     count: Option<usize>,
@@ -79,18 +139,53 @@ struct RunArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = BatchFormat::Table)]
     format: BatchFormat,
-    /// Write the output here. json/csv/table are written to a temporary file and renamed
-    /// when complete; meanwhile records stream to `FILE.partial.jsonl`. jsonl streams into
-    /// FILE directly.
+    /// Write the output here, complete or not at all (a temporary file renamed when done);
+    /// meanwhile finished records stream to the journal `FILE.partial.jsonl`, which an
+    /// interrupted run leaves behind for `--resume`.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Complete an interrupted run: keep the records in `FILE.partial.jsonl` (from `--out`)
+    /// and run only the instances that have none (same arguments as the first run).
+    #[arg(long, requires = "out")]
+    resume: bool,
+    /// Per-instance time limit in seconds: a solve still running then stops, not solved.
+    #[arg(long, value_parser = super::parse_time_limit)]
+    time_limit: Option<std::time::Duration>,
     /// Run only shard I of N (`I/N`, 1-based): the instances whose index is I−1 mod N.
     #[arg(long, value_parser = parse_shard)]
     shard: Option<(usize, usize)>,
-    /// Puzzle files instead of generated instances: a directory of `*.txt`, one puzzle file,
-    /// or a Korf-format file such as data/korf100.txt.
+    /// Inputs instead of generated instances: a directory of `*.txt` puzzles, one puzzle file,
+    /// a Korf-format file such as data/korf100.txt, or MovingAI scenarios (a `.scen` file or
+    /// a directory of them, with `--agents`).
     #[arg(long)]
     input: Option<PathBuf>,
+    /// How to read --input: `auto` takes a file for Korf format when its first data line is
+    /// three integers and its second k² integers (k >= 2), for a puzzle file otherwise.
+    #[arg(long, value_enum, default_value_t = InputFormatArg::Auto, requires = "input")]
+    input_format: InputFormatArg,
+    #[command(flatten)]
+    search: SearchArgs,
+}
+
+/// `--input-format`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum InputFormatArg {
+    /// Decide by the rule above (directories hold puzzle files).
+    Auto,
+    /// A Korf-format file.
+    Korf,
+    /// A puzzle file or a directory of them.
+    Puzzle,
+}
+
+impl From<InputFormatArg> for InputFormat {
+    fn from(f: InputFormatArg) -> Self {
+        match f {
+            InputFormatArg::Auto => InputFormat::Auto,
+            InputFormatArg::Korf => InputFormat::Korf,
+            InputFormatArg::Puzzle => InputFormat::Puzzle,
+        }
+    }
 }
 
 #[derive(Debug, Args)]
@@ -133,36 +228,7 @@ pub fn run(args: BatchArgs) -> anyhow::Result<u8> {
 }
 
 fn run_batch(a: RunArgs) -> anyhow::Result<u8> {
-    for &w in &a.crf_weight {
-        if !(w.is_finite() && w >= 0.0) {
-            bail!("--crf-weight values must be finite and >= 0, got {w}");
-        }
-    }
-    if a.blanks.is_empty() || a.size.is_empty() || a.planner.is_empty() || a.crf_weight.is_empty() {
-        bail!("--size, --blanks, --planner and --crf-weight need at least one value");
-    }
-    let mut instances = match &a.input {
-        Some(path) => experiment::from_input(path, a.count, a.seed)?,
-        None => {
-            for &(r, c) in &a.size {
-                for &b in &a.blanks {
-                    if b == 0 || b > r * c {
-                        bail!("--blanks {b} does not fit a {r}x{c} board");
-                    }
-                }
-            }
-            experiment::generated(
-                &a.size,
-                &a.blanks,
-                a.count.unwrap_or(100),
-                a.seed,
-                a.scramble,
-            )
-        }
-    };
-    if let Some((i, n)) = a.shard {
-        instances = experiment::shard(instances, i, n);
-    }
+    let instances = batch_instances(&a)?;
     let configs: Vec<(Planner, f64)> = a
         .planner
         .iter()
@@ -174,101 +240,310 @@ fn run_batch(a: RunArgs) -> anyhow::Result<u8> {
     if jobs == 0 {
         bail!("--jobs must be at least 1");
     }
-    // Records stream to a journal (or, for jsonl, to the output itself) as they finish, so an
-    // interrupted run keeps everything it completed.
-    let stream_path = match (&a.out, a.format) {
-        (Some(out), BatchFormat::Jsonl) => Some(out.clone()),
-        (Some(out), _) => Some(PathBuf::from(format!("{}.partial.jsonl", out.display()))),
-        (None, _) => None,
+    // Records stream to the journal (or, for jsonl without --out, to stdout) as they finish,
+    // so an interrupted run keeps everything it completed.
+    let journal = a.out.as_ref().map(|out| journal_path(out));
+    // Signals are watched before the journal exists, so a journal on disk means a signal
+    // will be handled.
+    let sink: Arc<Mutex<Box<dyn Write + Send>>> = Arc::new(Mutex::new(Box::new(std::io::sink())));
+    watch_signals(Arc::clone(&sink), journal.clone())?;
+    let earlier = {
+        let mut slot = sink.lock().unwrap_or_else(|e| e.into_inner());
+        let (records, writer): (Vec<Record>, Box<dyn Write + Send>) = match (&journal, a.format) {
+            (Some(p), _) => {
+                let (records, file) = open_journal(p, a.resume)?;
+                (records, Box::new(std::io::BufWriter::new(file)))
+            }
+            (None, BatchFormat::Jsonl) => (Vec::new(), Box::new(std::io::stdout())),
+            (None, _) => (Vec::new(), Box::new(std::io::sink())),
+        };
+        *slot = writer;
+        records
     };
-    let sink: Mutex<Box<dyn Write + Send>> = Mutex::new(match (&stream_path, a.format) {
-        (Some(p), _) => Box::new(
-            std::fs::File::create(p).with_context(|| format!("cannot create {}", p.display()))?,
-        ),
-        (None, BatchFormat::Jsonl) => Box::new(std::io::stdout()),
-        (None, _) => Box::new(std::io::sink()),
-    });
+    let sink_name = journal.as_ref().map_or_else(
+        || "standard output".to_string(),
+        |p| p.display().to_string(),
+    );
+    let skip: ahash::AHashSet<_> = earlier.iter().map(Record::key).collect();
     let total = (instances.len() * configs.len()) as u64;
-    let bar = if std::io::stderr().is_terminal() {
-        let bar = indicatif::ProgressBar::new(total);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} instances  {elapsed} elapsed, {eta} left",
-            )
-            .expect("valid template"),
-        );
-        bar
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
-    let write_error: Mutex<Option<std::io::Error>> = Mutex::new(None);
+    let bar = progress_bar(total, earlier.len() as u64);
     let done = |r: &Record| {
-        if r.reason
-            .as_deref()
-            .is_some_and(|s| s.starts_with("REPLAY FAILED"))
-        {
-            bar.suspend(|| {
-                eprintln!(
-                    "sbp: {}: {}",
-                    r.source,
-                    r.reason.as_deref().unwrap_or_default()
-                )
-            });
+        if r.failed_check() {
+            bar.suspend(|| eprintln!("sbp: {}: {}", r.source, r.reason.as_deref().unwrap_or("")));
         }
         let mut line = serde_json::to_string(r).expect("records serialize");
         line.push('\n');
-        let mut sink = sink.lock().expect("sink lock");
+        let mut sink = sink.lock().unwrap_or_else(|e| e.into_inner());
         if let Err(e) = sink.write_all(line.as_bytes()).and_then(|()| sink.flush()) {
-            write_error.lock().expect("error lock").get_or_insert(e);
+            stop_on_write_error(&e, &sink_name);
         }
         bar.inc(1);
     };
     let base = SolveOptions {
         escapes: a.escapes.unwrap_or(usize::MAX),
         max_moves: a.max_moves,
+        time_limit: a.time_limit,
+        optimal: a.search.options(a.time_limit)?,
         ..SolveOptions::default()
     };
-    let records = experiment::run_batch(&instances, &configs, &base, jobs, &done)?;
+    // Pattern databases are built (or read) once per goal before the instances run, so that
+    // instance times are search times.
+    let pdb_seconds = experiment::prepare_tables(&instances, &configs, &base);
+    let stop = AtomicBool::new(false);
+    let control = BatchControl {
+        jobs,
+        skip: &skip,
+        stop: &stop,
+    };
+    let fresh = experiment::run_batch(&instances, &configs, &base, &control, &done)?;
     bar.finish_and_clear();
-    if let Some(e) = write_error.into_inner().expect("error lock") {
-        return Err(anyhow::Error::new(e).context("cannot write the records"));
-    }
-    let replay_failures = records
-        .iter()
-        .filter(|r| {
-            r.reason
-                .as_deref()
-                .is_some_and(|s| s.starts_with("REPLAY FAILED"))
-        })
-        .count();
-    if a.format != BatchFormat::Jsonl {
-        let config = json!({
-            "sizes": a.size.iter().map(|(r, c)| format!("{r}x{c}")).collect::<Vec<_>>(),
-            "blanks": a.blanks,
-            "count": a.count.unwrap_or(100),
-            "seed": a.seed,
-            "planners": configs.iter().map(|c| c.0.name()).collect::<std::collections::BTreeSet<_>>(),
-            "crf_weights": a.crf_weight,
-            "scramble": a.scramble,
-            "escapes": a.escapes,
-            "max_moves": a.max_moves,
-            "jobs": jobs,
-            "shard": a.shard.map(|(i, n)| format!("{i}/{n}")),
-            "input": a.input.as_ref().map(|p| p.display().to_string()),
-            "instances": instances.len(),
-        });
-        emit(a.format, &config, &summarize(&records), a.out.as_deref())?;
-        if let Some(p) = &stream_path {
-            let _ = std::fs::remove_file(p);
+    // From here on the sink lock is held, so a signal waits until the output is complete.
+    let mut sink = sink.lock().unwrap_or_else(|e| e.into_inner());
+    sink.flush()
+        .with_context(|| format!("cannot write the records to {sink_name}"))?;
+    let mut records = earlier;
+    records.extend(fresh);
+    records.sort_by(|x, y| {
+        (x.index, x.planner.name(), x.crf_weight.to_bits()).cmp(&(
+            y.index,
+            y.planner.name(),
+            y.crf_weight.to_bits(),
+        ))
+    });
+    let replay_failures = records.iter().filter(|r| r.failed_check()).count();
+    match (a.format, &a.out) {
+        (BatchFormat::Jsonl, None) => {}
+        (BatchFormat::Jsonl, Some(out)) => {
+            let mut text = String::new();
+            for r in &records {
+                text.push_str(&serde_json::to_string(r)?);
+                text.push('\n');
+            }
+            write_atomically(out, text.as_bytes())?;
+        }
+        (format, out) => {
+            let mut config = batch_config(&a, &configs, jobs, instances.len());
+            config["pdb_seconds"] = json!(pdb_seconds);
+            emit(format, &config, &summarize(&records), out.as_deref())?;
         }
     }
+    if let Some(p) = &journal {
+        let _ = std::fs::remove_file(p);
+    }
+    drop(sink);
     if replay_failures > 0 {
         eprintln!(
-            "sbp: {replay_failures} solutions failed their replay and were counted as failed"
+            "sbp: {replay_failures} solutions failed their replay or their optimality check and were counted as failed"
         );
         return Ok(EXIT_NOT_SOLVED);
     }
     Ok(EXIT_OK)
+}
+
+/// The instances a batch runs: generated or read, then sharded.
+fn batch_instances(a: &RunArgs) -> anyhow::Result<Vec<experiment::Instance>> {
+    for &w in &a.crf_weight {
+        if !(w.is_finite() && w >= 0.0) {
+            bail!("--crf-weight values must be finite and >= 0, got {w}");
+        }
+    }
+    let sizes: Vec<(usize, usize)> = a.size.iter().flat_map(|s| s.0.iter().copied()).collect();
+    if a.blanks.is_empty() || sizes.is_empty() || a.planner.is_empty() || a.crf_weight.is_empty() {
+        bail!("--size, --blanks, --planner and --crf-weight need at least one value");
+    }
+    let is_scen = |p: &Path| {
+        p.extension().is_some_and(|e| e == "scen")
+            || (p.is_dir()
+                && std::fs::read_dir(p).is_ok_and(|mut d| {
+                    d.any(|e| e.is_ok_and(|e| e.path().extension().is_some_and(|x| x == "scen")))
+                }))
+    };
+    let plain_rectangles = a.walls.iter().all(|w| *w == Amount::Count(0))
+        && a.blanks.iter().all(|b| matches!(b, Amount::Count(_)));
+    let mut instances = match &a.input {
+        Some(path) if is_scen(path) => {
+            let mut v = boards::from_scenarios(path, &a.agents, a.map.as_deref(), a.seed)?;
+            if let Some(n) = a.count {
+                v.truncate(n);
+            }
+            v
+        }
+        Some(path) => {
+            if !a.agents.is_empty() {
+                bail!("--agents needs --input of MovingAI scenarios (.scen)");
+            }
+            experiment::from_input(path, a.input_format.into(), a.count, a.seed)?
+        }
+        None if plain_rectangles => {
+            let counts: Vec<usize> = a.blanks.iter().map(|b| b.of(0)).collect();
+            for &(r, c) in &sizes {
+                for &b in &counts {
+                    if b == 0 || b > r * c {
+                        bail!("--blanks {b} does not fit a {r}x{c} board");
+                    }
+                }
+            }
+            experiment::generated(&sizes, &counts, a.count.unwrap_or(100), a.seed, a.scramble)
+        }
+        None => {
+            for &(r, c) in &sizes {
+                if r * c < 3 {
+                    bail!("a {r}x{c} board is too small for walls");
+                }
+            }
+            boards::walled(
+                &sizes,
+                &a.blanks,
+                &a.walls,
+                a.count.unwrap_or(100),
+                a.seed,
+                a.scramble,
+            )
+        }
+    };
+    if a.plan {
+        for i in &mut instances {
+            i.parallel = true;
+        }
+    }
+    if let Some((i, n)) = a.shard {
+        instances = experiment::shard(instances, i, n);
+    }
+    Ok(instances)
+}
+
+/// The journal of `--out FILE`: `FILE.partial.jsonl`.
+fn journal_path(out: &Path) -> PathBuf {
+    PathBuf::from(format!("{}.partial.jsonl", out.display()))
+}
+
+/// Opens the journal for appending. An existing journal with records is never truncated:
+/// with `resume` its records are returned (a last line cut short by a kill is dropped from
+/// the file), without it the run is refused.
+fn open_journal(path: &Path, resume: bool) -> anyhow::Result<(Vec<Record>, File)> {
+    let exists = path.exists();
+    let (records, valid_len) = if exists {
+        read_journal(path)?
+    } else {
+        (Vec::new(), 0)
+    };
+    if exists && !resume && !records.is_empty() {
+        bail!(
+            "{} holds {} finished records of an earlier run: pass --resume to complete that run, or remove the file to start afresh",
+            path.display(),
+            records.len()
+        );
+    }
+    let mut file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(path)
+        .with_context(|| format!("cannot open {}", path.display()))?;
+    let keep = if resume { valid_len } else { 0 };
+    file.set_len(keep)
+        .and_then(|()| file.seek(std::io::SeekFrom::End(0)).map(|_| ()))
+        .with_context(|| format!("cannot prepare {}", path.display()))?;
+    Ok((if resume { records } else { Vec::new() }, file))
+}
+
+/// The complete records of a journal and the byte length they span (a last line without its
+/// newline, cut short by a kill, is not counted).
+fn read_journal(path: &Path) -> anyhow::Result<(Vec<Record>, u64)> {
+    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let complete = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let text = std::str::from_utf8(&bytes[..complete])
+        .with_context(|| format!("{}: not UTF-8 text", path.display()))?;
+    let records = parse_records(text, path)?;
+    if complete < bytes.len() {
+        eprintln!(
+            "sbp: {}: dropping a record cut short by an interruption",
+            path.display()
+        );
+    }
+    Ok((records, complete as u64))
+}
+
+/// On SIGINT or SIGTERM: wait for the journal line being written (the sink lock), flush, and
+/// exit with 128 + the signal (130, 143), leaving the journal for `--resume`.
+fn watch_signals(
+    sink: Arc<Mutex<Box<dyn Write + Send>>>,
+    journal: Option<PathBuf>,
+) -> anyhow::Result<()> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM])?;
+    std::thread::Builder::new()
+        .name("sbp-signals".into())
+        .spawn(move || {
+            if let Some(sig) = signals.forever().next() {
+                let mut guard = sink.lock().unwrap_or_else(|e| e.into_inner());
+                let _ = guard.flush();
+                match &journal {
+                    Some(p) if p.exists() => eprintln!(
+                        "sbp: interrupted; finished records are in {}: rerun with --resume to complete the batch",
+                        p.display()
+                    ),
+                    _ => eprintln!("sbp: interrupted"),
+                }
+                std::process::exit(128 + sig);
+            }
+        })?;
+    Ok(())
+}
+
+/// A failed record write ends the batch at once: a closed pipe (`| head`) is a normal end
+/// (exit 0), anything else (a full disk) exit 2 naming the file.
+fn stop_on_write_error(e: &std::io::Error, sink_name: &str) -> ! {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        std::process::exit(i32::from(EXIT_OK));
+    }
+    eprintln!("sbp: cannot write the records to {sink_name}: {e}");
+    std::process::exit(i32::from(EXIT_BAD_INPUT));
+}
+
+fn progress_bar(total: u64, done: u64) -> indicatif::ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(total);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} instances  {elapsed} elapsed, {eta} left",
+        )
+        .expect("valid template"),
+    );
+    bar.set_position(done);
+    bar
+}
+
+/// The `config` object of json output.
+fn batch_config(
+    a: &RunArgs,
+    configs: &[(Planner, f64)],
+    jobs: usize,
+    instances: usize,
+) -> serde_json::Value {
+    json!({
+        "sizes": a.size.iter().flat_map(|s| s.0.iter()).map(|(r, c)| format!("{r}x{c}")).collect::<Vec<_>>(),
+        "blanks": a.blanks.iter().map(ToString::to_string).collect::<Vec<_>>(),
+        "walls": a.walls.iter().map(ToString::to_string).collect::<Vec<_>>(),
+        "agents": a.agents,
+        "plan": a.plan,
+        "count": a.count.unwrap_or(100),
+        "seed": a.seed,
+        "planners": configs.iter().map(|c| c.0.name()).collect::<std::collections::BTreeSet<_>>(),
+        "crf_weights": a.crf_weight,
+        "scramble": a.scramble,
+        "escapes": a.escapes,
+        "max_moves": a.max_moves,
+        "time_limit": a.time_limit.map(|d| d.as_secs_f64()),
+        "jobs": jobs,
+        "shard": a.shard.map(|(i, n)| format!("{i}/{n}")),
+        "input": a.input.as_ref().map(|p| p.display().to_string()),
+        "instances": instances,
+        "weight": configs.iter().any(|c| c.0 == Planner::Bounded).then_some(a.search.weight),
+        "max_nodes": a.search.max_nodes,
+    })
 }
 
 fn merge(m: MergeArgs) -> anyhow::Result<u8> {
@@ -279,9 +554,17 @@ fn merge(m: MergeArgs) -> anyhow::Result<u8> {
     for f in &m.files {
         records.extend(read_records(f)?);
     }
+    // The same run (source, seed, planner, CRF weight) in several files counts once.
+    let (records, duplicates) = experiment::deduplicate(records);
+    if duplicates > 0 {
+        eprintln!(
+            "sbp: merge: {duplicates} duplicate records (same instance, seed, planner and CRF weight) counted once"
+        );
+    }
     let config = json!({
         "merged": m.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
         "records": records.len(),
+        "duplicates_dropped": duplicates,
     });
     emit(m.format, &config, &summarize(&records), m.out.as_deref())?;
     Ok(EXIT_OK)
@@ -290,26 +573,19 @@ fn merge(m: MergeArgs) -> anyhow::Result<u8> {
 /// Reads a jsonl record file. A last line cut short (an interrupted write) is skipped with a
 /// warning; any other bad line is an error naming it.
 fn read_records(path: &Path) -> anyhow::Result<Vec<Record>> {
-    let file =
-        std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
-    let lines: Vec<String> = std::io::BufReader::new(file)
-        .lines()
-        .collect::<Result<_, _>>()
-        .with_context(|| format!("cannot read {}", path.display()))?;
+    let (records, _) = read_journal(path)?;
+    Ok(records)
+}
+
+/// Parses jsonl records; a bad line is an error naming file, line and column.
+fn parse_records(text: &str, path: &Path) -> anyhow::Result<Vec<Record>> {
     let mut out = Vec::new();
-    for (i, line) in lines.iter().enumerate() {
+    for (i, line) in text.lines().enumerate() {
         if line.trim().is_empty() {
             continue;
         }
         match serde_json::from_str::<Record>(line) {
             Ok(r) => out.push(r),
-            Err(e) if i + 1 == lines.len() && e.is_eof() => {
-                eprintln!(
-                    "sbp: {}:{}: skipping a truncated last record",
-                    path.display(),
-                    i + 1
-                );
-            }
             Err(e) => bail!(
                 "{}:{}:{}: not a batch record: {e}",
                 path.display(),
@@ -368,9 +644,15 @@ fn csv_text(stats: &[GroupStats]) -> anyhow::Result<String> {
         "moves_max",
         "moves_over_manhattan",
         "moves_over_optimal",
+        "moves_over_lower_bound",
+        "optimal",
         "time_ms_mean",
         "time_ms_p95",
         "stepper_share",
+        "walls",
+        "group",
+        "makespan_mean",
+        "soc_mean",
     ])?;
     let f = |x: Option<f64>| x.map_or_else(String::new, |v| v.to_string());
     for s in stats {
@@ -393,9 +675,15 @@ fn csv_text(stats: &[GroupStats]) -> anyhow::Result<String> {
             s.moves_max.map_or_else(String::new, |m| m.to_string()),
             f(s.moves_over_manhattan),
             f(s.moves_over_optimal),
+            f(s.moves_over_lower_bound),
+            s.optimal.to_string(),
             f(s.time_ms_mean),
             f(s.time_ms_p95),
             f(s.stepper_share),
+            s.walls.to_string(),
+            s.group.clone(),
+            f(s.makespan_mean),
+            f(s.soc_mean),
         ])?;
     }
     Ok(String::from_utf8(
@@ -406,13 +694,19 @@ fn csv_text(stats: &[GroupStats]) -> anyhow::Result<String> {
 /// A plain aligned table (first column left-aligned, the rest right-aligned).
 fn table(stats: &[GroupStats]) -> String {
     let header = [
-        "size", "blanks", "planner", "crf", "n", "solved", "failed", "unsolv.", "success",
-        "95% CI", "moves", "median", "p95", "max", "×manh.", "×opt.", "ms", "ms p95", "stepper",
+        "size", "walls", "blanks", "planner", "crf", "n", "solved", "failed", "unsolv.", "success",
+        "95% CI", "moves", "median", "p95", "max", "×manh.", "×opt.", "×lb", "optimal", "ms",
+        "ms p95", "stepper", "makespan", "soc",
     ];
     let mut rows: Vec<Vec<String>> = vec![header.iter().map(|s| s.to_string()).collect()];
     for s in stats {
         rows.push(vec![
-            format!("{}x{}", s.rows, s.cols),
+            if s.group.is_empty() {
+                format!("{}x{}", s.rows, s.cols)
+            } else {
+                format!("{} ({}x{})", s.group, s.rows, s.cols)
+            },
+            s.walls.to_string(),
             s.blanks.to_string(),
             s.planner.name().to_string(),
             format!("{}", s.crf_weight),
@@ -431,10 +725,14 @@ fn table(stats: &[GroupStats]) -> String {
             s.moves_max.map_or("-".into(), |m| m.to_string()),
             opt(s.moves_over_manhattan, 2),
             opt(s.moves_over_optimal, 2),
+            opt(s.moves_over_lower_bound, 3),
+            s.optimal.to_string(),
             opt(s.time_ms_mean, 3),
             opt(s.time_ms_p95, 3),
             s.stepper_share
                 .map_or("-".into(), |r| format!("{:.0}%", 100.0 * r)),
+            opt(s.makespan_mean, 1),
+            opt(s.soc_mean, 0),
         ]);
     }
     let widths: Vec<usize> = (0..header.len())
@@ -446,7 +744,7 @@ fn table(stats: &[GroupStats]) -> String {
             .iter()
             .enumerate()
             .map(|(k, c)| {
-                if k == 0 || k == 2 {
+                if k == 0 || k == 3 {
                     format!("{c:<w$}", w = widths[k])
                 } else {
                     format!("{c:>w$}", w = widths[k])

@@ -1,14 +1,15 @@
 //! `sbp solve`, `sbp check` and `sbp gen`.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use serde_json::json;
 
 use super::{EXIT_NOT_SOLVED, EXIT_OK, EXIT_UNSOLVABLE, Format};
-use sbp::agents::{Planner, Solution, SolveOptions, Status, solve};
+use sbp::agents::{Planner, Solution, SolveOptions, Status, solve, solve_into};
+use sbp::optimal::{OptimalOptions, PartitionSpec, PdbDir};
 use sbp::puzzle::generate::{instance_rng, random_walls, scrambled, solved, uniform};
 use sbp::puzzle::{MoveList, Puzzle, Verdict, solvability};
 use sbp::text::source_name;
@@ -20,6 +21,10 @@ pub enum PlannerArg {
     Hybrid,
     /// The field stepper alone (best effort).
     Field,
+    /// Shortest solutions (pattern databases and IDA*; exhaustive search on small boards).
+    Optimal,
+    /// Solutions at most --weight times the optimum (weighted A* on the same bounds).
+    Bounded,
 }
 
 impl From<PlannerArg> for Planner {
@@ -27,15 +32,87 @@ impl From<PlannerArg> for Planner {
         match p {
             PlannerArg::Hybrid => Planner::Hybrid,
             PlannerArg::Field => Planner::Field,
+            PlannerArg::Optimal => Planner::Optimal,
+            PlannerArg::Bounded => Planner::Bounded,
         }
+    }
+}
+
+/// Options of the optimal and bounded planners, shared by `sbp solve` and `sbp batch`.
+#[derive(Debug, Args, Clone)]
+pub struct SearchArgs {
+    /// Bounded planner: every solution is at most W times the optimum (W >= 1).
+    #[arg(long, default_value_t = 2.0)]
+    pub weight: f64,
+    /// Bounded planner: keep improving the solution until --time-limit (or until it is proven
+    /// optimal).
+    #[arg(long)]
+    pub anytime: bool,
+    /// Optimal/bounded: give up after this many search nodes.
+    #[arg(long, value_name = "N")]
+    pub max_nodes: Option<u64>,
+    /// Directory of the pattern database cache (default: $XDG_CACHE_HOME/sbp, else
+    /// ~/.cache/sbp).
+    #[arg(long, value_name = "DIR")]
+    pub pdb_dir: Option<PathBuf>,
+    /// Pattern sizes in goal order, e.g. `7-8` or `6-6-3` for the 15-puzzle; `auto` picks
+    /// patterns whose tables have at most 2^23 entries each.
+    #[arg(long, default_value = "auto", value_parser = parse_partition)]
+    pub partition: PartitionSpec,
+}
+
+fn parse_partition(s: &str) -> Result<PartitionSpec, String> {
+    PartitionSpec::parse(s)
+}
+
+impl SearchArgs {
+    /// The library options these arguments ask for, with the command's `--time-limit`.
+    pub fn options(
+        &self,
+        time_limit: Option<std::time::Duration>,
+    ) -> anyhow::Result<OptimalOptions> {
+        if !(self.weight.is_finite() && self.weight >= 1.0) {
+            bail!("--weight must be a finite number >= 1, got {}", self.weight);
+        }
+        if self.anytime && time_limit.is_none() && self.max_nodes.is_none() {
+            bail!("--anytime needs --time-limit or --max-nodes to know when to stop");
+        }
+        Ok(OptimalOptions {
+            weight: self.weight,
+            anytime: self.anytime,
+            time_limit,
+            max_nodes: self.max_nodes,
+            pdb_dir: self
+                .pdb_dir
+                .as_deref()
+                .map_or(PdbDir::Default, PdbDir::path),
+            partition: self.partition,
+            progress: true,
+            ..OptimalOptions::default()
+        })
     }
 }
 
 /// Arguments of `sbp solve`.
 #[derive(Debug, Args)]
 pub struct SolveArgs {
-    /// Puzzle file (start board, optional goal board).
+    /// Puzzle file (start board, optional goal board), or a MovingAI map (`.map`) with
+    /// `--scen`.
     pub file: PathBuf,
+    /// MovingAI scenario (`.scen`) for a map: its first `--agents` agents are the tiles (labels
+    /// = agent indices), their goals the goal, every other passable cell blank.
+    #[arg(long)]
+    pub scen: Option<PathBuf>,
+    /// With --scen: how many agents, the first N of the scenario (default: all).
+    #[arg(long, requires = "scen")]
+    pub agents: Option<usize>,
+    /// Also schedule the solution as a parallel plan, validated (JSON carries it; text gives
+    /// its makespan and sum of costs). Always on for maps.
+    #[arg(long)]
+    pub plan: bool,
+    /// Write the parallel plan to FILE in the lacam / mapf-visualizer format (atomically).
+    #[arg(long, value_name = "FILE")]
+    pub out_plan: Option<PathBuf>,
     /// Planner.
     #[arg(long, value_enum, default_value_t = PlannerArg::Hybrid)]
     pub planner: PlannerArg,
@@ -58,6 +135,9 @@ pub struct SolveArgs {
     /// Hybrid only: open with the field stepper (until its first stall) before serializing.
     #[arg(long)]
     pub stepper_first: bool,
+    /// Stop after this many seconds with the moves made so far (not solved: exit 1).
+    #[arg(long, value_parser = super::parse_time_limit)]
+    pub time_limit: Option<std::time::Duration>,
     /// Animate the solution full-screen (needs a terminal on standard output; keys: space
     /// pause, ← → step, + − speed, f heat map, q quit). Afterwards the usual result is printed.
     #[arg(long)]
@@ -70,11 +150,14 @@ pub struct SolveArgs {
     /// full-screen animation; works on terminals, pipes and files.
     #[arg(long, requires = "animate")]
     pub plain: bool,
-}
-
-/// Reads a puzzle file, reporting errors as file:line:column: reason.
-pub fn load(path: &Path) -> anyhow::Result<Puzzle> {
-    Ok(Puzzle::read_file(path)?)
+    /// Write the moves to this file as they are made (`7L 12U ...`, 16 a line) instead of
+    /// holding them: memory stays linear in the board however long the solution. The file is
+    /// written atomically (a temporary file renamed at the end); the printed result then
+    /// omits the move list.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["animate", "plan", "out_plan"])]
+    pub out_moves: Option<PathBuf>,
+    #[command(flatten)]
+    pub search: SearchArgs,
 }
 
 /// The solve options the arguments ask for.
@@ -92,6 +175,8 @@ pub fn options(args: &SolveArgs) -> anyhow::Result<SolveOptions> {
         max_moves: args.max_moves,
         stepper_first: args.stepper_first,
         escapes: args.escapes.unwrap_or(usize::MAX),
+        time_limit: args.time_limit,
+        optimal: args.search.options(args.time_limit)?,
     })
 }
 
@@ -104,14 +189,39 @@ pub fn exit_code(status: Status) -> u8 {
     }
 }
 
+/// True when the output should carry a parallel plan: asked for, or a map instance.
+fn wants_plan(args: &SolveArgs) -> bool {
+    args.plan || args.out_plan.is_some() || args.scen.is_some() || super::maps::is_map(&args.file)
+}
+
 pub fn run_solve(args: SolveArgs) -> anyhow::Result<u8> {
-    let puzzle = load(&args.file)?;
+    let loaded = super::maps::load(&args.file, args.scen.as_deref(), args.agents)?;
+    let puzzle = loaded.puzzle;
     let opts = options(&args)?;
     if args.animate {
         // Bad --fps or no terminal: say so before spending time on the solve.
         super::animate::check(&args)?;
     }
+    if let Some(path) = &args.out_moves {
+        let mut file = super::moves_file::MovesFile::create(path, &puzzle.labels)?;
+        let sol = solve_into(&puzzle, &opts, &mut file);
+        file.commit()?;
+        write_result(&mut std::io::stdout().lock(), &args, &puzzle, &sol)?;
+        return Ok(exit_code(sol.status));
+    }
     let sol = solve(&puzzle, &opts);
+    if let Some(path) = &args.out_plan {
+        let scheduled = match sol.status {
+            Status::Solved => Some(super::maps::schedule(&puzzle, &sol)?),
+            _ => None,
+        };
+        let name = loaded
+            .map_file
+            .clone()
+            .unwrap_or_else(|| source_name(&args.file));
+        let text = super::maps::plan_file(&puzzle, &name, &sol, scheduled.as_ref());
+        super::write_atomically(path, text.as_bytes())?;
+    }
     if args.animate {
         return super::animate::run(&puzzle, &sol, &args).map(|()| exit_code(sol.status));
     }
@@ -126,15 +236,39 @@ pub fn write_result(
     puzzle: &Puzzle,
     sol: &Solution,
 ) -> anyhow::Result<()> {
+    let scheduled = match sol.status {
+        // Streamed moves (`--out-moves`) are not held, so there is nothing to schedule.
+        Status::Solved if wants_plan(args) && args.out_moves.is_none() => {
+            Some(super::maps::schedule(puzzle, sol)?)
+        }
+        _ => None,
+    };
     match args.format {
         Format::Json => {
+            let mut doc = solution_json(puzzle, sol);
+            if let Some(s) = &scheduled {
+                doc["plan"] = super::maps::plan_json(puzzle, s);
+            }
             writeln!(
                 out,
                 "{}",
-                serde_json::to_string(&solution_json(puzzle, sol))?
+                serde_json::to_string(&with_moves_file(doc, args))?
             )?;
         }
-        Format::Text => write_text(out, &args.file, puzzle, sol)?,
+        Format::Text => {
+            write_text(out, args, puzzle, sol)?;
+            if let Some(s) = &scheduled {
+                writeln!(
+                    out,
+                    "plan: makespan {}, sum of costs {} (lower bounds {} and {}), {} agents, validated",
+                    s.costs.makespan,
+                    s.costs.soc,
+                    s.makespan_lb,
+                    s.soc_lb,
+                    s.starts.len()
+                )?;
+            }
+        }
     }
     out.flush()?;
     Ok(())
@@ -158,14 +292,68 @@ pub fn solution_json(puzzle: &Puzzle, sol: &Solution) -> serde_json::Value {
         "stats": sol.stats,
         "solvability": {"verdict": sol.solvability.verdict, "reason": sol.solvability.reason},
         "reason": sol.reason,
+        "lower_bound": sol.stats.lower_bound,
+        "optimal": sol.stats.optimal,
+        "moves_over_lower_bound": ratio(sol),
+        "search": sol.search,
     })
+}
+
+/// With `--out-moves`, the JSON names the moves file (its `moves` list is then empty).
+fn with_moves_file(mut value: serde_json::Value, args: &SolveArgs) -> serde_json::Value {
+    if let (Some(path), Some(map)) = (&args.out_moves, value.as_object_mut()) {
+        map.insert("moves_file".into(), json!(path.display().to_string()));
+    }
+    value
+}
+
+/// Solution length over the proven lower bound, when the solve got that far.
+fn ratio(sol: &Solution) -> Option<f64> {
+    (sol.status != Status::Unsolvable && sol.stats.lower_bound > 0)
+        .then(|| sol.stats.moves as f64 / sol.stats.lower_bound as f64)
+}
+
+/// The line on the lower bound (and, for the optimal and bounded planners, the search).
+fn bound_line(sol: &Solution) -> String {
+    let s = &sol.stats;
+    let mut line = format!("lower bound: {}", s.lower_bound);
+    if s.optimal {
+        line.push_str(" (the solution is optimal)");
+    } else if let Some(r) = ratio(sol) {
+        line.push_str(&format!(" (moves {r:.3}× the bound)"));
+    }
+    if let Some(r) = &sol.search {
+        line.push_str(&format!("; {}", r.engine));
+        if let Some(w) = r.weight {
+            line.push_str(&format!(" weight {w}"));
+        }
+        if r.nodes > 0 {
+            line.push_str(&format!(", {} nodes", r.nodes));
+        }
+        if let Some(p) = &r.partition {
+            line.push_str(&format!(
+                ", pattern databases {p}{} ({:.1} MB, {:.2} s to load or build)",
+                if r.reflected { " with reflection" } else { "" },
+                r.pdb_bytes as f64 / 1e6,
+                r.pdb_seconds
+            ));
+        }
+        line.push_str(&format!(", search {:.3} s", r.search_seconds));
+    }
+    line
 }
 
 fn plural(n: usize, word: &str) -> String {
     format!("{n} {word}{}", if n == 1 { "" } else { "s" })
 }
 
-fn write_text(out: &mut impl Write, file: &Path, p: &Puzzle, sol: &Solution) -> anyhow::Result<()> {
+fn write_text(
+    out: &mut impl Write,
+    args: &SolveArgs,
+    p: &Puzzle,
+    sol: &Solution,
+) -> anyhow::Result<()> {
+    let file = &args.file;
     writeln!(
         out,
         "{}: {}×{}, {}, {}, planner {}",
@@ -179,24 +367,48 @@ fn write_text(out: &mut impl Write, file: &Path, p: &Puzzle, sol: &Solution) -> 
     let s = &sol.stats;
     match sol.status {
         Status::Solved => {
-            writeln!(
-                out,
-                "moves: {}",
-                MoveList {
-                    moves: &sol.moves,
-                    labels: &p.labels
-                }
-            )?;
+            match &args.out_moves {
+                Some(path) => writeln!(out, "moves: written to {}", path.display())?,
+                None => writeln!(
+                    out,
+                    "moves: {}",
+                    MoveList {
+                        moves: &sol.moves,
+                        labels: &p.labels
+                    }
+                )?,
+            }
             let mut parts = Vec::new();
             if s.stepper_moves > 0 || s.completion_moves == 0 {
                 parts.push(format!("field stepper {}", s.stepper_moves));
             }
             if s.completion_moves > 0 {
+                let named = [
+                    ("serialization", s.serial_moves),
+                    ("search", s.search_moves),
+                    ("transport", s.transport_moves),
+                    ("exchange", s.exchange_moves),
+                ];
+                let listed: Vec<String> = named
+                    .iter()
+                    .filter(|&&(name, n)| {
+                        n > 0
+                            || (name == "serialization"
+                                && s.search_moves == 0
+                                && s.transport_moves + s.exchange_moves == 0)
+                    })
+                    .map(|(name, n)| format!("{name} {n}"))
+                    .collect();
                 parts.push(format!(
-                    "completion {}: serialization {}, search {}",
-                    s.completion_moves, s.serial_moves, s.search_moves
+                    "completion {}: {}",
+                    s.completion_moves,
+                    listed.join(", ")
                 ));
             }
+            if sol.search.is_some() {
+                parts = vec![format!("{} search", sol.planner.name())];
+            }
+            writeln!(out, "{}", bound_line(sol))?;
             writeln!(
                 out,
                 "solved: {} ({}) in {:.3} ms",
@@ -206,6 +418,20 @@ fn write_text(out: &mut impl Write, file: &Path, p: &Puzzle, sol: &Solution) -> 
             )?;
         }
         Status::Failed => {
+            let complete = matches!(sol.planner, Planner::Optimal | Planner::Bounded)
+                && !sol.moves.is_empty()
+                && p.verify(&sol.moves).is_ok();
+            if complete {
+                writeln!(
+                    out,
+                    "best moves: {}",
+                    MoveList {
+                        moves: &sol.moves,
+                        labels: &p.labels
+                    }
+                )?;
+            }
+            writeln!(out, "{}", bound_line(sol))?;
             writeln!(
                 out,
                 "not solved after {} in {:.3} ms: {}",
@@ -224,15 +450,21 @@ fn write_text(out: &mut impl Write, file: &Path, p: &Puzzle, sol: &Solution) -> 
 /// Arguments of `sbp check`.
 #[derive(Debug, Args)]
 pub struct CheckArgs {
-    /// Puzzle file.
+    /// Puzzle file, or a MovingAI map with `--scen`.
     pub file: PathBuf,
+    /// MovingAI scenario for a map (see `sbp solve`).
+    #[arg(long)]
+    pub scen: Option<PathBuf>,
+    /// With --scen: the first N agents (default: all).
+    #[arg(long, requires = "scen")]
+    pub agents: Option<usize>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
 }
 
 pub fn run_check(args: CheckArgs) -> anyhow::Result<u8> {
-    let p = load(&args.file)?;
+    let p = super::maps::load(&args.file, args.scen.as_deref(), args.agents)?.puzzle;
     let v = solvability(&p);
     let mut out = std::io::stdout().lock();
     match args.format {
@@ -276,8 +508,18 @@ pub fn run_check(args: CheckArgs) -> anyhow::Result<u8> {
 #[derive(Debug, Args)]
 pub struct GenArgs {
     /// Board size, `RxC` (e.g. `4x4`).
-    #[arg(long, value_parser = parse_size)]
-    pub size: (usize, usize),
+    #[arg(long, value_parser = parse_size, required_unless_present = "map", conflicts_with = "map")]
+    pub size: Option<(usize, usize)>,
+    /// A MovingAI map: draw `--agents` random agents on it (a `.scen` on standard output, or
+    /// a puzzle file with `--puzzle`).
+    #[arg(long, requires = "agents")]
+    pub map: Option<PathBuf>,
+    /// With --map: the number of agents.
+    #[arg(long, requires = "map")]
+    pub agents: Option<usize>,
+    /// With --map: write a puzzle file (agents as tiles) instead of a scenario.
+    #[arg(long, requires = "map")]
+    pub puzzle: bool,
     /// Number of blanks.
     #[arg(long, default_value_t = 1)]
     pub blanks: usize,
@@ -309,14 +551,22 @@ pub fn parse_size(s: &str) -> Result<(usize, usize), String> {
         .trim()
         .parse()
         .map_err(|_| format!("`{c}` is not a column count"))?;
-    if r == 0 || c == 0 || r * c > 1 << 20 {
+    if r == 0 || c == 0 || r.checked_mul(c).is_none_or(|cells| cells > 1 << 20) {
         return Err(format!("size {r}x{c} is out of range (1..=2^20 cells)"));
     }
     Ok((r, c))
 }
 
 pub fn run_gen(args: GenArgs) -> anyhow::Result<u8> {
-    let (rows, cols) = args.size;
+    if let (Some(map), Some(agents)) = (&args.map, args.agents) {
+        let text = super::maps::gen_on_map(map, agents, args.seed, args.puzzle)?;
+        match &args.out {
+            Some(path) => super::write_atomically(path, text.as_bytes())?,
+            None => std::io::stdout().lock().write_all(text.as_bytes())?,
+        }
+        return Ok(EXIT_OK);
+    }
+    let (rows, cols) = args.size.context("--size is required")?;
     let mut rng = instance_rng(args.seed, &[rows as u64, cols as u64, args.blanks as u64]);
     let walls = match &args.walls {
         None => Vec::new(),
@@ -356,7 +606,8 @@ pub fn run_gen(args: GenArgs) -> anyhow::Result<u8> {
     );
     text.push_str(&p.to_text(false));
     match &args.out {
-        Some(path) => super::write_atomically(path, text.as_bytes())?,
+        Some(path) => super::write_atomically(path, text.as_bytes())
+            .with_context(|| format!("cannot write {}", path.display()))?,
         None => std::io::stdout().lock().write_all(text.as_bytes())?,
     }
     Ok(EXIT_OK)

@@ -1,10 +1,12 @@
 //! Batch solvability experiments: deterministic instances, a parallel runner that
 //! replay-validates every solution, and statistics that merge across shards.
 
+pub mod boards;
 pub mod korf;
 pub mod stats;
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 
@@ -14,7 +16,21 @@ use crate::puzzle::generate::{instance_rng, scrambled, solved, uniform};
 use crate::text::{ReadError, read_text};
 use rand::RngExt;
 
-pub use stats::{GroupStats, Record, summarize, wilson95};
+pub use stats::{Failure, GroupStats, Record, RecordKey, deduplicate, summarize, wilson95};
+
+/// How `--input` is read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum InputFormat {
+    /// A directory: its `*.txt` puzzle files. A file: Korf format when its first data line
+    /// is three integers and its second `k²` integers (`k >= 2`), which no puzzle file is (its
+    /// first two rows have the same width); a puzzle file otherwise.
+    #[default]
+    Auto,
+    /// A Korf-format file (`id optimal nodes`, then the board's `k²` numbers).
+    Korf,
+    /// One puzzle file, or a directory of them.
+    Puzzle,
+}
 
 /// One puzzle of a batch.
 #[derive(Debug, Clone)]
@@ -29,6 +45,11 @@ pub struct Instance {
     pub optimal: Option<usize>,
     /// Seed for the planner's tie-breaking, derived from the instance.
     pub seed: u64,
+    /// The group the statistics put it in beyond its size, blanks and walls (`MAP N=n` for
+    /// scenario agents); empty otherwise.
+    pub group: String,
+    /// Schedule solutions as parallel plans and record their makespan and sum of costs.
+    pub parallel: bool,
 }
 
 /// Random instances: for each size, each blank count and `0..count`, a board drawn from the
@@ -65,6 +86,8 @@ pub fn generated(
                     puzzle,
                     optimal: None,
                     seed: rng.random_range(0..u64::MAX),
+                    group: String::new(),
+                    parallel: false,
                 });
             }
         }
@@ -72,13 +95,14 @@ pub fn generated(
     out
 }
 
-/// Instances from `path`: a directory (its `*.txt` puzzle files, sorted), a Korf-format file,
-/// or one puzzle file. At most `limit` are kept.
+/// Instances from `path` read as `format` says: a directory (its `*.txt` puzzle files,
+/// sorted), a Korf-format file, or one puzzle file. At most `limit` are kept.
 ///
 /// # Errors
 /// Unreadable files and located parse errors.
 pub fn from_input(
     path: &Path,
+    format: InputFormat,
     limit: Option<usize>,
     seed: u64,
 ) -> Result<Vec<Instance>, ReadError> {
@@ -92,6 +116,8 @@ pub fn from_input(
             puzzle,
             optimal,
             seed,
+            group: String::new(),
+            parallel: false,
         });
     };
     if path.is_dir() {
@@ -111,7 +137,12 @@ pub fn from_input(
     } else {
         let text = read_text(path)?;
         let name = path.display().to_string();
-        if korf::looks_like_korf(&text) {
+        let is_korf = match format {
+            InputFormat::Auto => korf::looks_like_korf(&text),
+            InputFormat::Korf => true,
+            InputFormat::Puzzle => false,
+        };
+        if is_korf {
             for k in korf::read_korf(&text, &name)? {
                 push(format!("korf:{}", k.id), k.puzzle, Some(k.optimal));
             }
@@ -154,18 +185,49 @@ pub fn run_one(
         ..*base
     };
     let sol = solve(p, &options);
-    let (status, reason) = match (sol.status, p.verify(&sol.moves)) {
+    let (status, failure) = match (sol.status, p.verify(&sol.moves)) {
         (Status::Solved, Err(e)) => (
             Status::Failed,
-            Some(format!(
-                "REPLAY FAILED: the planner reported solved but {e}"
-            )),
+            Some(Failure::ReplayFailed {
+                error: e.to_string(),
+            }),
         ),
-        (s, _) => (s, sol.reason.clone()),
+        (Status::Solved, Ok(())) => match optimality_check(&sol.stats, instance.optimal) {
+            Some(wrong) => (Status::Failed, Some(wrong)),
+            None => (Status::Solved, None),
+        },
+        (Status::Unsolvable, _) => (
+            Status::Unsolvable,
+            Some(Failure::Unsolvable {
+                reason: sol.reason.clone().unwrap_or_default(),
+            }),
+        ),
+        (s, _) => (
+            s,
+            Some(Failure::GaveUp {
+                reason: sol.reason.clone().unwrap_or_default(),
+            }),
+        ),
     };
+    // A solved instance's parallel plan, validated; a failed validation is a failure.
+    let (mut makespan, mut soc) = (None, None);
+    let (mut status, mut failure) = (status, failure);
+    if instance.parallel && status == Status::Solved {
+        match parallel_costs(p, &sol.moves) {
+            Ok(c) => {
+                makespan = Some(c.makespan);
+                soc = Some(c.soc);
+            }
+            Err(e) => {
+                status = Status::Failed;
+                failure = Some(Failure::InvalidPlan { error: e });
+            }
+        }
+    }
     Record {
         index: instance.index,
         source: instance.source.clone(),
+        seed: instance.seed,
         rows: p.rows(),
         cols: p.cols(),
         blanks: p.blank_count(),
@@ -176,15 +238,111 @@ pub fn run_one(
         stepper_moves: sol.stats.stepper_moves,
         manhattan: p.manhattan_lower_bound(),
         optimal: instance.optimal,
+        lower_bound: sol.stats.lower_bound,
+        proven_optimal: status == Status::Solved && sol.stats.optimal,
         time_ms: sol.stats.time_ms,
-        reason,
+        reason: failure.as_ref().map(ToString::to_string),
+        failure,
+        walls: p.wall_count(),
+        group: instance.group.clone(),
+        makespan,
+        soc,
     }
 }
 
+/// How [`run_batch`] runs: threads, runs to skip, and a flag that stops it.
+pub struct BatchControl<'a> {
+    /// Worker threads (`1` runs serially on the calling thread).
+    pub jobs: usize,
+    /// Runs whose records already exist (`--resume`): not run again.
+    pub skip: &'a ahash::AHashSet<RecordKey>,
+    /// Once set (a failed write, a signal), no further run starts.
+    pub stop: &'a AtomicBool,
+}
+
+/// The key a run of `instance` with `planner` and `crf_weight` will have.
+pub fn run_key(instance: &Instance, planner: Planner, crf_weight: f64) -> RecordKey {
+    RecordKey {
+        source: instance.source.clone(),
+        seed: instance.seed,
+        planner: planner.name(),
+        crf_weight_bits: crf_weight.to_bits(),
+    }
+}
+
+/// Checks a solve's claims against a known optimum: a proven-optimal length must equal it and
+/// no lower bound may exceed it.
+pub fn optimality_check(stats: &crate::agents::Stats, known: Option<usize>) -> Option<Failure> {
+    let known = known?;
+    if stats.optimal && stats.moves != known {
+        return Some(Failure::WrongOptimum {
+            claimed: stats.moves,
+            known,
+        });
+    }
+    (stats.lower_bound > known).then_some(Failure::WrongBound {
+        bound: stats.lower_bound,
+        known,
+    })
+}
+
+/// Loads or builds the pattern databases of every distinct goal that an optimal or bounded
+/// configuration will search, once, before the batch runs; returns the seconds spent. Goals
+/// whose tables cannot be made are left for the instances to report.
+pub fn prepare_tables(
+    instances: &[Instance],
+    configs: &[(Planner, f64)],
+    base: &SolveOptions,
+) -> f64 {
+    let started = std::time::Instant::now();
+    if !configs
+        .iter()
+        .any(|c| matches!(c.0, Planner::Optimal | Planner::Bounded))
+    {
+        return 0.0;
+    }
+    let mut seen = std::collections::HashSet::new();
+    for i in instances {
+        let p = &i.puzzle;
+        let open = p.rows() * p.cols() - p.wall_count();
+        let exhaustive = crate::puzzle::search::arrangement_count(open, p.blank_count())
+            <= base.optimal.exhaustive_limit;
+        let only_optimal = configs.iter().all(|c| c.0 != Planner::Bounded);
+        if (exhaustive && only_optimal) || !seen.insert(p.goal.clone()) {
+            continue;
+        }
+        let _ = crate::optimal::tables(p, &base.optimal);
+    }
+    started.elapsed().as_secs_f64()
+}
+
+/// The costs of `moves` scheduled as a parallel plan ([`crate::mapf::schedule::parallelize`]),
+/// checked by [`crate::mapf::validate`] with rotations forbidden.
+///
+/// # Errors
+/// The validator's complaint.
+pub fn parallel_costs(
+    p: &Puzzle,
+    moves: &[crate::puzzle::Move],
+) -> Result<crate::mapf::PlanCosts, String> {
+    let plan = crate::mapf::schedule::parallelize(&p.start, moves).map_err(|e| e.to_string())?;
+    let n = p.tile_count() as u32;
+    let starts: Vec<usize> = (0..n).map(|t| p.start.position(t).expect("tile")).collect();
+    let goals: Vec<usize> = (0..n).map(|t| p.goal.position(t).expect("tile")).collect();
+    crate::mapf::validate(
+        &p.start,
+        &starts,
+        &goals,
+        &plan,
+        crate::mapf::Rules { rotations: false },
+    )
+    .map_err(|e| e.to_string())
+}
+
 /// Runs every instance with every `(planner, crf weight)` configuration (other options from
-/// `base`) on `jobs` threads
-/// (`1` runs serially on the calling thread), calling `done` as each record finishes. Returns
-/// the records sorted by instance and configuration, identical for any job count.
+/// `base`), except the runs in `control.skip`, calling `done` as each record finishes, until
+/// `control.stop` is set. Returns the records made, sorted by instance and configuration,
+/// identical for any job count.
 ///
 /// # Errors
 /// A thread pool that cannot be built.
@@ -192,23 +350,32 @@ pub fn run_batch(
     instances: &[Instance],
     configs: &[(Planner, f64)],
     base: &SolveOptions,
-    jobs: usize,
+    control: &BatchControl<'_>,
     done: &(dyn Fn(&Record) + Sync),
 ) -> Result<Vec<Record>, rayon::ThreadPoolBuildError> {
     let work: Vec<(usize, usize)> = (0..instances.len())
         .flat_map(|i| (0..configs.len()).map(move |c| (i, c)))
+        .filter(|&(i, c)| {
+            let (planner, w) = configs[c];
+            !control.skip.contains(&run_key(&instances[i], planner, w))
+        })
         .collect();
     let one = |&(i, c): &(usize, usize)| {
+        if control.stop.load(Ordering::SeqCst) {
+            return None;
+        }
         let (planner, w) = configs[c];
         let r = run_one(&instances[i], planner, w, base);
         done(&r);
-        r
+        Some(r)
     };
-    let records = if jobs <= 1 {
+    let records: Vec<Option<Record>> = if control.jobs <= 1 {
         work.iter().map(one).collect()
     } else {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(control.jobs)
+            .build()?;
         pool.install(|| work.par_iter().map(one).collect())
     };
-    Ok(records)
+    Ok(records.into_iter().flatten().collect())
 }

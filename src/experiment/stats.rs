@@ -4,6 +4,55 @@ use serde::{Deserialize, Serialize};
 
 use crate::agents::{Planner, Status};
 
+/// Why an instance of a batch was not solved, typed so that callers match on it; its
+/// `Display` is the record's `reason` text.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, thiserror::Error)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Failure {
+    /// The planner reported solved but its moves do not replay to the goal.
+    #[error("REPLAY FAILED: the planner reported solved but {error}")]
+    ReplayFailed {
+        /// What the replay found.
+        error: String,
+    },
+    /// The solution, scheduled as a parallel plan, failed the plan checker.
+    #[error("REPLAY FAILED: the parallel plan is invalid: {error}")]
+    InvalidPlan {
+        /// The checker's complaint.
+        error: String,
+    },
+    /// The planner gave up (its own sentence).
+    #[error("{reason}")]
+    GaveUp {
+        /// The planner's reason.
+        reason: String,
+    },
+    /// The instance was proven unsolvable.
+    #[error("{reason}")]
+    Unsolvable {
+        /// The proof's sentence.
+        reason: String,
+    },
+    /// The planner proved a length optimal that differs from the known optimum.
+    #[error(
+        "WRONG OPTIMUM: the planner proved {claimed} moves optimal, the known optimum is {known}"
+    )]
+    WrongOptimum {
+        /// The length the planner called optimal.
+        claimed: usize,
+        /// The known optimum.
+        known: usize,
+    },
+    /// The planner's lower bound exceeds the known optimum.
+    #[error("WRONG BOUND: the planner's lower bound {bound} exceeds the known optimum {known}")]
+    WrongBound {
+        /// The planner's bound.
+        bound: usize,
+        /// The known optimum.
+        known: usize,
+    },
+}
+
 /// One finished instance of a batch (one line of `jsonl` output).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Record {
@@ -12,6 +61,10 @@ pub struct Record {
     pub index: usize,
     /// Where the instance came from: `gen:RxC:bB:#i`, a file path, or `korf:ID`.
     pub source: String,
+    /// The instance's seed (derived from the batch seed and the instance); with `source`,
+    /// `planner` and `crf_weight` it identifies the run ([`Record::key`]).
+    #[serde(default)]
+    pub seed: u64,
     /// Rows.
     pub rows: usize,
     /// Columns.
@@ -32,10 +85,85 @@ pub struct Record {
     pub manhattan: usize,
     /// Known optimal length, when the input carries one.
     pub optimal: Option<usize>,
+    /// The solve's proven lower bound on the solution length.
+    #[serde(default)]
+    pub lower_bound: usize,
+    /// True when the solution is proven shortest (its length equals the lower bound).
+    #[serde(default)]
+    pub proven_optimal: bool,
     /// Wall-clock time of the solve (the only field that differs between runs).
     pub time_ms: f64,
-    /// Why it failed, when it did.
+    /// Why it failed, when it did: the text of `failure`.
     pub reason: Option<String>,
+    /// Walls on the board.
+    #[serde(default)]
+    pub walls: usize,
+    /// The instance's group beyond size, walls and blanks (`MAP N=n` for scenario agents);
+    /// empty for generated boards.
+    #[serde(default)]
+    pub group: String,
+    /// Makespan of the solution scheduled as a parallel plan, when one was made.
+    #[serde(default)]
+    pub makespan: Option<usize>,
+    /// Sum of costs of that plan.
+    #[serde(default)]
+    pub soc: Option<usize>,
+    /// Why it failed, typed (absent in records written before it existed).
+    #[serde(default)]
+    pub failure: Option<Failure>,
+}
+
+impl Record {
+    /// The identity of the run: instance source and seed, planner and CRF weight. Resuming
+    /// skips, and merging keeps once, the records of each key.
+    pub fn key(&self) -> RecordKey {
+        RecordKey {
+            source: self.source.clone(),
+            seed: self.seed,
+            planner: self.planner.name(),
+            crf_weight_bits: self.crf_weight.to_bits(),
+        }
+    }
+
+    /// True when the record failed an independent check: a "solved" that does not replay,
+    /// or an optimality claim or bound that contradicts the known optimum.
+    pub fn failed_check(&self) -> bool {
+        matches!(
+            self.failure,
+            Some(
+                Failure::ReplayFailed { .. }
+                    | Failure::InvalidPlan { .. }
+                    | Failure::WrongOptimum { .. }
+                    | Failure::WrongBound { .. }
+            )
+        )
+    }
+}
+
+/// See [`Record::key`].
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct RecordKey {
+    /// The instance's source.
+    pub source: String,
+    /// The instance's seed.
+    pub seed: u64,
+    /// The planner's name.
+    pub planner: &'static str,
+    /// The CRF weight's bits.
+    pub crf_weight_bits: u64,
+}
+
+/// Keeps the first record of every key, in order; returns them and the number dropped.
+/// `O(n)` expected.
+pub fn deduplicate(records: Vec<Record>) -> (Vec<Record>, usize) {
+    let mut seen = ahash::AHashSet::new();
+    let before = records.len();
+    let kept: Vec<Record> = records
+        .into_iter()
+        .filter(|r| seen.insert(r.key()))
+        .collect();
+    let dropped = before - kept.len();
+    (kept, dropped)
 }
 
 /// Statistics of one (size, blanks, planner, crf-weight) group.
@@ -76,12 +204,25 @@ pub struct GroupStats {
     pub moves_over_manhattan: Option<f64>,
     /// Mean of moves / known optimum over solved instances that carry one.
     pub moves_over_optimal: Option<f64>,
+    /// Mean of moves / the solve's proven lower bound over solved instances with a positive
+    /// bound.
+    pub moves_over_lower_bound: Option<f64>,
+    /// Solved instances whose solution is proven optimal.
+    pub optimal: usize,
     /// Mean solve time (all instances), ms.
     pub time_ms_mean: Option<f64>,
     /// 95th percentile solve time, ms.
     pub time_ms_p95: Option<f64>,
     /// Share of the solved instances' moves made by the field stepper.
     pub stepper_share: Option<f64>,
+    /// Walls.
+    pub walls: usize,
+    /// The group (see [`Record::group`]).
+    pub group: String,
+    /// Mean makespan of the solved instances' parallel plans.
+    pub makespan_mean: Option<f64>,
+    /// Mean sum of costs of those plans.
+    pub soc_mean: Option<f64>,
 }
 
 /// The 95% Wilson score interval for `successes` out of `trials`. `None` for no trials.
@@ -138,14 +279,16 @@ fn sorted(mut v: Vec<f64>) -> Vec<f64> {
     v
 }
 
-/// Groups records by (rows, cols, blanks, planner, crf weight) in that order and summarises
-/// each group. Depends only on the set of records, not their order, so merging shards gives
+/// Groups records by (group, rows, cols, walls, blanks, planner, crf weight) in that order and
+/// summarises each group. Depends only on the set of records, not their order, so merging shards gives
 /// the statistics of the unsharded run. `O(R log R)`.
 pub fn summarize(records: &[Record]) -> Vec<GroupStats> {
     let key = |r: &Record| {
         (
+            r.group.clone(),
             r.rows,
             r.cols,
+            r.walls,
             r.blanks,
             r.planner.name(),
             r.crf_weight.to_bits(),
@@ -201,9 +344,19 @@ pub fn summarize(records: &[Record]) -> Vec<GroupStats> {
                     .filter(|&o| o > 0)
                     .map(|o| r.moves as f64 / o as f64)
             })),
+            moves_over_lower_bound: mean(
+                ok.iter()
+                    .filter(|r| r.lower_bound > 0)
+                    .map(|r| r.moves as f64 / r.lower_bound as f64),
+            ),
+            optimal: ok.iter().filter(|r| r.proven_optimal).count(),
             time_ms_mean: mean(times.iter().copied()),
             time_ms_p95: percentile(&times, 0.95),
             stepper_share: (total_moves > 0).then(|| stepper as f64 / total_moves as f64),
+            walls: first.walls,
+            group: first.group.clone(),
+            makespan_mean: mean(ok.iter().filter_map(|r| r.makespan.map(|m| m as f64))),
+            soc_mean: mean(ok.iter().filter_map(|r| r.soc.map(|m| m as f64))),
         });
     }
     out
@@ -233,8 +386,16 @@ mod tests {
             stepper_moves: moves / 2,
             manhattan,
             optimal: (index == 0).then_some(10),
+            lower_bound: manhattan + index % 2,
+            proven_optimal: moves == manhattan + index % 2,
             time_ms,
             reason: None,
+            failure: None,
+            seed: 0,
+            walls: 0,
+            group: String::new(),
+            makespan: None,
+            soc: None,
         }
     }
 
@@ -266,6 +427,12 @@ mod tests {
         assert_eq!(s.moves_max, Some(40));
         assert_eq!(s.moves_over_manhattan, Some((2.0 + 3.0 + 2.0) / 3.0));
         assert_eq!(s.moves_over_optimal, Some(2.0));
+        // Bounds 10, 11, 20 for the three solved instances.
+        assert_eq!(
+            s.moves_over_lower_bound,
+            Some((20.0 / 10.0 + 30.0 / 11.0 + 40.0 / 20.0) / 3.0)
+        );
+        assert_eq!(s.optimal, 0);
         assert_eq!(s.time_ms_mean, Some(16.5 / 5.0));
         assert_eq!(s.time_ms_p95, Some(10.0));
         assert_eq!(s.stepper_share, Some((10 + 15 + 20) as f64 / 90.0));

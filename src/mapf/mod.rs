@@ -7,6 +7,7 @@
 //! - [`lacam`]: the complete search over configurations (LaCAM, LaCAM*).
 //! - [`solve`](mod@solve): the planner end to end, every plan validated.
 //! - [`experiment`]: records and statistics of `sbp batch mapf`.
+//! - [`schedule`]: sequential solutions (one move at a time) as parallel plans.
 
 pub mod experiment;
 pub mod guide;
@@ -14,6 +15,7 @@ pub mod instance;
 pub mod lacam;
 pub mod pibt;
 pub mod plan;
+pub mod schedule;
 pub mod solve;
 
 pub use guide::{GuideKind, Guides};

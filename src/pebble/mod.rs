@@ -1,0 +1,25 @@
+//! Pebble motion: the sliding puzzle on the open cells of any board — walls anywhere, any
+//! number of regions, any number of blanks. Exact verdicts and a complete planner.
+//!
+//! - [`structure`]: the open cells as a graph; cut vertices and what they separate; blocks.
+//! - [`reach`]: exact single-tile reachability (which states of one tile are mutually
+//!   reachable when the others are unlabelled).
+//! - [`verdict`]: the exact solvability verdict on any board.
+//! - [`work`]: the board being solved, moves, undo, conjugation, carrying a blank.
+//! - [`mover`]: moving one tile to a chosen cell whenever that is possible.
+//! - [`transport`]: unlabelled motion (blanks to their goal cells) and turning cycles.
+//! - [`gadget`]: swaps and 3-cycles by conjugation in small windows.
+//! - [`rotation`]: 3-cycles from the blank's closed walks in any 2-connected block (fallback).
+//! - [`peel`]: field-guided serialization on any region (the fast first pass).
+//! - [`plan`]: the complete planner, region by region.
+
+pub mod gadget;
+pub mod mover;
+pub mod peel;
+pub mod plan;
+pub mod reach;
+pub mod rotation;
+pub mod structure;
+pub mod transport;
+pub mod verdict;
+pub mod work;
