@@ -231,15 +231,13 @@ fn korf_input_carries_the_optimal_lengths() {
         "--format",
         "jsonl",
     ]);
-    let first: Value = serde_json::from_str(
-        String::from_utf8(out.stdout)
-            .unwrap()
-            .lines()
-            .next()
-            .unwrap(),
-    )
-    .unwrap();
-    assert_eq!(first["source"], "korf:1");
+    // Records stream in the order they finish: find instance 1's.
+    let first: Value = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str::<Value>(l).unwrap())
+        .find(|r| r["source"] == "korf:1")
+        .expect("a record of instance 1");
     assert_eq!(first["optimal"], 57);
 }
 
@@ -263,6 +261,7 @@ fn an_interrupted_batch_keeps_every_finished_record() {
     let journal_out = tmp("interrupted.json");
     let journal = PathBuf::from(format!("{}.partial.jsonl", journal_out.display()));
     let _ = std::fs::remove_file(&journal_out);
+    let _ = std::fs::remove_file(&journal);
     let mut child = Command::new(env!("CARGO_BIN_EXE_sbp"))
         .args([
             "batch",
@@ -315,4 +314,26 @@ fn an_interrupted_batch_keeps_every_finished_record() {
         doc["results"][0]["instances"].as_u64().unwrap() as usize,
         complete
     );
+}
+
+#[test]
+fn walled_batches_solve_everything_and_count_walls() {
+    let out = sbp(&[
+        "batch", "--size", "4-5x4-5", "--blanks", "1,25%", "--walls", "0,20%", "--count", "3",
+        "--format", "json", "--plan",
+    ]);
+    let doc = json(&out);
+    let results = doc["results"].as_array().unwrap();
+    let total: u64 = results
+        .iter()
+        .map(|r| r["instances"].as_u64().unwrap())
+        .sum();
+    assert_eq!(total, 4 * 2 * 2 * 3);
+    for r in results {
+        assert_eq!(r["failed"], 0, "{r}");
+        assert_eq!(r["unsolvable"], 0, "{r}");
+        assert!(r["makespan_mean"].is_number());
+    }
+    assert!(results.iter().any(|r| r["walls"].as_u64().unwrap() > 0));
+    assert!(sbp(&["batch", "--walls", "200%"]).status.code() == Some(2));
 }

@@ -235,8 +235,16 @@ mod tests {
             stepper_moves: 0,
             manhattan: n * n + index,
             optimal: None,
+            lower_bound: n * n + index,
+            proven_optimal: false,
             time_ms: 1.0,
             reason: None,
+            walls: 0,
+            group: String::new(),
+            makespan: None,
+            soc: None,
+            failure: None,
+            seed: index as u64,
         }
     }
 
