@@ -35,9 +35,12 @@ pub const FLAT_TOLERANCE: f64 = 1e-9;
 /// Weight of the breadth-first distance added to a harmonic guide under [`Ties::Additive`].
 pub const DISTANCE_WEIGHT: f64 = 1e-9;
 
-/// Total conductance (× V) tying the cells of a component to the reservoir of
-/// [`GuideKind::FieldAll`]: each of the `V` cells gets `RESERVOIR_CONDUCTANCE / V²`, so the
-/// screening length (about `V / sqrt(RESERVOIR_CONDUCTANCE)` cells) exceeds the component.
+/// Total conductance tying the cells of a component to the reservoir of
+/// [`GuideKind::FieldAll`]: each of the `V` cells gets `RESERVOIR_CONDUCTANCE / V`, so the
+/// screening length, about `sqrt(V / RESERVOIR_CONDUCTANCE)` = 10·√V cells, exceeds the
+/// width of a 32×32 map several times, while the field's total current (of the order of
+/// `RESERVOIR_CONDUCTANCE`) stays large enough for the solver's Kirchhoff check (with
+/// `/ V²` the current was so small that rounding failed that check's relative tolerance).
 pub const RESERVOIR_CONDUCTANCE: f64 = 1e-2;
 
 /// Largest memory the per-agent tables may take (bytes).
@@ -342,7 +345,7 @@ struct ComponentField {
 
 impl ComponentField {
     /// The component's grid; with `reservoir`, one more vertex (the last, so the one the
-    /// solver grounds) tied to every cell by a conductance of `RESERVOIR_CONDUCTANCE / V²`.
+    /// solver grounds) tied to every cell by a conductance of `RESERVOIR_CONDUCTANCE / V`.
     fn new(inst: &Instance, component: u32, reservoir: bool) -> Result<ComponentField, FieldError> {
         let open = |cell: usize| {
             inst.vertex(cell)
@@ -355,7 +358,7 @@ impl ComponentField {
             .collect();
         let solver = if reservoir {
             let n = grid.graph.vertex_count();
-            let cost = (n * n) as f64 / RESERVOIR_CONDUCTANCE;
+            let cost = n as f64 / RESERVOIR_CONDUCTANCE;
             let edges = grid
                 .graph
                 .edges()
