@@ -100,7 +100,8 @@ struct RunArgs {
     #[arg(long, value_delimiter = ',', value_parser = Amount::parse, default_value = "0")]
     walls: Vec<Amount>,
     /// With `--input` of MovingAI scenarios (a `.scen` file or a directory of them): the
-    /// numbers of agents, e.g. `100,200,400` (default: all of each scenario).
+    /// numbers of agents, e.g. `100,200,400` (default: all of each scenario); counts above a
+    /// scenario's size are skipped for it.
     #[arg(long, value_delimiter = ',')]
     agents: Vec<usize>,
     /// With scenarios: the map (default: the one the scenario names, next to it or one

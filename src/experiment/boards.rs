@@ -200,10 +200,17 @@ pub fn from_scenarios(
         let stem = Path::new(&scen.map_file)
             .file_stem()
             .map_or_else(|| scen.map_file.clone(), |s| s.to_string_lossy().into());
-        let counts: Vec<usize> = if agents.is_empty() {
-            vec![scen.agents.len()]
-        } else {
-            agents.to_vec()
+        // Counts above the scenario's size are skipped for it (as `sbp batch mapf` does);
+        // when none fits, the smallest is asked for and its error reported.
+        let fitting: Vec<usize> = agents
+            .iter()
+            .copied()
+            .filter(|&n| n <= scen.agents.len())
+            .collect();
+        let counts: Vec<usize> = match (agents.iter().min(), fitting.is_empty()) {
+            (None, _) => vec![scen.agents.len()],
+            (Some(&smallest), true) => vec![smallest],
+            (Some(_), false) => fitting,
         };
         for &n in &counts {
             let puzzle = scen.agents(&board, n)?.puzzle(&board)?;
@@ -274,5 +281,18 @@ mod tests {
         assert_eq!(v.len(), 2);
         assert_eq!(v[1].puzzle.tile_count(), 20);
         assert_eq!(v[0].group, "random-32-32-10 N=10");
+    }
+
+    #[test]
+    fn counts_above_a_scenarios_size_are_skipped_unless_none_fits() {
+        let file = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/data/maps/scen/maze-32-32-2-random-1.scen"
+        );
+        let v = from_scenarios(Path::new(file), &[100, 400], None, 1).unwrap();
+        assert_eq!(v.len(), 1);
+        assert_eq!(v[0].group, "maze-32-32-2 N=100");
+        let err = from_scenarios(Path::new(file), &[400, 500], None, 1).unwrap_err();
+        assert!(err.to_string().contains("400 agents"), "{err}");
     }
 }
