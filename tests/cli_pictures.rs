@@ -810,3 +810,58 @@ fn version_names_the_package_version() {
         format!("sbp {}\n", env!("CARGO_PKG_VERSION"))
     );
 }
+
+#[test]
+fn mapf_batch_plots_draw_one_line_per_guide_against_agents() {
+    let (rate, cost) = (fresh("mapf-rate.svg"), fresh("mapf-cost.svg"));
+    let out = sbp(&[
+        "batch",
+        "mapf",
+        "--scen",
+        "data/maps/scen/empty-32-32-random-1.scen,data/maps/scen/empty-32-32-random-2.scen",
+        "--agents",
+        "10,20,40",
+        "--guide",
+        "distance,field-all",
+        "--format",
+        "json",
+        "--plot",
+        s(&rate),
+        "--plot-cost",
+        s(&cost),
+    ]);
+    let results = json(&out)["results"].as_array().unwrap().clone();
+    assert_eq!(results.len(), 6);
+    let svg = read(&rate);
+    let doc = Document::parse(&svg).unwrap();
+    let t = texts(&doc);
+    for want in [
+        "MAPF success rate on empty-32-32",
+        "agents",
+        "distance",
+        "field-all",
+        "100%",
+    ] {
+        assert!(t.contains(&want.to_string()), "{want} missing from {t:?}");
+    }
+    for (i, name) in ["distance", "field-all"].iter().enumerate() {
+        let lines = polylines(&doc, SERIES[i], "2");
+        let data: Vec<_> = lines.iter().filter(|l| point_count(l) == 3).collect();
+        assert_eq!(data.len(), 1, "{name}: {} lines", lines.len());
+    }
+    let svg = read(&cost);
+    let doc = Document::parse(&svg).unwrap();
+    let t = texts(&doc);
+    for want in [
+        "MAPF first-solution sum of costs on empty-32-32",
+        "sum of costs",
+        "lower bound",
+    ] {
+        assert!(t.contains(&want.to_string()), "{want} missing from {t:?}");
+    }
+    // One cost line of three points per guide, and the dashed bound of the one map.
+    for (i, name) in ["distance", "field-all"].iter().enumerate() {
+        let lines = polylines(&doc, SERIES[i], "2");
+        assert!(lines.iter().any(|l| point_count(l) == 3), "{name}");
+    }
+}

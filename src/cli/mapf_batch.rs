@@ -80,6 +80,14 @@ pub struct MapfBatchArgs {
     /// `FILE.partial.jsonl` meanwhile; jsonl streams into FILE).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Draw the success rate against the number of agents as SVG: one line per (map, guide),
+    /// 95% Wilson intervals as error bars.
+    #[arg(long, value_name = "FILE.svg")]
+    plot: Option<PathBuf>,
+    /// Draw the mean first-solution sum of costs against the number of agents as SVG, on
+    /// log–log axes, one line per (map, guide), each map's mean lower bound dashed.
+    #[arg(long, value_name = "FILE.svg")]
+    plot_cost: Option<PathBuf>,
 }
 
 /// One scenario file and the map it runs on.
@@ -188,6 +196,25 @@ fn read_records(path: &Path) -> anyhow::Result<Vec<MapfRecord>> {
     Ok(out)
 }
 
+/// Writes the charts `--plot` and `--plot-cost` ask for.
+fn write_plots(
+    a: &MapfBatchArgs,
+    groups: &[MapfGroup],
+    records: &[MapfRecord],
+) -> anyhow::Result<()> {
+    if let Some(path) = &a.plot {
+        let svg = sbp::draw::chart::rate_svg(&sbp::draw::mapf::rate_chart(groups))
+            .with_context(|| format!("cannot draw {}", path.display()))?;
+        write_atomically(path, svg.as_bytes())?;
+    }
+    if let Some(path) = &a.plot_cost {
+        let svg = sbp::draw::chart::moves_svg(&sbp::draw::mapf::cost_chart(records))
+            .with_context(|| format!("cannot draw {} (no run was solved?)", path.display()))?;
+        write_atomically(path, svg.as_bytes())?;
+    }
+    Ok(())
+}
+
 fn merge(a: &MapfBatchArgs) -> anyhow::Result<u8> {
     if a.format == BatchFormat::Jsonl {
         bail!("--merge writes statistics: use --format table, json or csv");
@@ -200,12 +227,9 @@ fn merge(a: &MapfBatchArgs) -> anyhow::Result<u8> {
         "merged": a.merge.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
         "records": records.len(),
     });
-    emit(
-        a.format,
-        &config,
-        &summarize_mapf(&records),
-        a.out.as_deref(),
-    )?;
+    let groups = summarize_mapf(&records);
+    write_plots(a, &groups, &records)?;
+    emit(a.format, &config, &groups, a.out.as_deref())?;
     Ok(EXIT_OK)
 }
 
@@ -297,11 +321,9 @@ pub fn run(a: MapfBatchArgs) -> anyhow::Result<u8> {
         let started = Instant::now();
         let record = match solve(&case.map, &agents, &options) {
             Ok(report) => MapfRecord::new(key, &report),
-            Err(e @ MapfError::InvalidPlan(_)) => MapfRecord::failed(
-                key,
-                format!("INVALID PLAN: {e}"),
-                started.elapsed().as_secs_f64() * 1000.0,
-            ),
+            Err(e @ MapfError::InvalidPlan(_)) => {
+                MapfRecord::invalid(key, e.to_string(), started.elapsed().as_secs_f64() * 1000.0)
+            }
             Err(e) => {
                 MapfRecord::failed(key, e.to_string(), started.elapsed().as_secs_f64() * 1000.0)
             }
@@ -326,19 +348,8 @@ pub fn run(a: MapfBatchArgs) -> anyhow::Result<u8> {
     if let Some(e) = write_error.into_inner().expect("error lock") {
         return Err(anyhow::Error::new(e).context("cannot write the records"));
     }
-    let invalid = records
-        .iter()
-        .filter(|r| {
-            r.reason
-                .as_deref()
-                .is_some_and(|s| s.starts_with("INVALID PLAN"))
-        })
-        .count();
-    for r in records.iter().filter(|r| {
-        r.reason
-            .as_deref()
-            .is_some_and(|s| s.starts_with("INVALID PLAN"))
-    }) {
+    let invalid = records.iter().filter(|r| r.invalid_plan).count();
+    for r in records.iter().filter(|r| r.invalid_plan) {
         eprintln!(
             "sbp: {} ({} agents, {}): {}",
             r.scen,
@@ -347,6 +358,7 @@ pub fn run(a: MapfBatchArgs) -> anyhow::Result<u8> {
             r.reason.as_deref().unwrap_or("")
         );
     }
+    write_plots(&a, &summarize_mapf(&records), &records)?;
     if a.format != BatchFormat::Jsonl {
         let config = json!({
             "maps": cases.iter().map(|c| c.map_name.clone()).collect::<std::collections::BTreeSet<_>>(),

@@ -101,6 +101,12 @@ pub struct MovesChart {
 pub const SIZE: (u32, u32) = (820, 460);
 /// Width of the legend panel.
 const LEGEND_WIDTH: u32 = 240;
+
+/// The picture's size for a legend of `entries` lines: [`SIZE`], taller when the legend needs
+/// it (the chart itself keeps [`SIZE`]'s height; the legend runs on below it).
+fn picture_size(entries: usize) -> (u32, u32) {
+    (SIZE.0, SIZE.1.max(46 + 22 * entries as u32 + 10))
+}
 const FONT: &str = "sans-serif";
 
 /// Stroke kinds of legend entries.
@@ -276,9 +282,11 @@ pub fn rate_svg(chart: &RateChart) -> Result<String, DrawError> {
     let offset = dodge(chart.series.len(), min_gap(points().map(|p| p.x)));
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        let size = picture_size(chart.series.len());
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
-        let (area, side) = root.split_horizontally(SIZE.0 - LEGEND_WIDTH);
+        let (left, side) = root.split_horizontally(SIZE.0 - LEGEND_WIDTH);
+        let (area, _) = left.split_vertically(SIZE.1);
         let mut ch = ChartBuilder::on(&area)
             .caption(&chart.title, (FONT, 17))
             .margin(12)
@@ -391,9 +399,12 @@ pub fn moves_svg(chart: &MovesChart) -> Result<String, DrawError> {
     let offset = dodge(chart.series.len(), log_gap);
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        let entries = chart.series.len() + chart.bounds.len() + usize::from(reference.is_some());
+        let size = picture_size(entries);
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
-        let (area, side) = root.split_horizontally(SIZE.0 - LEGEND_WIDTH);
+        let (left, side) = root.split_horizontally(SIZE.0 - LEGEND_WIDTH);
+        let (area, _) = left.split_vertically(SIZE.1);
         let mut ch = ChartBuilder::on(&area)
             .caption(&chart.title, (FONT, 17))
             .margin(12)

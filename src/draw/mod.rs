@@ -3,6 +3,7 @@
 //! - [`chart`]: success rate against size with 95% Wilson intervals, and moves against size on
 //!   log–log axes with a power-law reference line (drawn with `plotters`' SVG backend).
 //! - [`batch`]: turns batch statistics and records into the series those charts take.
+//! - [`mapf`]: `sbp batch mapf` results as those charts' series (against the number of agents).
 //! - [`hops`]: the routing figure (the paper's Fig. 14): hops per trial and their histogram.
 //! - [`field`]: a field on a grid — cells shaded by potential, positive flows as arrows whose
 //!   width grows with the flow, source and sink marked, walls drawn as walls.
@@ -16,6 +17,7 @@ pub mod board;
 pub mod chart;
 pub mod field;
 pub mod hops;
+pub mod mapf;
 mod palette;
 
 pub use chart::{MovesChart, MovesPoint, MovesSeries, RateChart, RatePoint, RateSeries};

@@ -54,6 +54,9 @@ pub struct MapfRecord {
     pub nodes: usize,
     /// Search iterations.
     pub iterations: u64,
+    /// The planner's plan failed the independent checker (a bug, never counted as solved).
+    #[serde(default)]
+    pub invalid_plan: bool,
 }
 
 /// What identifies a run apart from its outcome.
@@ -106,6 +109,7 @@ impl MapfRecord {
             setup_ms: ms(r.setup),
             nodes: r.nodes,
             iterations: r.iterations,
+            invalid_plan: false,
         }
     }
 
@@ -133,6 +137,15 @@ impl MapfRecord {
             setup_ms: 0.0,
             nodes: 0,
             iterations: 0,
+            invalid_plan: false,
+        }
+    }
+
+    /// The record of a run whose plan the checker rejected: failed, with the checker's error.
+    pub fn invalid(key: RunKey, error: String, time_ms: f64) -> MapfRecord {
+        MapfRecord {
+            invalid_plan: true,
+            ..MapfRecord::failed(key, format!("INVALID PLAN: {error}"), time_ms)
         }
     }
 }
