@@ -107,8 +107,8 @@ fn main() {
             build,
             flat,
             minima as f64 / cells as f64,
-            r_start / n_start.max(1) as f64,
-            r_all / n_all.max(1) as f64,
+            r_start / f64::from(n_start.max(1)),
+            r_all / f64::from(n_all.max(1)),
             stuck
         );
     }

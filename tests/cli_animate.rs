@@ -127,9 +127,10 @@ impl Tmux {
             if pred(&pane) {
                 return pane;
             }
-            if start.elapsed() > TIMEOUT {
-                panic!("timed out waiting for {what}; the pane shows:\n{pane}");
-            }
+            assert!(
+                start.elapsed() <= TIMEOUT,
+                "timed out waiting for {what}; the pane shows:\n{pane}"
+            );
             std::thread::sleep(Duration::from_millis(50));
         }
     }

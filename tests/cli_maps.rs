@@ -160,7 +160,7 @@ fn gen_on_a_map_writes_a_scenario_and_a_puzzle() {
         "--format",
         "json",
     ]);
-    assert!(matches!(solved.status.code(), Some(0) | Some(3)));
+    assert!(matches!(solved.status.code(), Some(0 | 3)));
     let puzzle = sbp(&[
         "gen",
         "--map",

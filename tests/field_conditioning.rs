@@ -76,12 +76,12 @@ proptest! {
         let solver = PairSolver::new(&h).unwrap();
         let ceq = solver.equivalent_cost(s, t).unwrap();
         let (cs, ct) = (number[rep[s]], number[rep[t]]);
-        if cs != ct {
+        if cs == ct {
+            prop_assert!(ceq > 0.0 && ceq < 1e-15, "a tiny cluster's own Ceq, got {ceq:e}");
+        } else {
             let merged = Graph::from_edges(next, merged_edges).unwrap();
             let want = PairSolver::new(&merged).unwrap().equivalent_cost(cs, ct).unwrap();
             prop_assert!(((ceq - want) / want).abs() < 1e-9, "{ceq:e} vs {want:e}");
-        } else {
-            prop_assert!(ceq > 0.0 && ceq < 1e-15, "a tiny cluster's own Ceq, got {ceq:e}");
         }
         match solver.flow_field(s, t) {
             Ok(f) => prop_assert!(f.check(&h).is_ok(), "{:?}", f.check(&h)),

@@ -158,7 +158,7 @@ fn splice(text: &str, edits: &[(usize, usize, usize)]) -> String {
                 let start = at.min(bytes.len());
                 let end = bytes[start..]
                     .iter()
-                    .position(|b| b.is_ascii_whitespace())
+                    .position(u8::is_ascii_whitespace)
                     .map_or(bytes.len(), |k| start + k);
                 bytes.splice(start..end, t.iter().copied());
             }
@@ -187,7 +187,7 @@ fn all_parsers(text: &str) -> Result<(), TestCaseError> {
         match parsed {
             Ok(g) => graph_commands(&g)?,
             Err(e) => {
-                located(&e, text).map_err(|err| TestCaseError::fail(format!("{name}: {err}")))?
+                located(&e, text).map_err(|err| TestCaseError::fail(format!("{name}: {err}")))?;
             }
         }
     }

@@ -13,7 +13,7 @@ use sbp::puzzle::{Board, Cell, Move, Puzzle, Verdict};
 fn key(c: &Cell) -> i64 {
     match c {
         Cell::Blank => -1,
-        Cell::Tile(t) => *t as i64,
+        Cell::Tile(t) => i64::from(*t),
         Cell::Wall => unreachable!(),
     }
 }

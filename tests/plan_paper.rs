@@ -92,7 +92,7 @@ fn relaxation_steps_match_figure_8() {
                 junctions.push((g.label(*vertex).to_string(), b, g.label(*kept).to_string()));
             }
             RelaxStep::Orphan { vertex, removed } => {
-                orphans.push((g.label(*vertex).to_string(), labels(&g, removed)))
+                orphans.push((g.label(*vertex).to_string(), labels(&g, removed)));
             }
         }
     }

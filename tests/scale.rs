@@ -178,7 +178,7 @@ fn out_moves_writes_a_file_that_replays_to_the_goal() {
     let dir = moves_path.parent().unwrap();
     let leftovers = std::fs::read_dir(dir)
         .unwrap()
-        .filter_map(|e| e.ok())
+        .filter_map(std::result::Result::ok)
         .filter(|e| {
             e.file_name()
                 .to_string_lossy()

@@ -30,7 +30,7 @@ fn reachable(goal: &Board) -> HashSet<Vec<Cell>> {
 fn key(c: &Cell) -> i64 {
     match c {
         Cell::Blank => -1,
-        Cell::Tile(t) => *t as i64,
+        Cell::Tile(t) => i64::from(*t),
         Cell::Wall => unreachable!(),
     }
 }
@@ -88,9 +88,9 @@ fn check_against(labels: &[String], goal: &Board) -> (usize, usize) {
             v.reason
         );
         if truth {
-            counted.0 += 1
+            counted.0 += 1;
         } else {
-            counted.1 += 1
+            counted.1 += 1;
         }
     }
     counted

@@ -386,7 +386,7 @@ fn finalize(
             Err(e) => {
                 failure = Some(format!(
                     "internal error: the planner's moves do not replay to the goal: {e}"
-                ))
+                ));
             }
         }
     }
@@ -426,7 +426,7 @@ pub fn complete_rectangle(
 ) -> Result<(Vec<(Move, Phase)>, usize), serial::SerialError> {
     let mut moves = Vec::new();
     let count = complete_rectangle_into(puzzle, board, rect, crf_weight, deadline, &mut |m, p| {
-        moves.push((m, p))
+        moves.push((m, p));
     })?;
     Ok((moves, count.solved))
 }

@@ -67,7 +67,7 @@ pub struct Line {
 /// The lines to freeze in order and the final rectangle for exhaustive search. `O(cells)`.
 pub fn freeze_plan(mut region: Rect, board_cols: usize) -> (Vec<Line>, Rect) {
     let mut lines = Vec::new();
-    while !matches!((region.rows, region.cols), (2, 2) | (2, 3) | (3, 2)) {
+    while !matches!((region.rows, region.cols), (2 | 3, 2) | (2, 3)) {
         if region.rows >= region.cols {
             let cells = (0..region.cols)
                 .map(|c| region.r0 * board_cols + region.c0 + c)
@@ -653,13 +653,14 @@ fn block_slides(rows: usize, cols: usize, contents: &[Cell], want: &[Want]) -> B
     let (mut code, mut wanted) = ([0u8; BLOCK_MAX], [u8::MAX; BLOCK_MAX]);
     for (k, c) in contents.iter().enumerate() {
         code[k] = match c {
-            Cell::Tile(t) => match want.iter().position(|w| *w == Want::Tile(*t)) {
-                Some(slot) => 1 + slot as u8,
-                None => {
+            Cell::Tile(t) => {
+                if let Some(slot) = want.iter().position(|w| *w == Want::Tile(*t)) {
+                    1 + slot as u8
+                } else {
                     other += 1;
                     1 + n as u8 + other
                 }
-            },
+            }
             _ => 0,
         };
     }

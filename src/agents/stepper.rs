@@ -227,24 +227,23 @@ impl<'p> Stepper<'p> {
         if at == self.targets[t as usize] {
             return -1.0;
         }
-        let k = match cache.iter().position(|(u, _)| *u == t) {
-            Some(k) => k,
-            None => {
-                let board = &self.board;
-                let occupied = |c: usize| c != at && matches!(board.cell(c), Cell::Tile(_));
-                let w = self.options.crf_weight;
-                let field = CellField::new(
-                    Rect::board(board.rows(), board.cols()),
-                    board.cols(),
-                    |c| board.cell(c) != Cell::Wall,
-                    |a, b| crf_cost(w, occupied(a), occupied(b)),
-                    at,
-                    self.targets[t as usize],
-                );
-                self.fields += 1;
-                cache.push((t, field));
-                cache.len() - 1
-            }
+        let k = if let Some(k) = cache.iter().position(|(u, _)| *u == t) {
+            k
+        } else {
+            let board = &self.board;
+            let occupied = |c: usize| c != at && matches!(board.cell(c), Cell::Tile(_));
+            let w = self.options.crf_weight;
+            let field = CellField::new(
+                Rect::board(board.rows(), board.cols()),
+                board.cols(),
+                |c| board.cell(c) != Cell::Wall,
+                |a, b| crf_cost(w, occupied(a), occupied(b)),
+                at,
+                self.targets[t as usize],
+            );
+            self.fields += 1;
+            cache.push((t, field));
+            cache.len() - 1
         };
         match &cache[k].1 {
             Some(f) => {

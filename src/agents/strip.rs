@@ -11,7 +11,7 @@ use crate::puzzle::{Board, Dir, Move, TileId};
 /// A 64-bit key for "tile `t` on cell `c`"; a board's hash is the XOR over its tiles, so a move
 /// updates it in `O(1)` (Zobrist hashing without a table).
 pub fn tile_key(tile: crate::puzzle::TileId, cell: usize) -> u64 {
-    let mut z = ((tile as u64) << 32 | cell as u64).wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = (u64::from(tile) << 32 | cell as u64).wrapping_add(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
@@ -51,19 +51,16 @@ pub fn strip_waste<T: Copy>(start: &Board, moves: &[Move], tags: &[T]) -> (Vec<M
         }
         let to = board.position(mv.tile).expect("tile on board");
         hash ^= tile_key(mv.tile, from) ^ tile_key(mv.tile, to);
-        match index.get(&hash) {
-            Some(&i) => {
-                while hashes.len() > i + 1 {
-                    let h = hashes.pop().expect("non-empty");
-                    index.remove(&h);
-                    kept.pop();
-                }
+        if let Some(&i) = index.get(&hash) {
+            while hashes.len() > i + 1 {
+                let h = hashes.pop().expect("non-empty");
+                index.remove(&h);
+                kept.pop();
             }
-            None => {
-                kept.push((mv, tag));
-                hashes.push(hash);
-                index.insert(hash, hashes.len() - 1);
-            }
+        } else {
+            kept.push((mv, tag));
+            hashes.push(hash);
+            index.insert(hash, hashes.len() - 1);
         }
     }
     kept.into_iter().unzip()

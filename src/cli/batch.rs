@@ -56,25 +56,22 @@ fn parse_sizes(s: &str) -> Result<Sizes, String> {
         .ok_or_else(|| format!("`{s}` is not a size like 4x4 or 3-16x3-16"))?;
     let range = |t: &str| -> Result<(usize, usize), String> {
         let t = t.trim();
-        match t.split_once('-') {
-            Some((a, b)) => {
-                let a: usize = a
-                    .trim()
-                    .parse()
-                    .map_err(|_| format!("`{t}` is not a range like 3-16"))?;
-                let b: usize = b
-                    .trim()
-                    .parse()
-                    .map_err(|_| format!("`{t}` is not a range like 3-16"))?;
-                if a > b {
-                    return Err(format!("range `{t}` is empty"));
-                }
-                Ok((a, b))
+        if let Some((a, b)) = t.split_once('-') {
+            let a: usize = a
+                .trim()
+                .parse()
+                .map_err(|_| format!("`{t}` is not a range like 3-16"))?;
+            let b: usize = b
+                .trim()
+                .parse()
+                .map_err(|_| format!("`{t}` is not a range like 3-16"))?;
+            if a > b {
+                return Err(format!("range `{t}` is empty"));
             }
-            None => {
-                let a: usize = t.parse().map_err(|_| format!("`{t}` is not a count"))?;
-                Ok((a, a))
-            }
+            Ok((a, b))
+        } else {
+            let a: usize = t.parse().map_err(|_| format!("`{t}` is not a count"))?;
+            Ok((a, a))
         }
     };
     let ((r0, r1), (c0, c1)) = (range(r)?, range(c)?);
@@ -240,7 +237,7 @@ fn run_batch(a: RunArgs) -> anyhow::Result<u8> {
         .collect();
     let jobs = a
         .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get));
     if jobs == 0 {
         bail!("--jobs must be at least 1");
     }
@@ -252,7 +249,9 @@ fn run_batch(a: RunArgs) -> anyhow::Result<u8> {
     let sink: Arc<Mutex<Box<dyn Write + Send>>> = Arc::new(Mutex::new(Box::new(std::io::sink())));
     watch_signals(Arc::clone(&sink), journal.clone())?;
     let earlier = {
-        let mut slot = sink.lock().unwrap_or_else(|e| e.into_inner());
+        let mut slot = sink
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
         let (records, writer): (Vec<Record>, Box<dyn Write + Send>) = match (&journal, a.format) {
             (Some(p), _) => {
                 let (records, file) = open_journal(p, a.resume)?;
@@ -277,7 +276,9 @@ fn run_batch(a: RunArgs) -> anyhow::Result<u8> {
         }
         let mut line = serde_json::to_string(r).expect("records serialize");
         line.push('\n');
-        let mut sink = sink.lock().unwrap_or_else(|e| e.into_inner());
+        let mut sink = sink
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
         if let Err(e) = sink.write_all(line.as_bytes()).and_then(|()| sink.flush()) {
             stop_on_write_error(&e, &sink_name);
         }
@@ -302,7 +303,9 @@ fn run_batch(a: RunArgs) -> anyhow::Result<u8> {
     let fresh = experiment::run_batch(&instances, &configs, &base, &control, &done)?;
     bar.finish_and_clear();
     // From here on the sink lock is held, so a signal waits until the output is complete.
-    let mut sink = sink.lock().unwrap_or_else(|e| e.into_inner());
+    let mut sink = sink
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     sink.flush()
         .with_context(|| format!("cannot write the records to {sink_name}"))?;
     let mut records = earlier;
@@ -482,7 +485,7 @@ fn watch_signals(
         .name("sbp-signals".into())
         .spawn(move || {
             if let Some(sig) = signals.forever().next() {
-                let mut guard = sink.lock().unwrap_or_else(|e| e.into_inner());
+                let mut guard = sink.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
                 let _ = guard.flush();
                 match &journal {
                     Some(p) if p.exists() => eprintln!(
@@ -706,7 +709,12 @@ fn table(stats: &[GroupStats]) -> String {
         "95% CI", "moves", "median", "p95", "max", "×manh.", "×opt.", "×lb", "optimal", "ms",
         "ms p95", "stepper", "makespan", "soc",
     ];
-    let mut rows: Vec<Vec<String>> = vec![header.iter().map(|s| s.to_string()).collect()];
+    let mut rows: Vec<Vec<String>> = vec![
+        header
+            .iter()
+            .map(std::string::ToString::to_string)
+            .collect(),
+    ];
     for s in stats {
         rows.push(vec![
             if s.group.is_empty() {

@@ -259,7 +259,7 @@ pub fn run(cmd: GraphCommand) -> anyhow::Result<u8> {
     }
 }
 
-/// Reads a graph file with its errors reported as they are (file:line:column: reason).
+/// Reads a graph file with its errors reported as they are (`file:line:column: reason`).
 pub fn load(path: &Path) -> anyhow::Result<LabeledGraph> {
     Ok(read_graph_file(path)?)
 }
@@ -415,7 +415,13 @@ fn write_field_text(
         g.graph.vertex_count(),
         g.graph.edge_count()
     )?;
-    let width = g.labels().iter().map(|l| l.len()).max().unwrap_or(1).max(6);
+    let width = g
+        .labels()
+        .iter()
+        .map(std::string::String::len)
+        .max()
+        .unwrap_or(1)
+        .max(6);
     writeln!(out, "\n{:<width$}  potential", "vertex")?;
     for v in 0..g.graph.vertex_count() {
         writeln!(

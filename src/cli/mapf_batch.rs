@@ -175,7 +175,7 @@ fn read_records(path: &Path) -> anyhow::Result<Vec<MapfRecord>> {
                     "sbp: {}:{}: skipping a truncated last record",
                     path.display(),
                     i + 1
-                )
+                );
             }
             Err(e) => bail!(
                 "{}:{}:{}: not a MAPF batch record: {e}",
@@ -475,7 +475,12 @@ fn table(groups: &[MapfGroup]) -> String {
         "best SOC/LB",
         "best MS/LB",
     ];
-    let mut rows: Vec<Vec<String>> = vec![header.iter().map(|s| s.to_string()).collect()];
+    let mut rows: Vec<Vec<String>> = vec![
+        header
+            .iter()
+            .map(std::string::ToString::to_string)
+            .collect(),
+    ];
     for g in groups {
         rows.push(vec![
             g.map.clone(),

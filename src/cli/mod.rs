@@ -110,17 +110,16 @@ pub fn with_time_limit(
         .spawn(move || {
             let _ = tx.send(work());
         })?;
-    match rx.recv_timeout(limit) {
-        Ok(result) => result,
-        Err(_) => {
-            use std::io::Write;
-            let _ = std::io::stdout().flush();
-            eprintln!(
-                "sbp: {what} stopped at the time limit of {} s without a result",
-                limit.as_secs_f64()
-            );
-            Ok(EXIT_NOT_SOLVED)
-        }
+    if let Ok(result) = rx.recv_timeout(limit) {
+        result
+    } else {
+        use std::io::Write;
+        let _ = std::io::stdout().flush();
+        eprintln!(
+            "sbp: {what} stopped at the time limit of {} s without a result",
+            limit.as_secs_f64()
+        );
+        Ok(EXIT_NOT_SOLVED)
     }
 }
 

@@ -326,12 +326,11 @@ fn write_frames(dir: &Path, puzzle: &Puzzle, sol: &Solution, name: &str) -> anyh
                 .with_context(|| format!("move {i} of the solution does not replay"))?;
         }
         let moving = (i > 0).then(|| sol.moves[i - 1].tile);
-        let what = match i {
-            0 => "start".to_string(),
-            _ => {
-                let m = sol.moves[i - 1];
-                format!("{}{}", puzzle.labels[m.tile as usize], m.dir.letter())
-            }
+        let what = if i == 0 {
+            "start".to_string()
+        } else {
+            let m = sol.moves[i - 1];
+            format!("{}{}", puzzle.labels[m.tile as usize], m.dir.letter())
         };
         let caption = format!("{name} · move {i}/{n} · {what}");
         let svg = frame_svg(puzzle, &board, moving, &caption);

@@ -51,8 +51,8 @@ pub struct SearchArgs {
     /// Optimal/bounded: give up after this many search nodes.
     #[arg(long, value_name = "N")]
     pub max_nodes: Option<u64>,
-    /// Directory of the pattern database cache (default: $XDG_CACHE_HOME/sbp, else
-    /// ~/.cache/sbp).
+    /// Directory of the pattern database cache (default: `$XDG_CACHE_HOME/sbp`, else
+    /// `~/.cache/sbp`).
     #[arg(long, value_name = "DIR")]
     pub pdb_dir: Option<PathBuf>,
     /// Pattern sizes in goal order, e.g. `7-8` or `6-6-3` for the 15-puzzle; `auto` picks

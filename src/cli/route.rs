@@ -150,7 +150,7 @@ fn run_route(args: &RouteArgs) -> anyhow::Result<u8> {
             )?;
             match stats {
                 Some((mean, min, max)) => {
-                    writeln!(out, "hops mean {mean:.2}, min {min}, max {max}")?
+                    writeln!(out, "hops mean {mean:.2}, min {min}, max {max}")?;
                 }
                 None => writeln!(out, "no packet was delivered")?,
             }

@@ -38,20 +38,16 @@ pub fn completions(args: &CompletionsArgs) -> anyhow::Result<u8> {
 /// Prints the top-level manual page, or writes every command's page into a directory.
 pub fn man(args: &ManArgs) -> anyhow::Result<u8> {
     let cmd = Cli::command();
-    match &args.dir {
-        Some(dir) => {
-            std::fs::create_dir_all(dir)
-                .with_context(|| format!("cannot create {}", dir.display()))?;
-            clap_mangen::generate_to(cmd, dir)
-                .with_context(|| format!("cannot write the pages into {}", dir.display()))?;
-        }
-        None => {
-            let mut buf = Vec::new();
-            clap_mangen::Man::new(cmd).render(&mut buf)?;
-            let mut out = std::io::stdout().lock();
-            out.write_all(&buf)?;
-            out.flush()?;
-        }
+    if let Some(dir) = &args.dir {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        clap_mangen::generate_to(cmd, dir)
+            .with_context(|| format!("cannot write the pages into {}", dir.display()))?;
+    } else {
+        let mut buf = Vec::new();
+        clap_mangen::Man::new(cmd).render(&mut buf)?;
+        let mut out = std::io::stdout().lock();
+        out.write_all(&buf)?;
+        out.flush()?;
     }
     Ok(EXIT_OK)
 }

@@ -284,8 +284,8 @@ impl FieldPicture {
         for a in self.drawn_arrows() {
             let (from, to) = (at(a.from), at(a.to));
             let centre = (
-                (from.0 + to.0) / 2.0 + s / 2.0,
-                (from.1 + to.1) / 2.0 + s / 2.0,
+                f64::midpoint(from.0, to.0) + s / 2.0,
+                f64::midpoint(from.1, to.1) + s / 2.0,
             );
             let d = ((to.0 - from.0) / s, (to.1 - from.1) / s);
             let points = arrow_points(centre, d, s, a.flow / max);

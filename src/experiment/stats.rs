@@ -435,7 +435,7 @@ mod tests {
         assert_eq!(s.optimal, 0);
         assert_eq!(s.time_ms_mean, Some(16.5 / 5.0));
         assert_eq!(s.time_ms_p95, Some(10.0));
-        assert_eq!(s.stepper_share, Some((10 + 15 + 20) as f64 / 90.0));
+        assert_eq!(s.stepper_share, Some(f64::from(10 + 15 + 20) / 90.0));
     }
 
     #[test]

@@ -296,36 +296,33 @@ pub fn search(inst: &Instance, guides: &Guides, options: &SearchOptions) -> Sear
             continue;
         }
         let known = s.explored.get(&to[..]).copied();
-        match known {
-            Some(existing) => {
-                let before = s.goal.map(|g| s.nodes[g as usize].g);
-                s.rewrite(top, existing);
-                if let (Some(b), Some(g)) = (before, s.goal)
-                    && s.nodes[g as usize].g < b
-                {
-                    result
-                        .improvements
-                        .push((started.elapsed(), s.nodes[g as usize].g));
-                }
-                let insert = if s.rng.random_bool(options.restart_rate) {
-                    root
-                } else {
-                    existing
-                };
-                if s.goal
-                    .is_none_or(|g| s.nodes[insert as usize].f() < s.nodes[g as usize].g)
-                {
-                    s.open.push(insert);
-                }
+        if let Some(existing) = known {
+            let before = s.goal.map(|g| s.nodes[g as usize].g);
+            s.rewrite(top, existing);
+            if let (Some(b), Some(g)) = (before, s.goal)
+                && s.nodes[g as usize].g < b
+            {
+                result
+                    .improvements
+                    .push((started.elapsed(), s.nodes[g as usize].g));
             }
-            None => {
-                let new = s.add_node(to.as_slice().into(), top);
-                s.nodes[top as usize].successors.push(new);
-                if s.goal
-                    .is_none_or(|g| s.nodes[new as usize].f() < s.nodes[g as usize].g)
-                {
-                    s.open.push(new);
-                }
+            let insert = if s.rng.random_bool(options.restart_rate) {
+                root
+            } else {
+                existing
+            };
+            if s.goal
+                .is_none_or(|g| s.nodes[insert as usize].f() < s.nodes[g as usize].g)
+            {
+                s.open.push(insert);
+            }
+        } else {
+            let new = s.add_node(to.as_slice().into(), top);
+            s.nodes[top as usize].successors.push(new);
+            if s.goal
+                .is_none_or(|g| s.nodes[new as usize].f() < s.nodes[g as usize].g)
+            {
+                s.open.push(new);
             }
         }
     }
@@ -383,10 +380,10 @@ impl Search<'_> {
             let p = &self.nodes[parent as usize].priorities;
             (0..n)
                 .map(|i| {
-                    if config[i] != self.inst.goals[i] {
-                        p[i] + 1.0
-                    } else {
+                    if config[i] == self.inst.goals[i] {
                         p[i] - p[i].floor()
+                    } else {
+                        p[i] + 1.0
                     }
                 })
                 .collect()

@@ -38,7 +38,7 @@ impl Packing {
 
     fn pack(&self, cells: &[u8]) -> u128 {
         cells.iter().enumerate().fold(0u128, |acc, (i, &c)| {
-            acc | (c as u128) << (i as u32 * self.bits)
+            acc | u128::from(c) << (i as u32 * self.bits)
         })
     }
 
@@ -112,10 +112,11 @@ fn expand(
                 if side.seen.contains_key(&t) {
                     continue;
                 }
-                side.seen.insert(t, ((from as u16) << 8 | to as u16, depth));
+                side.seen
+                    .insert(t, (u16::from(from) << 8 | to as u16, depth));
                 next.push(t);
                 if let Some(&(_, d)) = other.seen.get(&t) {
-                    let len = depth as u32 + d as u32;
+                    let len = u32::from(depth) + u32::from(d);
                     if best.is_none_or(|(b, _)| len < b) {
                         best = Some((len, t));
                     }

@@ -92,7 +92,7 @@ fn checksum_parts(parts: &[&[u8]]) -> u64 {
             h = (h ^ u64::from_le_bytes(w.try_into().expect("8 bytes"))).wrapping_mul(PRIME);
         }
         for &b in words.remainder() {
-            h = (h ^ b as u64).wrapping_mul(PRIME);
+            h = (h ^ u64::from(b)).wrapping_mul(PRIME);
         }
         len += part.len() as u64;
     }
@@ -172,7 +172,9 @@ pub fn write(path: &Path, geometry: &Geometry, db: &PatternDb) -> std::io::Resul
         f.write_all(&prefix)?;
         f.write_all(db.table())?;
         f.write_all(&sum.to_le_bytes())?;
-        let f = f.into_inner().map_err(|e| e.into_error())?;
+        let f = f
+            .into_inner()
+            .map_err(std::io::IntoInnerError::into_error)?;
         f.sync_all()?;
         std::fs::rename(&tmp, path)
     })();

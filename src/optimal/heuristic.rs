@@ -326,7 +326,7 @@ impl Bound for PdbBound {
             let r = db.rank(&buf[..k]);
             st.rank.push(r);
             st.value.push(db.at(r));
-            st.sum += db.at(r) as u32;
+            st.sum += u32::from(db.at(r));
         }
         if let Some(refl) = &self.reflection {
             for (p, db) in self.dbs.iter().enumerate() {
@@ -334,7 +334,7 @@ impl Bound for PdbBound {
                 let r = db.rank(&buf[..k]);
                 st.rrank.push(r);
                 st.rvalue.push(db.at(r));
-                st.rsum += db.at(r) as u32;
+                st.rsum += u32::from(db.at(r));
             }
         }
         let h = st.sum.max(st.rsum);
@@ -367,7 +367,7 @@ impl Bound for PdbBound {
             rrank: 0,
             rvalue: 0,
         };
-        st.sum = st.sum + v as u32 - st.value[p] as u32;
+        st.sum = st.sum + u32::from(v) - u32::from(st.value[p]);
         st.rank[p] = r;
         st.value[p] = v;
         if st.sum > budget {
@@ -384,7 +384,7 @@ impl Bound for PdbBound {
             undo.rpattern = q as u16;
             undo.rrank = st.rrank[q];
             undo.rvalue = st.rvalue[q];
-            st.rsum = st.rsum + v as u32 - st.rvalue[q] as u32;
+            st.rsum = st.rsum + u32::from(v) - u32::from(st.rvalue[q]);
             st.rrank[q] = r;
             st.rvalue[q] = v;
         }
@@ -394,12 +394,12 @@ impl Bound for PdbBound {
     #[inline]
     fn undo(&self, st: &mut PdbState, u: PdbUndo) {
         let p = u.pattern as usize;
-        st.sum = st.sum + u.value as u32 - st.value[p] as u32;
+        st.sum = st.sum + u32::from(u.value) - u32::from(st.value[p]);
         st.rank[p] = u.rank;
         st.value[p] = u.value;
         if u.rpattern != u16::MAX {
             let q = u.rpattern as usize;
-            st.rsum = st.rsum + u.rvalue as u32 - st.rvalue[q] as u32;
+            st.rsum = st.rsum + u32::from(u.rvalue) - u32::from(st.rvalue[q]);
             st.rrank[q] = u.rrank;
             st.rvalue[q] = u.rvalue;
         }

@@ -163,7 +163,7 @@ impl PartitionSpec {
                 "pattern sizes {} do not add up to the {tiles} tiles",
                 sizes
                     .iter()
-                    .map(|s| s.to_string())
+                    .map(std::string::ToString::to_string)
                     .collect::<Vec<_>>()
                     .join("-")
             ))
@@ -524,7 +524,7 @@ pub fn search(
             };
             let per_state = geometry.len() as u64 + 64;
             let max_states = ((MEMORY_LIMIT * 3 / 4).saturating_sub(tables.bytes()) / per_state)
-                .min(u32::MAX as u64 - 1) as usize;
+                .min(u64::from(u32::MAX) - 1) as usize;
             let out = weighted_astar(
                 &geometry,
                 bound,

@@ -122,7 +122,7 @@ impl PatternDb {
         let mut r = 0;
         for (i, &p) in pos.iter().enumerate() {
             let below = pos[..i].iter().filter(|&&q| q < p).count();
-            r += (p as u64 - below as u64) * self.mult[i];
+            r += (u64::from(p) - below as u64) * self.mult[i];
         }
         r
     }
@@ -157,7 +157,7 @@ impl PatternDb {
         } else {
             (to, from, -1i64)
         };
-        let mut delta = (to as i64 - from as i64) * self.mult[i] as i64;
+        let mut delta = (i64::from(to) - i64::from(from)) * self.mult[i] as i64;
         if hi - lo > 1 {
             for (j, &p) in pos.iter().enumerate() {
                 if p > lo && p < hi {

@@ -61,7 +61,7 @@ impl Position {
         let mut p = self.clone();
         path.iter()
             .map(|&(from, to)| {
-                let tile = p.cells[from as usize] as TileId - 1;
+                let tile = TileId::from(p.cells[from as usize]) - 1;
                 let dir = Dir::between(
                     geometry.board_cell(from as usize),
                     geometry.board_cell(to as usize),

@@ -88,7 +88,7 @@ type OpenEntry = Reverse<((u64, Reverse<u32>), u32, u32)>;
 
 /// The open list key: `g + W·h` (as ordered float bits), deeper nodes first on ties.
 fn key(g: u32, h: u32, w: f64) -> (u64, Reverse<u32>) {
-    ((g as f64 + w * h as f64).to_bits(), Reverse(g))
+    ((f64::from(g) + w * f64::from(h)).to_bits(), Reverse(g))
 }
 
 /// Smallest `f` with a fresh open entry.

@@ -406,7 +406,7 @@ pub fn cycle3(
     windows.sort_by_key(|w| {
         dist.iter()
             .map(|d| near(d, w))
-            .fold(0usize, |a, b| a.saturating_add(b))
+            .fold(0usize, usize::saturating_add)
     });
     const ORDERS: [[usize; 3]; 6] = [
         [0, 1, 2],

@@ -136,8 +136,9 @@ impl Peel<'_> {
         let leader_cell = g.cell(at);
         let crf = self.crf;
         let occupied = |c: usize| c != leader_cell && matches!(board.cell(c), Cell::Tile(_));
-        let cost =
-            |a: usize, b: usize| 1.0 + crf * 0.5 * (occupied(a) as u8 + occupied(b) as u8) as f64;
+        let cost = |a: usize, b: usize| {
+            1.0 + crf * 0.5 * f64::from(u8::from(occupied(a)) + u8::from(occupied(b)))
+        };
         let field = self
             .field(|v| self.open(v), cost, at, target)
             .ok_or_else(|| Stuck::Blocked(format!("tile {tile} has no open path home")))?;
@@ -238,25 +239,24 @@ pub fn peel(work: &mut Work, g: &CellGraph, goal: &[Cell], crf: f64) -> Vec<bool
             }
             continue;
         };
-        match p.place(work, t, v) {
-            Ok(()) => p.frozen[v] = true,
-            Err(_) => {
-                work.undo_since(mark);
-                // The field's route was blocked (blanks behind the leader in a corridor, say):
-                // the exact mover on the unfrozen cells knows whether and how the tile gets home.
-                let open = CellGraph::new(
-                    work.board.rows(),
-                    work.board.cols(),
-                    (0..g.len())
-                        .filter(|&u| !p.frozen[u])
-                        .map(|u| g.cell(u))
-                        .collect(),
-                );
-                let target = open.vertex(g.cell(v)).expect("v is open");
-                match move_tile(work, &open, t, target) {
-                    Ok(()) => p.frozen[v] = true,
-                    Err(_) => work.undo_since(mark),
-                }
+        if let Ok(()) = p.place(work, t, v) {
+            p.frozen[v] = true
+        } else {
+            work.undo_since(mark);
+            // The field's route was blocked (blanks behind the leader in a corridor, say):
+            // the exact mover on the unfrozen cells knows whether and how the tile gets home.
+            let open = CellGraph::new(
+                work.board.rows(),
+                work.board.cols(),
+                (0..g.len())
+                    .filter(|&u| !p.frozen[u])
+                    .map(|u| g.cell(u))
+                    .collect(),
+            );
+            let target = open.vertex(g.cell(v)).expect("v is open");
+            match move_tile(work, &open, t, target) {
+                Ok(()) => p.frozen[v] = true,
+                Err(_) => work.undo_since(mark),
             }
         }
     }

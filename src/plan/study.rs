@@ -155,7 +155,11 @@ impl StudyReport {
 
     /// Mean relative excess of M* over all graphs.
     pub fn mean_excess(&self) -> f64 {
-        self.instances.iter().map(|i| i.excess()).sum::<f64>() / self.instances.len() as f64
+        self.instances
+            .iter()
+            .map(InstanceResult::excess)
+            .sum::<f64>()
+            / self.instances.len() as f64
     }
 
     /// Mean relative excess of M* over the graphs where it is not optimal (`None` if none).
@@ -164,7 +168,7 @@ impl StudyReport {
             .instances
             .iter()
             .filter(|i| !i.mstar_optimal())
-            .map(|i| i.excess())
+            .map(InstanceResult::excess)
             .collect();
         (!miss.is_empty()).then(|| miss.iter().sum::<f64>() / miss.len() as f64)
     }
@@ -173,7 +177,7 @@ impl StudyReport {
     pub fn max_excess(&self) -> f64 {
         self.instances
             .iter()
-            .map(|i| i.excess())
+            .map(InstanceResult::excess)
             .fold(0.0, f64::max)
     }
 

@@ -22,7 +22,7 @@ pub fn solved(rows: usize, cols: usize, blanks: usize, walls: &[usize]) -> Puzzl
         cells[w] = Cell::Wall;
     }
     let mut next = 0;
-    for c in cells.iter_mut() {
+    for c in &mut cells {
         if *c == Cell::Blank && next < tiles {
             *c = Cell::Tile(next as TileId);
             next += 1;

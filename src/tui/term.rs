@@ -227,9 +227,10 @@ pub fn run_interactive(player: &mut Player) -> Result<(), TuiError> {
             stdout.flush()?;
             shown = Some(screen);
             #[cfg(debug_assertions)]
-            if std::env::var_os("SBP_DEBUG_PANIC_IN_ANIMATION").is_some() {
-                panic!("SBP_DEBUG_PANIC_IN_ANIMATION is set: panicking inside the animation");
-            }
+            assert!(
+                std::env::var_os("SBP_DEBUG_PANIC_IN_ANIMATION").is_none(),
+                "SBP_DEBUG_PANIC_IN_ANIMATION is set: panicking inside the animation"
+            );
         }
         let now = Instant::now();
         let timeout = if player.playing() {
