@@ -1,5 +1,5 @@
-//! The scale machinery against independent references: the streaming waste stripper against
-//! replay, streamed solves against kept ones, `--out-moves` files against the puzzle's replay,
+//! The scale machinery against independent references (the streaming waste stripper is tested
+//! against replay in `src/agents/strip.rs`): streamed solves against kept ones, `--out-moves` files against the puzzle's replay,
 //! and the board geometry (open rectangle, flood fill) against brute force.
 
 mod common;
@@ -8,9 +8,8 @@ use std::collections::VecDeque;
 
 use common::{sbp, temp_file, temp_path};
 use proptest::prelude::*;
-use sbp::agents::strip::{Stripper, strip_waste};
 use sbp::agents::{KeptMoves, SolveOptions, Status, solve, solve_into};
-use sbp::puzzle::generate::{instance_rng, random_walk, random_walls, solved, uniform};
+use sbp::puzzle::generate::{instance_rng, random_walls, solved, uniform};
 use sbp::puzzle::geometry::{Rect, flood_fill, open_rectangle};
 use sbp::puzzle::{Board, Cell, Dir, Move, Puzzle};
 
@@ -19,55 +18,8 @@ fn board(rows: usize, cols: usize, blanks: usize, seed: u64) -> Puzzle {
     uniform(&solved(rows, cols, blanks, &[]), &mut rng)
 }
 
-/// A wasteful move list: a random walk with random undo stretches spliced in.
-fn wasteful(p: &Puzzle, seed: u64, len: usize) -> Vec<Move> {
-    let mut rng = instance_rng(seed, &[7]);
-    let mut b = p.start.clone();
-    let mut moves = Vec::new();
-    while moves.len() < len {
-        let walk = random_walk(&mut b, 1 + (moves.len() % 5), &mut rng);
-        moves.extend(walk.iter().copied());
-        if moves.len() % 3 == 0 {
-            for &m in walk.iter().rev() {
-                b.apply(m.inverse()).unwrap();
-                moves.push(m.inverse());
-            }
-        }
-    }
-    moves
-}
-
-fn stream(start: &Board, moves: &[Move], window: usize) -> (Vec<Move>, usize) {
-    let mut kept = Vec::new();
-    let mut s = Stripper::new(start, window, |mv, ()| kept.push(mv));
-    for &mv in moves {
-        s.push(mv, ());
-    }
-    let cut = s.finish();
-    (kept, cut)
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
-
-    /// Whatever the window, the streamed moves are legal, reach the same state, and account for
-    /// every move; with a window as long as the list they are never longer than the input and
-    /// contain no move undone by the next.
-    #[test]
-    fn streaming_stripper_keeps_the_end_state(rows in 2usize..=5, cols in 2usize..=5, seed in any::<u64>(), len in 1usize..400, window in 1usize..64) {
-        let p = board(rows, cols, 2, seed);
-        let moves = wasteful(&p, seed, len);
-        let end = p.start.replay(&moves).unwrap();
-        for w in [window, moves.len()] {
-            let (kept, cut) = stream(&p.start, &moves, w);
-            prop_assert_eq!(kept.len() + cut, moves.len());
-            prop_assert_eq!(p.start.replay(&kept).unwrap(), end.clone());
-        }
-        let (kept, _) = stream(&p.start, &moves, moves.len());
-        prop_assert!(kept.windows(2).all(|w| w[1] != w[0].inverse()), "an undo survived");
-        let (whole, _) = strip_waste(&p.start, &moves, &vec![(); moves.len()]);
-        prop_assert_eq!(p.start.replay(&whole).unwrap(), end);
-    }
 
     /// A streamed solve hands out exactly the moves a kept solve returns.
     #[test]

@@ -10,12 +10,12 @@
 //!   board: a solution is reported solved only when the replay reaches the goal;
 //!   [`solve_into`] streams the moves to a [`MoveSink`] instead of keeping them.
 
-pub mod fields;
+pub(crate) mod fields;
 mod line;
-pub mod output;
-pub mod serial;
-pub mod stepper;
-pub mod strip;
+pub(crate) mod output;
+pub(crate) mod serial;
+pub(crate) mod stepper;
+pub(crate) mod strip;
 
 use std::time::Instant;
 

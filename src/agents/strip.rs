@@ -1,6 +1,6 @@
 //! Removing waste from a move list: any stretch that returns to a state seen before (a move
-//! undone by the next is the shortest such stretch) is cut out — over the whole list
-//! ([`strip_waste`]) or, streaming, over a sliding window of the latest moves ([`Stripper`]).
+//! undone by the next is the shortest such stretch) is cut out, streaming, over a sliding window
+//! of the latest moves ([`Stripper`]); the tests hold it against a whole-list reference.
 
 use std::collections::VecDeque;
 
@@ -34,8 +34,11 @@ pub fn board_hash(board: &Board) -> u64 {
 /// The result reaches the same final state; it relies on 64-bit state hashes, so callers
 /// replay the result to confirm it (a collision would show up there, not silently).
 ///
+/// The whole-list reference the streaming [`Stripper`] is tested against (the solver streams).
+///
 /// # Complexity
 /// `O(moves)` expected time and memory.
+#[cfg(test)]
 pub fn strip_waste<T: Copy>(start: &Board, moves: &[Move], tags: &[T]) -> (Vec<Move>, Vec<T>) {
     let mut board = start.clone();
     let mut hash = board_hash(&board);
@@ -251,6 +254,65 @@ impl<T: Copy, F: FnMut(Move, T)> Stripper<T, F> {
 mod tests {
     use super::*;
     use crate::puzzle::Puzzle;
+
+    use crate::puzzle::generate::{instance_rng, random_walk, solved, uniform};
+    use proptest::prelude::*;
+
+    fn board(rows: usize, cols: usize, blanks: usize, seed: u64) -> Puzzle {
+        let mut rng = instance_rng(seed, &[rows as u64, cols as u64, blanks as u64]);
+        uniform(&solved(rows, cols, blanks, &[]), &mut rng)
+    }
+
+    /// A wasteful move list: a random walk with random undo stretches spliced in.
+    fn wasteful(p: &Puzzle, seed: u64, len: usize) -> Vec<Move> {
+        let mut rng = instance_rng(seed, &[7]);
+        let mut b = p.start.clone();
+        let mut moves = Vec::new();
+        while moves.len() < len {
+            let walk = random_walk(&mut b, 1 + (moves.len() % 5), &mut rng);
+            moves.extend(walk.iter().copied());
+            if moves.len() % 3 == 0 {
+                for &m in walk.iter().rev() {
+                    b.apply(m.inverse()).unwrap();
+                    moves.push(m.inverse());
+                }
+            }
+        }
+        moves
+    }
+
+    fn stream(start: &Board, moves: &[Move], window: usize) -> (Vec<Move>, usize) {
+        let mut kept = Vec::new();
+        let mut s = Stripper::new(start, window, |mv, ()| kept.push(mv));
+        for &mv in moves {
+            s.push(mv, ());
+        }
+        let cut = s.finish();
+        (kept, cut)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// Whatever the window, the streamed moves are legal, reach the same state, and account for
+        /// every move; with a window as long as the list they are never longer than the input and
+        /// contain no move undone by the next.
+        #[test]
+        fn streaming_stripper_keeps_the_end_state(rows in 2usize..=5, cols in 2usize..=5, seed in any::<u64>(), len in 1usize..400, window in 1usize..64) {
+            let p = board(rows, cols, 2, seed);
+            let moves = wasteful(&p, seed, len);
+            let end = p.start.replay(&moves).unwrap();
+            for w in [window, moves.len()] {
+                let (kept, cut) = stream(&p.start, &moves, w);
+                prop_assert_eq!(kept.len() + cut, moves.len());
+                prop_assert_eq!(p.start.replay(&kept).unwrap(), end.clone());
+            }
+            let (kept, _) = stream(&p.start, &moves, moves.len());
+            prop_assert!(kept.windows(2).all(|w| w[1] != w[0].inverse()), "an undo survived");
+            let (whole, _) = strip_waste(&p.start, &moves, &vec![(); moves.len()]);
+            prop_assert_eq!(p.start.replay(&whole).unwrap(), end);
+        }
+    }
 
     #[test]
     fn undone_moves_and_loops_vanish() {

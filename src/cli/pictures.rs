@@ -285,7 +285,7 @@ fn tile_field(puzzle: &Puzzle, label: &str, name: &str) -> anyhow::Result<FieldP
     if source == sink {
         bail!("{name}: tile {label} is on its goal cell already, so it has no purpose field");
     }
-    let potentials = sbp::tui::render::purpose_field(puzzle, board, tile)
+    let potentials = sbp::agents::heat_map(puzzle, board, tile)
         .with_context(|| format!("{name}: tile {label} cannot reach its goal cell"))?;
     let labels = board
         .cells()

@@ -11,14 +11,14 @@
 //!   [`agents::Solution`](crate::agents::Solution), falling back on the complete planner for
 //!   the best solution when a limit stops the search.
 
-pub mod bibfs;
-pub mod cache;
+pub(crate) mod bibfs;
+pub(crate) mod cache;
 pub mod geometry;
 pub mod heuristic;
-pub mod ida;
-pub mod pdb;
-pub mod position;
-pub mod wastar;
+pub(crate) mod ida;
+pub(crate) mod pdb;
+pub(crate) mod position;
+pub(crate) mod wastar;
 
 use std::collections::HashSet;
 use std::io::IsTerminal;

@@ -13,13 +13,13 @@
 //! - [`peel`]: field-guided serialization on any region (the fast first pass).
 //! - [`plan`]: the complete planner, region by region.
 
-pub mod gadget;
-pub mod mover;
-pub mod peel;
+pub(crate) mod gadget;
+pub(crate) mod mover;
+pub(crate) mod peel;
 pub mod plan;
-pub mod reach;
-pub mod rotation;
+pub(crate) mod reach;
+pub(crate) mod rotation;
 pub mod structure;
-pub mod transport;
+pub(crate) mod transport;
 pub mod verdict;
-pub mod work;
+pub(crate) mod work;

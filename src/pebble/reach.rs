@@ -11,8 +11,8 @@
 //! with the same key are mutually reachable (step into `K` and back, rearranging the rest on the
 //! way), and a state belongs to the keys of its non-empty components. A union–find over keys,
 //! with range unions for the intervals of blank counts a move can produce, gives the classes of
-//! the abstract state graph in `O(keys)` time and memory; [`Reach::class`] names the class of a
-//! concrete state. Two states of a tile are mutually reachable iff they have the same class.
+//! the abstract state graph in `O(keys)` time and memory; [`Reach::classes`] names the classes of
+//! concrete states. Two states of a tile are mutually reachable iff they have the same class.
 //!
 //! # Complexity
 //! Keys: one per non-cut vertex, and for a cut vertex `u` one per feasible blank count of every
@@ -386,6 +386,7 @@ impl Reach {
     /// The class of the state with the marked tile on `u` and the blanks on the vertices for
     /// which `blank` holds (`u` itself must not be blank). `O(components)` after an `O(V)`
     /// prefix count; use [`Reach::classes`] for many tiles of one board.
+    #[cfg(test)]
     pub fn class(&self, u: usize, blank: impl Fn(usize) -> bool) -> usize {
         let prefix = self.layout.sep.prefix_counts(&blank);
         self.class_with(u, &prefix)
@@ -408,17 +409,13 @@ impl Reach {
 
     /// True when some state with the marked tile on `v` is in class `class`: the tile can be
     /// brought to `v` from the states of that class.
+    #[cfg(test)]
     pub fn can_reach(&self, class: usize, v: usize) -> bool {
         self.layout.families(v).iter().any(|f| {
             !f.is_empty()
                 && (f.kmin..=f.kmax)
                     .any(|k| self.dsu.find_const(f.key(k as usize).expect("in family")) == class)
         })
-    }
-
-    /// Number of keys (abstract state groups).
-    pub fn keys(&self) -> usize {
-        self.layout.total
     }
 }
 

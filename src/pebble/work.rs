@@ -117,11 +117,6 @@ impl Work {
         Ok(())
     }
 
-    /// The slides `from..to` as cells.
-    pub fn slides(&self, from: usize, to: usize) -> &[(u32, u32)] {
-        &self.cells[from..to]
-    }
-
     /// Makes the last cell of `path` blank using a blank on `path[0]`: every blank on the path
     /// stays where it is except `path[0]`'s, and every tile on the path moves one cell back
     /// along it (one move per tile). Nothing off the path moves. `O(path)`.
@@ -155,6 +150,7 @@ impl Work {
     }
 
     /// Moves in `self` after `mark`, as plain moves.
+    #[cfg(test)]
     pub fn moves_since(&self, mark: usize) -> Vec<Move> {
         self.moves[mark..].iter().map(|&(m, _)| m).collect()
     }

@@ -6,8 +6,8 @@ pub mod generate;
 pub mod geometry;
 pub mod movingai;
 pub mod parse;
-pub mod search;
-pub mod solvability;
+pub(crate) mod search;
+pub(crate) mod solvability;
 
 use std::path::Path;
 

@@ -17,8 +17,8 @@
 
 pub mod cast;
 pub mod player;
-pub mod render;
-pub mod style;
+pub(crate) mod render;
+pub(crate) mod style;
 pub mod term;
 
 pub use player::{Control, Key, Player};
