@@ -3,6 +3,8 @@
 
 mod common;
 
+use std::fmt::Write as _;
+
 use common::{sbp, temp_file};
 
 use serde_json::Value;
@@ -252,10 +254,10 @@ fn bad_input_exits_2() {
     for r in 0..30 {
         for c in 0..30 {
             if c + 1 < 30 {
-                grid += &format!("{r}_{c} {r}_{} 1\n", c + 1);
+                write!(grid, "{r}_{c} {r}_{} 1\n", c + 1).unwrap();
             }
             if r + 1 < 30 {
-                grid += &format!("{r}_{c} {}_{c} 1\n", r + 1);
+                write!(grid, "{r}_{c} {}_{c} 1\n", r + 1).unwrap();
             }
         }
     }

@@ -17,6 +17,7 @@
 //!
 //! which splits that many cases over all targets and prints the count per target.
 
+use std::fmt::Write as _;
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 use std::time::{Duration, Instant};
 
@@ -392,12 +393,12 @@ fn extreme_graph() -> impl Strategy<Value = String> {
             let mut text = String::new();
             // A spanning path keeps most graphs connected from vertex 0 to the last.
             for v in 1..n {
-                text.push_str(&format!("v{} v{} 1\n", v - 1, v));
+                write!(text, "v{} v{} 1\n", v - 1, v).unwrap();
             }
             for (u, d, c) in edges {
                 // No self-loops (the reader refuses those; the bytes target covers that).
                 let v = (u + 1 + d % (n - 1)) % n;
-                text.push_str(&format!("v{u} v{v} {c:e}\n"));
+                write!(text, "v{u} v{v} {c:e}\n").unwrap();
             }
             text
         })

@@ -344,7 +344,9 @@ fn plan(
             }
         }
         (Planner::Hybrid, None, Some(found)) => {
-            found.into_iter().for_each(|m| emit(m, Phase::Search));
+            for m in found {
+                emit(m, Phase::Search);
+            }
             None
         }
         (Planner::Hybrid, None, None) => {
@@ -352,7 +354,9 @@ fn plan(
             {
                 Ok((done, f)) => {
                     fields.solved += f;
-                    done.into_iter().for_each(|(m, p)| emit(m, p));
+                    for (m, p) in done {
+                        emit(m, p);
+                    }
                     None
                 }
                 Err(crate::pebble::work::Stuck::TimeLimit) => {
@@ -446,7 +450,9 @@ pub fn complete_rectangle_into(
     let cols = board.cols();
     if rect.rows == 1 || rect.cols == 1 {
         let moves = line::solve_line(board, &puzzle.goal, &rect.cells(cols));
-        moves.into_iter().for_each(|m| emit(m, Phase::Serial));
+        for m in moves {
+            emit(m, Phase::Serial);
+        }
         return Ok(FieldCount::default());
     }
     if rect.rows == 2 && rect.cols == 2 {
@@ -454,7 +460,9 @@ pub fn complete_rectangle_into(
         let want: Vec<_> = cells.iter().map(|&c| puzzle.goal.cell(c)).collect();
         return match bfs_within(board, &cells, |c| c == want.as_slice(), 100) {
             SearchOutcome::Found(m) => {
-                m.into_iter().for_each(|m| emit(m, Phase::Search));
+                for m in m {
+                    emit(m, Phase::Search);
+                }
                 Ok(FieldCount::default())
             }
             _ => Err(serial::SerialError::BlockUnsolvable),

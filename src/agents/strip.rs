@@ -143,7 +143,6 @@ impl<T: Copy, F: FnMut(Move, T)> Stripper<T, F> {
         };
         let slot = match (live(self, a), live(self, b)) {
             (false, _) => a,
-            (true, false) => b,
             (true, true) if self.table[a].1 <= self.table[b].1 => a,
             _ => b,
         };

@@ -222,13 +222,13 @@ fn parse_shard(s: &str) -> Result<(usize, usize), String> {
 
 pub fn run(args: BatchArgs) -> anyhow::Result<u8> {
     match args.sub {
-        Some(BatchSub::Merge(m)) => merge(m),
-        Some(BatchSub::Mapf(m)) => super::mapf_batch::run(*m),
-        None => run_batch(args.run),
+        Some(BatchSub::Merge(m)) => merge(&m),
+        Some(BatchSub::Mapf(m)) => super::mapf_batch::run(&m),
+        None => run_batch(&args.run),
     }
 }
 
-fn run_batch(a: RunArgs) -> anyhow::Result<u8> {
+fn run_batch(a: &RunArgs) -> anyhow::Result<u8> {
     let instances = batch_instances(&a)?;
     let configs: Vec<(Planner, f64)> = a
         .planner
@@ -555,7 +555,7 @@ fn batch_config(
     })
 }
 
-fn merge(m: MergeArgs) -> anyhow::Result<u8> {
+fn merge(m: &MergeArgs) -> anyhow::Result<u8> {
     if m.format == BatchFormat::Jsonl {
         bail!("merge writes statistics: use --format table, json or csv");
     }

@@ -153,9 +153,9 @@ fn time_limit(seconds: f64) -> anyhow::Result<Duration> {
     Ok(Duration::from_secs_f64(seconds))
 }
 
-pub fn run(args: MapfArgs) -> anyhow::Result<u8> {
+pub fn run(args: &MapfArgs) -> anyhow::Result<u8> {
     if let Some(plan) = &args.check {
-        return run_check(&args, plan);
+        return run_check(args, plan);
     }
     let limit = time_limit(args.time_limit)?;
     let (board, agents, _) = load_instance(&args.map, &args.scen, args.agents)?;

@@ -209,9 +209,9 @@ fn merge(a: &MapfBatchArgs) -> anyhow::Result<u8> {
     Ok(EXIT_OK)
 }
 
-pub fn run(a: MapfBatchArgs) -> anyhow::Result<u8> {
+pub fn run(a: &MapfBatchArgs) -> anyhow::Result<u8> {
     if !a.merge.is_empty() {
-        return merge(&a);
+        return merge(a);
     }
     if !(a.time_limit.is_finite() && a.time_limit > 0.0) {
         bail!("--time-limit must be a positive number of seconds");

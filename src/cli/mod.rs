@@ -67,15 +67,15 @@ pub enum Format {
 /// Runs the parsed command and returns its exit code.
 pub fn run(cli: Cli) -> anyhow::Result<u8> {
     match cli.command {
-        Command::Solve(args) => puzzle::run_solve(*args),
+        Command::Solve(args) => puzzle::run_solve(&args),
         Command::Check(args) => puzzle::run_check(args),
-        Command::Gen(args) => puzzle::run_gen(args),
+        Command::Gen(args) => puzzle::run_gen(&args),
         Command::Batch(args) => batch::run(*args),
         Command::Graph(cmd) => graph::run(cmd),
         Command::Route(args) => route::run(args),
         Command::Completions(args) => shell::completions(&args),
         Command::Man(args) => shell::man(&args),
-        Command::Mapf(args) => mapf::run(*args),
+        Command::Mapf(args) => mapf::run(&args),
     }
 }
 

@@ -1,5 +1,6 @@
 //! `sbp solve`, `sbp check` and `sbp gen`.
 
+use std::fmt::Write as _;
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -221,7 +222,7 @@ fn wants_plan(args: &SolveArgs) -> bool {
     args.plan || args.out_plan.is_some() || args.scen.is_some() || super::maps::is_map(&args.file)
 }
 
-pub fn run_solve(args: SolveArgs) -> anyhow::Result<u8> {
+pub fn run_solve(args: &SolveArgs) -> anyhow::Result<u8> {
     let loaded = super::maps::load(&args.file, args.scen.as_deref(), args.agents)?;
     let puzzle = loaded.puzzle;
     let opts = options(&args)?;
@@ -352,25 +353,27 @@ fn bound_line(sol: &Solution) -> String {
     if s.optimal {
         line.push_str(" (the solution is optimal)");
     } else if let Some(r) = ratio(sol) {
-        line.push_str(&format!(" (moves {r:.3}× the bound)"));
+        write!(line, " (moves {r:.3}× the bound)").unwrap();
     }
     if let Some(r) = &sol.search {
-        line.push_str(&format!("; {}", r.engine));
+        write!(line, "; {}", r.engine).unwrap();
         if let Some(w) = r.weight {
-            line.push_str(&format!(" weight {w}"));
+            write!(line, " weight {w}").unwrap();
         }
         if r.nodes > 0 {
-            line.push_str(&format!(", {} nodes", r.nodes));
+            write!(line, ", {} nodes", r.nodes).unwrap();
         }
         if let Some(p) = &r.partition {
-            line.push_str(&format!(
+            write!(
+                line,
                 ", pattern databases {p}{} ({:.1} MB, {:.2} s to load or build)",
                 if r.reflected { " with reflection" } else { "" },
                 r.pdb_bytes as f64 / 1e6,
                 r.pdb_seconds
-            ));
+            )
+            .unwrap();
         }
-        line.push_str(&format!(", search {:.3} s", r.search_seconds));
+        write!(line, ", search {:.3} s", r.search_seconds).unwrap();
     }
     line
 }
@@ -589,7 +592,7 @@ pub fn parse_size(s: &str) -> Result<(usize, usize), String> {
     Ok((r, c))
 }
 
-pub fn run_gen(args: GenArgs) -> anyhow::Result<u8> {
+pub fn run_gen(args: &GenArgs) -> anyhow::Result<u8> {
     if let (Some(map), Some(agents)) = (&args.map, args.agents) {
         let text = super::maps::gen_on_map(map, agents, args.seed, args.puzzle)?;
         match &args.out {

@@ -124,7 +124,7 @@ pub fn move_tile_leaving(
         debug_assert_eq!(u, target);
         let mut min = need.clone();
         min[i] = 0;
-        bounce_with(work, g, &layout, u, i, vec![usize::MAX; m], min)?;
+        bounce_with(work, g, &layout, u, i, vec![usize::MAX; m], &min)?;
     }
     Ok(())
 }
@@ -301,7 +301,7 @@ fn bounce(
     let m = layout.sep.components(u);
     let mut desired = vec![usize::MAX; m];
     desired[j] = b;
-    bounce_with(work, g, layout, u, i, desired, vec![0; m])
+    bounce_with(work, g, layout, u, i, desired, &vec![0; m])
 }
 
 /// The tile on `u` steps into component `i` and back; meanwhile the blanks of the other
@@ -314,7 +314,7 @@ fn bounce_with(
     u: usize,
     i: usize,
     mut desired: Vec<usize>,
-    min: Vec<usize>,
+    min: &[usize],
 ) -> Result<(), Stuck> {
     let sep = &layout.sep;
     // Step into component i, preferring a neighbour that is already blank.
@@ -352,7 +352,7 @@ fn bounce_with(
     }
     let total: usize = cur.iter().sum::<usize>() + usize::from(is_blank(work, g, u));
     desired[i] = cur[i];
-    fill_at_least(&mut desired, &min, &cur, &cap, total - 1)?;
+    fill_at_least(&mut desired, min, &cur, &cap, total - 1)?;
     arrange(work, g, &part, &desired, Some(u))?;
     work.slide(g.cell(w), g.cell(u))
 }

@@ -339,7 +339,7 @@ pub fn decentralized(
                 best = Some((flow, nb.vertex));
             }
         }
-        down.iter_mut().for_each(|d| *d = false);
+        down.fill(false);
         match best {
             Some((_, next)) => {
                 holder = next;
