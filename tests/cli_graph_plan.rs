@@ -254,10 +254,10 @@ fn bad_input_exits_2() {
     for r in 0..30 {
         for c in 0..30 {
             if c + 1 < 30 {
-                write!(grid, "{r}_{c} {r}_{} 1\n", c + 1).unwrap();
+                writeln!(grid, "{r}_{c} {r}_{} 1", c + 1).unwrap();
             }
             if r + 1 < 30 {
-                write!(grid, "{r}_{c} {}_{c} 1\n", r + 1).unwrap();
+                writeln!(grid, "{r}_{c} {}_{c} 1", r + 1).unwrap();
             }
         }
     }

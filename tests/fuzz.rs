@@ -393,12 +393,12 @@ fn extreme_graph() -> impl Strategy<Value = String> {
             let mut text = String::new();
             // A spanning path keeps most graphs connected from vertex 0 to the last.
             for v in 1..n {
-                write!(text, "v{} v{} 1\n", v - 1, v).unwrap();
+                writeln!(text, "v{} v{} 1", v - 1, v).unwrap();
             }
             for (u, d, c) in edges {
                 // No self-loops (the reader refuses those; the bytes target covers that).
                 let v = (u + 1 + d % (n - 1)) % n;
-                write!(text, "v{u} v{v} {c:e}\n").unwrap();
+                writeln!(text, "v{u} v{v} {c:e}").unwrap();
             }
             text
         })

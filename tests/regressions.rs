@@ -272,10 +272,10 @@ fn planners_stop_at_their_time_limit_with_exit_1() {
     for r in 0..k {
         for c in 0..k {
             if c + 1 < k {
-                write!(text, "{r}_{c} {r}_{} 1\n", c + 1).unwrap();
+                writeln!(text, "{r}_{c} {r}_{} 1", c + 1).unwrap();
             }
             if r + 1 < k {
-                write!(text, "{r}_{c} {}_{c} 1\n", r + 1).unwrap();
+                writeln!(text, "{r}_{c} {}_{c} 1", r + 1).unwrap();
             }
         }
     }

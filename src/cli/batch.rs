@@ -229,7 +229,7 @@ pub fn run(args: BatchArgs) -> anyhow::Result<u8> {
 }
 
 fn run_batch(a: &RunArgs) -> anyhow::Result<u8> {
-    let instances = batch_instances(&a)?;
+    let instances = batch_instances(a)?;
     let configs: Vec<(Planner, f64)> = a
         .planner
         .iter()
@@ -331,7 +331,7 @@ fn run_batch(a: &RunArgs) -> anyhow::Result<u8> {
             write_atomically(out, text.as_bytes())?;
         }
         (format, out) => {
-            let mut config = batch_config(&a, &configs, jobs, instances.len());
+            let mut config = batch_config(a, &configs, jobs, instances.len());
             config["pdb_seconds"] = json!(pdb_seconds);
             emit(format, &config, &stats, out.as_deref())?;
         }

@@ -176,14 +176,14 @@ pub fn run(args: &MapfArgs) -> anyhow::Result<u8> {
         run_with_big_stack(move || solve(&board, &agents, &options).map(|r| (r, board, agents)))?;
     let (report, board, agents) = report;
     if let Some(out) = &args.out {
-        let text = plan_file(&args, &board, &agents, &report);
+        let text = plan_file(args, &board, &agents, &report);
         write_atomically(out, text.as_bytes())?;
     }
     let mut stdout = std::io::stdout().lock();
     match args.format {
-        Format::Text => write_text(&mut stdout, &args, &report)?,
+        Format::Text => write_text(&mut stdout, args, &report)?,
         Format::Json => {
-            let mut s = serde_json::to_string_pretty(&report_json(&args, &board, &report))?;
+            let mut s = serde_json::to_string_pretty(&report_json(args, &board, &report))?;
             s.push('\n');
             stdout.write_all(s.as_bytes())?;
         }

@@ -222,7 +222,7 @@ pub fn run(a: &MapfBatchArgs) -> anyhow::Result<u8> {
     if a.agents.contains(&0) {
         bail!("--agents values must be at least 1");
     }
-    let cases = cases(&a)?;
+    let cases = cases(a)?;
     // Every (case, agents, guide) run, in a fixed order.
     let mut runs: Vec<(usize, usize, GuideKind)> = Vec::new();
     for (c, case) in cases.iter().enumerate() {

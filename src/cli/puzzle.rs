@@ -225,24 +225,24 @@ fn wants_plan(args: &SolveArgs) -> bool {
 pub fn run_solve(args: &SolveArgs) -> anyhow::Result<u8> {
     let loaded = super::maps::load(&args.file, args.scen.as_deref(), args.agents)?;
     let puzzle = loaded.puzzle;
-    let opts = options(&args)?;
+    let opts = options(args)?;
     if args.field.is_some() {
-        return super::pictures::write_tile_field(&puzzle, &args);
+        return super::pictures::write_tile_field(&puzzle, args);
     }
-    super::pictures::check_solve_pictures(&args)?;
+    super::pictures::check_solve_pictures(args)?;
     if args.animate {
         // Bad --fps or no terminal: say so before spending time on the solve.
-        super::animate::check(&args)?;
+        super::animate::check(args)?;
     }
     if let Some(path) = &args.out_moves {
         let mut file = super::moves_file::MovesFile::create(path, &puzzle.labels)?;
         let sol = solve_into(&puzzle, &opts, &mut file);
         file.commit()?;
-        write_result(&mut std::io::stdout().lock(), &args, &puzzle, &sol)?;
+        write_result(&mut std::io::stdout().lock(), args, &puzzle, &sol)?;
         return Ok(exit_code(sol.status));
     }
     let sol = solve(&puzzle, &opts);
-    super::pictures::write_solve_pictures(&puzzle, &sol, &args)?;
+    super::pictures::write_solve_pictures(&puzzle, &sol, args)?;
     if let Some(path) = &args.out_plan {
         let scheduled = match sol.status {
             Status::Solved => Some(super::maps::schedule(&puzzle, &sol)?),
@@ -256,9 +256,9 @@ pub fn run_solve(args: &SolveArgs) -> anyhow::Result<u8> {
         super::write_atomically(path, text.as_bytes())?;
     }
     if args.animate {
-        return super::animate::run(&puzzle, &sol, &args).map(|()| exit_code(sol.status));
+        return super::animate::run(&puzzle, &sol, args).map(|()| exit_code(sol.status));
     }
-    write_result(&mut std::io::stdout().lock(), &args, &puzzle, &sol)?;
+    write_result(&mut std::io::stdout().lock(), args, &puzzle, &sol)?;
     Ok(exit_code(sol.status))
 }
 

@@ -240,7 +240,7 @@ pub fn peel(work: &mut Work, g: &CellGraph, goal: &[Cell], crf: f64) -> Vec<bool
             continue;
         };
         if let Ok(()) = p.place(work, t, v) {
-            p.frozen[v] = true
+            p.frozen[v] = true;
         } else {
             work.undo_since(mark);
             // The field's route was blocked (blanks behind the leader in a corridor, say):
