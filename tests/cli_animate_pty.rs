@@ -14,7 +14,7 @@ const TIMEOUT: Duration = Duration::from_secs(20);
 
 /// A child running in a fresh pseudo-terminal, with everything it writes collected.
 struct Pty {
-    pty: OpenptyResult,
+    terminal: OpenptyResult,
     child: Child,
     output: Arc<Mutex<Vec<u8>>>,
 }
@@ -49,7 +49,11 @@ impl Pty {
                 sink.lock().unwrap().extend_from_slice(&buf[..n]);
             }
         });
-        Pty { pty, child, output }
+        Pty {
+            terminal: pty,
+            child,
+            output,
+        }
     }
 
     fn text(&self) -> String {
@@ -69,7 +73,7 @@ impl Pty {
     }
 
     fn type_keys(&self, bytes: &[u8]) {
-        let mut master = std::fs::File::from(self.pty.master.try_clone().unwrap());
+        let mut master = std::fs::File::from(self.terminal.master.try_clone().unwrap());
         master.write_all(bytes).unwrap();
     }
 
@@ -101,7 +105,7 @@ impl Pty {
             out.rfind("\x1b[?25h").expect("cursor shown")
                 > out.find("\x1b[?25l").expect("cursor hidden")
         );
-        let modes = tcgetattr(&self.pty.slave).unwrap();
+        let modes = tcgetattr(&self.terminal.slave).unwrap();
         assert!(
             modes.local_flags.contains(LocalFlags::ECHO),
             "echo is back on"
@@ -129,7 +133,7 @@ fn frames_appear_and_q_restores_the_terminal() {
     let mut t = Pty::spawn(&["solve", "puzzles/8-1blank.txt", "--animate", "--fps", "5"]);
     t.wait_for("move 1/");
     t.wait_for("planner hybrid");
-    let during = tcgetattr(&t.pty.slave).unwrap();
+    let during = tcgetattr(&t.terminal.slave).unwrap();
     assert!(
         !during.local_flags.contains(LocalFlags::ECHO),
         "raw mode while animating"

@@ -552,7 +552,7 @@ fn animated_solution_moves_every_tile_home_on_a_valid_timeline() {
     let doc = Document::parse(&text).unwrap();
     let tiles = with_class(&doc, "tile");
     assert_eq!(tiles.len(), 14);
-    let mut moved = 0;
+    let mut animated = 0;
     let mut finals = BTreeSet::new();
     for g in &tiles {
         let Some(a) = g.children().find(|n| n.has_tag_name("animateTransform")) else {
@@ -560,17 +560,17 @@ fn animated_solution_moves_every_tile_home_on_a_valid_timeline() {
             continue;
         };
         let values: Vec<&str> = a.attribute("values").unwrap().split(';').collect();
-        let times: Vec<f64> = a
+        let key_times: Vec<f64> = a
             .attribute("keyTimes")
             .unwrap()
             .split(';')
             .map(|t| t.parse().unwrap())
             .collect();
-        assert_eq!(values.len(), times.len());
-        assert_eq!((times[0], *times.last().unwrap()), (0.0, 1.0));
-        assert!(times.windows(2).all(|w| w[0] <= w[1]), "{times:?}");
+        assert_eq!(values.len(), key_times.len());
+        assert_eq!((key_times[0], *key_times.last().unwrap()), (0.0, 1.0));
+        assert!(key_times.windows(2).all(|w| w[0] <= w[1]), "{key_times:?}");
         // Start, two keyframes per move of this tile, end.
-        moved += (values.len() - 2) / 2;
+        animated += (values.len() - 2) / 2;
         // 1 s hold, the moves at 10 per second, 1 s hold.
         assert_eq!(
             a.attribute("dur"),
@@ -578,7 +578,7 @@ fn animated_solution_moves_every_tile_home_on_a_valid_timeline() {
         );
         finals.insert(values.last().unwrap().to_string());
     }
-    assert_eq!(moved, moves);
+    assert_eq!(animated, moves);
     // The tiles end on fourteen distinct cells: the goal's (checked cell by cell in the unit
     // tests, which know the geometry).
     assert_eq!(finals.len(), 14);

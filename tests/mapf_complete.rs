@@ -18,16 +18,6 @@ use sbp::puzzle::{Board, Cell};
 
 /// All legal successors of a joint configuration.
 fn successors(m: &Board, q: &[usize], rotations: bool) -> Vec<Vec<usize>> {
-    let options: Vec<Vec<usize>> = q
-        .iter()
-        .map(|&c| {
-            let mut o = open_neighbours(m, c);
-            o.push(c);
-            o
-        })
-        .collect();
-    let mut out = Vec::new();
-    let mut cur = vec![0usize; q.len()];
     fn rec(
         k: usize,
         options: &[Vec<usize>],
@@ -51,6 +41,16 @@ fn successors(m: &Board, q: &[usize], rotations: bool) -> Vec<Vec<usize>> {
             rec(k + 1, options, cur, out, m, q, rotations);
         }
     }
+    let options: Vec<Vec<usize>> = q
+        .iter()
+        .map(|&c| {
+            let mut o = open_neighbours(m, c);
+            o.push(c);
+            o
+        })
+        .collect();
+    let mut out = Vec::new();
+    let mut cur = vec![0usize; q.len()];
     rec(0, &options, &mut cur, &mut out, m, q, rotations);
     out
 }

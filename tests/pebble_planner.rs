@@ -10,10 +10,10 @@ use sbp::pebble::verdict::decide;
 use sbp::puzzle::generate::{instance_rng, random_walk, random_walls, solved, uniform};
 use sbp::puzzle::{Board, Cell, Move, Puzzle, Verdict};
 
-fn key(c: &Cell) -> i64 {
+fn key(c: Cell) -> i64 {
     match c {
         Cell::Blank => -1,
-        Cell::Tile(t) => i64::from(*t),
+        Cell::Tile(t) => i64::from(t),
         Cell::Wall => unreachable!(),
     }
 }
@@ -24,7 +24,7 @@ fn arrangements(goal: &Board, stride: usize) -> Vec<Vec<Cell>> {
         .filter(|&i| goal.cell(i) != Cell::Wall)
         .collect();
     let mut pieces: Vec<Cell> = open.iter().map(|&i| goal.cell(i)).collect();
-    pieces.sort_by_key(key);
+    pieces.sort_by_key(|&c| key(c));
     let mut out = Vec::new();
     let mut k = 0usize;
     loop {
@@ -38,13 +38,13 @@ fn arrangements(goal: &Board, stride: usize) -> Vec<Vec<Cell>> {
         k += 1;
         let Some(i) = (0..pieces.len().saturating_sub(1))
             .rev()
-            .find(|&i| key(&pieces[i]) < key(&pieces[i + 1]))
+            .find(|&i| key(pieces[i]) < key(pieces[i + 1]))
         else {
             break;
         };
         let j = (i + 1..pieces.len())
             .rev()
-            .find(|&j| key(&pieces[j]) > key(&pieces[i]))
+            .find(|&j| key(pieces[j]) > key(pieces[i]))
             .unwrap();
         pieces.swap(i, j);
         pieces[i + 1..].reverse();

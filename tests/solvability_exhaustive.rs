@@ -27,10 +27,10 @@ fn reachable(goal: &Board) -> HashSet<Vec<Cell>> {
     seen
 }
 
-fn key(c: &Cell) -> i64 {
+fn key(c: Cell) -> i64 {
     match c {
         Cell::Blank => -1,
-        Cell::Tile(t) => i64::from(*t),
+        Cell::Tile(t) => i64::from(t),
         Cell::Wall => unreachable!(),
     }
 }
@@ -41,7 +41,7 @@ fn arrangements(goal: &Board) -> Vec<Vec<Cell>> {
         .filter(|&i| goal.cell(i) != Cell::Wall)
         .collect();
     let mut pieces: Vec<Cell> = open.iter().map(|&i| goal.cell(i)).collect();
-    pieces.sort_by_key(key);
+    pieces.sort_by_key(|&c| key(c));
     let mut out = Vec::new();
     loop {
         let mut cells = goal.cells().to_vec();
@@ -51,13 +51,13 @@ fn arrangements(goal: &Board) -> Vec<Vec<Cell>> {
         out.push(cells);
         let Some(i) = (0..pieces.len().saturating_sub(1))
             .rev()
-            .find(|&i| key(&pieces[i]) < key(&pieces[i + 1]))
+            .find(|&i| key(pieces[i]) < key(pieces[i + 1]))
         else {
             break;
         };
         let j = (i + 1..pieces.len())
             .rev()
-            .find(|&j| key(&pieces[j]) > key(&pieces[i]))
+            .find(|&j| key(pieces[j]) > key(pieces[i]))
             .unwrap();
         pieces.swap(i, j);
         pieces[i + 1..].reverse();

@@ -68,7 +68,7 @@ pub enum Format {
 pub fn run(cli: Cli) -> anyhow::Result<u8> {
     match cli.command {
         Command::Solve(args) => puzzle::run_solve(&args),
-        Command::Check(args) => puzzle::run_check(args),
+        Command::Check(args) => puzzle::run_check(&args),
         Command::Gen(args) => puzzle::run_gen(&args),
         Command::Batch(args) => batch::run(*args),
         Command::Graph(cmd) => graph::run(cmd),

@@ -96,6 +96,10 @@ impl SearchArgs {
 
 /// Arguments of `sbp solve`.
 #[derive(Debug, Args)]
+#[expect(
+    clippy::struct_excessive_bools,
+    reason = "command-line flags: clap maps each switch to a bool"
+)]
 #[command(group(clap::ArgGroup::new("motion").args(["animate", "svg"]).multiple(true)))]
 pub struct SolveArgs {
     /// Puzzle file (start board, optional goal board), or a MovingAI map (`.map`) with
@@ -498,7 +502,7 @@ pub struct CheckArgs {
     pub format: Format,
 }
 
-pub fn run_check(args: CheckArgs) -> anyhow::Result<u8> {
+pub fn run_check(args: &CheckArgs) -> anyhow::Result<u8> {
     let p = super::maps::load(&args.file, args.scen.as_deref(), args.agents)?.puzzle;
     let v = solvability(&p);
     let mut out = std::io::stdout().lock();

@@ -200,6 +200,10 @@ fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
 }
 
 /// Tick label of an x position: an integer when it is one (sizes, counts), else one decimal.
+#[expect(
+    clippy::trivially_copy_pass_by_ref,
+    reason = "plotters label formatters take `&f64`"
+)]
 fn x_tick(x: &f64) -> String {
     if (x - x.round()).abs() < 1e-9 {
         format!("{}", x.round())
@@ -209,6 +213,10 @@ fn x_tick(x: &f64) -> String {
 }
 
 /// A number of moves, short: `950`, `12k`, `3.4M`.
+#[expect(
+    clippy::trivially_copy_pass_by_ref,
+    reason = "plotters label formatters take `&f64`"
+)]
 fn moves_tick(y: &f64) -> String {
     let y = *y;
     if y >= 1e6 {

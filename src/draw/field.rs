@@ -142,6 +142,7 @@ impl FieldPicture {
     }
 
     /// The same picture with this caption.
+    #[must_use]
     pub fn with_title(mut self, title: impl Into<String>) -> FieldPicture {
         self.title = title.into();
         self
@@ -151,6 +152,7 @@ impl FieldPicture {
     ///
     /// # Panics
     /// When there is not one label entry per cell.
+    #[must_use]
     pub fn with_labels(mut self, labels: Vec<Option<String>>) -> FieldPicture {
         assert_eq!(labels.len(), self.shades.len(), "one label entry per cell");
         self.labels = labels;

@@ -7,16 +7,18 @@ use faer::linalg::cholesky::llt::factor::LltRegularization;
 use faer::sparse::SparseColMatRef;
 use faer::sparse::SymbolicSparseColMatRef;
 use faer::sparse::linalg::cholesky::{
-    LltRef, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
+    CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
+    factorize_symbolic_cholesky,
 };
-use faer::{Conj, MatMut, Par, Side};
+use faer::{Conj, MatMut, Par, Side, Spec};
 
 use super::FieldError;
 use crate::graph::Graph;
 
 const FIXED: u32 = u32::MAX;
 
-/// Above this many unknowns the factorization and solves use both cores.
+/// Above this many unknowns the factorization and solves run on every thread of the current
+/// rayon pool (`Par::rayon(0)`: one per core unless `RAYON_NUM_THREADS` says otherwise).
 const PARALLEL_THRESHOLD: usize = 50_000;
 
 /// The conductance Laplacian restricted to the free (non-fixed) vertices, as the lower triangle
@@ -142,7 +144,7 @@ impl SpdFactor {
             lap.symbolic(),
             Side::Lower,
             SymmetricOrdering::Amd,
-            Default::default(),
+            CholeskySymbolicParams::default(),
         )
         .map(Arc::new)
         .map_err(|e| FieldError::Factorization(format!("{e:?}")))
@@ -197,7 +199,7 @@ impl SpdFactor {
         let matrix = SparseColMatRef::new(lap.symbolic(), &values);
         let mut l_values = vec![0.0; symbolic.len_val()];
         let mut mem =
-            MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()));
+            MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(par, Spec::default()));
         symbolic
             .factorize_numeric_llt(
                 &mut l_values,
@@ -206,7 +208,7 @@ impl SpdFactor {
                 LltRegularization::default(),
                 par,
                 MemStack::new(&mut mem),
-                Default::default(),
+                Spec::default(),
             )
             .map_err(|e| FieldError::Factorization(format!("{e:?}")))?;
         Ok(SpdFactor {

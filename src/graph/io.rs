@@ -163,7 +163,7 @@ pub fn read_dimacs(text: &str, file: &str) -> Result<LabeledGraph, ParseError> {
         let Some(first) = toks.first() else { continue };
         let err = |col: usize, msg: String| ParseError::new(file, line_no, col, msg);
         match first.text {
-            "c" => continue,
+            "c" => {}
             "p" => {
                 if header.is_some() {
                     return Err(err(first.column, "second `p` line".into()));

@@ -356,12 +356,12 @@ pub fn sequentialize(plan: &Plan, cols: usize) -> Result<Vec<crate::puzzle::Move
         into.clear();
         held.clear();
         held.extend(prev.iter().copied());
-        let movers: Vec<usize> = (0..prev.len()).filter(|&i| prev[i] != cells[i]).collect();
-        for &i in &movers {
+        let moving: Vec<usize> = (0..prev.len()).filter(|&i| prev[i] != cells[i]).collect();
+        for &i in &moving {
             into.insert(cells[i], i);
         }
         let before = moves.len();
-        for &head in movers.iter().filter(|&&i| !held.contains(&cells[i])) {
+        for &head in moving.iter().filter(|&&i| !held.contains(&cells[i])) {
             let mut agent = head;
             loop {
                 let (a, b) = (prev[agent], cells[agent]);
@@ -381,8 +381,8 @@ pub fn sequentialize(plan: &Plan, cols: usize) -> Result<Vec<crate::puzzle::Move
                 }
             }
         }
-        if moves.len() - before != movers.len() {
-            let stuck: Vec<usize> = movers
+        if moves.len() - before != moving.len() {
+            let stuck: Vec<usize> = moving
                 .iter()
                 .copied()
                 .filter(|&i| held.contains(&cells[i]))

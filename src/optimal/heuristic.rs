@@ -293,7 +293,6 @@ impl PdbBound {
     }
 
     fn gather_reflected(
-        &self,
         r: &Reflection,
         p: usize,
         pos: &[u8],
@@ -330,7 +329,7 @@ impl Bound for PdbBound {
         }
         if let Some(refl) = &self.reflection {
             for (p, db) in self.dbs.iter().enumerate() {
-                let k = self.gather_reflected(refl, p, pos, &mut buf);
+                let k = Self::gather_reflected(refl, p, pos, &mut buf);
                 let r = db.rank(&buf[..k]);
                 st.rrank.push(r);
                 st.rvalue.push(db.at(r));
@@ -376,7 +375,7 @@ impl Bound for PdbBound {
         if let Some(refl) = &self.reflection {
             let (q, j) = refl.slot[tile];
             let (q, j) = (q as usize, j as usize);
-            let k = self.gather_reflected(refl, q, pos, &mut buf);
+            let k = Self::gather_reflected(refl, q, pos, &mut buf);
             let db = &self.dbs[q];
             let r =
                 (st.rrank[q] as i64 + db.rank_delta(&buf[..k], j, refl.cell[to as usize])) as u64;

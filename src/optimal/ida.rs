@@ -113,7 +113,7 @@ impl<B: Bound> Search<'_, B> {
                 if h == 0 && self.at.cells == self.goal {
                     return true;
                 }
-                if self.nodes & 0xfff == 0 && self.limits.exceeded(self.nodes) {
+                if self.nodes.trailing_zeros() >= 12 && self.limits.exceeded(self.nodes) {
                     self.stopped = true;
                 }
                 if !self.stopped && self.dfs(g + 1, limit, Some((from, to))) {
@@ -143,7 +143,7 @@ pub fn ida_star<B: Bound>(
     goal: &Position,
     limits: Limits,
 ) -> (IdaOutcome, IdaStats) {
-    let (state, h0) = bound.init(&start.pos);
+    let (root, h0) = bound.init(&start.pos);
     let mut stats = IdaStats {
         initial_bound: h0,
         ..IdaStats::default()
@@ -156,7 +156,7 @@ pub fn ida_star<B: Bound>(
         bound,
         goal: &goal.cells,
         at: start.clone(),
-        state,
+        state: root,
         path: Vec::new(),
         nodes: 0,
         next: INFINITE,

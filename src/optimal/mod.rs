@@ -472,7 +472,7 @@ pub fn search(
     report.reflected = tables.bound.reflected();
     report.pdb_bytes = tables.bytes();
     report.pdb_seconds = tables.seconds;
-    report.tables = tables.reports.clone();
+    report.tables.clone_from(&tables.reports);
     let searching = Instant::now();
     let limits = Limits {
         deadline: options.time_limit.map(|t| Instant::now() + t),

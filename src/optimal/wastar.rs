@@ -162,7 +162,7 @@ pub fn weighted_astar<B: Bound>(
             continue; // cannot improve on the incumbent
         }
         out.expanded += 1;
-        if out.expanded & 0x3ff == 0 && options.limits.exceeded(out.expanded) {
+        if out.expanded.trailing_zeros() >= 10 && options.limits.exceeded(out.expanded) {
             // Put it back so the bound below still counts it.
             histogram[(g + h) as usize] += 1;
             arena.closed[i as usize] = false;

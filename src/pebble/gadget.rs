@@ -267,6 +267,8 @@ const PAIR_STATES: usize = 3_000_000;
 /// # Errors
 /// [`Stuck::Blocked`] when no such state is reachable or the limits are exceeded.
 pub fn swap_exact(work: &mut Work, g: &CellGraph, x: TileId, y: TileId) -> Result<(), Stuck> {
+    // A state: (x's vertex, y's vertex, blank set).
+    type State = (u8, u8, u128);
     let n = g.len();
     if n > 128 {
         return Err(Stuck::Blocked(
@@ -292,8 +294,6 @@ pub fn swap_exact(work: &mut Work, g: &CellGraph, x: TileId, y: TileId) -> Resul
             at_vertex[v].push(k);
         }
     }
-    // A state: (x's vertex, y's vertex, blank set).
-    type State = (u8, u8, u128);
     let fits = |(ux, uy, holes): State| -> Option<(usize, usize, usize)> {
         let (ux, uy) = (ux as usize, uy as usize);
         for &k in &at_vertex[ux] {
@@ -396,6 +396,14 @@ pub fn cycle3(
     y: TileId,
     z: TileId,
 ) -> Result<(), Stuck> {
+    const ORDERS: [[usize; 3]; 6] = [
+        [0, 1, 2],
+        [0, 2, 1],
+        [1, 0, 2],
+        [1, 2, 0],
+        [2, 0, 1],
+        [2, 1, 0],
+    ];
     let tiles = [x, y, z];
     let dist: Vec<Vec<usize>> = tiles
         .iter()
@@ -408,14 +416,6 @@ pub fn cycle3(
             .map(|d| near(d, w))
             .fold(0usize, usize::saturating_add)
     });
-    const ORDERS: [[usize; 3]; 6] = [
-        [0, 1, 2],
-        [0, 2, 1],
-        [1, 0, 2],
-        [1, 2, 0],
-        [2, 0, 1],
-        [2, 1, 0],
-    ];
     for w in windows.iter().take(WINDOWS_TRIED) {
         for order in ORDERS {
             // Each tile, in this order, takes the free window cell nearest to it.

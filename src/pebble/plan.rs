@@ -281,18 +281,15 @@ fn solve_block(
     if arrangement_count(bg.len(), 1) <= BLOCK_SEARCH {
         work.phase = Phase::Search;
         let want = block_goal.clone();
-        let moves = match bfs_within(
+        let SearchOutcome::Found(moves) = bfs_within(
             &work.board,
             &cells,
             |c| c == want.as_slice(),
             BLOCK_SEARCH as usize + 1,
-        ) {
-            SearchOutcome::Found(m) => m,
-            _ => {
-                return Err(Stuck::Internal(
-                    "a block the verdict called solvable is not".into(),
-                ));
-            }
+        ) else {
+            return Err(Stuck::Internal(
+                "a block the verdict called solvable is not".into(),
+            ));
         };
         for mv in moves {
             work.apply(mv)?;

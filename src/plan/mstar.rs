@@ -299,15 +299,15 @@ pub fn tree_path(
     target: usize,
     limit: usize,
 ) -> Result<Vec<usize>, MStarError> {
-    let nodes = dag.tree_size(source);
-    if nodes > limit as f64 {
-        return Err(MStarError::TreeTooLarge { nodes, limit });
-    }
     struct Node {
         vertex: usize,
         /// Cost of the edge from the parent node.
         cost: f64,
         children: std::ops::Range<usize>,
+    }
+    let nodes = dag.tree_size(source);
+    if nodes > limit as f64 {
+        return Err(MStarError::TreeTooLarge { nodes, limit });
     }
     // Breadth-first unrolling: node indices grow with depth, so children follow their parent
     // and every level is a contiguous range.

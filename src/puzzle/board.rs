@@ -38,6 +38,7 @@ impl Dir {
     pub const ALL: [Dir; 4] = [Dir::Up, Dir::Down, Dir::Left, Dir::Right];
 
     /// The direction that undoes this one.
+    #[must_use]
     pub fn opposite(self) -> Dir {
         match self {
             Dir::Up => Dir::Down,
@@ -95,6 +96,7 @@ pub struct Move {
 
 impl Move {
     /// The move that undoes this one.
+    #[must_use]
     pub fn inverse(self) -> Move {
         Move {
             tile: self.tile,

@@ -90,6 +90,10 @@ impl Frame<'_> {
 
 /// How to show it.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[expect(
+    clippy::struct_excessive_bools,
+    reason = "independent display toggles, each a key in the player"
+)]
 pub struct View {
     /// Shade the board by the moving tile's purpose field and mark its target.
     pub heat: bool,

@@ -79,16 +79,19 @@ impl Style {
     }
 
     /// This style with background `bg`.
+    #[must_use]
     pub fn on(self, bg: Color) -> Style {
         Style { bg, ..self }
     }
 
     /// This style in bold.
+    #[must_use]
     pub fn bold(self) -> Style {
         Style { bold: true, ..self }
     }
 
     /// This style reversed.
+    #[must_use]
     pub fn reversed(self) -> Style {
         Style {
             reverse: true,
@@ -167,6 +170,7 @@ impl Line {
     }
 
     /// The line cut to at most `width` columns; a cut line ends in `…`.
+    #[must_use]
     pub fn truncated(mut self, width: usize) -> Line {
         if self.width() <= width {
             return self;
