@@ -71,6 +71,9 @@ pub fn source_name(path: &Path) -> String {
 ///
 /// # Errors
 /// I/O failures and invalid UTF-8.
+///
+/// # Panics
+/// Never: the bytes before the first invalid one are valid UTF-8.
 pub fn read_text(path: &Path) -> Result<String, ReadError> {
     let io = |source| ReadError::Io {
         path: path.to_path_buf(),

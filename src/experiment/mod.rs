@@ -321,6 +321,10 @@ pub fn prepare_tables(
 ///
 /// # Errors
 /// The validator's complaint.
+///
+/// # Panics
+/// When a tile id below `p.start.tile_count()` is missing from the start board (a parsed or
+/// generated `Puzzle` never has that).
 pub fn parallel_costs(
     p: &Puzzle,
     moves: &[crate::puzzle::Move],

@@ -38,6 +38,9 @@ impl DirichletSystem {
     ///
     /// # Errors
     /// A wrong number of values or a non-finite value.
+    ///
+    /// # Panics
+    /// When `values` does not hold one value per fixed vertex.
     pub fn solve(&self, graph: &Graph, values: &[f64]) -> Result<Field, FieldError> {
         assert_eq!(values.len(), self.fixed.len(), "one value per fixed vertex");
         let n = graph.vertex_count();

@@ -224,6 +224,9 @@ impl PairSolver {
     /// # Errors
     /// Unknown vertices, `s == t`, `s` and `t` in different components, or a solve that does
     /// not pass its residual check.
+    ///
+    /// # Panics
+    /// Never: a vertex is always found among the members of its own cluster.
     pub fn equivalent_cost(&self, s: usize, t: usize) -> Result<f64, FieldError> {
         self.check_pair(s, t)?;
         let (cs, ct) = (self.cond.cluster[s], self.cond.cluster[t]);

@@ -91,6 +91,9 @@ impl Grid {
     }
 
     /// The full R×C grid with unit costs.
+    ///
+    /// # Panics
+    /// Never: unit costs are valid.
     pub fn uniform(rows: usize, cols: usize) -> Grid {
         Grid::new(rows, cols, |_| true, |_, _| 1.0).expect("unit costs are valid")
     }

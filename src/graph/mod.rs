@@ -307,6 +307,9 @@ pub struct LabeledGraph {
 impl LabeledGraph {
     /// Wraps `graph` with `labels[v]` naming vertex `v`. Labels must be unique and as many as
     /// the vertices.
+    ///
+    /// # Panics
+    /// When `labels` does not hold one label per vertex.
     pub fn new(graph: Graph, labels: Vec<String>) -> LabeledGraph {
         assert_eq!(graph.vertex_count(), labels.len(), "one label per vertex");
         let index: AHashMap<String, usize> = labels

@@ -8,6 +8,9 @@ use super::{Graph, Grid};
 /// A connected random graph on `n` vertices: a uniform random recursive tree (each vertex `i`
 /// joins a uniformly chosen earlier vertex) plus `extra` random chords, costs uniform in
 /// `[1, 10)`. Deterministic in `seed`. `O((n + extra) log(n + extra))`.
+///
+/// # Panics
+/// Never: the generated edges join distinct vertices with finite positive costs.
 pub fn random_connected(n: usize, extra: usize, seed: u64) -> Graph {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut edges = Vec::with_capacity(n + extra);
@@ -25,6 +28,9 @@ pub fn random_connected(n: usize, extra: usize, seed: u64) -> Graph {
 }
 
 /// An R×C grid with costs uniform in `[1, 10)`. Deterministic in `seed`. `O(R·C)`.
+///
+/// # Panics
+/// Never: the generated costs are finite and positive.
 pub fn random_grid(rows: usize, cols: usize, seed: u64) -> Grid {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     Grid::new(rows, cols, |_| true, |_, _| rng.random_range(1.0..10.0)).expect("valid costs")
@@ -34,6 +40,9 @@ pub fn random_grid(rows: usize, cols: usize, seed: u64) -> Grid {
 /// closer than `radius` with the Euclidean distance as its cost, plus the edges of a
 /// nearest-earlier-point chain so that the graph is connected. Deterministic in `seed`.
 /// `O(n²)`.
+///
+/// # Panics
+/// Never: the generated edges join distinct vertices with finite positive costs.
 pub fn random_geometric(n: usize, radius: f64, seed: u64) -> Graph {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let points: Vec<(f64, f64)> = (0..n)

@@ -185,6 +185,9 @@ struct Search<'a> {
 /// Runs LaCAM (LaCAM* with [`SearchOptions::refine`]) on `inst` with `guides` ranking each
 /// agent's candidate cells.
 ///
+/// # Panics
+/// When `guides` were not built for `inst` (an agent without a guide); never otherwise.
+///
 /// # Complexity
 /// Per iteration one PIBT step (`O(N·Δ)`) and one hash of a configuration (`O(N)`); memory
 /// `O(N)` per configuration generated.

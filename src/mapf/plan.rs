@@ -199,6 +199,9 @@ impl Plan {
 /// # Errors
 /// The first violation in time order (within a step: counts, cells, jumps, vertex conflicts,
 /// swaps, rotations), then an agent that ends off its goal.
+///
+/// # Panics
+/// Never: an empty plan is reported as [`PlanError::Empty`] before the last step is read.
 pub fn validate(
     map: &Board,
     starts: &[usize],

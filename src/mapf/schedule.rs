@@ -19,6 +19,9 @@ use crate::puzzle::{Board, Move, ReplayError};
 /// # Errors
 /// The first illegal move, as [`Board::replay`] reports it.
 ///
+/// # Panics
+/// Never: a move that applied leaves its tile on the board.
+///
 /// # Example
 /// ```
 /// use sbp::mapf::schedule::parallelize;

@@ -37,6 +37,9 @@ pub trait Bound: Sync {
 }
 
 /// Open-cell position of every tile of `board` (`pos[t]`), on `geometry`.
+///
+/// # Panics
+/// When one of the tiles `0..tiles` is not on `board`.
 pub fn positions(geometry: &Geometry, board: &Board, tiles: usize) -> Vec<u8> {
     (0..tiles as TileId)
         .map(|t| {

@@ -55,6 +55,9 @@ static INTERNED: LazyLock<Mutex<HashSet<&'static Path>>> = LazyLock::new(Default
 impl PdbDir {
     /// A directory (interned, so that options stay `Copy`: each distinct path is stored once
     /// for the life of the process).
+    ///
+    /// # Panics
+    /// When another thread panicked while holding the interning lock.
     pub fn path(dir: &Path) -> PdbDir {
         let mut set = INTERNED.lock().expect("intern lock");
         if let Some(&p) = set.get(dir) {
@@ -274,6 +277,9 @@ fn progress_bar(label: String, total: u64) -> indicatif::ProgressBar {
 ///
 /// # Errors
 /// Boards too large, partitions that do not fit, tables over the memory limit.
+///
+/// # Panics
+/// When a tile of the start board is missing from the goal board (a `Puzzle` never has that).
 pub fn tables(puzzle: &Puzzle, options: &OptimalOptions) -> Result<Tables, OptimalError> {
     let started = Instant::now();
     let geometry = geometry_of(puzzle)?;
@@ -407,6 +413,10 @@ pub struct Outcome {
 ///
 /// # Errors
 /// As [`tables`].
+///
+/// # Panics
+/// When a tile of the start board is missing from the goal board (a `Puzzle` never has that);
+/// the board's size is checked (an error) before positions are packed.
 pub fn search(
     puzzle: &Puzzle,
     goal: Goal,

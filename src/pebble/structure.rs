@@ -150,6 +150,9 @@ impl CellGraph {
     }
 
     /// The vertices of a cycle graph in cyclic order from `start`, `None` if it is no cycle.
+    ///
+    /// # Panics
+    /// Never: the order starts non-empty and only grows.
     pub fn cycle_order(&self, start: usize) -> Option<Vec<usize>> {
         if !self.is_cycle() {
             return None;

@@ -64,6 +64,9 @@ enum Rule {
 /// when a region's single-tile reachability exceeds its memory limit
 /// ([`super::reach::MAX_KEYS`]).
 ///
+/// # Panics
+/// When a tile of the goal board is missing from the start board (a `Puzzle` never has that).
+///
 /// # Complexity
 /// `O(cells)` per region with one blank; with more, linear in the reachability keys (at most
 /// `min(blanks, tiles) + 1` per component at each cut vertex).

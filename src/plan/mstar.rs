@@ -402,6 +402,9 @@ pub enum RelaxStep {
 /// # Errors
 /// [`MStarError::NoDownhillPath`].
 ///
+/// # Panics
+/// Never: every vertex on the last live branch keeps a live out-edge until the target.
+///
 /// # Complexity
 /// `O(V + E)`: every vertex is processed once, every edge deleted at most once, and a branch
 /// cost is read from the chain's recorded cost instead of re-walking it.

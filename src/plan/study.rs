@@ -193,6 +193,9 @@ impl StudyReport {
     }
 
     /// Summary of the bound at index `k` (0 zero, 1 ceq, 2 ceq-pruned).
+    ///
+    /// # Panics
+    /// When `k` is not the index of one of the study's bounds.
     pub fn bound_summary(&self, k: usize) -> BoundSummary {
         let runs: Vec<&InstanceResult> = self
             .instances

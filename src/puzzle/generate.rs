@@ -43,6 +43,9 @@ pub fn solved(rows: usize, cols: usize, blanks: usize, walls: &[usize]) -> Puzzl
 /// on a single line the tiles kept in order with the blanks placed uniformly. Walled boards of
 /// other shapes get a random walk of `50 × open cells` moves instead (uniformity is not
 /// available there). `O(cells)` for rectangles.
+///
+/// # Panics
+/// Never: the shuffle draws exactly as many tiles as the goal has non-blank open cells.
 pub fn uniform(goal: &Puzzle, rng: &mut ChaCha8Rng) -> Puzzle {
     let Some(super::geometry::Rect {
         rows: h, cols: w, ..
@@ -113,6 +116,9 @@ pub fn scrambled(goal: &Puzzle, k: usize, rng: &mut ChaCha8Rng) -> Puzzle {
 
 /// Makes `k` random legal moves on `board`, never immediately undoing the last one unless it
 /// must, and returns them. `O(k · blanks)`.
+///
+/// # Panics
+/// Never: only moves found legal on `board` are applied.
 pub fn random_walk(board: &mut Board, k: usize, rng: &mut ChaCha8Rng) -> Vec<Move> {
     let mut made: Vec<Move> = Vec::with_capacity(k);
     for _ in 0..k {

@@ -123,6 +123,9 @@ impl Puzzle {
 
     /// Sum over tiles of the Manhattan distance from start to goal: a lower bound on the number
     /// of moves (each move shifts one tile by one cell).
+    ///
+    /// # Panics
+    /// When a tile of the goal board is missing from the start board (a `Puzzle` never has that).
     pub fn manhattan_lower_bound(&self) -> usize {
         let cols = self.cols();
         (0..self.tile_count() as TileId)

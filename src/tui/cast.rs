@@ -79,6 +79,9 @@ fn seconds(t: f64) -> f64 {
 /// # Errors
 /// Those of `out`.
 ///
+/// # Panics
+/// Never: the renderer writes UTF-8.
+///
 /// # Complexity
 /// Two renders per frame (one to measure, one at the final size), so `O(frames · cells)`, plus
 /// two field solves per frame with the heat map.

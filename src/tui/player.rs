@@ -179,6 +179,9 @@ impl<'a> Player<'a> {
     }
 
     /// One move forward; false at the end.
+    ///
+    /// # Panics
+    /// Never: [`Player::new`] checked that the moves replay, so each move and its inverse apply.
     pub fn step_forward(&mut self) -> bool {
         let Some(&mv) = self.moves.get(self.index) else {
             return false;
@@ -191,6 +194,9 @@ impl<'a> Player<'a> {
     }
 
     /// One move back; false at the start.
+    ///
+    /// # Panics
+    /// Never: [`Player::new`] checked that the moves replay, so each move and its inverse apply.
     pub fn step_back(&mut self) -> bool {
         if self.index == 0 {
             return false;

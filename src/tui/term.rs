@@ -209,6 +209,9 @@ fn terminal_size() -> io::Result<Size> {
 ///
 /// # Errors
 /// [`TuiError::NotATerminal`] when standard output is not a terminal; terminal I/O errors.
+///
+/// # Panics
+/// In debug builds, on purpose, when `SBP_DEBUG_PANIC_IN_ANIMATION` is set (see above).
 pub fn run_interactive(player: &mut Player) -> Result<(), TuiError> {
     let guard = TerminalGuard::enter()?;
     let started = Instant::now();
