@@ -8,7 +8,7 @@ use ahash::AHashMap;
 
 use crate::field::{PairSolver, descent_path};
 use crate::graph::Grid;
-pub use crate::puzzle::geometry::Rect;
+use crate::puzzle::geometry::Rect;
 use crate::puzzle::geometry::flood_fill;
 use crate::puzzle::{Board, Cell, Puzzle, TileId};
 

@@ -20,14 +20,13 @@ use std::cell::RefCell;
 
 use ahash::AHashMap;
 
+use crate::puzzle::geometry::Rect;
 use crate::puzzle::geometry::manhattan;
 use crate::puzzle::search::{SearchOutcome, bfs_within};
 use crate::puzzle::{Board, Cell, Move, TileId};
 
 use super::Phase;
-use super::fields::{
-    CostModel, Downhill, FieldCount, MEMO_CELLS, Rect, window_descent, window_field,
-};
+use super::fields::{CostModel, Downhill, FieldCount, MEMO_CELLS, window_descent, window_field};
 
 /// Longest reach of one leg of a leader or a blank: its field lives on the box from where it
 /// is towards where it goes, at most `LEG × LEG` cells (plus a margin of one for blanks), so

@@ -20,8 +20,9 @@ use rand_chacha::ChaCha8Rng;
 use crate::puzzle::generate::random_walk;
 use crate::puzzle::{Board, Cell, Move, Puzzle, TileId};
 
-use super::fields::{CellField, Rect, crf_cost};
+use super::fields::{CellField, crf_cost};
 use super::strip::{board_hash, tile_key};
+use crate::puzzle::geometry::Rect;
 
 /// Weight of the "opens a cell another tile wants" term.
 const PULL: f64 = 0.5;

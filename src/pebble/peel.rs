@@ -18,7 +18,8 @@ use super::mover::move_tile;
 use super::structure::CellGraph;
 use super::work::{Stuck, Work};
 use crate::agents::Phase;
-use crate::agents::fields::{CellField, Rect};
+use crate::agents::fields::{CellField, crf_cost};
+use crate::puzzle::geometry::Rect;
 use crate::puzzle::{Cell, TileId};
 
 /// The serialization pass over one region.
@@ -136,9 +137,7 @@ impl Peel<'_> {
         let leader_cell = g.cell(at);
         let crf = self.crf;
         let occupied = |c: usize| c != leader_cell && matches!(board.cell(c), Cell::Tile(_));
-        let cost = |a: usize, b: usize| {
-            1.0 + crf * 0.5 * f64::from(u8::from(occupied(a)) + u8::from(occupied(b)))
-        };
+        let cost = |a: usize, b: usize| crf_cost(crf, occupied(a), occupied(b));
         let field = self
             .field(|v| self.open(v), cost, at, target)
             .ok_or_else(|| Stuck::Blocked(format!("tile {tile} has no open path home")))?;

@@ -22,7 +22,7 @@ use super::transport::{align_cycle, transport};
 use super::verdict::{OwnedBlock, block_cycle, regions, rooted_blocks};
 use super::work::{Stuck, Work};
 use crate::agents::Phase;
-use crate::agents::fields::Rect;
+use crate::puzzle::geometry::Rect;
 use crate::puzzle::search::{SearchOutcome, arrangement_count, bfs_within};
 use crate::puzzle::{Board, Cell, Move, Puzzle, TileId};
 

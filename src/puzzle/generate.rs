@@ -6,7 +6,8 @@ use rand_chacha::ChaCha8Rng;
 
 use super::Puzzle;
 use super::board::{Board, Cell, Move, TileId};
-use super::solvability::{Verdict, open_rectangle, solvability};
+use super::geometry::{Rect, flood_fill, open_rectangle};
+use super::solvability::{Verdict, solvability};
 
 /// The solved board for `rows`×`cols` with the given wall cells and `blanks` blanks: tiles
 /// labelled `1..=n` row-major over the open cells, blanks last. Returns the board and labels.
@@ -47,7 +48,7 @@ pub fn solved(rows: usize, cols: usize, blanks: usize, walls: &[usize]) -> Puzzl
 /// # Panics
 /// Never: the shuffle draws exactly as many tiles as the goal has non-blank open cells.
 pub fn uniform(goal: &Puzzle, rng: &mut ChaCha8Rng) -> Puzzle {
-    let Some(super::geometry::Rect {
+    let Some(Rect {
         rows: h, cols: w, ..
     }) = open_rectangle(&goal.goal)
     else {
@@ -162,39 +163,13 @@ pub fn random_walls(rows: usize, cols: usize, count: usize, rng: &mut ChaCha8Rng
     walls
 }
 
+/// True when the non-wall cells form one 4-connected region (and there is at least one).
 fn connected(rows: usize, cols: usize, wall: &[bool]) -> bool {
-    let n = rows * cols;
-    let Some(first) = (0..n).find(|&i| !wall[i]) else {
+    let Some(first) = (0..rows * cols).find(|&i| !wall[i]) else {
         return false;
     };
-    let mut seen = vec![false; n];
-    let mut stack = vec![first];
-    seen[first] = true;
-    let mut count = 1;
-    while let Some(x) = stack.pop() {
-        let (r, c) = (x / cols, x % cols);
-        let mut next = Vec::with_capacity(4);
-        if r > 0 {
-            next.push(x - cols);
-        }
-        if r + 1 < rows {
-            next.push(x + cols);
-        }
-        if c > 0 {
-            next.push(x - 1);
-        }
-        if c + 1 < cols {
-            next.push(x + 1);
-        }
-        for y in next {
-            if !wall[y] && !seen[y] {
-                seen[y] = true;
-                count += 1;
-                stack.push(y);
-            }
-        }
-    }
-    count == wall.iter().filter(|w| !**w).count()
+    let reach = flood_fill(Rect::board(rows, cols), cols, first, |c| !wall[c]);
+    reach.iter().filter(|&&r| r).count() == wall.iter().filter(|w| !**w).count()
 }
 
 fn shuffle<T>(items: &mut [T], rng: &mut ChaCha8Rng) {

@@ -21,7 +21,7 @@
 use std::time::Duration;
 
 use super::style::{Color, HEAT_LEVELS, Line, Screen, Style, heat_level};
-use crate::agents::{Phase, Planner, Status};
+use crate::agents::{Phase, Planner, Status, heat_map};
 use crate::puzzle::{Board, Cell, Move, Puzzle, TileId};
 
 /// The narrowest screen the renderer draws a board on (the status line needs some room).
@@ -177,25 +177,6 @@ pub struct Rendered {
     pub geometry: Option<Geometry>,
 }
 
-/// Human name of a planner phase, as shown in the status line.
-pub fn phase_name(phase: Phase) -> &'static str {
-    match phase {
-        Phase::Stepper => "field stepper",
-        Phase::Serial => "serialization",
-        Phase::Search => "search",
-        Phase::Transport => "transport",
-        Phase::Exchange => "exchange",
-    }
-}
-
-/// The purpose field of `tile` on `board` "as if alone in the workspace": a DHPF on the open
-/// (non-wall) cells, unit costs, the tile's cell at 1 and its goal cell at 0. One entry per
-/// board cell, `None` outside the field (walls, cells not connected to the tile). `None`
-/// altogether when the tile is on its goal already or cannot reach it.
-pub fn purpose_field(puzzle: &Puzzle, board: &Board, tile: TileId) -> Option<Vec<Option<f64>>> {
-    crate::agents::heat_map(puzzle, board, tile)
-}
-
 /// The full and compact board sizes (width, height) for labels `label_width` wide.
 fn board_sizes(rows: usize, cols: usize, label_width: usize) -> (Size, Size) {
     let full = Size::new(cols * (label_width + 3) + 1, 2 * rows + 1);
@@ -246,7 +227,7 @@ pub fn render(frame: &Frame, view: &View, size: Size) -> Rendered {
     };
     let moving = frame.moving_tile();
     let heat = if view.heat {
-        moving.and_then(|t| purpose_field(puzzle, frame.board, t))
+        moving.and_then(|t| heat_map(puzzle, frame.board, t))
     } else {
         None
     };
@@ -475,7 +456,7 @@ fn status_line(frame: &Frame, view: &View) -> Line {
             st(Style::fg(Color::Magenta).bold()),
         );
         if let Some(&p) = frame.phases.get(frame.index - 1) {
-            l.push(format!("{SEP}{}", phase_name(p)), Style::PLAIN);
+            l.push(format!("{SEP}{}", p.describe()), Style::PLAIN);
         }
     }
     l.push(
@@ -870,7 +851,7 @@ mod tests {
             let r = render(&f.frame(1), &view, s);
             assert_bounded(&r, s);
             let g = r.geometry.unwrap();
-            let field = purpose_field(&f.puzzle, &f.board, t1).unwrap();
+            let field = heat_map(&f.puzzle, &f.board, t1).unwrap();
             let cols = f.board.cols();
             let mut shaded: Vec<(f64, u8)> = Vec::new();
             for (cell, pot) in field.iter().enumerate() {
@@ -958,7 +939,7 @@ mod tests {
         // On a 1×5 line the potential falls linearly from the tile to its target.
         let p = Puzzle::parse("1 . . . .\n\n. . . . 1\n", "t").unwrap();
         let f = Fixture::new(p, vec![], 0);
-        let field = purpose_field(&f.puzzle, &f.board, 0).unwrap();
+        let field = heat_map(&f.puzzle, &f.board, 0).unwrap();
         let pots: Vec<f64> = field.iter().map(|p| p.unwrap()).collect();
         for (i, p) in pots.iter().enumerate() {
             assert!((p - (1.0 - i as f64 / 4.0)).abs() < 1e-9, "{pots:?}");
