@@ -1,11 +1,13 @@
 //! The sliding-block puzzle as a multi-agent harmonic-field system.
 //!
-//! - [`stepper`]: the paper's method as such — per-tile purpose fields, a conflict-resolving
+//! - `stepper`: the paper's method as such — per-tile purpose fields, a conflict-resolving
 //!   field, a stepper moving by the combined flow. Best effort.
-//! - [`serial`]: the complete field-guided serialization (leader along its purpose field,
+//! - `serial`: the complete field-guided serialization (leader along its purpose field,
 //!   blanks along their own fields, frozen tiles, exhaustive search of the remainder), every
 //!   field on a small window and recalled when an identical window was solved before
-//!   ([`fields::window_field`]).
+//!   (`fields::window_field`).
+//! - Walled boards that are not open rectangles go to [`crate::pebble`] (complete on any
+//!   board) unless exhaustive search decides them first.
 //! - [`solve`] runs a [`Planner`], strips waste from the moves and replays them on the start
 //!   board: a solution is reported solved only when the replay reaches the goal;
 //!   [`solve_into`] streams the moves to a [`MoveSink`] instead of keeping them.
@@ -41,8 +43,8 @@ pub const STRIP_WINDOW: usize = 1 << 12;
 #[serde(rename_all = "lowercase")]
 pub enum Planner {
     /// The complete serialization on open rectangles (opened by the field stepper only with
-    /// [`SolveOptions::stepper_first`]), exact search on small walled boards, the field stepper
-    /// on other walled boards.
+    /// [`SolveOptions::stepper_first`]), exact search on small walled boards, the complete
+    /// pebble-motion planner ([`crate::pebble::plan::complete`]) on other walled boards.
     #[default]
     Hybrid,
     /// The field stepper alone (best effort).
@@ -213,7 +215,8 @@ pub fn default_budget(puzzle: &Puzzle) -> usize {
 /// The hybrid planner handles: open rectangles (walls only outside them) of any size — lines
 /// exactly, 2×2 by search, larger ones by serialization (optionally opened by the field
 /// stepper, [`SolveOptions::stepper_first`]); walled boards decided by exhaustive search by
-/// that search's shortest solution; other walled boards by the field stepper, best effort.
+/// that search's shortest solution; other walled boards by the complete pebble-motion planner
+/// ([`crate::pebble::plan::complete`]). The field stepper alone is [`Planner::Field`].
 ///
 /// # Complexity
 /// On an open rectangle, `O(moves)` time and `O(cells + moves)` memory (9 bytes a move).
