@@ -146,15 +146,8 @@ pub fn read_edge_list(text: &str, file: &str) -> Result<LabeledGraph, ParseError
 /// Missing or repeated `p` line, unknown line kinds, vertices out of range, bad costs, an arc
 /// count that differs from `M`, and disagreeing directions.
 pub fn read_dimacs(text: &str, file: &str) -> Result<LabeledGraph, ParseError> {
-    struct Arcs {
-        forward: Vec<f64>,
-        backward: Vec<f64>,
-        line: usize,
-    }
     let mut header: Option<(usize, usize, usize)> = None; // (n, m, line)
-    let mut pairs: AHashMap<(usize, usize), Arcs> = AHashMap::new();
-    let mut order: Vec<(usize, usize)> = Vec::new();
-    let mut arc_count = 0usize;
+    let mut arcs = DimacsArcs::default();
     let mut last_line = 1;
     for (i, raw) in text.lines().enumerate() {
         let line_no = i + 1;
@@ -168,22 +161,7 @@ pub fn read_dimacs(text: &str, file: &str) -> Result<LabeledGraph, ParseError> {
                 if header.is_some() {
                     return Err(err(first.column, "second `p` line".into()));
                 }
-                if toks.len() != 4 || toks[1].text != "sp" {
-                    return Err(err(
-                        first.column,
-                        "expected the problem line `p sp N M`".into(),
-                    ));
-                }
-                let n = parse_count(file, line_no, toks[2], "vertex count N")?;
-                let m = parse_count(file, line_no, toks[3], "arc count M")?;
-                // Nothing is allocated from N or M: a header that promises more than the file
-                // can hold is refused once the arcs are counted (see below).
-                if n >= u32::MAX as usize {
-                    return Err(err(
-                        toks[2].column,
-                        format!("{n} vertices: at most {} are supported", u32::MAX - 1),
-                    ));
-                }
+                let (n, m) = dimacs_problem_line(&toks, file, line_no)?;
                 header = Some((n, m, line_no));
             }
             "a" => {
@@ -193,46 +171,8 @@ pub fn read_dimacs(text: &str, file: &str) -> Result<LabeledGraph, ParseError> {
                         "arc before the problem line `p sp N M`".into(),
                     ));
                 };
-                if toks.len() < 4 {
-                    return Err(err(
-                        end_column(raw),
-                        format!(
-                            "truncated arc: expected `a u v w`, found {} token{}",
-                            toks.len(),
-                            if toks.len() == 1 { "" } else { "s" }
-                        ),
-                    ));
-                }
-                if toks.len() > 4 {
-                    return Err(err(
-                        toks[4].column,
-                        format!("unexpected `{}` after the arc cost", toks[4].text),
-                    ));
-                }
-                let u = parse_vertex(file, line_no, toks[1], n)?;
-                let v = parse_vertex(file, line_no, toks[2], n)?;
-                let w = parse_cost(file, line_no, toks[3])?;
-                if u == v {
-                    return Err(err(
-                        toks[2].column,
-                        format!("self-loop at vertex {}", u + 1),
-                    ));
-                }
-                arc_count += 1;
-                let key = (u.min(v), u.max(v));
-                let entry = pairs.entry(key).or_insert_with(|| {
-                    order.push(key);
-                    Arcs {
-                        forward: Vec::new(),
-                        backward: Vec::new(),
-                        line: line_no,
-                    }
-                });
-                if u < v {
-                    entry.forward.push(w);
-                } else {
-                    entry.backward.push(w);
-                }
+                let (u, v, w) = dimacs_arc(&toks, raw, file, line_no, n)?;
+                arcs.add(u, v, w, line_no);
             }
             other => {
                 return Err(err(
@@ -250,6 +190,89 @@ pub fn read_dimacs(text: &str, file: &str) -> Result<LabeledGraph, ParseError> {
             "no problem line `p sp N M`: empty or not a DIMACS graph",
         ));
     };
+    check_dimacs_counts(file, p_line, n, m, arcs.count)?;
+    let edges = arcs.undirected(file)?;
+    if edges.is_empty() {
+        return Err(ParseError::new(file, p_line, 1, "empty graph: no arcs"));
+    }
+    let graph =
+        Graph::from_edges(n, edges).map_err(|e| ParseError::new(file, p_line, 1, e.to_string()))?;
+    let labels = (1..=n).map(|i| i.to_string()).collect();
+    Ok(LabeledGraph::new(graph, labels))
+}
+
+/// The `N` and `M` of a DIMACS problem line `p sp N M`.
+fn dimacs_problem_line(
+    toks: &[Token<'_>],
+    file: &str,
+    line_no: usize,
+) -> Result<(usize, usize), ParseError> {
+    let err = |col: usize, msg: String| ParseError::new(file, line_no, col, msg);
+    if toks.len() != 4 || toks[1].text != "sp" {
+        return Err(err(
+            toks[0].column,
+            "expected the problem line `p sp N M`".into(),
+        ));
+    }
+    let n = parse_count(file, line_no, toks[2], "vertex count N")?;
+    let m = parse_count(file, line_no, toks[3], "arc count M")?;
+    // Nothing is allocated from N or M: a header that promises more than the file
+    // can hold is refused once the arcs are counted (see `check_dimacs_counts`).
+    if n >= u32::MAX as usize {
+        return Err(err(
+            toks[2].column,
+            format!("{n} vertices: at most {} are supported", u32::MAX - 1),
+        ));
+    }
+    Ok((n, m))
+}
+
+/// The zero-based ends and the cost of a DIMACS arc line `a u v w` on a graph of `n` vertices.
+fn dimacs_arc(
+    toks: &[Token<'_>],
+    raw: &str,
+    file: &str,
+    line_no: usize,
+    n: usize,
+) -> Result<(usize, usize, f64), ParseError> {
+    let err = |col: usize, msg: String| ParseError::new(file, line_no, col, msg);
+    if toks.len() < 4 {
+        return Err(err(
+            end_column(raw),
+            format!(
+                "truncated arc: expected `a u v w`, found {} token{}",
+                toks.len(),
+                if toks.len() == 1 { "" } else { "s" }
+            ),
+        ));
+    }
+    if toks.len() > 4 {
+        return Err(err(
+            toks[4].column,
+            format!("unexpected `{}` after the arc cost", toks[4].text),
+        ));
+    }
+    let u = parse_vertex(file, line_no, toks[1], n)?;
+    let v = parse_vertex(file, line_no, toks[2], n)?;
+    let w = parse_cost(file, line_no, toks[3])?;
+    if u == v {
+        return Err(err(
+            toks[2].column,
+            format!("self-loop at vertex {}", u + 1),
+        ));
+    }
+    Ok((u, v, w))
+}
+
+/// The arc count must be the announced `m`, and the announced `n` vertices must all be touched
+/// by some arc.
+fn check_dimacs_counts(
+    file: &str,
+    p_line: usize,
+    n: usize,
+    m: usize,
+    arc_count: usize,
+) -> Result<(), ParseError> {
     if arc_count != m {
         return Err(ParseError::new(
             file,
@@ -269,43 +292,78 @@ pub fn read_dimacs(text: &str, file: &str) -> Result<LabeledGraph, ParseError> {
             ),
         ));
     }
-    let mut edges = Vec::new();
-    for key in order {
-        let Some(arcs) = pairs.get_mut(&key) else {
-            continue;
-        };
-        let kept = match (arcs.forward.is_empty(), arcs.backward.is_empty()) {
-            (false, false) => {
-                arcs.forward.sort_by(f64::total_cmp);
-                arcs.backward.sort_by(f64::total_cmp);
-                if arcs.forward != arcs.backward {
-                    return Err(ParseError::new(
-                        file,
-                        arcs.line,
-                        1,
-                        format!(
-                            "arcs {a}→{b} cost {:?} but {b}→{a} cost {:?}: the two directions of an undirected edge must agree",
-                            arcs.forward,
-                            arcs.backward,
-                            a = key.0 + 1,
-                            b = key.1 + 1
-                        ),
-                    ));
-                }
-                &arcs.forward
+    Ok(())
+}
+
+/// The arcs of a DIMACS file grouped by vertex pair, in order of first appearance.
+#[derive(Default)]
+struct DimacsArcs {
+    pairs: AHashMap<(usize, usize), PairArcs>,
+    order: Vec<(usize, usize)>,
+    count: usize,
+}
+
+/// The costs of the arcs between one vertex pair, by direction, and the first arc's line.
+struct PairArcs {
+    forward: Vec<f64>,
+    backward: Vec<f64>,
+    line: usize,
+}
+
+impl DimacsArcs {
+    fn add(&mut self, u: usize, v: usize, w: f64, line: usize) {
+        self.count += 1;
+        let key = (u.min(v), u.max(v));
+        let order = &mut self.order;
+        let entry = self.pairs.entry(key).or_insert_with(|| {
+            order.push(key);
+            PairArcs {
+                forward: Vec::new(),
+                backward: Vec::new(),
+                line,
             }
-            (false, true) => &arcs.forward,
-            _ => &arcs.backward,
-        };
-        edges.extend(kept.iter().map(|&w| (key.0, key.1, w)));
+        });
+        if u < v {
+            entry.forward.push(w);
+        } else {
+            entry.backward.push(w);
+        }
     }
-    if edges.is_empty() {
-        return Err(ParseError::new(file, p_line, 1, "empty graph: no arcs"));
+
+    /// One undirected edge per arc of one direction; both directions must agree.
+    fn undirected(mut self, file: &str) -> Result<Vec<(usize, usize, f64)>, ParseError> {
+        let mut edges = Vec::new();
+        for key in self.order {
+            let Some(arcs) = self.pairs.get_mut(&key) else {
+                continue;
+            };
+            let kept = match (arcs.forward.is_empty(), arcs.backward.is_empty()) {
+                (false, false) => {
+                    arcs.forward.sort_by(f64::total_cmp);
+                    arcs.backward.sort_by(f64::total_cmp);
+                    if arcs.forward != arcs.backward {
+                        return Err(ParseError::new(
+                            file,
+                            arcs.line,
+                            1,
+                            format!(
+                                "arcs {a}→{b} cost {:?} but {b}→{a} cost {:?}: the two directions of an undirected edge must agree",
+                                arcs.forward,
+                                arcs.backward,
+                                a = key.0 + 1,
+                                b = key.1 + 1
+                            ),
+                        ));
+                    }
+                    &arcs.forward
+                }
+                (false, true) => &arcs.forward,
+                _ => &arcs.backward,
+            };
+            edges.extend(kept.iter().map(|&w| (key.0, key.1, w)));
+        }
+        Ok(edges)
     }
-    let graph =
-        Graph::from_edges(n, edges).map_err(|e| ParseError::new(file, p_line, 1, e.to_string()))?;
-    let labels = (1..=n).map(|i| i.to_string()).collect();
-    Ok(LabeledGraph::new(graph, labels))
 }
 
 fn parse_count(file: &str, line: usize, tok: Token<'_>, what: &str) -> Result<usize, ParseError> {
