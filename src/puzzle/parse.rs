@@ -159,7 +159,46 @@ pub fn parse(text: &str, file: &str) -> Result<Puzzle, ParseError> {
         ));
     }
     let start = grid(file, &blocks[0])?;
-    // Labels of the start board, checked for duplicates.
+    let names = start_labels(file, &start)?;
+    let order = label_order(&names);
+    let mut id_of: AHashMap<&str, TileId> = AHashMap::new();
+    let mut labels = Vec::with_capacity(names.len());
+    for (id, &k) in order.iter().enumerate() {
+        id_of.insert(names[k], id as TileId);
+        labels.push(names[k].to_string());
+    }
+    let to_cell = |raw: &RawCell<'_>| match raw {
+        RawCell::Wall => Cell::Wall,
+        RawCell::Blank => Cell::Blank,
+        RawCell::Label(l) => Cell::Tile(id_of[l]),
+    };
+    let start_board = Board::new(
+        start.rows,
+        start.cols,
+        start.cells.iter().map(to_cell).collect(),
+    );
+    let goal_board = match blocks.get(1) {
+        None => default_goal(&start_board, labels.len()),
+        Some(block) => {
+            let goal = grid(file, block)?;
+            check_goal(file, &start, &goal, &names)?;
+            Board::new(
+                goal.rows,
+                goal.cols,
+                goal.cells.iter().map(to_cell).collect(),
+            )
+        }
+    };
+    Ok(Puzzle {
+        labels,
+        start: start_board,
+        goal: goal_board,
+    })
+}
+
+/// The labels of the start board in reading order, checked: no duplicates, at least one blank,
+/// fewer than `TileId::MAX` labels.
+fn start_labels<'a>(file: &str, start: &Grid<'a>) -> Result<Vec<&'a str>, ParseError> {
     let mut first_seen: AHashMap<&str, usize> = AHashMap::new();
     let mut names: Vec<&str> = Vec::new();
     for (k, cell) in start.cells.iter().enumerate() {
@@ -198,93 +237,71 @@ pub fn parse(text: &str, file: &str) -> Result<Puzzle, ParseError> {
             ),
         ));
     }
-    let order = label_order(&names);
-    let mut id_of: AHashMap<&str, TileId> = AHashMap::new();
-    let mut labels = Vec::with_capacity(names.len());
-    for (id, &k) in order.iter().enumerate() {
-        id_of.insert(names[k], id as TileId);
-        labels.push(names[k].to_string());
+    Ok(names)
+}
+
+/// The goal board must have the start board's shape and walls and hold every start label
+/// (`names`) exactly once.
+fn check_goal(
+    file: &str,
+    start: &Grid<'_>,
+    goal: &Grid<'_>,
+    names: &[&str],
+) -> Result<(), ParseError> {
+    if goal.rows != start.rows || goal.cols != start.cols {
+        return Err(ParseError::new(
+            file,
+            goal.first_line,
+            1,
+            format!(
+                "the goal is {}×{} but the start board is {}×{}",
+                goal.rows, goal.cols, start.rows, start.cols
+            ),
+        ));
     }
-    let to_cell = |raw: &RawCell<'_>| match raw {
-        RawCell::Wall => Cell::Wall,
-        RawCell::Blank => Cell::Blank,
-        RawCell::Label(l) => Cell::Tile(id_of[l]),
-    };
-    let start_board = Board::new(
-        start.rows,
-        start.cols,
-        start.cells.iter().map(to_cell).collect(),
-    );
-    let goal_board = match blocks.get(1) {
-        None => default_goal(&start_board, labels.len()),
-        Some(block) => {
-            let goal = grid(file, block)?;
-            if goal.rows != start.rows || goal.cols != start.cols {
-                return Err(ParseError::new(
-                    file,
-                    goal.first_line,
-                    1,
-                    format!(
-                        "the goal is {}×{} but the start board is {}×{}",
-                        goal.rows, goal.cols, start.rows, start.cols
-                    ),
+    let known: ahash::AHashSet<&str> = names.iter().copied().collect();
+    let mut seen: AHashMap<&str, usize> = AHashMap::new();
+    for (k, (s, g)) in start.cells.iter().zip(&goal.cells).enumerate() {
+        let (line, column) = goal.at[k];
+        let err = |msg: String| ParseError::new(file, line, column, msg);
+        match (s, g) {
+            (RawCell::Wall, RawCell::Wall) => {}
+            (RawCell::Wall, _) => {
+                return Err(err(
+                    "the start board has a wall here; the goal must too".into()
                 ));
             }
-            let mut seen: AHashMap<&str, usize> = AHashMap::new();
-            for (k, (s, g)) in start.cells.iter().zip(&goal.cells).enumerate() {
-                let (line, column) = goal.at[k];
-                let err = |msg: String| ParseError::new(file, line, column, msg);
-                match (s, g) {
-                    (RawCell::Wall, RawCell::Wall) => {}
-                    (RawCell::Wall, _) => {
-                        return Err(err(
-                            "the start board has a wall here; the goal must too".into()
-                        ));
-                    }
-                    (_, RawCell::Wall) => {
-                        return Err(err(
-                            "a wall in the goal where the start board has none".into()
-                        ));
-                    }
-                    (_, RawCell::Label(l)) => {
-                        if !id_of.contains_key(l) {
-                            return Err(err(format!(
-                                "label `{l}` does not appear in the start board"
-                            )));
-                        }
-                        if let Some(&prev) = seen.get(l) {
-                            let (pl, pc) = goal.at[prev];
-                            return Err(err(format!(
-                                "duplicate label `{l}` in the goal (first at line {pl}, column {pc})"
-                            )));
-                        }
-                        seen.insert(l, k);
-                    }
-                    _ => {}
+            (_, RawCell::Wall) => {
+                return Err(err(
+                    "a wall in the goal where the start board has none".into()
+                ));
+            }
+            (_, RawCell::Label(l)) => {
+                if !known.contains(l) {
+                    return Err(err(format!(
+                        "label `{l}` does not appear in the start board"
+                    )));
                 }
+                if let Some(&prev) = seen.get(l) {
+                    let (pl, pc) = goal.at[prev];
+                    return Err(err(format!(
+                        "duplicate label `{l}` in the goal (first at line {pl}, column {pc})"
+                    )));
+                }
+                seen.insert(l, k);
             }
-            if let Some(missing) = names.iter().find(|l| !seen.contains_key(*l)) {
-                return Err(ParseError::new(
-                    file,
-                    goal.first_line,
-                    1,
-                    format!(
-                        "the goal has no tile `{missing}` (every start label must appear once)"
-                    ),
-                ));
-            }
-            Board::new(
-                goal.rows,
-                goal.cols,
-                goal.cells.iter().map(to_cell).collect(),
-            )
+            _ => {}
         }
-    };
-    Ok(Puzzle {
-        labels,
-        start: start_board,
-        goal: goal_board,
-    })
+    }
+    if let Some(missing) = names.iter().find(|l| !seen.contains_key(*l)) {
+        return Err(ParseError::new(
+            file,
+            goal.first_line,
+            1,
+            format!("the goal has no tile `{missing}` (every start label must appear once)"),
+        ));
+    }
+    Ok(())
 }
 
 /// The default goal for `start`: tiles in id order (ascending labels) row-major over the
