@@ -40,6 +40,34 @@ pub fn passable(ch: char) -> bool {
 pub fn read_map(text: &str, file: &str) -> Result<Board, ParseError> {
     let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l));
     let err = |line, column, msg: String| ParseError::new(file, line, column, msg);
+    let (rows, cols, map_line) = map_header(&mut lines, file)?;
+    let mut cells = Vec::with_capacity(rows.saturating_mul(cols).min(text.len()));
+    let mut last_line = map_line;
+    for r in 0..rows {
+        let (n, line) = lines.next().ok_or_else(|| {
+            err(
+                last_line + 1,
+                1,
+                format!("the map has {r} rows, but `height` says {rows}"),
+            )
+        })?;
+        last_line = n;
+        push_map_row(&mut cells, line, r, cols, |column, msg| err(n, column, msg))?;
+    }
+    if let Some((n, line)) = lines.find(|(_, l)| !l.trim().is_empty()) {
+        let column = line.chars().take_while(|c| c.is_whitespace()).count() + 1;
+        return Err(err(n, column, format!("more rows than `height` {rows}")));
+    }
+    Ok(Board::new(rows, cols, cells))
+}
+
+/// The `type`, `height`, `width` and `map` lines of a `.map` file: the height, the width and
+/// the line number of `map`.
+fn map_header<'t>(
+    lines: &mut impl Iterator<Item = (usize, &'t str)>,
+    file: &str,
+) -> Result<(usize, usize, usize), ParseError> {
+    let err = |line, column, msg: String| ParseError::new(file, line, column, msg);
     let mut header = |key: &str| -> Result<(usize, Option<String>), ParseError> {
         let (n, line) = lines
             .next()
@@ -86,47 +114,38 @@ pub fn read_map(text: &str, file: &str) -> Result<Board, ParseError> {
     if extra.is_some() {
         return Err(err(n, 5, "nothing may follow `map` on its line".into()));
     }
-    let mut cells = Vec::with_capacity(rows.saturating_mul(cols).min(text.len()));
-    let mut last_line = n;
-    for r in 0..rows {
-        let (n, line) = lines.next().ok_or_else(|| {
-            err(
-                last_line + 1,
-                1,
-                format!("the map has {r} rows, but `height` says {rows}"),
-            )
-        })?;
-        last_line = n;
-        let line = line.strip_suffix('\r').unwrap_or(line);
-        let mut count = 0;
-        for ch in line.chars() {
-            count += 1;
-            if count > cols {
-                return Err(err(
-                    n,
-                    count,
-                    format!("row {r} is longer than `width` {cols}"),
-                ));
-            }
-            cells.push(if passable(ch) {
-                Cell::Blank
-            } else {
-                Cell::Wall
-            });
+    Ok((rows, cols, n))
+}
+
+/// Appends row `r` of a map (`cols` characters, a trailing `\r` ignored) to `cells`; `err`
+/// locates a complaint at a column of the row's line.
+fn push_map_row(
+    cells: &mut Vec<Cell>,
+    line: &str,
+    r: usize,
+    cols: usize,
+    err: impl Fn(usize, String) -> ParseError,
+) -> Result<(), ParseError> {
+    let line = line.strip_suffix('\r').unwrap_or(line);
+    let mut count = 0;
+    for ch in line.chars() {
+        count += 1;
+        if count > cols {
+            return Err(err(count, format!("row {r} is longer than `width` {cols}")));
         }
-        if count < cols {
-            return Err(err(
-                n,
-                count + 1,
-                format!("row {r} has {count} characters, but `width` says {cols}"),
-            ));
-        }
+        cells.push(if passable(ch) {
+            Cell::Blank
+        } else {
+            Cell::Wall
+        });
     }
-    if let Some((n, line)) = lines.find(|(_, l)| !l.trim().is_empty()) {
-        let column = line.chars().take_while(|c| c.is_whitespace()).count() + 1;
-        return Err(err(n, column, format!("more rows than `height` {rows}")));
+    if count < cols {
+        return Err(err(
+            count + 1,
+            format!("row {r} has {count} characters, but `width` says {cols}"),
+        ));
     }
-    Ok(Board::new(rows, cols, cells))
+    Ok(())
 }
 
 /// Reads and parses a `.map` file (`-` for standard input).
@@ -180,22 +199,7 @@ pub fn read_scen(text: &str, file: &str) -> Result<Scenario, ParseError> {
         .enumerate()
         .map(|(i, l)| (i + 1, l))
         .filter(|(_, l)| !l.trim().is_empty());
-    match lines.next() {
-        Some((n, l)) => {
-            let t = tokens(l);
-            if t.len() != 2 || t[0].text != "version" {
-                return Err(err(n, 1, "expected `version 1` as the first line".into()));
-            }
-            if !matches!(t[1].text, "1" | "1.0") {
-                return Err(err(
-                    n,
-                    t[1].column,
-                    format!("unsupported scenario version `{}` (expected 1)", t[1].text),
-                ));
-            }
-        }
-        None => return Err(err(1, 1, "empty scenario: expected `version 1`".into())),
-    }
+    check_scen_version(lines.next(), file)?;
     let mut scen = Scenario {
         file: file.to_string(),
         map_file: String::new(),
@@ -203,74 +207,123 @@ pub fn read_scen(text: &str, file: &str) -> Result<Scenario, ParseError> {
         agents: Vec::new(),
     };
     for (n, line) in lines {
-        let t = tokens(line);
-        if t.len() != 9 {
-            let column = t
-                .get(9)
-                .map_or_else(|| crate::text::end_column(line), |t| t.column);
-            return Err(err(
-                n,
-                column,
-                format!(
-                    "expected 9 fields (bucket, map, width, height, start x, start y, goal x, goal y, optimal length), found {}",
-                    t.len()
-                ),
-            ));
-        }
-        let int = |k: usize, what: &str| -> Result<usize, ParseError> {
-            t[k].text.parse::<usize>().map_err(|_| {
-                err(
-                    n,
-                    t[k].column,
-                    format!("{what} `{}` is not a non-negative integer", t[k].text),
-                )
-            })
-        };
-        let bucket = t[0].text.parse::<u64>().map_err(|_| {
-            err(
-                n,
-                t[0].column,
-                format!("bucket `{}` is not a non-negative integer", t[0].text),
-            )
-        })?;
-        let size = (int(2, "width")?, int(3, "height")?);
-        let start = (int(4, "start x")?, int(5, "start y")?);
-        let goal = (int(6, "goal x")?, int(7, "goal y")?);
-        let octile_length = match t[8].text.parse::<f64>() {
-            Ok(v) if v.is_finite() && v >= 0.0 => v,
-            _ => {
-                return Err(err(
-                    n,
-                    t[8].column,
-                    format!(
-                        "optimal length `{}` is not a non-negative number",
-                        t[8].text
-                    ),
-                ));
-            }
-        };
+        let AgentLine {
+            agent,
+            map,
+            size,
+            size_column,
+        } = scen_agent(line, n, file)?;
         if scen.agents.is_empty() {
-            scen.map_file = t[1].text.to_string();
+            scen.map_file = map.to_string();
             scen.size = size;
         } else if size != scen.size {
             return Err(err(
                 n,
-                t[2].column,
+                size_column,
                 format!(
                     "map size {}×{} differs from the first agent's {}×{}",
                     size.0, size.1, scen.size.0, scen.size.1
                 ),
             ));
         }
-        scen.agents.push(ScenAgent {
-            bucket,
-            start,
-            goal,
-            octile_length,
-            line: n,
-        });
+        scen.agents.push(agent);
     }
     Ok(scen)
+}
+
+/// The first non-empty line of a `.scen` file must be `version 1` (or `version 1.0`).
+fn check_scen_version(first: Option<(usize, &str)>, file: &str) -> Result<(), ParseError> {
+    let err = |line, column, msg: String| ParseError::new(file, line, column, msg);
+    let Some((n, l)) = first else {
+        return Err(err(1, 1, "empty scenario: expected `version 1`".into()));
+    };
+    let t = tokens(l);
+    if t.len() != 2 || t[0].text != "version" {
+        return Err(err(n, 1, "expected `version 1` as the first line".into()));
+    }
+    if !matches!(t[1].text, "1" | "1.0") {
+        return Err(err(
+            n,
+            t[1].column,
+            format!("unsupported scenario version `{}` (expected 1)", t[1].text),
+        ));
+    }
+    Ok(())
+}
+
+/// One agent line of a `.scen` file as read.
+struct AgentLine<'l> {
+    agent: ScenAgent,
+    /// The map file it names.
+    map: &'l str,
+    /// `(width, height)` as it states them.
+    size: (usize, usize),
+    /// Column of the width, for a size that differs from the first agent's.
+    size_column: usize,
+}
+
+/// Agent line `n` of a `.scen` file.
+fn scen_agent<'l>(line: &'l str, n: usize, file: &str) -> Result<AgentLine<'l>, ParseError> {
+    let err = |line, column, msg: String| ParseError::new(file, line, column, msg);
+    let t = tokens(line);
+    if t.len() != 9 {
+        let column = t
+            .get(9)
+            .map_or_else(|| crate::text::end_column(line), |t| t.column);
+        return Err(err(
+            n,
+            column,
+            format!(
+                "expected 9 fields (bucket, map, width, height, start x, start y, goal x, goal y, optimal length), found {}",
+                t.len()
+            ),
+        ));
+    }
+    let int = |k: usize, what: &str| -> Result<usize, ParseError> {
+        t[k].text.parse::<usize>().map_err(|_| {
+            err(
+                n,
+                t[k].column,
+                format!("{what} `{}` is not a non-negative integer", t[k].text),
+            )
+        })
+    };
+    let bucket = t[0].text.parse::<u64>().map_err(|_| {
+        err(
+            n,
+            t[0].column,
+            format!("bucket `{}` is not a non-negative integer", t[0].text),
+        )
+    })?;
+    let size = (int(2, "width")?, int(3, "height")?);
+    let start = (int(4, "start x")?, int(5, "start y")?);
+    let goal = (int(6, "goal x")?, int(7, "goal y")?);
+    let octile_length = match t[8].text.parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => v,
+        _ => {
+            return Err(err(
+                n,
+                t[8].column,
+                format!(
+                    "optimal length `{}` is not a non-negative number",
+                    t[8].text
+                ),
+            ));
+        }
+    };
+    let agent = ScenAgent {
+        bucket,
+        start,
+        goal,
+        octile_length,
+        line: n,
+    };
+    Ok(AgentLine {
+        agent,
+        map: t[1].text,
+        size,
+        size_column: t[2].column,
+    })
 }
 
 /// Reads and parses a `.scen` file (`-` for standard input).
