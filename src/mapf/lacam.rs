@@ -193,25 +193,7 @@ struct Search<'a> {
 /// `O(N)` per configuration generated.
 pub fn search(inst: &Instance, guides: &Guides, options: &SearchOptions) -> SearchResult {
     let started = Instant::now();
-    let n = inst.agents();
-    let mut s = Search {
-        inst,
-        guides,
-        options,
-        nodes: Vec::new(),
-        constraints: vec![Constraint {
-            parent: NONE,
-            agent: NONE,
-            vertex: NONE,
-            depth: 0,
-        }],
-        explored: AHashMap::new(),
-        open: Vec::new(),
-        goal: None,
-        rng: ChaCha8Rng::seed_from_u64(options.seed ^ 0x1a_ca_3d),
-        bytes: 0,
-        holder: vec![NONE; inst.vertex_count()],
-    };
+    let mut s = Search::new(inst, guides, options);
     let mut pibt = Pibt::new(inst, guides, options.rules, options.swap, options.seed);
     let root = s.add_node(inst.starts.clone().into(), NONE);
     s.open.push(root);
@@ -225,7 +207,7 @@ pub fn search(inst: &Instance, guides: &Guides, options: &SearchOptions) -> Sear
         nodes: 0,
         pibt_failures: 0,
     };
-    let mut to = vec![NONE; n];
+    let mut to = vec![NONE; inst.agents()];
     let mut out_of_memory = false;
     while let Some(&top) = s.open.last() {
         if options.deadline.is_some_and(|d| Instant::now() >= d) {
@@ -261,25 +243,66 @@ pub fn search(inst: &Instance, guides: &Guides, options: &SearchOptions) -> Sear
             .pop_front()
             .expect("non-empty");
         s.expand_constraint(top, l);
+        s.constrained(l, &mut to);
+        if !s.successor(&mut pibt, top, &mut to) {
+            result.pibt_failures += 1;
+            continue;
+        }
+        s.insert(top, &to, root, started, &mut result);
+    }
+    s.finish(result, started, out_of_memory)
+}
+
+impl<'a> Search<'a> {
+    fn new(inst: &'a Instance, guides: &'a Guides, options: &'a SearchOptions) -> Search<'a> {
+        Search {
+            inst,
+            guides,
+            options,
+            nodes: Vec::new(),
+            constraints: vec![Constraint {
+                parent: NONE,
+                agent: NONE,
+                vertex: NONE,
+                depth: 0,
+            }],
+            explored: AHashMap::new(),
+            open: Vec::new(),
+            goal: None,
+            rng: ChaCha8Rng::seed_from_u64(options.seed ^ 0x1a_ca_3d),
+            bytes: 0,
+            holder: vec![NONE; inst.vertex_count()],
+        }
+    }
+}
+
+impl Search<'_> {
+    /// `to` holds the vertex constraint `l` and its ancestors impose, `NONE` for free agents.
+    fn constrained(&self, l: u32, to: &mut [u32]) {
         to.fill(NONE);
         let mut c = l;
-        while s.constraints[c as usize].depth > 0 {
-            let k = s.constraints[c as usize];
+        while self.constraints[c as usize].depth > 0 {
+            let k = self.constraints[c as usize];
             to[k.agent as usize] = k.vertex;
             c = k.parent;
         }
-        let order = std::mem::take(&mut s.nodes[top as usize].order);
-        let ok = if options.samples <= 1 {
-            pibt.step(&s.nodes[top as usize].config, &mut to, &order)
+    }
+
+    /// Completes the constrained configuration `to` into a successor of node `top` by PIBT
+    /// (with several samples: the draw of least edge cost + heuristic, LaCAM3's Monte-Carlo
+    /// configuration generation). False when PIBT fails under the constraints.
+    fn successor(&mut self, pibt: &mut Pibt<'_>, top: u32, to: &mut [u32]) -> bool {
+        let order = std::mem::take(&mut self.nodes[top as usize].order);
+        let from = &self.nodes[top as usize].config;
+        let ok = if self.options.samples <= 1 {
+            pibt.step(from, to, &order)
         } else {
-            // Several PIBT draws under the same constraints; keep the one of least
-            // edge cost + heuristic (LaCAM3's Monte-Carlo configuration generation).
-            let base = to.clone();
+            let base = to.to_vec();
             let mut best: Option<(u64, Vec<u32>)> = None;
-            for _ in 0..options.samples {
+            for _ in 0..self.options.samples {
                 let mut cand = base.clone();
-                if pibt.step(&s.nodes[top as usize].config, &mut cand, &order) {
-                    let f = s.edge_cost(&s.nodes[top as usize].config, &cand) + s.heuristic(&cand);
+                if pibt.step(from, &mut cand, &order) {
+                    let f = self.edge_cost(from, &cand) + self.heuristic(&cand);
                     if best.as_ref().is_none_or(|(bf, _)| f < *bf) {
                         best = Some((f, cand));
                     }
@@ -293,62 +316,80 @@ pub fn search(inst: &Instance, guides: &Guides, options: &SearchOptions) -> Sear
                 None => false,
             }
         };
-        s.nodes[top as usize].order = order;
-        if !ok {
-            result.pibt_failures += 1;
-            continue;
-        }
-        let known = s.explored.get(&to[..]).copied();
+        self.nodes[top as usize].order = order;
+        ok
+    }
+
+    /// Adds the successor `to` of `top`: a known configuration rewires the search graph (and
+    /// may improve the best solution, or restart from `root`), a new one becomes a node; either
+    /// is opened unless it cannot beat the best solution.
+    fn insert(
+        &mut self,
+        top: u32,
+        to: &[u32],
+        root: u32,
+        started: Instant,
+        result: &mut SearchResult,
+    ) {
+        let known = self.explored.get(to).copied();
         if let Some(existing) = known {
-            let before = s.goal.map(|g| s.nodes[g as usize].g);
-            s.rewrite(top, existing);
-            if let (Some(b), Some(g)) = (before, s.goal)
-                && s.nodes[g as usize].g < b
+            let before = self.goal.map(|g| self.nodes[g as usize].g);
+            self.rewrite(top, existing);
+            if let (Some(b), Some(g)) = (before, self.goal)
+                && self.nodes[g as usize].g < b
             {
                 result
                     .improvements
-                    .push((started.elapsed(), s.nodes[g as usize].g));
+                    .push((started.elapsed(), self.nodes[g as usize].g));
             }
-            let insert = if s.rng.random_bool(options.restart_rate) {
+            let insert = if self.rng.random_bool(self.options.restart_rate) {
                 root
             } else {
                 existing
             };
-            if s.goal
-                .is_none_or(|g| s.nodes[insert as usize].f() < s.nodes[g as usize].g)
+            if self
+                .goal
+                .is_none_or(|g| self.nodes[insert as usize].f() < self.nodes[g as usize].g)
             {
-                s.open.push(insert);
+                self.open.push(insert);
             }
         } else {
-            let new = s.add_node(to.as_slice().into(), top);
-            s.nodes[top as usize].successors.push(new);
-            if s.goal
-                .is_none_or(|g| s.nodes[new as usize].f() < s.nodes[g as usize].g)
+            let new = self.add_node(to.into(), top);
+            self.nodes[top as usize].successors.push(new);
+            if self
+                .goal
+                .is_none_or(|g| self.nodes[new as usize].f() < self.nodes[g as usize].g)
             {
-                s.open.push(new);
+                self.open.push(new);
             }
         }
     }
-    result.nodes = s.nodes.len();
-    result.exhausted = s.open.is_empty();
-    if let Some(goal) = s.goal {
-        result.status = SearchStatus::Solved;
-        let mut best = s.solution(goal, started);
-        if let Some(first) = &result.first
-            && first.cost <= best.cost
-        {
-            best = first.clone();
-        }
-        result.best = Some(best);
-    } else if result.exhausted {
-        result.status = SearchStatus::Unsolvable;
-    } else if out_of_memory {
-        result.status = SearchStatus::OutOfMemory;
-    }
-    result
-}
 
-impl Search<'_> {
+    /// The result once the loop stops: the best solution and how the search ended.
+    fn finish(
+        &self,
+        mut result: SearchResult,
+        started: Instant,
+        out_of_memory: bool,
+    ) -> SearchResult {
+        result.nodes = self.nodes.len();
+        result.exhausted = self.open.is_empty();
+        if let Some(goal) = self.goal {
+            result.status = SearchStatus::Solved;
+            let mut best = self.solution(goal, started);
+            if let Some(first) = &result.first
+                && first.cost <= best.cost
+            {
+                best = first.clone();
+            }
+            result.best = Some(best);
+        } else if result.exhausted {
+            result.status = SearchStatus::Unsolvable;
+        } else if out_of_memory {
+            result.status = SearchStatus::OutOfMemory;
+        }
+        result
+    }
     fn edge_cost(&self, a: &[u32], b: &[u32]) -> u64 {
         match self.options.objective {
             Objective::Soc => {
