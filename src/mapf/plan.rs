@@ -215,30 +215,7 @@ pub fn validate(
     let first = plan.steps.first().ok_or(PlanError::Empty)?;
     let mut holder = vec![usize::MAX; map.cells().len()];
     for (step, cells) in plan.steps.iter().enumerate() {
-        if cells.len() != n {
-            return Err(PlanError::AgentCount {
-                step,
-                found: cells.len(),
-                agents: n,
-            });
-        }
-        for (agent, &c) in cells.iter().enumerate() {
-            let why = if c >= map.cells().len() {
-                Some("off the map")
-            } else if map.cell(c) == Cell::Wall {
-                Some("blocked")
-            } else {
-                None
-            };
-            if let Some(why) = why {
-                return Err(PlanError::Blocked {
-                    step,
-                    agent,
-                    at: (c % cols, c / cols),
-                    why,
-                });
-            }
-        }
+        check_cells(map, step, cells, n)?;
         if step == 0 {
             for agent in 0..n {
                 if first[agent] != starts[agent] {
@@ -250,80 +227,11 @@ pub fn validate(
                 }
             }
         } else {
-            let prev = &plan.steps[step - 1];
-            for agent in 0..n {
-                let (a, b) = (prev[agent], cells[agent]);
-                if a != b && crate::puzzle::Dir::between(a, b, cols).is_none() {
-                    return Err(PlanError::Jump {
-                        step,
-                        agent,
-                        from: at(a),
-                        to: at(b),
-                    });
-                }
-            }
+            check_jumps(step, &plan.steps[step - 1], cells, cols)?;
         }
-        for (agent, &c) in cells.iter().enumerate() {
-            if holder[c] != usize::MAX {
-                let a = holder[c];
-                return Err(PlanError::Vertex {
-                    step,
-                    a,
-                    b: agent,
-                    at: at(c),
-                });
-            }
-            holder[c] = agent;
-        }
+        check_vertex_conflicts(step, cells, &mut holder, cols)?;
         if step > 0 {
-            // Who was where one step before.
-            let prev = &plan.steps[step - 1];
-            let mut was = ahash::AHashMap::with_capacity(n);
-            for (agent, &c) in prev.iter().enumerate() {
-                was.insert(c, agent);
-            }
-            let mut seen = vec![false; n];
-            for agent in 0..n {
-                let (a, b) = (prev[agent], cells[agent]);
-                if a == b {
-                    continue;
-                }
-                if let Some(&other) = was.get(&b)
-                    && cells[other] == a
-                {
-                    return Err(PlanError::Swap {
-                        step,
-                        a: agent,
-                        b: other,
-                        from: at(a),
-                        to: at(b),
-                    });
-                }
-                if rules.rotations || seen[agent] {
-                    continue;
-                }
-                // Follow the chain of agents each moving into the next one's old cell.
-                let mut cycle = vec![agent];
-                let mut cur = agent;
-                seen[agent] = true;
-                while let Some(&next) = was.get(&cells[cur]) {
-                    if next == agent {
-                        return Err(PlanError::Rotation {
-                            step,
-                            agents: cycle,
-                        });
-                    }
-                    if seen[next] || prev[next] == cells[next] {
-                        break;
-                    }
-                    seen[next] = true;
-                    cycle.push(next);
-                    cur = next;
-                }
-            }
-        }
-        for &c in cells {
-            holder[c] = usize::MAX;
+            check_swaps_and_rotations(step, &plan.steps[step - 1], cells, rules, cols)?;
         }
     }
     let last = plan.steps.last().expect("non-empty");
@@ -337,6 +245,135 @@ pub fn validate(
         }
     }
     Ok(plan.plan_costs(goals))
+}
+
+/// Step `step` places `n` agents, each on an open cell of `map`.
+fn check_cells(map: &Board, step: usize, cells: &[usize], n: usize) -> Result<(), PlanError> {
+    if cells.len() != n {
+        return Err(PlanError::AgentCount {
+            step,
+            found: cells.len(),
+            agents: n,
+        });
+    }
+    let cols = map.cols();
+    for (agent, &c) in cells.iter().enumerate() {
+        let why = if c >= map.cells().len() {
+            Some("off the map")
+        } else if map.cell(c) == Cell::Wall {
+            Some("blocked")
+        } else {
+            None
+        };
+        if let Some(why) = why {
+            return Err(PlanError::Blocked {
+                step,
+                agent,
+                at: (c % cols, c / cols),
+                why,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Every agent stays or moves to a 4-neighbour between `prev` and step `step`.
+fn check_jumps(step: usize, prev: &[usize], cells: &[usize], cols: usize) -> Result<(), PlanError> {
+    for agent in 0..cells.len() {
+        let (a, b) = (prev[agent], cells[agent]);
+        if a != b && crate::puzzle::Dir::between(a, b, cols).is_none() {
+            return Err(PlanError::Jump {
+                step,
+                agent,
+                from: xy(a, cols),
+                to: xy(b, cols),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// No two agents on one cell at step `step`; `holder` (all `usize::MAX`, one entry per cell)
+/// is scratch space, left as it was found when the step passes.
+fn check_vertex_conflicts(
+    step: usize,
+    cells: &[usize],
+    holder: &mut [usize],
+    cols: usize,
+) -> Result<(), PlanError> {
+    for (agent, &c) in cells.iter().enumerate() {
+        if holder[c] != usize::MAX {
+            let a = holder[c];
+            return Err(PlanError::Vertex {
+                step,
+                a,
+                b: agent,
+                at: xy(c, cols),
+            });
+        }
+        holder[c] = agent;
+    }
+    for &c in cells {
+        holder[c] = usize::MAX;
+    }
+    Ok(())
+}
+
+/// No two agents trade cells between `prev` and step `step`, and, unless `rules` allow them,
+/// no cycle of agents each moving into the next one's old cell.
+fn check_swaps_and_rotations(
+    step: usize,
+    prev: &[usize],
+    cells: &[usize],
+    rules: Rules,
+    cols: usize,
+) -> Result<(), PlanError> {
+    let n = cells.len();
+    // Who was where one step before.
+    let mut was = ahash::AHashMap::with_capacity(n);
+    for (agent, &c) in prev.iter().enumerate() {
+        was.insert(c, agent);
+    }
+    let mut seen = vec![false; n];
+    for agent in 0..n {
+        let (a, b) = (prev[agent], cells[agent]);
+        if a == b {
+            continue;
+        }
+        if let Some(&other) = was.get(&b)
+            && cells[other] == a
+        {
+            return Err(PlanError::Swap {
+                step,
+                a: agent,
+                b: other,
+                from: xy(a, cols),
+                to: xy(b, cols),
+            });
+        }
+        if rules.rotations || seen[agent] {
+            continue;
+        }
+        // Follow the chain of agents each moving into the next one's old cell.
+        let mut cycle = vec![agent];
+        let mut cur = agent;
+        seen[agent] = true;
+        while let Some(&next) = was.get(&cells[cur]) {
+            if next == agent {
+                return Err(PlanError::Rotation {
+                    step,
+                    agents: cycle,
+                });
+            }
+            if seen[next] || prev[next] == cells[next] {
+                break;
+            }
+            seen[next] = true;
+            cycle.push(next);
+            cur = next;
+        }
+    }
+    Ok(())
 }
 
 /// The one-at-a-time sliding moves of a plan without rotations: within each step the movers
