@@ -452,30 +452,9 @@ pub fn search(
             .map_or(usize::MAX, |m| m.min(usize::MAX as u64) as usize);
         let outcome = bidirectional_bfs(&geometry, &start, &target, limit);
         report.search_seconds = started.elapsed().as_secs_f64();
-        match outcome {
-            BfsOutcome::Found(path) => {
-                let moves = start.moves(&geometry, &path);
-                return Ok(Outcome {
-                    lower_bound: moves.len(),
-                    moves: Some(moves),
-                    complete: true,
-                    unreachable: false,
-                    stopped: None,
-                    report,
-                });
-            }
-            BfsOutcome::Unreachable => {
-                return Ok(Outcome {
-                    moves: None,
-                    lower_bound: 0,
-                    complete: true,
-                    unreachable: true,
-                    stopped: None,
-                    report,
-                });
-            }
-            BfsOutcome::TooLarge => {} // the node limit or the packing: IDA* below
-        }
+        if let Some(done) = exhaustive_outcome(outcome, &geometry, &start, &report) {
+            return Ok(done);
+        } // else the node limit or the packing: IDA* below
     }
     let tables = tables(puzzle, options)?;
     report.partition = Some(tables.partition.describe());
@@ -488,92 +467,142 @@ pub fn search(
         deadline: options.time_limit.map(|t| Instant::now() + t),
         ..limits
     };
-    let bound = &tables.bound;
-    let outcome = match goal {
-        Goal::Optimal => {
-            report.engine = "ida*";
-            let (outcome, stats) = ida_star(&geometry, bound, &start, &target, limits);
-            report.nodes = stats.nodes;
-            report.iterations = stats.iterations;
-            report.initial_bound = stats.initial_bound as usize;
-            match outcome {
-                IdaOutcome::Found(path) => {
-                    let moves = start.moves(&geometry, &path);
-                    Outcome {
-                        lower_bound: moves.len(),
-                        moves: Some(moves),
-                        complete: true,
-                        unreachable: false,
-                        stopped: None,
-                        report: report.clone(),
-                    }
-                }
-                IdaOutcome::Stopped { lower_bound } => Outcome {
-                    moves: None,
-                    lower_bound: lower_bound as usize,
-                    complete: false,
-                    unreachable: false,
-                    stopped: Some(limit_reason(options, stats.nodes)),
-                    report: report.clone(),
-                },
-                IdaOutcome::Unreachable => Outcome {
-                    moves: None,
-                    lower_bound: 0,
-                    complete: true,
-                    unreachable: true,
-                    stopped: None,
-                    report: report.clone(),
-                },
-            }
-        }
-        Goal::Bounded => {
-            report.engine = if options.anytime {
-                "anytime weighted a*"
-            } else {
-                "weighted a*"
-            };
-            let per_state = geometry.len() as u64 + 64;
-            let max_states = ((MEMORY_LIMIT * 3 / 4).saturating_sub(tables.bytes()) / per_state)
-                .min(u64::from(u32::MAX) - 1) as usize;
-            let out = weighted_astar(
-                &geometry,
-                bound,
-                &start,
-                &target,
-                WeightedOptions {
-                    weight: options.weight,
-                    anytime: options.anytime,
-                    limits,
-                    max_states,
-                },
-            );
-            let (_, h0) = {
-                use heuristic::Bound;
-                bound.init(&start.pos)
-            };
-            report.nodes = out.expanded;
-            report.initial_bound = h0 as usize;
-            let memory_out = out.stored >= max_states;
-            let stopped = (!out.complete).then(|| {
-                if memory_out {
-                    format!("the memory limit ({max_states} stored positions) was reached")
-                } else {
-                    limit_reason(options, out.expanded)
-                }
-            });
-            Outcome {
-                unreachable: out.complete && out.path.is_none(),
-                moves: out.path.map(|p| start.moves(&geometry, &p)),
-                lower_bound: out.lower_bound as usize,
-                complete: out.complete || (!options.anytime && out.solutions > 0),
-                stopped,
-                report: report.clone(),
-            }
-        }
+    let ends = (&start, &target);
+    let mut outcome = match goal {
+        Goal::Optimal => ida_outcome(&geometry, &tables, ends, limits, options, report),
+        Goal::Bounded => bounded_outcome(&geometry, &tables, ends, limits, options, report),
     };
-    let mut outcome = outcome;
     outcome.report.search_seconds = searching.elapsed().as_secs_f64();
     Ok(outcome)
+}
+
+/// The outcome of the exhaustive bidirectional search, `None` when it gave up (too large).
+fn exhaustive_outcome(
+    outcome: BfsOutcome,
+    geometry: &Geometry,
+    start: &Position,
+    report: &SearchReport,
+) -> Option<Outcome> {
+    match outcome {
+        BfsOutcome::Found(path) => {
+            let moves = start.moves(geometry, &path);
+            Some(Outcome {
+                lower_bound: moves.len(),
+                moves: Some(moves),
+                complete: true,
+                unreachable: false,
+                stopped: None,
+                report: report.clone(),
+            })
+        }
+        BfsOutcome::Unreachable => Some(Outcome {
+            moves: None,
+            lower_bound: 0,
+            complete: true,
+            unreachable: true,
+            stopped: None,
+            report: report.clone(),
+        }),
+        BfsOutcome::TooLarge => None,
+    }
+}
+
+/// IDA* on the pattern databases from `ends.0` to `ends.1`.
+fn ida_outcome(
+    geometry: &Geometry,
+    tables: &Tables,
+    (start, target): (&Position, &Position),
+    limits: Limits,
+    options: &OptimalOptions,
+    mut report: SearchReport,
+) -> Outcome {
+    report.engine = "ida*";
+    let (outcome, stats) = ida_star(geometry, &tables.bound, start, target, limits);
+    report.nodes = stats.nodes;
+    report.iterations = stats.iterations;
+    report.initial_bound = stats.initial_bound as usize;
+    match outcome {
+        IdaOutcome::Found(path) => {
+            let moves = start.moves(geometry, &path);
+            Outcome {
+                lower_bound: moves.len(),
+                moves: Some(moves),
+                complete: true,
+                unreachable: false,
+                stopped: None,
+                report,
+            }
+        }
+        IdaOutcome::Stopped { lower_bound } => Outcome {
+            moves: None,
+            lower_bound: lower_bound as usize,
+            complete: false,
+            unreachable: false,
+            stopped: Some(limit_reason(options, stats.nodes)),
+            report,
+        },
+        IdaOutcome::Unreachable => Outcome {
+            moves: None,
+            lower_bound: 0,
+            complete: true,
+            unreachable: true,
+            stopped: None,
+            report,
+        },
+    }
+}
+
+/// Weighted (optionally anytime) A* on the pattern databases from `ends.0` to `ends.1`, its
+/// stored positions capped by what the memory limit leaves beside the tables.
+fn bounded_outcome(
+    geometry: &Geometry,
+    tables: &Tables,
+    (start, target): (&Position, &Position),
+    limits: Limits,
+    options: &OptimalOptions,
+    mut report: SearchReport,
+) -> Outcome {
+    use heuristic::Bound;
+    report.engine = if options.anytime {
+        "anytime weighted a*"
+    } else {
+        "weighted a*"
+    };
+    let bound = &tables.bound;
+    let per_state = geometry.len() as u64 + 64;
+    let max_states = ((MEMORY_LIMIT * 3 / 4).saturating_sub(tables.bytes()) / per_state)
+        .min(u64::from(u32::MAX) - 1) as usize;
+    let out = weighted_astar(
+        geometry,
+        bound,
+        start,
+        target,
+        WeightedOptions {
+            weight: options.weight,
+            anytime: options.anytime,
+            limits,
+            max_states,
+        },
+    );
+    let (_, h0) = bound.init(&start.pos);
+    report.nodes = out.expanded;
+    report.initial_bound = h0 as usize;
+    let memory_out = out.stored >= max_states;
+    let stopped = (!out.complete).then(|| {
+        if memory_out {
+            format!("the memory limit ({max_states} stored positions) was reached")
+        } else {
+            limit_reason(options, out.expanded)
+        }
+    });
+    Outcome {
+        unreachable: out.complete && out.path.is_none(),
+        moves: out.path.map(|p| start.moves(geometry, &p)),
+        lower_bound: out.lower_bound as usize,
+        complete: out.complete || (!options.anytime && out.solutions > 0),
+        stopped,
+        report,
+    }
 }
 
 fn limit_reason(options: &OptimalOptions, nodes: u64) -> String {
