@@ -100,6 +100,11 @@ fn min_open(histogram: &[u64]) -> Option<u32> {
 ///
 /// # Complexity
 /// `O(E log E)` time for `E` generated positions, `O(S · cells)` memory for `S` stored ones.
+#[expect(
+    clippy::too_many_lines,
+    reason = "the search's hot loop: expansion, relaxation and the f histogram share the arena, \
+              table and open list; split, every step would take five of them by reference"
+)]
 pub fn weighted_astar<B: Bound>(
     geometry: &Geometry,
     bound: &B,

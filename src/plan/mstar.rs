@@ -414,50 +414,10 @@ pub fn relax(
     target: usize,
 ) -> Result<(Vec<usize>, Vec<RelaxStep>), MStarError> {
     let n = dag.vertex_count();
-    let arcs = dag.arc_count();
-    let mut alive = vec![true; arcs];
-    let mut pfi: Vec<usize> = (0..n).map(|v| dag.pfi(v)).collect();
-    let mut nfi: Vec<usize> = (0..n).map(|v| dag.nfi(v)).collect();
-    let mut dead = vec![false; n];
-    let mut steps = Vec::new();
-
-    // Deletes the outgoing edges of `start` (whose NFI is zero), and recursively of every
-    // vertex other than the source left without incoming flow.
-    let orphan = |start: usize,
-                  alive: &mut [bool],
-                  pfi: &mut [usize],
-                  nfi: &mut [usize],
-                  dead: &mut [bool],
-                  steps: &mut Vec<RelaxStep>| {
-        let mut stack = vec![start];
-        while let Some(v) = stack.pop() {
-            if dead[v] {
-                continue;
-            }
-            dead[v] = true;
-            let mut removed = Vec::new();
-            let arcs = dag.out_offsets[v]..dag.out_offsets[v + 1];
-            for (live, &w) in alive[arcs.clone()].iter_mut().zip(&dag.heads[arcs]) {
-                if !*live {
-                    continue;
-                }
-                *live = false;
-                pfi[v] -= 1;
-                nfi[w] -= 1;
-                removed.push(w);
-                if nfi[w] == 0 && w != source {
-                    stack.push(w);
-                }
-            }
-            if !removed.is_empty() {
-                steps.push(RelaxStep::Orphan { vertex: v, removed });
-            }
-        }
-    };
-
+    let mut r = Relaxation::new(dag, source);
     for v in 0..n {
-        if v != source && nfi[v] == 0 && pfi[v] > 0 {
-            orphan(v, &mut alive, &mut pfi, &mut nfi, &mut dead, &mut steps);
+        if v != source && r.nfi[v] == 0 && r.pfi[v] > 0 {
+            r.orphan(v);
         }
     }
 
@@ -479,39 +439,11 @@ pub fn relax(
             }
             // Every vertex `u` flows into is processed: process `u`.
             queue.push_back(u);
-            if dead[u] || u == target {
+            if r.dead[u] || u == target {
                 continue;
             }
-            let live: Vec<(usize, f64)> = (dag.out_offsets[u]..dag.out_offsets[u + 1])
-                .filter(|&a| alive[a])
-                .map(|a| (a, dag.costs[a] + to_target[dag.heads[a]]))
-                .collect();
-            // The first cheapest branch (smallest head among equal costs).
-            let Some(&(best, best_cost)) =
-                live.iter()
-                    .fold(None, |acc: Option<&(usize, f64)>, b| match acc {
-                        Some(a) if a.1 <= b.1 => Some(a),
-                        _ => Some(b),
-                    })
-            else {
-                continue;
-            };
-            to_target[u] = best_cost;
-            if live.len() > 1 {
-                steps.push(RelaxStep::Junction {
-                    vertex: u,
-                    branches: live.iter().map(|&(a, c)| (dag.heads[a], c)).collect(),
-                    kept: dag.heads[best],
-                });
-                for &(a, _) in live.iter().filter(|&&(a, _)| a != best) {
-                    alive[a] = false;
-                    pfi[u] -= 1;
-                    let x = dag.heads[a];
-                    nfi[x] -= 1;
-                    if nfi[x] == 0 && x != source {
-                        orphan(x, &mut alive, &mut pfi, &mut nfi, &mut dead, &mut steps);
-                    }
-                }
+            if let Some(cost) = r.junction(u, &to_target) {
+                to_target[u] = cost;
             }
         }
     }
@@ -527,11 +459,101 @@ pub fn relax(
     let mut x = source;
     while x != target {
         let a = (dag.out_offsets[x]..dag.out_offsets[x + 1])
-            .find(|&a| alive[a])
+            .find(|&a| r.alive[a])
             .expect("a finite branch continues to the target");
-        debug_assert_eq!(pfi[x], 1, "every vertex on the last branch has PFI 1");
+        debug_assert_eq!(r.pfi[x], 1, "every vertex on the last branch has PFI 1");
         x = dag.heads[a];
         path.push(x);
     }
-    Ok((path, steps))
+    Ok((path, r.steps))
+}
+
+/// The state of [`relax`]: live edges, flow indices, removed vertices and the steps taken.
+struct Relaxation<'d> {
+    dag: &'d FlowDag,
+    source: usize,
+    alive: Vec<bool>,
+    pfi: Vec<usize>,
+    nfi: Vec<usize>,
+    dead: Vec<bool>,
+    steps: Vec<RelaxStep>,
+}
+
+impl<'d> Relaxation<'d> {
+    fn new(dag: &'d FlowDag, source: usize) -> Relaxation<'d> {
+        let n = dag.vertex_count();
+        Relaxation {
+            dag,
+            source,
+            alive: vec![true; dag.arc_count()],
+            pfi: (0..n).map(|v| dag.pfi(v)).collect(),
+            nfi: (0..n).map(|v| dag.nfi(v)).collect(),
+            dead: vec![false; n],
+            steps: Vec::new(),
+        }
+    }
+
+    /// Deletes the outgoing edges of `start` (whose NFI is zero), and recursively of every
+    /// vertex other than the source left without incoming flow.
+    fn orphan(&mut self, start: usize) {
+        let dag = self.dag;
+        let mut stack = vec![start];
+        while let Some(v) = stack.pop() {
+            if self.dead[v] {
+                continue;
+            }
+            self.dead[v] = true;
+            let mut removed = Vec::new();
+            let arcs = dag.out_offsets[v]..dag.out_offsets[v + 1];
+            for (live, &w) in self.alive[arcs.clone()].iter_mut().zip(&dag.heads[arcs]) {
+                if !*live {
+                    continue;
+                }
+                *live = false;
+                self.pfi[v] -= 1;
+                self.nfi[w] -= 1;
+                removed.push(w);
+                if self.nfi[w] == 0 && w != self.source {
+                    stack.push(w);
+                }
+            }
+            if !removed.is_empty() {
+                self.steps.push(RelaxStep::Orphan { vertex: v, removed });
+            }
+        }
+    }
+
+    /// Keeps the first cheapest live branch out of `u` (smallest head among equal costs) and
+    /// deletes the others, orphaning what they leave without flow; the kept branch's cost to
+    /// the target, `None` when `u` has no live branch.
+    fn junction(&mut self, u: usize, to_target: &[f64]) -> Option<f64> {
+        let dag = self.dag;
+        let live: Vec<(usize, f64)> = (dag.out_offsets[u]..dag.out_offsets[u + 1])
+            .filter(|&a| self.alive[a])
+            .map(|a| (a, dag.costs[a] + to_target[dag.heads[a]]))
+            .collect();
+        let &(best, best_cost) =
+            live.iter()
+                .fold(None, |acc: Option<&(usize, f64)>, b| match acc {
+                    Some(a) if a.1 <= b.1 => Some(a),
+                    _ => Some(b),
+                })?;
+        if live.len() > 1 {
+            self.steps.push(RelaxStep::Junction {
+                vertex: u,
+                branches: live.iter().map(|&(a, c)| (dag.heads[a], c)).collect(),
+                kept: dag.heads[best],
+            });
+            for &(a, _) in live.iter().filter(|&&(a, _)| a != best) {
+                self.alive[a] = false;
+                self.pfi[u] -= 1;
+                let x = dag.heads[a];
+                self.nfi[x] -= 1;
+                if self.nfi[x] == 0 && x != self.source {
+                    self.orphan(x);
+                }
+            }
+        }
+        Some(best_cost)
+    }
 }
