@@ -267,26 +267,8 @@ const PAIR_STATES: usize = 3_000_000;
 /// # Errors
 /// [`Stuck::Blocked`] when no such state is reachable or the limits are exceeded.
 pub fn swap_exact(work: &mut Work, g: &CellGraph, x: TileId, y: TileId) -> Result<(), Stuck> {
-    // A state: (x's vertex, y's vertex, blank set).
-    type State = (u8, u8, u128);
+    check_pair_search_size(work, g)?;
     let n = g.len();
-    if n > 128 {
-        return Err(Stuck::Blocked(
-            "region too large for the exact swap search".into(),
-        ));
-    }
-    let blanks = (0..n)
-        .filter(|&v| work.board.cell(g.cell(v)) == Cell::Blank)
-        .count();
-    let mut binom: u128 = 1;
-    for k in 0..blanks {
-        binom = binom * (n - 2 - k) as u128 / (k + 1) as u128;
-    }
-    if (n * (n - 1)) as u128 * binom > PAIR_STATES as u128 {
-        return Err(Stuck::Blocked(
-            "too many states for the exact swap search".into(),
-        ));
-    }
     let windows = swap_windows(g);
     let mut at_vertex: Vec<Vec<usize>> = vec![Vec::new(); n];
     for (k, w) in windows.iter().enumerate() {
@@ -294,72 +276,15 @@ pub fn swap_exact(work: &mut Work, g: &CellGraph, x: TileId, y: TileId) -> Resul
             at_vertex[v].push(k);
         }
     }
-    let fits = |(ux, uy, holes): State| -> Option<(usize, usize, usize)> {
-        let (ux, uy) = (ux as usize, uy as usize);
-        for &k in &at_vertex[ux] {
-            let w = &windows[k];
-            let Some(a) = w.cells.iter().position(|&v| v == ux) else {
-                continue;
-            };
-            let Some(b) = w.cells.iter().position(|&v| v == uy) else {
-                continue;
-            };
-            if w.star && a != 0 && b != 0 {
-                continue;
-            }
-            let free = w
-                .cells
-                .iter()
-                .filter(|&&v| v != ux && v != uy && holes >> v & 1 == 1)
-                .count();
-            if free >= 2 {
-                return Some((k, a, b));
-            }
-        }
-        None
-    };
     let mut holes0: u128 = 0;
     for v in 0..n {
         if work.board.cell(g.cell(v)) == Cell::Blank {
             holes0 |= 1 << v;
         }
     }
-    let start: State = (pos(work, g, x)? as u8, pos(work, g, y)? as u8, holes0);
-    let mut parent: ahash::AHashMap<State, (State, u8, u8)> = ahash::AHashMap::new();
-    parent.insert(start, (start, 0, 0));
-    let mut queue = std::collections::VecDeque::from([start]);
-    let mut found = fits(start).map(|f| (start, f));
-    while found.is_none() {
-        let Some(st) = queue.pop_front() else { break };
-        let (ux, uy, holes) = st;
-        let mut hs = holes;
-        while hs != 0 {
-            let b = hs.trailing_zeros() as usize;
-            hs &= hs - 1;
-            for a in g.neighbors(b) {
-                if holes >> a & 1 == 1 {
-                    continue;
-                }
-                let nx = if a == ux as usize { b as u8 } else { ux };
-                let ny = if a == uy as usize { b as u8 } else { uy };
-                let next: State = (nx, ny, (holes & !(1 << b)) | (1 << a));
-                if let std::collections::hash_map::Entry::Vacant(e) = parent.entry(next) {
-                    e.insert((st, a as u8, b as u8));
-                    if let Some(f) = fits(next) {
-                        found = Some((next, f));
-                        break;
-                    }
-                    if parent.len() > PAIR_STATES {
-                        return Err(Stuck::Blocked("exact swap search limit".into()));
-                    }
-                    queue.push_back(next);
-                }
-            }
-            if found.is_some() {
-                break;
-            }
-        }
-    }
+    let start: PairState = (pos(work, g, x)? as u8, pos(work, g, y)? as u8, holes0);
+    let fits = |st: PairState| window_fit(&windows, &at_vertex, st);
+    let (found, parent) = search_pair_states(g, start, fits)?;
     let (end, (k, a, b)) = found
         .ok_or_else(|| Stuck::Blocked(format!("tiles {x} and {y} are not directly swappable")))?;
     let mut slides = Vec::new();
@@ -382,6 +307,114 @@ pub fn swap_exact(work: &mut Work, g: &CellGraph, x: TileId, y: TileId) -> Resul
         .collect();
     after.swap(a, b);
     exchange_in_window(work, g, &w.cells, &after, mark)
+}
+
+/// A state of the exact swap search: (x's vertex, y's vertex, blank set).
+type PairState = (u8, u8, u128);
+
+/// The exact swap search's limits: at most 128 cells and [`PAIR_STATES`] states.
+fn check_pair_search_size(work: &Work, g: &CellGraph) -> Result<(), Stuck> {
+    let n = g.len();
+    if n > 128 {
+        return Err(Stuck::Blocked(
+            "region too large for the exact swap search".into(),
+        ));
+    }
+    let blanks = (0..n)
+        .filter(|&v| work.board.cell(g.cell(v)) == Cell::Blank)
+        .count();
+    let mut binom: u128 = 1;
+    for k in 0..blanks {
+        binom = binom * (n - 2 - k) as u128 / (k + 1) as u128;
+    }
+    if (n * (n - 1)) as u128 * binom > PAIR_STATES as u128 {
+        return Err(Stuck::Blocked(
+            "too many states for the exact swap search".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// A window where the two marked tiles of `state` can be exchanged: the window, and their
+/// places in it (in a star one of them must be the centre); it needs two more blanks.
+fn window_fit(
+    windows: &[Window],
+    at_vertex: &[Vec<usize>],
+    (ux, uy, holes): PairState,
+) -> Option<Fit> {
+    let (ux, uy) = (ux as usize, uy as usize);
+    for &k in &at_vertex[ux] {
+        let w = &windows[k];
+        let Some(a) = w.cells.iter().position(|&v| v == ux) else {
+            continue;
+        };
+        let Some(b) = w.cells.iter().position(|&v| v == uy) else {
+            continue;
+        };
+        if w.star && a != 0 && b != 0 {
+            continue;
+        }
+        let free = w
+            .cells
+            .iter()
+            .filter(|&&v| v != ux && v != uy && holes >> v & 1 == 1)
+            .count();
+        if free >= 2 {
+            return Some((k, a, b));
+        }
+    }
+    None
+}
+
+/// A window index and the two marked tiles' places in it.
+type Fit = (usize, usize, usize);
+
+/// The predecessor of each visited state and the slide `(from, to)` that reached it.
+type PairParents = ahash::AHashMap<PairState, (PairState, u8, u8)>;
+
+/// Breadth first from `start` to the first state that `fits`; the state and its fit, with the
+/// parents to walk back.
+fn search_pair_states(
+    g: &CellGraph,
+    start: PairState,
+    fits: impl Fn(PairState) -> Option<Fit>,
+) -> Result<(Option<(PairState, Fit)>, PairParents), Stuck> {
+    let mut parent = PairParents::new();
+    parent.insert(start, (start, 0, 0));
+    let mut queue = std::collections::VecDeque::from([start]);
+    let mut found = fits(start).map(|f| (start, f));
+    while found.is_none() {
+        let Some(st) = queue.pop_front() else { break };
+        let (ux, uy, holes) = st;
+        let mut hs = holes;
+        while hs != 0 {
+            let b = hs.trailing_zeros() as usize;
+            hs &= hs - 1;
+            for a in g.neighbors(b) {
+                if holes >> a & 1 == 1 {
+                    continue;
+                }
+                let nx = if a == ux as usize { b as u8 } else { ux };
+                let ny = if a == uy as usize { b as u8 } else { uy };
+                let next: PairState = (nx, ny, (holes & !(1 << b)) | (1 << a));
+                if let std::collections::hash_map::Entry::Vacant(e) = parent.entry(next) {
+                    e.insert((st, a as u8, b as u8));
+                    if let Some(f) = fits(next) {
+                        found = Some((next, f));
+                        break;
+                    }
+                    if parent.len() > PAIR_STATES {
+                        return Err(Stuck::Blocked("exact swap search limit".into()));
+                    }
+                    queue.push_back(next);
+                }
+            }
+            if found.is_some() {
+                break;
+            }
+        }
+    }
+    Ok((found, parent))
 }
 
 /// Cycles three tiles of a 2-connected block `g` with one blank: `x` goes where `y` was, `y`

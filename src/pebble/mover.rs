@@ -212,7 +212,12 @@ fn search(
             }
         }
     }
-    let mut at = found?;
+    Some(transitions(&parent, &via, key0, found?))
+}
+
+/// The transitions `(from, to, how)` from `key0` to `end` along the search's parents.
+fn transitions(parent: &[u32], via: &[Via], key0: usize, end: usize) -> Vec<(usize, usize, Via)> {
+    let mut at = end;
     let mut out = Vec::new();
     while at != key0 {
         let p = parent[at] as usize;
@@ -220,7 +225,7 @@ fn search(
         at = p;
     }
     out.reverse();
-    Some(out)
+    out
 }
 
 fn next_open(jump: &mut [u32], x: usize) -> usize {
