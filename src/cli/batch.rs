@@ -269,7 +269,7 @@ fn run_batch(a: &RunArgs) -> anyhow::Result<u8> {
     );
     let skip: ahash::AHashSet<_> = earlier.iter().map(Record::key).collect();
     let total = (instances.len() * configs.len()) as u64;
-    let bar = progress_bar(total, earlier.len() as u64);
+    let bar = progress_bar(total, earlier.len() as u64, "instances");
     let done = |r: &Record| {
         if r.failed_check() {
             bar.suspend(|| eprintln!("sbp: {}: {}", r.source, r.reason.as_deref().unwrap_or("")));
@@ -510,15 +510,16 @@ fn stop_on_write_error(e: &std::io::Error, sink_name: &str) -> ! {
     std::process::exit(i32::from(EXIT_BAD_INPUT));
 }
 
-fn progress_bar(total: u64, done: u64) -> indicatif::ProgressBar {
+/// A progress bar on standard error counting `unit` (hidden when it is not a terminal).
+pub(super) fn progress_bar(total: u64, done: u64, unit: &str) -> indicatif::ProgressBar {
     if !std::io::stderr().is_terminal() {
         return indicatif::ProgressBar::hidden();
     }
     let bar = indicatif::ProgressBar::new(total);
     bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} instances  {elapsed} elapsed, {eta} left",
-        )
+        indicatif::ProgressStyle::with_template(&format!(
+            "{{bar:40}} {{pos}}/{{len}} {unit}  {{elapsed}} elapsed, {{eta}} left"
+        ))
         .expect("valid template"),
     );
     bar.set_position(done);

@@ -1,7 +1,7 @@
 //! `sbp batch mapf`: MAPF runs over maps × scenarios × agent counts × guides, with the
 //! success-rate-against-agents statistics.
 
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
@@ -213,32 +213,9 @@ pub fn run(a: &MapfBatchArgs) -> anyhow::Result<u8> {
     if !a.merge.is_empty() {
         return merge(a);
     }
-    if !(a.time_limit.is_finite() && a.time_limit > 0.0) {
-        bail!("--time-limit must be a positive number of seconds");
-    }
-    if a.jobs == 0 {
-        bail!("--jobs must be at least 1");
-    }
-    if a.agents.contains(&0) {
-        bail!("--agents values must be at least 1");
-    }
+    check_run_args(a)?;
     let cases = cases(a)?;
-    // Every (case, agents, guide) run, in a fixed order.
-    let mut runs: Vec<(usize, usize, GuideKind)> = Vec::new();
-    for (c, case) in cases.iter().enumerate() {
-        for &n in &a.agents {
-            if n > case.scen.agents.len() {
-                continue;
-            }
-            // Check the agents once, before any run, so bad input fails fast.
-            case.scen
-                .agents(&case.map, n)
-                .with_context(|| format!("{} on {}", case.scen_name, case.map_name))?;
-            for &g in &a.guide {
-                runs.push((c, n, g.into()));
-            }
-        }
-    }
+    let runs = plan_runs(a, &cases)?;
     let stream_path = match (&a.out, a.format) {
         (Some(out), BatchFormat::Jsonl) => Some(out.clone()),
         (Some(out), _) => Some(PathBuf::from(format!("{}.partial.jsonl", out.display()))),
@@ -251,61 +228,10 @@ pub fn run(a: &MapfBatchArgs) -> anyhow::Result<u8> {
         (None, BatchFormat::Jsonl) => Box::new(std::io::stdout()),
         (None, _) => Box::new(std::io::sink()),
     });
-    let bar = if std::io::stderr().is_terminal() {
-        let bar = indicatif::ProgressBar::new(runs.len() as u64);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} runs  {elapsed} elapsed, {eta} left",
-            )
-            .expect("valid template"),
-        );
-        bar
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
+    let bar = super::batch::progress_bar(runs.len() as u64, 0, "runs");
     let write_error: Mutex<Option<std::io::Error>> = Mutex::new(None);
-    let limit = Duration::from_secs_f64(a.time_limit);
-    let objective: Objective = a.objective.into();
-    let rules = Rules {
-        rotations: !a.no_rotations,
-    };
     let run_one = |index: usize| -> MapfRecord {
-        let (c, n, guide) = runs[index];
-        let case = &cases[c];
-        let key = RunKey {
-            index,
-            map: case.map_name.clone(),
-            scen: case.scen_name.clone(),
-            agents: n,
-            guide,
-            objective,
-            rotations: rules.rotations,
-            seed: a.seed,
-        };
-        let agents = case.scen.agents(&case.map, n).expect("checked above");
-        let options = MapfOptions {
-            guide,
-            ties: a.ties.into(),
-            objective,
-            rules,
-            time_limit: Some(limit),
-            seed: a.seed,
-            refine: a.refine,
-            swap: !a.no_swap,
-            samples: a.samples as usize,
-        };
-        let started = Instant::now();
-        let record = match solve(&case.map, &agents, &options) {
-            Ok(report) => MapfRecord::new(key, &report),
-            Err(e @ MapfError::InvalidPlan(_)) => MapfRecord::failed(
-                key,
-                format!("INVALID PLAN: {e}"),
-                started.elapsed().as_secs_f64() * 1000.0,
-            ),
-            Err(e) => {
-                MapfRecord::failed(key, e.to_string(), started.elapsed().as_secs_f64() * 1000.0)
-            }
-        };
+        let record = run_case(a, &cases, runs[index], index);
         let mut line = serde_json::to_string(&record).expect("records serialize");
         line.push('\n');
         let mut sink = sink.lock().expect("sink lock");
@@ -326,47 +252,11 @@ pub fn run(a: &MapfBatchArgs) -> anyhow::Result<u8> {
     if let Some(e) = write_error.into_inner().expect("error lock") {
         return Err(anyhow::Error::new(e).context("cannot write the records"));
     }
-    let invalid = records
-        .iter()
-        .filter(|r| {
-            r.reason
-                .as_deref()
-                .is_some_and(|s| s.starts_with("INVALID PLAN"))
-        })
-        .count();
-    for r in records.iter().filter(|r| {
-        r.reason
-            .as_deref()
-            .is_some_and(|s| s.starts_with("INVALID PLAN"))
-    }) {
-        eprintln!(
-            "sbp: {} ({} agents, {}): {}",
-            r.scen,
-            r.agents,
-            r.guide.name(),
-            r.reason.as_deref().unwrap_or("")
-        );
-    }
+    let invalid = report_invalid_plans(&records);
     if a.format != BatchFormat::Jsonl {
-        let config = json!({
-            "maps": cases.iter().map(|c| c.map_name.clone()).collect::<std::collections::BTreeSet<_>>(),
-            "scenarios": cases.len(),
-            "agents": a.agents,
-            "guides": a.guide.iter().map(|&g| GuideKind::from(g).name()).collect::<Vec<_>>(),
-            "time_limit_s": a.time_limit,
-            "seed": a.seed,
-            "refine": a.refine,
-            "objective": objective.name(),
-            "rotations": rules.rotations,
-            "swap": !a.no_swap,
-            "samples": a.samples,
-            "ties": Ties::from(a.ties).name(),
-            "jobs": a.jobs,
-            "runs": runs.len(),
-        });
         emit(
             a.format,
-            &config,
+            &run_config(a, &cases, runs.len()),
             &summarize_mapf(&records),
             a.out.as_deref(),
         )?;
@@ -378,6 +268,126 @@ pub fn run(a: &MapfBatchArgs) -> anyhow::Result<u8> {
         EXIT_NOT_SOLVED
     } else {
         EXIT_OK
+    })
+}
+
+fn check_run_args(a: &MapfBatchArgs) -> anyhow::Result<()> {
+    if !(a.time_limit.is_finite() && a.time_limit > 0.0) {
+        bail!("--time-limit must be a positive number of seconds");
+    }
+    if a.jobs == 0 {
+        bail!("--jobs must be at least 1");
+    }
+    if a.agents.contains(&0) {
+        bail!("--agents values must be at least 1");
+    }
+    Ok(())
+}
+
+/// One run of the batch: a case, its number of agents, a guide.
+type Run = (usize, usize, GuideKind);
+
+/// Every (case, agents, guide) run, in a fixed order; the agents of each case are checked
+/// once, before any run, so bad input fails fast.
+fn plan_runs(a: &MapfBatchArgs, cases: &[Case]) -> anyhow::Result<Vec<Run>> {
+    let mut runs: Vec<Run> = Vec::new();
+    for (c, case) in cases.iter().enumerate() {
+        for &n in &a.agents {
+            if n > case.scen.agents.len() {
+                continue;
+            }
+            case.scen
+                .agents(&case.map, n)
+                .with_context(|| format!("{} on {}", case.scen_name, case.map_name))?;
+            for &g in &a.guide {
+                runs.push((c, n, g.into()));
+            }
+        }
+    }
+    Ok(runs)
+}
+
+/// Solves run number `index` and records it.
+fn run_case(a: &MapfBatchArgs, cases: &[Case], (c, n, guide): Run, index: usize) -> MapfRecord {
+    let case = &cases[c];
+    let objective: Objective = a.objective.into();
+    let rules = Rules {
+        rotations: !a.no_rotations,
+    };
+    let key = RunKey {
+        index,
+        map: case.map_name.clone(),
+        scen: case.scen_name.clone(),
+        agents: n,
+        guide,
+        objective,
+        rotations: rules.rotations,
+        seed: a.seed,
+    };
+    let agents = case.scen.agents(&case.map, n).expect("checked above");
+    let options = MapfOptions {
+        guide,
+        ties: a.ties.into(),
+        objective,
+        rules,
+        time_limit: Some(Duration::from_secs_f64(a.time_limit)),
+        seed: a.seed,
+        refine: a.refine,
+        swap: !a.no_swap,
+        samples: a.samples as usize,
+    };
+    let started = Instant::now();
+    match solve(&case.map, &agents, &options) {
+        Ok(report) => MapfRecord::new(key, &report),
+        Err(e @ MapfError::InvalidPlan(_)) => MapfRecord::failed(
+            key,
+            format!("INVALID PLAN: {e}"),
+            started.elapsed().as_secs_f64() * 1000.0,
+        ),
+        Err(e) => MapfRecord::failed(key, e.to_string(), started.elapsed().as_secs_f64() * 1000.0),
+    }
+}
+
+/// Names every run whose plan failed validation on standard error; how many there were.
+fn report_invalid_plans(records: &[MapfRecord]) -> usize {
+    let invalid: Vec<&MapfRecord> = records
+        .iter()
+        .filter(|r| {
+            r.reason
+                .as_deref()
+                .is_some_and(|s| s.starts_with("INVALID PLAN"))
+        })
+        .collect();
+    for r in &invalid {
+        eprintln!(
+            "sbp: {} ({} agents, {}): {}",
+            r.scen,
+            r.agents,
+            r.guide.name(),
+            r.reason.as_deref().unwrap_or("")
+        );
+    }
+    invalid.len()
+}
+
+/// The `config` object of the summary.
+fn run_config(a: &MapfBatchArgs, cases: &[Case], runs: usize) -> serde_json::Value {
+    let objective: Objective = a.objective.into();
+    json!({
+        "maps": cases.iter().map(|c| c.map_name.clone()).collect::<std::collections::BTreeSet<_>>(),
+        "scenarios": cases.len(),
+        "agents": a.agents,
+        "guides": a.guide.iter().map(|&g| GuideKind::from(g).name()).collect::<Vec<_>>(),
+        "time_limit_s": a.time_limit,
+        "seed": a.seed,
+        "refine": a.refine,
+        "objective": objective.name(),
+        "rotations": !a.no_rotations,
+        "swap": !a.no_swap,
+        "samples": a.samples,
+        "ties": Ties::from(a.ties).name(),
+        "jobs": a.jobs,
+        "runs": runs,
     })
 }
 
