@@ -248,21 +248,7 @@ fn run_batch(a: &RunArgs) -> anyhow::Result<u8> {
     // will be handled.
     let sink: Arc<Mutex<Box<dyn Write + Send>>> = Arc::new(Mutex::new(Box::new(std::io::sink())));
     watch_signals(Arc::clone(&sink), journal.clone())?;
-    let earlier = {
-        let mut slot = sink
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner);
-        let (records, writer): (Vec<Record>, Box<dyn Write + Send>) = match (&journal, a.format) {
-            (Some(p), _) => {
-                let (records, file) = open_journal(p, a.resume)?;
-                (records, Box::new(std::io::BufWriter::new(file)))
-            }
-            (None, BatchFormat::Jsonl) => (Vec::new(), Box::new(std::io::stdout())),
-            (None, _) => (Vec::new(), Box::new(std::io::sink())),
-        };
-        *slot = writer;
-        records
-    };
+    let earlier = open_sink(&sink, journal.as_deref(), a)?;
     let sink_name = journal.as_ref().map_or_else(
         || "standard output".to_string(),
         |p| p.display().to_string(),
@@ -284,13 +270,7 @@ fn run_batch(a: &RunArgs) -> anyhow::Result<u8> {
         }
         bar.inc(1);
     };
-    let base = SolveOptions {
-        escapes: a.escapes.unwrap_or(usize::MAX),
-        max_moves: a.max_moves,
-        time_limit: a.time_limit,
-        optimal: a.search.options(a.time_limit)?,
-        ..SolveOptions::default()
-    };
+    let base = base_options(a)?;
     // Pattern databases are built (or read) once per goal before the instances run, so that
     // instance times are search times.
     let pdb_seconds = experiment::prepare_tables(&instances, &configs, &base);
@@ -310,32 +290,16 @@ fn run_batch(a: &RunArgs) -> anyhow::Result<u8> {
         .with_context(|| format!("cannot write the records to {sink_name}"))?;
     let mut records = earlier;
     records.extend(fresh);
-    records.sort_by(|x, y| {
-        (x.index, x.planner.name(), x.crf_weight.to_bits()).cmp(&(
-            y.index,
-            y.planner.name(),
-            y.crf_weight.to_bits(),
-        ))
-    });
+    sort_records(&mut records);
     let replay_failures = records.iter().filter(|r| r.failed_check()).count();
     let stats = summarize(&records);
     super::pictures::write_batch_plots(&a.plots, &stats, &records)?;
-    match (a.format, &a.out) {
-        (BatchFormat::Jsonl, None) => {}
-        (BatchFormat::Jsonl, Some(out)) => {
-            let mut text = String::new();
-            for r in &records {
-                text.push_str(&serde_json::to_string(r)?);
-                text.push('\n');
-            }
-            write_atomically(out, text.as_bytes())?;
-        }
-        (format, out) => {
-            let mut config = batch_config(a, &configs, jobs, instances.len());
-            config["pdb_seconds"] = json!(pdb_seconds);
-            emit(format, &config, &stats, out.as_deref())?;
-        }
-    }
+    let config = || {
+        let mut config = batch_config(a, &configs, jobs, instances.len());
+        config["pdb_seconds"] = json!(pdb_seconds);
+        config
+    };
+    write_output(a, &records, &stats, config)?;
     if let Some(p) = &journal {
         let _ = std::fs::remove_file(p);
     }
@@ -502,6 +466,73 @@ fn watch_signals(
 
 /// A failed record write ends the batch at once: a closed pipe (`| head`) is a normal end
 /// (exit 0), anything else (a full disk) exit 2 naming the file.
+/// The solver options every run of the batch shares.
+fn base_options(a: &RunArgs) -> anyhow::Result<SolveOptions> {
+    Ok(SolveOptions {
+        escapes: a.escapes.unwrap_or(usize::MAX),
+        max_moves: a.max_moves,
+        time_limit: a.time_limit,
+        optimal: a.search.options(a.time_limit)?,
+        ..SolveOptions::default()
+    })
+}
+
+/// Records in instance order, then planner, then CRF weight.
+fn sort_records(records: &mut [Record]) {
+    records.sort_by(|x, y| {
+        (x.index, x.planner.name(), x.crf_weight.to_bits()).cmp(&(
+            y.index,
+            y.planner.name(),
+            y.crf_weight.to_bits(),
+        ))
+    });
+}
+
+/// Points `sink` at the journal (its earlier records, with `--resume`, are returned), at
+/// standard output for jsonl without `--out`, or nowhere.
+fn open_sink(
+    sink: &Mutex<Box<dyn Write + Send>>,
+    journal: Option<&Path>,
+    a: &RunArgs,
+) -> anyhow::Result<Vec<Record>> {
+    let mut slot = sink
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let (records, writer): (Vec<Record>, Box<dyn Write + Send>) = match (journal, a.format) {
+        (Some(p), _) => {
+            let (records, file) = open_journal(p, a.resume)?;
+            (records, Box::new(std::io::BufWriter::new(file)))
+        }
+        (None, BatchFormat::Jsonl) => (Vec::new(), Box::new(std::io::stdout())),
+        (None, _) => (Vec::new(), Box::new(std::io::sink())),
+    };
+    *slot = writer;
+    Ok(records)
+}
+
+/// Writes the batch's result: the records (jsonl to `--out`; on standard output they were
+/// streamed already) or the statistics with the run's `config`.
+fn write_output(
+    a: &RunArgs,
+    records: &[Record],
+    stats: &[GroupStats],
+    config: impl FnOnce() -> serde_json::Value,
+) -> anyhow::Result<()> {
+    match (a.format, &a.out) {
+        (BatchFormat::Jsonl, None) => {}
+        (BatchFormat::Jsonl, Some(out)) => {
+            let mut text = String::new();
+            for r in records {
+                text.push_str(&serde_json::to_string(r)?);
+                text.push('\n');
+            }
+            write_atomically(out, text.as_bytes())?;
+        }
+        (format, out) => emit(format, &config(), stats, out.as_deref())?,
+    }
+    Ok(())
+}
+
 fn stop_on_write_error(e: &std::io::Error, sink_name: &str) -> ! {
     if e.kind() == std::io::ErrorKind::BrokenPipe {
         std::process::exit(i32::from(EXIT_OK));
