@@ -9,7 +9,8 @@ use serde_json::{Map, Value, json};
 
 use super::graph::{describe_field_error, endpoints, load};
 use super::{EXIT_OK, Format};
-use sbp::plan::routing::{Mode, RoutingError, RoutingOptions, route};
+use sbp::graph::LabeledGraph;
+use sbp::plan::routing::{Mode, RoutingError, RoutingOptions, RoutingReport, Trial, route};
 use sbp::text::source_name;
 
 /// Arguments of `sbp route`.
@@ -87,92 +88,15 @@ fn run_route(args: &RouteArgs) -> anyhow::Result<u8> {
             other => anyhow::anyhow!(other),
         })
         .with_context(|| format!("{}: cannot route", source_name(path)))?;
-    let labels =
-        |p: &[usize]| -> Vec<String> { p.iter().map(|&v| g.label(v).to_string()).collect() };
-    let delivered = report.delivered();
-    let stats = report.hop_stats();
-    let histogram = report.histogram();
-    let paths = report.path_counts();
-    let example = report
-        .trials
-        .iter()
-        .find(|t| t.delivered)
-        .unwrap_or(&report.trials[0]);
-    let waits: usize = report.trials.iter().map(|t| t.waits).sum();
     let mut out = std::io::stdout().lock();
     match args.format {
         Format::Json => {
-            let mut hist = Map::new();
-            for (&hops, &count) in &histogram {
-                hist.insert(hops.to_string(), json!(count));
-            }
-            let paths: Vec<Value> = paths
-                .iter()
-                .map(|(p, c)| json!({"path": labels(p), "trials": c}))
-                .collect();
-            let doc = json!({
-                "mode": mode_name,
-                "trials": report.trials.len(),
-                "delivered": delivered,
-                "delivery_rate": report.delivery_rate(),
-                "hops_mean": stats.map(|s| s.0),
-                "hops_min": stats.map(|s| s.1),
-                "hops_max": stats.map(|s| s.2),
-                "histogram": hist,
-                "waits": waits,
-                "example_path": labels(&example.path),
-                "paths": paths,
-                "faults_per_hop": args.faults_per_hop,
-                "sweeps": args.sweeps,
-                "max_hops": args.max_hops,
-                "seed": args.seed,
-            });
+            let doc = route_json(args, &g, &report, mode_name);
             writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
         }
-        Format::Text => {
-            writeln!(
-                out,
-                "route {} → {} on {}: {} trials, {mode_name}, {} sweep(s) per hop, {} fault(s) per hop, seed {}",
-                args.source,
-                args.target,
-                source_name(path),
-                report.trials.len(),
-                args.sweeps,
-                args.faults_per_hop,
-                args.seed
-            )?;
-            writeln!(
-                out,
-                "delivered {delivered} / {} ({:.1}%) within {} rounds",
-                report.trials.len(),
-                100.0 * report.delivery_rate(),
-                args.max_hops
-            )?;
-            match stats {
-                Some((mean, min, max)) => {
-                    writeln!(out, "hops mean {mean:.2}, min {min}, max {max}")?;
-                }
-                None => writeln!(out, "no packet was delivered")?,
-            }
-            if waits > 0 {
-                writeln!(out, "rounds with no forward (packet held): {waits}")?;
-            }
-            let most = histogram.values().copied().max().unwrap_or(1);
-            writeln!(out, "histogram (hops: trials)")?;
-            for (&hops, &count) in &histogram {
-                let bar = "█".repeat((40 * count).div_ceil(most));
-                writeln!(out, "{hops:>5}: {count:>6} {bar}")?;
-            }
-            writeln!(out, "example path: {}", labels(&example.path).join(" → "))?;
-            writeln!(out, "paths taken (most frequent first):")?;
-            for (p, c) in paths.iter().take(10) {
-                writeln!(out, "{c:>6}  {}", labels(p).join(" → "))?;
-            }
-            if paths.len() > 10 {
-                writeln!(out, "   ... {} more distinct paths", paths.len() - 10)?;
-            }
-        }
+        Format::Text => write_route_text(&mut out, args, &g, &report, mode_name)?,
     }
+    let delivered = report.delivered();
     if let Some(plot) = &args.plot {
         let title = format!(
             "routing {} → {} on {}: {delivered}/{} delivered, {} fault(s) per hop, {mode_name}",
@@ -186,4 +110,114 @@ fn run_route(args: &RouteArgs) -> anyhow::Result<u8> {
         super::pictures::write_hop_plot(plot, title, hops.collect())?;
     }
     Ok(EXIT_OK)
+}
+
+/// The trial a report shows as its example: the first delivered one, else the first.
+fn example_trial(report: &RoutingReport) -> &Trial {
+    report
+        .trials
+        .iter()
+        .find(|t| t.delivered)
+        .unwrap_or(&report.trials[0])
+}
+
+/// The JSON document of `sbp route --format json`.
+fn route_json(
+    args: &RouteArgs,
+    g: &LabeledGraph,
+    report: &RoutingReport,
+    mode_name: &str,
+) -> Value {
+    let labels =
+        |p: &[usize]| -> Vec<String> { p.iter().map(|&v| g.label(v).to_string()).collect() };
+    let stats = report.hop_stats();
+    let mut hist = Map::new();
+    for (&hops, &count) in &report.histogram() {
+        hist.insert(hops.to_string(), json!(count));
+    }
+    let paths: Vec<Value> = report
+        .path_counts()
+        .iter()
+        .map(|(p, c)| json!({"path": labels(p), "trials": c}))
+        .collect();
+    let waits: usize = report.trials.iter().map(|t| t.waits).sum();
+    json!({
+        "mode": mode_name,
+        "trials": report.trials.len(),
+        "delivered": report.delivered(),
+        "delivery_rate": report.delivery_rate(),
+        "hops_mean": stats.map(|s| s.0),
+        "hops_min": stats.map(|s| s.1),
+        "hops_max": stats.map(|s| s.2),
+        "histogram": hist,
+        "waits": waits,
+        "example_path": labels(&example_trial(report).path),
+        "paths": paths,
+        "faults_per_hop": args.faults_per_hop,
+        "sweeps": args.sweeps,
+        "max_hops": args.max_hops,
+        "seed": args.seed,
+    })
+}
+
+/// The text report of `sbp route`: summary, hop histogram, example and most frequent paths.
+fn write_route_text(
+    out: &mut impl Write,
+    args: &RouteArgs,
+    g: &LabeledGraph,
+    report: &RoutingReport,
+    mode_name: &str,
+) -> anyhow::Result<()> {
+    let labels =
+        |p: &[usize]| -> Vec<String> { p.iter().map(|&v| g.label(v).to_string()).collect() };
+    let delivered = report.delivered();
+    let histogram = report.histogram();
+    let paths = report.path_counts();
+    let waits: usize = report.trials.iter().map(|t| t.waits).sum();
+    writeln!(
+        out,
+        "route {} → {} on {}: {} trials, {mode_name}, {} sweep(s) per hop, {} fault(s) per hop, seed {}",
+        args.source,
+        args.target,
+        source_name(&args.graph),
+        report.trials.len(),
+        args.sweeps,
+        args.faults_per_hop,
+        args.seed
+    )?;
+    writeln!(
+        out,
+        "delivered {delivered} / {} ({:.1}%) within {} rounds",
+        report.trials.len(),
+        100.0 * report.delivery_rate(),
+        args.max_hops
+    )?;
+    match report.hop_stats() {
+        Some((mean, min, max)) => {
+            writeln!(out, "hops mean {mean:.2}, min {min}, max {max}")?;
+        }
+        None => writeln!(out, "no packet was delivered")?,
+    }
+    if waits > 0 {
+        writeln!(out, "rounds with no forward (packet held): {waits}")?;
+    }
+    let most = histogram.values().copied().max().unwrap_or(1);
+    writeln!(out, "histogram (hops: trials)")?;
+    for (&hops, &count) in &histogram {
+        let bar = "█".repeat((40 * count).div_ceil(most));
+        writeln!(out, "{hops:>5}: {count:>6} {bar}")?;
+    }
+    writeln!(
+        out,
+        "example path: {}",
+        labels(&example_trial(report).path).join(" → ")
+    )?;
+    writeln!(out, "paths taken (most frequent first):")?;
+    for (p, c) in paths.iter().take(10) {
+        writeln!(out, "{c:>6}  {}", labels(p).join(" → "))?;
+    }
+    if paths.len() > 10 {
+        writeln!(out, "   ... {} more distinct paths", paths.len() - 10)?;
+    }
+    Ok(())
 }
