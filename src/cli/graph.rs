@@ -12,7 +12,7 @@ use sbp::field;
 use sbp::graph::{LabeledGraph, read_graph_file};
 use sbp::plan::astar::{AStarError, Bound, astar};
 use sbp::plan::mstar::{MStarError, Realization, mstar};
-use sbp::plan::study::{Family, StudyOptions, study};
+use sbp::plan::study::{BoundSummary, Family, StudyOptions, study};
 use sbp::plan::{Route, shortest_path};
 use sbp::text::source_name;
 
@@ -181,18 +181,7 @@ pub fn run(cmd: GraphCommand) -> anyhow::Result<u8> {
             svg,
             time_limit,
         } => {
-            if svg.is_some() && grid.is_none() {
-                bail!(
-                    "--svg draws fields on grids: give the grid with --grid (RxC, a .map file or a puzzle file)"
-                );
-            }
-            let input = match (graph, &grid) {
-                (_, Some(spec)) => FieldInput::Grid(Box::new(super::pictures::load_grid(
-                    spec, &source, &target,
-                )?)),
-                (Some(path), None) => FieldInput::File(path),
-                (None, None) => bail!("give a graph file or --grid"),
-            };
+            let input = field_input(graph, grid.as_deref(), &source, &target, svg.is_some())?;
             super::with_time_limit(time_limit, "graph field", move || {
                 let request = FieldRequest {
                     source: &source,
@@ -242,13 +231,8 @@ pub fn run(cmd: GraphCommand) -> anyhow::Result<u8> {
             pruned_limit,
             format,
         } => {
-            let family = match family {
-                FamilyArg::Grid => Family::Grid,
-                FamilyArg::Random => Family::Random,
-                FamilyArg::Geometric => Family::Geometric,
-            };
             let options = StudyOptions {
-                family,
+                family: family.into(),
                 nodes,
                 count,
                 seed,
@@ -257,6 +241,39 @@ pub fn run(cmd: GraphCommand) -> anyhow::Result<u8> {
             study_command(&options, format)
         }
     }
+}
+
+impl From<FamilyArg> for Family {
+    fn from(family: FamilyArg) -> Family {
+        match family {
+            FamilyArg::Grid => Family::Grid,
+            FamilyArg::Random => Family::Random,
+            FamilyArg::Geometric => Family::Geometric,
+        }
+    }
+}
+
+/// The graph `sbp graph field` works on: the grid of `--grid` (required with `--svg`), else
+/// the graph file.
+fn field_input(
+    graph: Option<PathBuf>,
+    grid: Option<&str>,
+    source: &str,
+    target: &str,
+    svg: bool,
+) -> anyhow::Result<FieldInput> {
+    if svg && grid.is_none() {
+        bail!(
+            "--svg draws fields on grids: give the grid with --grid (RxC, a .map file or a puzzle file)"
+        );
+    }
+    Ok(match (graph, grid) {
+        (_, Some(spec)) => {
+            FieldInput::Grid(Box::new(super::pictures::load_grid(spec, source, target)?))
+        }
+        (Some(path), None) => FieldInput::File(path),
+        (None, None) => bail!("give a graph file or --grid"),
+    })
 }
 
 /// Reads a graph file with its errors reported as they are (`file:line:column: reason`).
@@ -599,20 +616,7 @@ fn study_command(options: &StudyOptions, format: Format) -> anyhow::Result<u8> {
     let mut out = std::io::stdout().lock();
     match format {
         Format::Json => {
-            let mut astar = Map::new();
-            for (name, b) in names.iter().zip(&bounds) {
-                let v = if b.runs == 0 {
-                    Value::Null
-                } else {
-                    json!({
-                        "runs": b.runs,
-                        "optimal": b.optimal,
-                        "mean_expanded": b.mean_expanded,
-                        "ratio_to_zero": b.ratio_to_zero,
-                    })
-                };
-                astar.insert(name.to_string(), v);
-            }
+            let astar = astar_json(&names, &bounds);
             let doc = json!({
                 "family": options.family.name(),
                 "nodes": options.nodes,
@@ -671,6 +675,26 @@ fn study_command(options: &StudyOptions, format: Format) -> anyhow::Result<u8> {
         }
     }
     Ok(EXIT_OK)
+}
+
+/// The `astar` object of `sbp graph study --format json`: one summary per bound, `null` for a
+/// bound that was not run.
+fn astar_json(names: &[&str], bounds: &[BoundSummary]) -> Map<String, Value> {
+    let mut astar = Map::new();
+    for (name, b) in names.iter().zip(bounds) {
+        let v = if b.runs == 0 {
+            Value::Null
+        } else {
+            json!({
+                "runs": b.runs,
+                "optimal": b.optimal,
+                "mean_expanded": b.mean_expanded,
+                "ratio_to_zero": b.ratio_to_zero,
+            })
+        };
+        astar.insert((*name).to_string(), v);
+    }
+    astar
 }
 
 /// A field error with vertex numbers replaced by labels.

@@ -382,6 +382,43 @@ fn bound_line(sol: &Solution) -> String {
     line
 }
 
+/// Where a solution's moves came from, for the `solved:` line: the field stepper's share and
+/// the completion's by phase, or the search that found it.
+fn move_breakdown(sol: &Solution) -> Vec<String> {
+    let s = &sol.stats;
+    if sol.search.is_some() {
+        return vec![format!("{} search", sol.planner.name())];
+    }
+    let mut parts = Vec::new();
+    if s.stepper_moves > 0 || s.completion_moves == 0 {
+        parts.push(format!("field stepper {}", s.stepper_moves));
+    }
+    if s.completion_moves > 0 {
+        let named = [
+            ("serialization", s.serial_moves),
+            ("search", s.search_moves),
+            ("transport", s.transport_moves),
+            ("exchange", s.exchange_moves),
+        ];
+        let listed: Vec<String> = named
+            .iter()
+            .filter(|&&(name, n)| {
+                n > 0
+                    || (name == "serialization"
+                        && s.search_moves == 0
+                        && s.transport_moves + s.exchange_moves == 0)
+            })
+            .map(|(name, n)| format!("{name} {n}"))
+            .collect();
+        parts.push(format!(
+            "completion {}: {}",
+            s.completion_moves,
+            listed.join(", ")
+        ));
+    }
+    parts
+}
+
 fn plural(n: usize, word: &str) -> String {
     format!("{n} {word}{}", if n == 1 { "" } else { "s" })
 }
@@ -417,42 +454,12 @@ fn write_text(
                     }
                 )?,
             }
-            let mut parts = Vec::new();
-            if s.stepper_moves > 0 || s.completion_moves == 0 {
-                parts.push(format!("field stepper {}", s.stepper_moves));
-            }
-            if s.completion_moves > 0 {
-                let named = [
-                    ("serialization", s.serial_moves),
-                    ("search", s.search_moves),
-                    ("transport", s.transport_moves),
-                    ("exchange", s.exchange_moves),
-                ];
-                let listed: Vec<String> = named
-                    .iter()
-                    .filter(|&&(name, n)| {
-                        n > 0
-                            || (name == "serialization"
-                                && s.search_moves == 0
-                                && s.transport_moves + s.exchange_moves == 0)
-                    })
-                    .map(|(name, n)| format!("{name} {n}"))
-                    .collect();
-                parts.push(format!(
-                    "completion {}: {}",
-                    s.completion_moves,
-                    listed.join(", ")
-                ));
-            }
-            if sol.search.is_some() {
-                parts = vec![format!("{} search", sol.planner.name())];
-            }
             writeln!(out, "{}", bound_line(sol))?;
             writeln!(
                 out,
                 "solved: {} ({}) in {:.3} ms",
                 plural(s.moves, "move"),
-                parts.join("; "),
+                move_breakdown(sol).join("; "),
                 s.time_ms
             )?;
         }
