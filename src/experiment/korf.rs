@@ -84,47 +84,9 @@ pub fn read_korf(text: &str, file: &str) -> Result<Vec<KorfInstance>, ParseError
                 format!("instance {id} has no board line"),
             ));
         };
-        let cells = tokens(board);
-        let side = (cells.len() as f64).sqrt().round() as usize;
-        if side < 2 || side * side != cells.len() {
-            return Err(ParseError::new(
-                file,
-                bl,
-                1,
-                format!("instance {id}: {} cells is not a square board", cells.len()),
-            ));
-        }
-        let mut seen = vec![false; cells.len()];
-        let mut start = Vec::with_capacity(cells.len());
-        for tok in &cells {
-            let v: usize = tok
-                .text
-                .parse()
-                .ok()
-                .filter(|&v| v < cells.len())
-                .ok_or_else(|| {
-                    ParseError::new(
-                        file,
-                        bl,
-                        tok.column,
-                        format!("`{}` is not a number in 0..{}", tok.text, cells.len()),
-                    )
-                })?;
-            if std::mem::replace(&mut seen[v], true) {
-                return Err(ParseError::new(
-                    file,
-                    bl,
-                    tok.column,
-                    format!("{v} appears twice"),
-                ));
-            }
-            start.push(if v == 0 {
-                Cell::Blank
-            } else {
-                Cell::Tile((v - 1) as TileId)
-            });
-        }
-        let goal: Vec<Cell> = (0..cells.len())
+        let (side, start) = korf_board(board, id, file, bl)?;
+        let cells = side * side;
+        let goal: Vec<Cell> = (0..cells)
             .map(|v| {
                 if v == 0 {
                     Cell::Blank
@@ -137,13 +99,64 @@ pub fn read_korf(text: &str, file: &str) -> Result<Vec<KorfInstance>, ParseError
             id,
             optimal,
             puzzle: Puzzle {
-                labels: (1..cells.len()).map(|i| i.to_string()).collect(),
+                labels: (1..cells).map(|i| i.to_string()).collect(),
                 start: Board::new(side, side, start),
                 goal: Board::new(side, side, goal),
             },
         });
     }
     Ok(out)
+}
+
+/// The board line `bl` of instance `id`: its side and cells (0 the blank, `v` tile `v − 1`),
+/// checked to be a square holding `0..n²−1` once each.
+fn korf_board(
+    board: &str,
+    id: usize,
+    file: &str,
+    bl: usize,
+) -> Result<(usize, Vec<Cell>), ParseError> {
+    let cells = tokens(board);
+    let side = (cells.len() as f64).sqrt().round() as usize;
+    if side < 2 || side * side != cells.len() {
+        return Err(ParseError::new(
+            file,
+            bl,
+            1,
+            format!("instance {id}: {} cells is not a square board", cells.len()),
+        ));
+    }
+    let mut seen = vec![false; cells.len()];
+    let mut start = Vec::with_capacity(cells.len());
+    for tok in &cells {
+        let v: usize = tok
+            .text
+            .parse()
+            .ok()
+            .filter(|&v| v < cells.len())
+            .ok_or_else(|| {
+                ParseError::new(
+                    file,
+                    bl,
+                    tok.column,
+                    format!("`{}` is not a number in 0..{}", tok.text, cells.len()),
+                )
+            })?;
+        if std::mem::replace(&mut seen[v], true) {
+            return Err(ParseError::new(
+                file,
+                bl,
+                tok.column,
+                format!("{v} appears twice"),
+            ));
+        }
+        start.push(if v == 0 {
+            Cell::Blank
+        } else {
+            Cell::Tile((v - 1) as TileId)
+        });
+    }
+    Ok((side, start))
 }
 
 #[cfg(test)]
