@@ -361,15 +361,9 @@ fn power_line(law: &PowerLaw, series: &[MovesSeries], lo: f64, hi: f64) -> Optio
     )
 }
 
-/// The moves chart as an SVG document (log–log axes).
-///
-/// # Errors
-/// [`DrawError::Empty`] without any measured point; [`DrawError::BadValue`] for a value that is
-/// not finite and positive (logarithmic axes).
-///
-/// # Complexity
-/// `O(points)`.
-pub fn moves_svg(chart: &MovesChart) -> Result<String, DrawError> {
+/// A moves chart needs a measured point, and every point (bounds included) finite and
+/// positive on its logarithmic axes.
+fn check_moves_points(chart: &MovesChart) -> Result<(), DrawError> {
     let measured = || chart.series.iter().flat_map(|s| s.points.iter());
     let all = || measured().chain(chart.bounds.iter().flat_map(|s| s.points.iter()));
     if measured().next().is_none() {
@@ -383,6 +377,21 @@ pub fn moves_svg(chart: &MovesChart) -> Result<String, DrawError> {
             p.moves, p.x
         )));
     }
+    Ok(())
+}
+
+/// The moves chart as an SVG document (log–log axes).
+///
+/// # Errors
+/// [`DrawError::Empty`] without any measured point; [`DrawError::BadValue`] for a value that is
+/// not finite and positive (logarithmic axes).
+///
+/// # Complexity
+/// `O(points)`.
+pub fn moves_svg(chart: &MovesChart) -> Result<String, DrawError> {
+    check_moves_points(chart)?;
+    let measured = || chart.series.iter().flat_map(|s| s.points.iter());
+    let all = || measured().chain(chart.bounds.iter().flat_map(|s| s.points.iter()));
     let (xlo, xhi) = span(all().map(|p| p.x));
     let reference = chart
         .reference
