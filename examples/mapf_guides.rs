@@ -10,6 +10,10 @@ use sbp::mapf::guide::Ties;
 use sbp::mapf::{GuideKind, Guides, Instance};
 use sbp::puzzle::movingai::{read_map_file, read_scen_file};
 
+#[expect(
+    clippy::too_many_lines,
+    reason = "a measurement script read top to bottom: load, build, measure, print"
+)]
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     if args.len() != 4 {

@@ -172,6 +172,10 @@ fn study_reports_mstar_and_astar_figures() {
 }
 
 #[test]
+#[expect(
+    clippy::too_many_lines,
+    reason = "a table of bad inputs and the message each must give"
+)]
 fn bad_input_exits_2() {
     let e = fails(&["graph", "mstar", FIG5, "--source", "1", "--target", "99"]);
     assert!(e.contains("unknown target vertex `99`"), "{e}");

@@ -79,6 +79,10 @@ const SERIES: [&str; 6] = [
 ];
 
 #[test]
+#[expect(
+    clippy::too_many_lines,
+    reason = "one scenario: a batch, then each of its pictures checked in turn"
+)]
 fn batch_plots_draw_one_line_per_group_with_its_intervals() {
     let (rate, moves) = (fresh("batch-rate.svg"), fresh("batch-moves.svg"));
     let out = sbp(&[
@@ -383,6 +387,10 @@ fn grid_fields_on_maps_keep_to_the_source_region() {
 }
 
 #[test]
+#[expect(
+    clippy::too_many_lines,
+    reason = "one scenario: each grid argument and its picture or error, in turn"
+)]
 fn open_grids_and_bad_grid_arguments() {
     let svg_path = fresh("open-grid.svg");
     ok(&sbp(&[
@@ -637,6 +645,10 @@ fn check_asciicast(text: &str) -> (Value, Vec<(f64, String)>) {
 }
 
 #[test]
+#[expect(
+    clippy::too_many_lines,
+    reason = "one scenario: the recording, then its header and every frame checked"
+)]
 fn cast_is_an_asciicast_v2_recording_of_every_frame() {
     let cast = fresh("solve.cast");
     let out = sbp(&[

@@ -239,6 +239,10 @@ fn graph_commands(g: &LabeledGraph) -> Result<(), TestCaseError> {
 }
 
 /// Every graph command from `s` to `t`, every result cross-checked.
+#[expect(
+    clippy::too_many_lines,
+    reason = "every graph command on one pair, each checked against the reference in turn"
+)]
 fn graph_pair(g: &LabeledGraph, s: usize, t: usize) -> Result<(), TestCaseError> {
     let graph = &g.graph;
     let n = graph.vertex_count();
