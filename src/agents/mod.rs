@@ -31,6 +31,7 @@ use fields::FieldCount;
 pub use fields::heat_map;
 use output::Replayed;
 pub use output::{KeptMoves, MoveSink};
+pub use serial::SerialError;
 use serial::{Serial, normalized_goal};
 use stepper::{StepperEnd, StepperOptions};
 
@@ -423,7 +424,7 @@ fn finalize(
 /// with the part that made it, and the number of fields solved.
 ///
 /// # Errors
-/// A [`serial::SerialError`], which only an unsolvable board produces.
+/// A [`SerialError`], which only an unsolvable board produces.
 pub fn complete_rectangle(
     puzzle: &Puzzle,
     board: &Board,

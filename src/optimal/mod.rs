@@ -1,12 +1,12 @@
 //! Short solutions: optimal and bounded-suboptimal search with pattern databases.
 //!
 //! - [`geometry`]: the open cells of a board as a compact graph.
-//! - [`pdb`]: additive pattern databases in the free-cell abstraction (admissible with any
-//!   number of blanks and any walls), built in parallel; [`cache`]: their files on disk.
+//! - `pdb`: additive pattern databases in the free-cell abstraction (admissible with any
+//!   number of blanks and any walls), built in parallel; `cache`: their files on disk.
 //! - [`heuristic`]: Manhattan distance with linear conflicts, and the pattern-database bound
 //!   with its reflection about the diagonal.
-//! - [`bibfs`]: exhaustive bidirectional breadth-first search for small state spaces.
-//! - [`ida`]: IDA*; [`wastar`]: weighted (and anytime) A*.
+//! - `bibfs`: exhaustive bidirectional breadth-first search for small state spaces.
+//! - `ida`: IDA*; `wastar`: weighted (and anytime) A*.
 //! - [`search`] picks the engine for a puzzle; [`solve`] turns its outcome into an
 //!   [`agents::Solution`](crate::agents::Solution), falling back on the complete planner for
 //!   the best solution when a limit stops the search.
@@ -41,7 +41,7 @@ use wastar::{WeightedOptions, weighted_astar};
 /// Where pattern databases are cached.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum PdbDir {
-    /// `$XDG_CACHE_HOME/sbp`, else `~/.cache/sbp` ([`cache::default_dir`]).
+    /// `$XDG_CACHE_HOME/sbp`, else `~/.cache/sbp`.
     #[default]
     Default,
     /// Nowhere: tables are built in memory for this process only.

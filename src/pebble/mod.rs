@@ -2,15 +2,15 @@
 //! number of regions, any number of blanks. Exact verdicts and a complete planner.
 //!
 //! - [`structure`]: the open cells as a graph; cut vertices and what they separate; blocks.
-//! - [`reach`]: exact single-tile reachability (which states of one tile are mutually
+//! - `reach`: exact single-tile reachability (which states of one tile are mutually
 //!   reachable when the others are unlabelled).
 //! - [`verdict`]: the exact solvability verdict on any board.
-//! - [`work`]: the board being solved, moves, undo, conjugation, carrying a blank.
-//! - [`mover`]: moving one tile to a chosen cell whenever that is possible.
-//! - [`transport`]: unlabelled motion (blanks to their goal cells) and turning cycles.
-//! - [`gadget`]: swaps and 3-cycles by conjugation in small windows.
-//! - [`rotation`]: 3-cycles from the blank's closed walks in any 2-connected block (fallback).
-//! - [`peel`]: field-guided serialization on any region (the fast first pass).
+//! - `work`: the board being solved, moves, undo, conjugation, carrying a blank.
+//! - `mover`: moving one tile to a chosen cell whenever that is possible.
+//! - `transport`: unlabelled motion (blanks to their goal cells) and turning cycles.
+//! - `gadget`: swaps and 3-cycles by conjugation in small windows.
+//! - `rotation`: 3-cycles from the blank's closed walks in any 2-connected block (fallback).
+//! - `peel`: field-guided serialization on any region (the fast first pass).
 //! - [`plan`]: the complete planner, region by region.
 
 pub(crate) mod gadget;
@@ -23,3 +23,6 @@ pub mod structure;
 pub(crate) mod transport;
 pub mod verdict;
 pub(crate) mod work;
+
+pub use reach::MAX_KEYS;
+pub use work::Stuck;

@@ -7,9 +7,9 @@
 //! - One blank: carry it to the goal's blank; then each 2-connected block that is wrong gets
 //!   the blank (carried in from the goal's blank and back afterwards) and is solved on its own
 //!   — a cycle by turning, a rectangle by serialization, a small block by exhaustive search,
-//!   any other by 3-cycles on 2×3 windows ([`super::gadget::cycle3`]).
+//!   any other by 3-cycles on 2×3 windows (`gadget::cycle3`).
 //! - Two or more blanks: every misplaced tile is swapped with the tile on its goal cell
-//!   ([`super::gadget::swap`]).
+//!   (`gadget::swap`).
 //!
 //! Every exchange is a conjugation that restores all other cells, so tiles placed earlier stay
 //! placed and the order of placement does not matter for completeness.

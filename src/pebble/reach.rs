@@ -32,7 +32,7 @@ pub struct TooLarge {
     pub limit: usize,
 }
 
-/// Most keys [`Layout::new`] allocates (about 12 bytes each).
+/// Most keys the reachability layout allocates (about 12 bytes each).
 pub const MAX_KEYS: usize = 12_000_000;
 
 /// The blank counts `kmin..=kmax` a marked tile on a vertex can have in one component of the

@@ -14,7 +14,7 @@
 //!   an even number of moves and the exceptional θ₀ never occurs). Reachable iff every block
 //!   holds its goal tiles in an allowed order.
 //! - `h ≥ 2`, not a cycle: the reachable permutations are all permutations that keep every tile
-//!   in its class of single-tile reachability ([`super::reach`]): a tile's start and goal states
+//!   in its class of single-tile reachability (`reach`): a tile's start and goal states
 //!   must be mutually reachable, and within a class any two tiles can be exchanged by
 //!   conjugating a swap at a vertex of degree three or on a 2×2 square (Kornhauser, Miller and
 //!   Spirakis 1984). This is the rule that handles trees, corridors and cut vertices.
@@ -62,7 +62,7 @@ enum Rule {
 
 /// Decides reachability exactly for any board (see the module documentation). `Unknown` only
 /// when a region's single-tile reachability exceeds its memory limit
-/// ([`super::reach::MAX_KEYS`]).
+/// ([`MAX_KEYS`](super::MAX_KEYS)).
 ///
 /// # Panics
 /// When a tile of the goal board is missing from the start board (a `Puzzle` never has that).

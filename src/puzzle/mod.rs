@@ -12,7 +12,7 @@ pub(crate) mod solvability;
 use std::path::Path;
 
 pub use board::{Board, Cell, Dir, Move, MoveError, MoveList, ReplayError, TileId};
-pub use solvability::{Solvability, Verdict, solvability, solvability_and_search};
+pub use solvability::{SEARCH_LIMIT, Solvability, Verdict, solvability, solvability_and_search};
 
 use crate::text::{ParseError, ReadError, read_text, source_name};
 

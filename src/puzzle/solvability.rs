@@ -13,7 +13,7 @@ pub enum Verdict {
     /// The goal is provably unreachable.
     Unsolvable,
     /// Not decided: deciding would exceed a stated resource limit (see
-    /// [`crate::pebble::reach::MAX_KEYS`]); never the answer on boards of practical size.
+    /// [`crate::pebble::MAX_KEYS`]); never the answer on boards of practical size.
     Unknown,
 }
 
@@ -44,7 +44,7 @@ pub use super::geometry::open_rectangle;
 ///
 /// # Complexity
 /// `O(cells)` for rectangles; linear in the reachability keys otherwise (see
-/// [`crate::pebble::reach`]).
+/// [`crate::pebble`]).
 ///
 /// # Example
 /// ```
@@ -93,7 +93,7 @@ pub fn solvability(p: &Puzzle) -> Solvability {
 }
 
 /// [`solvability`], and for solvable walled boards (not open rectangles) with at most
-/// [`SEARCH_LIMIT`] arrangements, a shortest solution by exhaustive search (so that a planner
+/// [`SEARCH_LIMIT`](crate::puzzle::SEARCH_LIMIT) arrangements, a shortest solution by exhaustive search (so that a planner
 /// need not search again).
 pub fn solvability_and_search(p: &Puzzle) -> (Solvability, Option<Vec<super::Move>>) {
     let verdict = solvability(p);

@@ -1,6 +1,6 @@
 //! Terminal animation of puzzle solutions.
 //!
-//! - [`render`](mod@render): the **pure renderer** — a frame of a solution (board after `i` moves, the
+//! - `render`: the **pure renderer** — a frame of a solution (board after `i` moves, the
 //!   moves and their phases), view options (heat map, paused, speed, colours) and a terminal
 //!   size in; styled [`Line`]s out. No terminal I/O, so it is unit-tested.
 //! - [`player`]: playback state and what each key does (also pure).

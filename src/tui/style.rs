@@ -4,7 +4,7 @@
 pub const HEAT_LEVELS: u8 = 16;
 
 /// A colour. The named ones are the terminal's own palette; [`Color::Heat`] is a heat-map
-/// shade that a backend turns into a concrete colour with [`heat_rgb`].
+/// shade that a backend turns into a concrete colour with `heat_rgb`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Color {
     /// The terminal's default foreground or background.
