@@ -27,11 +27,11 @@ fn first_and_repeated(c: &mut Criterion) {
             b.iter(|| {
                 let solver = PairSolver::new(g).unwrap();
                 black_box(solver.field(s, t).unwrap())
-            })
+            });
         });
         let solver = PairSolver::new(&g).unwrap();
         group.bench_with_input(BenchmarkId::new("repeated", &name), &solver, |b, solver| {
-            b.iter(|| black_box(solver.field(s, t).unwrap()))
+            b.iter(|| black_box(solver.field(s, t).unwrap()));
         });
         if g.vertex_count() <= 100 {
             group.bench_with_input(BenchmarkId::new("gauss-seidel", &name), &g, |b, g| {
@@ -39,7 +39,7 @@ fn first_and_repeated(c: &mut Criterion) {
                     black_box(
                         gauss_seidel(g, &[(s, 1.0), (t, 0.0)], GaussSeidel::default()).unwrap(),
                     )
-                })
+                });
             });
         }
     }

@@ -35,7 +35,7 @@ fn lookup(c: &mut Criterion) {
     let mut group = c.benchmark_group("pdb");
     // A full evaluation (every pattern, direct and reflected) and one incremental step.
     group.bench_function("init", |b| {
-        b.iter(|| black_box(t.bound.init(black_box(&pos))))
+        b.iter(|| black_box(t.bound.init(black_box(&pos))));
     });
     let (mut state, _) = t.bound.init(&pos);
     let blank = g.open_index(p.start.blanks()[0]).expect("open");
@@ -50,7 +50,7 @@ fn lookup(c: &mut Criterion) {
                 .step(&mut state, black_box(&pos), tile, blank as u8, u32::MAX);
             t.bound.undo(&mut state, u);
             black_box(h)
-        })
+        });
     });
     group.finish();
 }
@@ -73,7 +73,7 @@ fn ida(c: &mut Criterion) {
             out.report.nodes
         );
         group.bench_with_input(BenchmarkId::from_parameter(id), &k.puzzle, |b, p| {
-            b.iter(|| black_box(search(p, Goal::Optimal, &opts)))
+            b.iter(|| black_box(search(p, Goal::Optimal, &opts)));
         });
     }
     group.finish();

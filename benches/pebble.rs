@@ -56,19 +56,19 @@ fn pebble(c: &mut Criterion) {
     let board = walled(16, 26, 2, 1);
     report("16x16, 26 walls, 2 blanks", &board);
     group.bench_function("16x16-w26-b2", |b| {
-        b.iter(|| black_box(solve(&board, &SolveOptions::default())))
+        b.iter(|| black_box(solve(&board, &SolveOptions::default())));
     });
     for n in [100usize, 200, 400] {
         let p = map_agents("random-32-32-10", n);
         report(&format!("random-32-32-10, {n} agents"), &p);
         group.bench_with_input(BenchmarkId::new("random-32-32-10", n), &p, |b, p| {
-            b.iter(|| black_box(solve(p, &SolveOptions::default())))
+            b.iter(|| black_box(solve(p, &SolveOptions::default())));
         });
     }
     let p = map_agents("random-32-32-10", 400);
     let sol = solve(&p, &SolveOptions::default());
     group.bench_function("schedule-400", |b| {
-        b.iter(|| black_box(parallel_costs(&p, &sol.moves)))
+        b.iter(|| black_box(parallel_costs(&p, &sol.moves)));
     });
     group.finish();
 }

@@ -38,7 +38,7 @@ fn mstar_vs_dijkstra(c: &mut Criterion) {
     for (name, g, total) in large() {
         let (s, t) = (0, g.vertex_count() - 1);
         group.bench_with_input(BenchmarkId::new("dijkstra", &name), &g, |b, g| {
-            b.iter(|| black_box(shortest_path(g, s, t).unwrap()))
+            b.iter(|| black_box(shortest_path(g, s, t).unwrap()));
         });
         // M* from scratch: factorization, field, flow DAG, dynamic programming.
         if total {
@@ -47,7 +47,7 @@ fn mstar_vs_dijkstra(c: &mut Criterion) {
                     let f = PairSolver::new(g).unwrap().field(s, t).unwrap();
                     let dag = FlowDag::new(g, &f.field);
                     black_box(dag_path(&dag, s, t).unwrap())
-                })
+                });
             });
         }
         // The planning step alone, given the field.
@@ -64,7 +64,7 @@ fn mstar_vs_dijkstra(c: &mut Criterion) {
                 b.iter(|| {
                     let dag = FlowDag::new(g, &f.field);
                     black_box(dag_path(&dag, s, t).unwrap())
-                })
+                });
             },
         );
         group.bench_with_input(
@@ -74,7 +74,7 @@ fn mstar_vs_dijkstra(c: &mut Criterion) {
                 b.iter(|| {
                     let dag = FlowDag::new(g, &f.field);
                     black_box(relax(&dag, s, t).unwrap())
-                })
+                });
             },
         );
         let d = shortest_path(&g, s, t).unwrap().cost;
@@ -113,7 +113,7 @@ fn astar_bounds(c: &mut Criterion) {
                 r.route.cost, r.expanded, r.reopened, r.bound_evaluations
             );
             group.bench_with_input(BenchmarkId::new(label, &name), &g, |b, g| {
-                b.iter(|| black_box(astar(g, s, t, bound).unwrap()))
+                b.iter(|| black_box(astar(g, s, t, bound).unwrap()));
             });
         }
     }

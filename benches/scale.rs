@@ -21,10 +21,10 @@ fn board(n: usize, seed: u64) -> Puzzle {
 }
 
 fn list(var: &str, default: &[u64]) -> Vec<u64> {
-    std::env::var(var)
-        .ok()
-        .map(|v| v.split(',').filter_map(|x| x.trim().parse().ok()).collect())
-        .unwrap_or_else(|| default.to_vec())
+    std::env::var(var).ok().map_or_else(
+        || default.to_vec(),
+        |v| v.split(',').filter_map(|x| x.trim().parse().ok()).collect(),
+    )
 }
 
 fn main() {

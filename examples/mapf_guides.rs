@@ -10,6 +10,10 @@ use sbp::mapf::guide::Ties;
 use sbp::mapf::{GuideKind, Guides, Instance};
 use sbp::puzzle::movingai::{read_map_file, read_scen_file};
 
+#[expect(
+    clippy::too_many_lines,
+    reason = "a measurement script read top to bottom: load, build, measure, print"
+)]
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     if args.len() != 4 {
@@ -107,8 +111,8 @@ fn main() {
             build,
             flat,
             minima as f64 / cells as f64,
-            r_start / n_start.max(1) as f64,
-            r_all / n_all.max(1) as f64,
+            r_start / f64::from(n_start.max(1)),
+            r_all / f64::from(n_all.max(1)),
             stuck
         );
     }

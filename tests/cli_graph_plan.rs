@@ -3,6 +3,8 @@
 
 mod common;
 
+use std::fmt::Write as _;
+
 use common::{sbp, temp_file};
 
 use serde_json::Value;
@@ -170,6 +172,10 @@ fn study_reports_mstar_and_astar_figures() {
 }
 
 #[test]
+#[expect(
+    clippy::too_many_lines,
+    reason = "a table of bad inputs and the message each must give"
+)]
 fn bad_input_exits_2() {
     let e = fails(&["graph", "mstar", FIG5, "--source", "1", "--target", "99"]);
     assert!(e.contains("unknown target vertex `99`"), "{e}");
@@ -252,10 +258,10 @@ fn bad_input_exits_2() {
     for r in 0..30 {
         for c in 0..30 {
             if c + 1 < 30 {
-                grid += &format!("{r}_{c} {r}_{} 1\n", c + 1);
+                writeln!(grid, "{r}_{c} {r}_{} 1", c + 1).unwrap();
             }
             if r + 1 < 30 {
-                grid += &format!("{r}_{c} {}_{c} 1\n", r + 1);
+                writeln!(grid, "{r}_{c} {}_{c} 1", r + 1).unwrap();
             }
         }
     }

@@ -79,6 +79,10 @@ const SERIES: [&str; 6] = [
 ];
 
 #[test]
+#[expect(
+    clippy::too_many_lines,
+    reason = "one scenario: a batch, then each of its pictures checked in turn"
+)]
 fn batch_plots_draw_one_line_per_group_with_its_intervals() {
     let (rate, moves) = (fresh("batch-rate.svg"), fresh("batch-moves.svg"));
     let out = sbp(&[
@@ -383,6 +387,10 @@ fn grid_fields_on_maps_keep_to_the_source_region() {
 }
 
 #[test]
+#[expect(
+    clippy::too_many_lines,
+    reason = "one scenario: each grid argument and its picture or error, in turn"
+)]
 fn open_grids_and_bad_grid_arguments() {
     let svg_path = fresh("open-grid.svg");
     ok(&sbp(&[
@@ -552,7 +560,7 @@ fn animated_solution_moves_every_tile_home_on_a_valid_timeline() {
     let doc = Document::parse(&text).unwrap();
     let tiles = with_class(&doc, "tile");
     assert_eq!(tiles.len(), 14);
-    let mut moved = 0;
+    let mut animated = 0;
     let mut finals = BTreeSet::new();
     for g in &tiles {
         let Some(a) = g.children().find(|n| n.has_tag_name("animateTransform")) else {
@@ -560,17 +568,17 @@ fn animated_solution_moves_every_tile_home_on_a_valid_timeline() {
             continue;
         };
         let values: Vec<&str> = a.attribute("values").unwrap().split(';').collect();
-        let times: Vec<f64> = a
+        let key_times: Vec<f64> = a
             .attribute("keyTimes")
             .unwrap()
             .split(';')
             .map(|t| t.parse().unwrap())
             .collect();
-        assert_eq!(values.len(), times.len());
-        assert_eq!((times[0], *times.last().unwrap()), (0.0, 1.0));
-        assert!(times.windows(2).all(|w| w[0] <= w[1]), "{times:?}");
+        assert_eq!(values.len(), key_times.len());
+        assert_eq!((key_times[0], *key_times.last().unwrap()), (0.0, 1.0));
+        assert!(key_times.windows(2).all(|w| w[0] <= w[1]), "{key_times:?}");
         // Start, two keyframes per move of this tile, end.
-        moved += (values.len() - 2) / 2;
+        animated += (values.len() - 2) / 2;
         // 1 s hold, the moves at 10 per second, 1 s hold.
         assert_eq!(
             a.attribute("dur"),
@@ -578,7 +586,7 @@ fn animated_solution_moves_every_tile_home_on_a_valid_timeline() {
         );
         finals.insert(values.last().unwrap().to_string());
     }
-    assert_eq!(moved, moves);
+    assert_eq!(animated, moves);
     // The tiles end on fourteen distinct cells: the goal's (checked cell by cell in the unit
     // tests, which know the geometry).
     assert_eq!(finals.len(), 14);
@@ -637,6 +645,10 @@ fn check_asciicast(text: &str) -> (Value, Vec<(f64, String)>) {
 }
 
 #[test]
+#[expect(
+    clippy::too_many_lines,
+    reason = "one scenario: the recording, then its header and every frame checked"
+)]
 fn cast_is_an_asciicast_v2_recording_of_every_frame() {
     let cast = fresh("solve.cast");
     let out = sbp(&[

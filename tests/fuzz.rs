@@ -17,6 +17,7 @@
 //!
 //! which splits that many cases over all targets and prints the count per target.
 
+use std::fmt::Write as _;
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 use std::time::{Duration, Instant};
 
@@ -158,7 +159,7 @@ fn splice(text: &str, edits: &[(usize, usize, usize)]) -> String {
                 let start = at.min(bytes.len());
                 let end = bytes[start..]
                     .iter()
-                    .position(|b| b.is_ascii_whitespace())
+                    .position(u8::is_ascii_whitespace)
                     .map_or(bytes.len(), |k| start + k);
                 bytes.splice(start..end, t.iter().copied());
             }
@@ -187,7 +188,7 @@ fn all_parsers(text: &str) -> Result<(), TestCaseError> {
         match parsed {
             Ok(g) => graph_commands(&g)?,
             Err(e) => {
-                located(&e, text).map_err(|err| TestCaseError::fail(format!("{name}: {err}")))?
+                located(&e, text).map_err(|err| TestCaseError::fail(format!("{name}: {err}")))?;
             }
         }
     }
@@ -238,6 +239,10 @@ fn graph_commands(g: &LabeledGraph) -> Result<(), TestCaseError> {
 }
 
 /// Every graph command from `s` to `t`, every result cross-checked.
+#[expect(
+    clippy::too_many_lines,
+    reason = "every graph command on one pair, each checked against the reference in turn"
+)]
 fn graph_pair(g: &LabeledGraph, s: usize, t: usize) -> Result<(), TestCaseError> {
     let graph = &g.graph;
     let n = graph.vertex_count();
@@ -392,12 +397,12 @@ fn extreme_graph() -> impl Strategy<Value = String> {
             let mut text = String::new();
             // A spanning path keeps most graphs connected from vertex 0 to the last.
             for v in 1..n {
-                text.push_str(&format!("v{} v{} 1\n", v - 1, v));
+                writeln!(text, "v{} v{} 1", v - 1, v).unwrap();
             }
             for (u, d, c) in edges {
                 // No self-loops (the reader refuses those; the bytes target covers that).
                 let v = (u + 1 + d % (n - 1)) % n;
-                text.push_str(&format!("v{u} v{v} {c:e}\n"));
+                writeln!(text, "v{u} v{v} {c:e}").unwrap();
             }
             text
         })

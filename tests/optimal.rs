@@ -17,7 +17,7 @@ use sbp::puzzle::{Board, Cell, Puzzle};
 fn pack(b: &Board) -> u64 {
     b.cells().iter().enumerate().fold(0u64, |acc, (i, c)| {
         acc | (match c {
-            Cell::Tile(t) => *t as u64 + 1,
+            Cell::Tile(t) => u64::from(*t) + 1,
             Cell::Blank => 0,
             Cell::Wall => 15,
         }) << (4 * i)
@@ -295,7 +295,7 @@ fn a_node_limit_reports_the_complete_planners_solution_and_a_true_bound() {
 /// All of Korf's 100 with the published lengths. Needs the 7-8 tables (576 MB, built once into
 /// the cache directory, a few minutes): `cargo test --release --test optimal -- --ignored`.
 #[test]
-#[ignore]
+#[ignore = "needs the 7-8 pattern databases (576 MB, minutes to build): run with --release -- --ignored"]
 fn korf_100_have_the_published_lengths() {
     let text =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/data/korf100.txt")).unwrap();

@@ -56,25 +56,22 @@ fn parse_sizes(s: &str) -> Result<Sizes, String> {
         .ok_or_else(|| format!("`{s}` is not a size like 4x4 or 3-16x3-16"))?;
     let range = |t: &str| -> Result<(usize, usize), String> {
         let t = t.trim();
-        match t.split_once('-') {
-            Some((a, b)) => {
-                let a: usize = a
-                    .trim()
-                    .parse()
-                    .map_err(|_| format!("`{t}` is not a range like 3-16"))?;
-                let b: usize = b
-                    .trim()
-                    .parse()
-                    .map_err(|_| format!("`{t}` is not a range like 3-16"))?;
-                if a > b {
-                    return Err(format!("range `{t}` is empty"));
-                }
-                Ok((a, b))
+        if let Some((a, b)) = t.split_once('-') {
+            let a: usize = a
+                .trim()
+                .parse()
+                .map_err(|_| format!("`{t}` is not a range like 3-16"))?;
+            let b: usize = b
+                .trim()
+                .parse()
+                .map_err(|_| format!("`{t}` is not a range like 3-16"))?;
+            if a > b {
+                return Err(format!("range `{t}` is empty"));
             }
-            None => {
-                let a: usize = t.parse().map_err(|_| format!("`{t}` is not a count"))?;
-                Ok((a, a))
-            }
+            Ok((a, b))
+        } else {
+            let a: usize = t.parse().map_err(|_| format!("`{t}` is not a count"))?;
+            Ok((a, a))
         }
     };
     let ((r0, r1), (c0, c1)) = (range(r)?, range(c)?);
@@ -226,14 +223,14 @@ fn parse_shard(s: &str) -> Result<(usize, usize), String> {
 
 pub fn run(args: BatchArgs) -> anyhow::Result<u8> {
     match args.sub {
-        Some(BatchSub::Merge(m)) => merge(m),
-        Some(BatchSub::Mapf(m)) => super::mapf_batch::run(*m),
-        None => run_batch(args.run),
+        Some(BatchSub::Merge(m)) => merge(&m),
+        Some(BatchSub::Mapf(m)) => super::mapf_batch::run(&m),
+        None => run_batch(&args.run),
     }
 }
 
-fn run_batch(a: RunArgs) -> anyhow::Result<u8> {
-    let instances = batch_instances(&a)?;
+fn run_batch(a: &RunArgs) -> anyhow::Result<u8> {
+    let instances = batch_instances(a)?;
     let configs: Vec<(Planner, f64)> = a
         .planner
         .iter()
@@ -241,7 +238,7 @@ fn run_batch(a: RunArgs) -> anyhow::Result<u8> {
         .collect();
     let jobs = a
         .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get));
     if jobs == 0 {
         bail!("--jobs must be at least 1");
     }
@@ -252,45 +249,29 @@ fn run_batch(a: RunArgs) -> anyhow::Result<u8> {
     // will be handled.
     let sink: Arc<Mutex<Box<dyn Write + Send>>> = Arc::new(Mutex::new(Box::new(std::io::sink())));
     watch_signals(Arc::clone(&sink), journal.clone())?;
-    let earlier = {
-        let mut slot = sink.lock().unwrap_or_else(|e| e.into_inner());
-        let (records, writer): (Vec<Record>, Box<dyn Write + Send>) = match (&journal, a.format) {
-            (Some(p), _) => {
-                let (records, file) = open_journal(p, a.resume)?;
-                (records, Box::new(std::io::BufWriter::new(file)))
-            }
-            (None, BatchFormat::Jsonl) => (Vec::new(), Box::new(std::io::stdout())),
-            (None, _) => (Vec::new(), Box::new(std::io::sink())),
-        };
-        *slot = writer;
-        records
-    };
+    let earlier = open_sink(&sink, journal.as_deref(), a)?;
     let sink_name = journal.as_ref().map_or_else(
         || "standard output".to_string(),
         |p| p.display().to_string(),
     );
     let skip: ahash::AHashSet<_> = earlier.iter().map(Record::key).collect();
     let total = (instances.len() * configs.len()) as u64;
-    let bar = progress_bar(total, earlier.len() as u64);
+    let bar = progress_bar(total, earlier.len() as u64, "instances");
     let done = |r: &Record| {
         if r.failed_check() {
             bar.suspend(|| eprintln!("sbp: {}: {}", r.source, r.reason.as_deref().unwrap_or("")));
         }
         let mut line = serde_json::to_string(r).expect("records serialize");
         line.push('\n');
-        let mut sink = sink.lock().unwrap_or_else(|e| e.into_inner());
+        let mut sink = sink
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
         if let Err(e) = sink.write_all(line.as_bytes()).and_then(|()| sink.flush()) {
             stop_on_write_error(&e, &sink_name);
         }
         bar.inc(1);
     };
-    let base = SolveOptions {
-        escapes: a.escapes.unwrap_or(usize::MAX),
-        max_moves: a.max_moves,
-        time_limit: a.time_limit,
-        optimal: a.search.options(a.time_limit)?,
-        ..SolveOptions::default()
-    };
+    let base = base_options(a)?;
     // Pattern databases are built (or read) once per goal before the instances run, so that
     // instance times are search times.
     let pdb_seconds = experiment::prepare_tables(&instances, &configs, &base);
@@ -303,37 +284,23 @@ fn run_batch(a: RunArgs) -> anyhow::Result<u8> {
     let fresh = experiment::run_batch(&instances, &configs, &base, &control, &done)?;
     bar.finish_and_clear();
     // From here on the sink lock is held, so a signal waits until the output is complete.
-    let mut sink = sink.lock().unwrap_or_else(|e| e.into_inner());
+    let mut sink = sink
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     sink.flush()
         .with_context(|| format!("cannot write the records to {sink_name}"))?;
     let mut records = earlier;
     records.extend(fresh);
-    records.sort_by(|x, y| {
-        (x.index, x.planner.name(), x.crf_weight.to_bits()).cmp(&(
-            y.index,
-            y.planner.name(),
-            y.crf_weight.to_bits(),
-        ))
-    });
+    sort_records(&mut records);
     let replay_failures = records.iter().filter(|r| r.failed_check()).count();
     let stats = summarize(&records);
     super::pictures::write_batch_plots(&a.plots, &stats, &records)?;
-    match (a.format, &a.out) {
-        (BatchFormat::Jsonl, None) => {}
-        (BatchFormat::Jsonl, Some(out)) => {
-            let mut text = String::new();
-            for r in &records {
-                text.push_str(&serde_json::to_string(r)?);
-                text.push('\n');
-            }
-            write_atomically(out, text.as_bytes())?;
-        }
-        (format, out) => {
-            let mut config = batch_config(&a, &configs, jobs, instances.len());
-            config["pdb_seconds"] = json!(pdb_seconds);
-            emit(format, &config, &stats, out.as_deref())?;
-        }
-    }
+    let config = || {
+        let mut config = batch_config(a, &configs, jobs, instances.len());
+        config["pdb_seconds"] = json!(pdb_seconds);
+        config
+    };
+    write_output(a, &records, &stats, config)?;
     if let Some(p) = &journal {
         let _ = std::fs::remove_file(p);
     }
@@ -483,7 +450,7 @@ fn watch_signals(
         .name("sbp-signals".into())
         .spawn(move || {
             if let Some(sig) = signals.forever().next() {
-                let mut guard = sink.lock().unwrap_or_else(|e| e.into_inner());
+                let mut guard = sink.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
                 let _ = guard.flush();
                 match &journal {
                     Some(p) if p.exists() => eprintln!(
@@ -500,6 +467,73 @@ fn watch_signals(
 
 /// A failed record write ends the batch at once: a closed pipe (`| head`) is a normal end
 /// (exit 0), anything else (a full disk) exit 2 naming the file.
+/// The solver options every run of the batch shares.
+fn base_options(a: &RunArgs) -> anyhow::Result<SolveOptions> {
+    Ok(SolveOptions {
+        escapes: a.escapes.unwrap_or(usize::MAX),
+        max_moves: a.max_moves,
+        time_limit: a.time_limit,
+        optimal: a.search.options(a.time_limit)?,
+        ..SolveOptions::default()
+    })
+}
+
+/// Records in instance order, then planner, then CRF weight.
+fn sort_records(records: &mut [Record]) {
+    records.sort_by(|x, y| {
+        (x.index, x.planner.name(), x.crf_weight.to_bits()).cmp(&(
+            y.index,
+            y.planner.name(),
+            y.crf_weight.to_bits(),
+        ))
+    });
+}
+
+/// Points `sink` at the journal (its earlier records, with `--resume`, are returned), at
+/// standard output for jsonl without `--out`, or nowhere.
+fn open_sink(
+    sink: &Mutex<Box<dyn Write + Send>>,
+    journal: Option<&Path>,
+    a: &RunArgs,
+) -> anyhow::Result<Vec<Record>> {
+    let mut slot = sink
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let (records, writer): (Vec<Record>, Box<dyn Write + Send>) = match (journal, a.format) {
+        (Some(p), _) => {
+            let (records, file) = open_journal(p, a.resume)?;
+            (records, Box::new(std::io::BufWriter::new(file)))
+        }
+        (None, BatchFormat::Jsonl) => (Vec::new(), Box::new(std::io::stdout())),
+        (None, _) => (Vec::new(), Box::new(std::io::sink())),
+    };
+    *slot = writer;
+    Ok(records)
+}
+
+/// Writes the batch's result: the records (jsonl to `--out`; on standard output they were
+/// streamed already) or the statistics with the run's `config`.
+fn write_output(
+    a: &RunArgs,
+    records: &[Record],
+    stats: &[GroupStats],
+    config: impl FnOnce() -> serde_json::Value,
+) -> anyhow::Result<()> {
+    match (a.format, &a.out) {
+        (BatchFormat::Jsonl, None) => {}
+        (BatchFormat::Jsonl, Some(out)) => {
+            let mut text = String::new();
+            for r in records {
+                text.push_str(&serde_json::to_string(r)?);
+                text.push('\n');
+            }
+            write_atomically(out, text.as_bytes())?;
+        }
+        (format, out) => emit(format, &config(), stats, out.as_deref())?,
+    }
+    Ok(())
+}
+
 fn stop_on_write_error(e: &std::io::Error, sink_name: &str) -> ! {
     if e.kind() == std::io::ErrorKind::BrokenPipe {
         std::process::exit(i32::from(EXIT_OK));
@@ -508,15 +542,16 @@ fn stop_on_write_error(e: &std::io::Error, sink_name: &str) -> ! {
     std::process::exit(i32::from(EXIT_BAD_INPUT));
 }
 
-fn progress_bar(total: u64, done: u64) -> indicatif::ProgressBar {
+/// A progress bar on standard error counting `unit` (hidden when it is not a terminal).
+pub(super) fn progress_bar(total: u64, done: u64, unit: &str) -> indicatif::ProgressBar {
     if !std::io::stderr().is_terminal() {
         return indicatif::ProgressBar::hidden();
     }
     let bar = indicatif::ProgressBar::new(total);
     bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} instances  {elapsed} elapsed, {eta} left",
-        )
+        indicatif::ProgressStyle::with_template(&format!(
+            "{{bar:40}} {{pos}}/{{len}} {unit}  {{elapsed}} elapsed, {{eta}} left"
+        ))
         .expect("valid template"),
     );
     bar.set_position(done);
@@ -553,7 +588,7 @@ fn batch_config(
     })
 }
 
-fn merge(m: MergeArgs) -> anyhow::Result<u8> {
+fn merge(m: &MergeArgs) -> anyhow::Result<u8> {
     if m.format == BatchFormat::Jsonl {
         bail!("merge writes statistics: use --format table, json or csv");
     }
@@ -707,7 +742,12 @@ fn table(stats: &[GroupStats]) -> String {
         "95% CI", "moves", "median", "p95", "max", "×manh.", "×opt.", "×lb", "optimal", "ms",
         "ms p95", "stepper", "makespan", "soc",
     ];
-    let mut rows: Vec<Vec<String>> = vec![header.iter().map(|s| s.to_string()).collect()];
+    let mut rows: Vec<Vec<String>> = vec![
+        header
+            .iter()
+            .map(std::string::ToString::to_string)
+            .collect(),
+    ];
     for s in stats {
         rows.push(vec![
             if s.group.is_empty() {

@@ -67,15 +67,15 @@ pub enum Format {
 /// Runs the parsed command and returns its exit code.
 pub fn run(cli: Cli) -> anyhow::Result<u8> {
     match cli.command {
-        Command::Solve(args) => puzzle::run_solve(*args),
-        Command::Check(args) => puzzle::run_check(args),
-        Command::Gen(args) => puzzle::run_gen(args),
+        Command::Solve(args) => puzzle::run_solve(&args),
+        Command::Check(args) => puzzle::run_check(&args),
+        Command::Gen(args) => puzzle::run_gen(&args),
         Command::Batch(args) => batch::run(*args),
         Command::Graph(cmd) => graph::run(cmd),
         Command::Route(args) => route::run(args),
         Command::Completions(args) => shell::completions(&args),
         Command::Man(args) => shell::man(&args),
-        Command::Mapf(args) => mapf::run(*args),
+        Command::Mapf(args) => mapf::run(&args),
     }
 }
 
@@ -110,17 +110,16 @@ pub fn with_time_limit(
         .spawn(move || {
             let _ = tx.send(work());
         })?;
-    match rx.recv_timeout(limit) {
-        Ok(result) => result,
-        Err(_) => {
-            use std::io::Write;
-            let _ = std::io::stdout().flush();
-            eprintln!(
-                "sbp: {what} stopped at the time limit of {} s without a result",
-                limit.as_secs_f64()
-            );
-            Ok(EXIT_NOT_SOLVED)
-        }
+    if let Ok(result) = rx.recv_timeout(limit) {
+        result
+    } else {
+        use std::io::Write;
+        let _ = std::io::stdout().flush();
+        eprintln!(
+            "sbp: {what} stopped at the time limit of {} s without a result",
+            limit.as_secs_f64()
+        );
+        Ok(EXIT_NOT_SOLVED)
     }
 }
 

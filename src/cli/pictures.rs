@@ -285,7 +285,7 @@ fn tile_field(puzzle: &Puzzle, label: &str, name: &str) -> anyhow::Result<FieldP
     if source == sink {
         bail!("{name}: tile {label} is on its goal cell already, so it has no purpose field");
     }
-    let potentials = sbp::tui::render::purpose_field(puzzle, board, tile)
+    let potentials = sbp::agents::heat_map(puzzle, board, tile)
         .with_context(|| format!("{name}: tile {label} cannot reach its goal cell"))?;
     let labels = board
         .cells()
@@ -326,12 +326,11 @@ fn write_frames(dir: &Path, puzzle: &Puzzle, sol: &Solution, name: &str) -> anyh
                 .with_context(|| format!("move {i} of the solution does not replay"))?;
         }
         let moving = (i > 0).then(|| sol.moves[i - 1].tile);
-        let what = match i {
-            0 => "start".to_string(),
-            _ => {
-                let m = sol.moves[i - 1];
-                format!("{}{}", puzzle.labels[m.tile as usize], m.dir.letter())
-            }
+        let what = if i == 0 {
+            "start".to_string()
+        } else {
+            let m = sol.moves[i - 1];
+            format!("{}{}", puzzle.labels[m.tile as usize], m.dir.letter())
         };
         let caption = format!("{name} · move {i}/{n} · {what}");
         let svg = frame_svg(puzzle, &board, moving, &caption);

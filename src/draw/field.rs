@@ -142,6 +142,7 @@ impl FieldPicture {
     }
 
     /// The same picture with this caption.
+    #[must_use]
     pub fn with_title(mut self, title: impl Into<String>) -> FieldPicture {
         self.title = title.into();
         self
@@ -151,6 +152,7 @@ impl FieldPicture {
     ///
     /// # Panics
     /// When there is not one label entry per cell.
+    #[must_use]
     pub fn with_labels(mut self, labels: Vec<Option<String>>) -> FieldPicture {
         assert_eq!(labels.len(), self.shades.len(), "one label entry per cell");
         self.labels = labels;
@@ -284,8 +286,8 @@ impl FieldPicture {
         for a in self.drawn_arrows() {
             let (from, to) = (at(a.from), at(a.to));
             let centre = (
-                (from.0 + to.0) / 2.0 + s / 2.0,
-                (from.1 + to.1) / 2.0 + s / 2.0,
+                f64::midpoint(from.0, to.0) + s / 2.0,
+                f64::midpoint(from.1, to.1) + s / 2.0,
             );
             let d = ((to.0 - from.0) / s, (to.1 - from.1) / s);
             let points = arrow_points(centre, d, s, a.flow / max);

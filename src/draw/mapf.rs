@@ -17,12 +17,11 @@ fn stem(map: &str) -> &str {
 /// experiment has one map only.
 fn namer<'a>(maps: impl Iterator<Item = &'a str>) -> (impl Fn(&str, &str) -> String, String) {
     let distinct: std::collections::BTreeSet<&str> = maps.map(stem).collect();
-    let single = (distinct.len() == 1).then(|| distinct.iter().next().map(|s| s.to_string()));
-    let title = match &single {
-        Some(Some(m)) => format!(" on {m}"),
+    let one = distinct.len() == 1;
+    let title = match distinct.iter().next() {
+        Some(m) if one => format!(" on {m}"),
         _ => String::new(),
     };
-    let one = single.is_some();
     (
         move |map: &str, guide: &str| {
             if one {

@@ -142,7 +142,7 @@ impl MapfRecord {
     }
 
     /// The record of a run whose plan the checker rejected: failed, with the checker's error.
-    pub fn invalid(key: RunKey, error: String, time_ms: f64) -> MapfRecord {
+    pub fn invalid(key: RunKey, error: &str, time_ms: f64) -> MapfRecord {
         MapfRecord {
             invalid_plan: true,
             ..MapfRecord::failed(key, format!("INVALID PLAN: {error}"), time_ms)

@@ -88,7 +88,7 @@ type OpenEntry = Reverse<((u64, Reverse<u32>), u32, u32)>;
 
 /// The open list key: `g + W·h` (as ordered float bits), deeper nodes first on ties.
 fn key(g: u32, h: u32, w: f64) -> (u64, Reverse<u32>) {
-    ((g as f64 + w * h as f64).to_bits(), Reverse(g))
+    ((f64::from(g) + w * f64::from(h)).to_bits(), Reverse(g))
 }
 
 /// Smallest `f` with a fresh open entry.
@@ -100,6 +100,11 @@ fn min_open(histogram: &[u64]) -> Option<u32> {
 ///
 /// # Complexity
 /// `O(E log E)` time for `E` generated positions, `O(S · cells)` memory for `S` stored ones.
+#[expect(
+    clippy::too_many_lines,
+    reason = "the search's hot loop: expansion, relaxation and the f histogram share the arena, \
+              table and open list; split, every step would take five of them by reference"
+)]
 pub fn weighted_astar<B: Bound>(
     geometry: &Geometry,
     bound: &B,
@@ -162,7 +167,7 @@ pub fn weighted_astar<B: Bound>(
             continue; // cannot improve on the incumbent
         }
         out.expanded += 1;
-        if out.expanded & 0x3ff == 0 && options.limits.exceeded(out.expanded) {
+        if out.expanded.trailing_zeros() >= 10 && options.limits.exceeded(out.expanded) {
             // Put it back so the bound below still counts it.
             histogram[(g + h) as usize] += 1;
             arena.closed[i as usize] = false;

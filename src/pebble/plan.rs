@@ -7,9 +7,9 @@
 //! - One blank: carry it to the goal's blank; then each 2-connected block that is wrong gets
 //!   the blank (carried in from the goal's blank and back afterwards) and is solved on its own
 //!   — a cycle by turning, a rectangle by serialization, a small block by exhaustive search,
-//!   any other by 3-cycles on 2×3 windows ([`super::gadget::cycle3`]).
+//!   any other by 3-cycles on 2×3 windows (`gadget::cycle3`).
 //! - Two or more blanks: every misplaced tile is swapped with the tile on its goal cell
-//!   ([`super::gadget::swap`]).
+//!   (`gadget::swap`).
 //!
 //! Every exchange is a conjugation that restores all other cells, so tiles placed earlier stay
 //! placed and the order of placement does not matter for completeness.
@@ -22,7 +22,7 @@ use super::transport::{align_cycle, transport};
 use super::verdict::{OwnedBlock, block_cycle, regions, rooted_blocks};
 use super::work::{Stuck, Work};
 use crate::agents::Phase;
-use crate::agents::fields::Rect;
+use crate::puzzle::geometry::Rect;
 use crate::puzzle::search::{SearchOutcome, arrangement_count, bfs_within};
 use crate::puzzle::{Board, Cell, Move, Puzzle, TileId};
 
@@ -281,18 +281,15 @@ fn solve_block(
     if arrangement_count(bg.len(), 1) <= BLOCK_SEARCH {
         work.phase = Phase::Search;
         let want = block_goal.clone();
-        let moves = match bfs_within(
+        let SearchOutcome::Found(moves) = bfs_within(
             &work.board,
             &cells,
             |c| c == want.as_slice(),
             BLOCK_SEARCH as usize + 1,
-        ) {
-            SearchOutcome::Found(m) => m,
-            _ => {
-                return Err(Stuck::Internal(
-                    "a block the verdict called solvable is not".into(),
-                ));
-            }
+        ) else {
+            return Err(Stuck::Internal(
+                "a block the verdict called solvable is not".into(),
+            ));
         };
         for mv in moves {
             work.apply(mv)?;

@@ -4,7 +4,7 @@
 pub const HEAT_LEVELS: u8 = 16;
 
 /// A colour. The named ones are the terminal's own palette; [`Color::Heat`] is a heat-map
-/// shade that a backend turns into a concrete colour with [`heat_rgb`].
+/// shade that a backend turns into a concrete colour with `heat_rgb`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Color {
     /// The terminal's default foreground or background.
@@ -79,16 +79,19 @@ impl Style {
     }
 
     /// This style with background `bg`.
+    #[must_use]
     pub fn on(self, bg: Color) -> Style {
         Style { bg, ..self }
     }
 
     /// This style in bold.
+    #[must_use]
     pub fn bold(self) -> Style {
         Style { bold: true, ..self }
     }
 
     /// This style reversed.
+    #[must_use]
     pub fn reversed(self) -> Style {
         Style {
             reverse: true,
@@ -167,6 +170,7 @@ impl Line {
     }
 
     /// The line cut to at most `width` columns; a cut line ends in `…`.
+    #[must_use]
     pub fn truncated(mut self, width: usize) -> Line {
         if self.width() <= width {
             return self;
