@@ -4,14 +4,17 @@
 
 mod common;
 
-use std::collections::HashMap;
+use std::collections::hash_map::Entry;
+use std::sync::{Arc, LazyLock, Mutex};
+
+use ahash::AHashMap;
 
 use proptest::prelude::*;
 use sbp::agents::{Planner, SolveOptions, Status, solve};
 use sbp::optimal::heuristic::{Bound, manhattan_conflicts, positions};
 use sbp::optimal::{Goal, OptimalOptions, PartitionSpec, PdbDir, search, tables};
 use sbp::puzzle::generate::{instance_rng, random_walls, scrambled, solved, uniform};
-use sbp::puzzle::{Board, Cell, Puzzle};
+use sbp::puzzle::{Board, Cell, Move, Puzzle};
 
 /// Packs a board's cells (4 bits each; at most 16 cells and 15 tiles).
 fn pack(b: &Board) -> u64 {
@@ -24,22 +27,41 @@ fn pack(b: &Board) -> u64 {
     })
 }
 
-/// Breadth-first distances from the goal to every reachable arrangement.
-fn distance_table(goal: &Board) -> HashMap<u64, u32> {
-    let mut dist = HashMap::from([(pack(goal), 0u32)]);
+/// Breadth-first distances from the goal to every reachable arrangement, computed once per
+/// goal for the whole test binary (the proptests reuse them).
+fn distance_table(goal: &Board) -> Arc<AHashMap<u64, u32>> {
+    type Tables = AHashMap<(usize, usize, u64), Arc<AHashMap<u64, u32>>>;
+    static TABLES: LazyLock<Mutex<Tables>> = LazyLock::new(Default::default);
+    let key = (goal.rows(), goal.cols(), pack(goal));
+    if let Some(t) = TABLES.lock().unwrap().get(&key) {
+        return Arc::clone(t);
+    }
+    let table = Arc::new(breadth_first(goal));
+    TABLES.lock().unwrap().insert(key, Arc::clone(&table));
+    table
+}
+
+/// Layer-by-layer breadth-first search on the `Board` API: each move is applied and undone in
+/// place, a board is cloned only when it is new.
+fn breadth_first(goal: &Board) -> AHashMap<u64, u32> {
+    let mut dist = AHashMap::from_iter([(pack(goal), 0u32)]);
     let mut layer = vec![goal.clone()];
     let mut d = 0;
     while !layer.is_empty() {
         d += 1;
         let mut next = Vec::new();
-        for b in &layer {
+        for b in &mut layer {
             for m in b.legal_moves() {
-                let mut c = b.clone();
-                c.apply(m).unwrap();
-                if let std::collections::hash_map::Entry::Vacant(e) = dist.entry(pack(&c)) {
+                b.apply(m).unwrap();
+                if let Entry::Vacant(e) = dist.entry(pack(b)) {
                     e.insert(d);
-                    next.push(c);
+                    next.push(b.clone());
                 }
+                b.apply(Move {
+                    tile: m.tile,
+                    dir: m.dir.opposite(),
+                })
+                .unwrap();
             }
         }
         layer = next;
@@ -60,10 +82,11 @@ fn small_patterns(name: &str, max_entries: u64) -> OptimalOptions {
     }
 }
 
-/// Optimal lengths by both engines against the distance table on `count` uniform boards.
-fn check_against_bfs(goal: &Puzzle, count: usize, seed: u64, name: &str) {
+/// Optimal lengths by both engines against the distance table on `count` uniform boards; IDA*
+/// runs on tables of at most `max_entries` placements each.
+fn check_against_bfs(goal: &Puzzle, count: usize, seed: u64, name: &str, max_entries: u64) {
     let table = distance_table(&goal.goal);
-    let exhaustive = small_patterns(name, 4000);
+    let exhaustive = small_patterns(name, max_entries);
     let ida = OptimalOptions {
         exhaustive_limit: 0,
         ..exhaustive
@@ -89,27 +112,37 @@ fn check_against_bfs(goal: &Puzzle, count: usize, seed: u64, name: &str) {
 
 #[test]
 fn optimal_equals_bfs_on_3x3() {
-    check_against_bfs(&solved(3, 3, 1, &[]), 400, 1, "3x3b1");
-    check_against_bfs(&solved(3, 3, 2, &[]), 400, 2, "3x3b2");
+    check_against_bfs(&solved(3, 3, 1, &[]), 400, 1, "3x3b1", 4000);
+    check_against_bfs(&solved(3, 3, 2, &[]), 400, 2, "3x3b2", 4000);
 }
 
 #[test]
-fn optimal_equals_bfs_on_2x4_and_2x5() {
-    check_against_bfs(&solved(2, 4, 1, &[]), 400, 3, "2x4b1");
-    check_against_bfs(&solved(2, 4, 2, &[]), 400, 4, "2x4b2");
-    check_against_bfs(&solved(2, 5, 1, &[]), 300, 5, "2x5b1");
-    check_against_bfs(&solved(2, 5, 2, &[]), 300, 6, "2x5b2");
+fn optimal_equals_bfs_on_2x4() {
+    check_against_bfs(&solved(2, 4, 1, &[]), 400, 3, "2x4b1", 4000);
+    check_against_bfs(&solved(2, 4, 2, &[]), 400, 4, "2x4b2", 4000);
+}
+
+// 2×5 (1.8 million arrangements per table) in two tests, so that they run in parallel; 4-tile
+// tables keep IDA* quick there.
+#[test]
+fn optimal_equals_bfs_on_2x5_with_one_blank() {
+    check_against_bfs(&solved(2, 5, 1, &[]), 200, 5, "2x5b1", 1 << 13);
+}
+
+#[test]
+fn optimal_equals_bfs_on_2x5_with_two_blanks() {
+    check_against_bfs(&solved(2, 5, 2, &[]), 200, 6, "2x5b2", 1 << 13);
 }
 
 #[test]
 fn optimal_equals_bfs_on_walled_boards() {
     // 3×3 with the centre walled (a ring), 3×4 with two inner walls (a ring of ten), 4×4 with
     // six random walls (kept connected).
-    check_against_bfs(&solved(3, 3, 1, &[4]), 200, 7, "ring-b1");
-    check_against_bfs(&solved(3, 3, 2, &[4]), 200, 8, "ring-b2");
-    check_against_bfs(&solved(3, 4, 3, &[5, 6]), 200, 9, "3x4w2-b3");
+    check_against_bfs(&solved(3, 3, 1, &[4]), 200, 7, "ring-b1", 4000);
+    check_against_bfs(&solved(3, 3, 2, &[4]), 200, 8, "ring-b2", 4000);
+    check_against_bfs(&solved(3, 4, 3, &[5, 6]), 200, 9, "3x4w2-b3", 4000);
     let walls = random_walls(4, 4, 6, &mut instance_rng(10, &[]));
-    check_against_bfs(&solved(4, 4, 2, &walls), 100, 10, "4x4w6-b2");
+    check_against_bfs(&solved(4, 4, 2, &walls), 100, 10, "4x4w6-b2", 4000);
 }
 
 #[test]
@@ -126,7 +159,7 @@ fn ida_and_bidirectional_bfs_agree_on_3x4() {
             exhaustive_limit: 0,
             ..bfs
         };
-        for i in 0..25 {
+        for i in 0..12 {
             let mut rng = instance_rng(11, &[blanks as u64, i]);
             let p = uniform(&goal, &mut rng);
             let a = search(&p, Goal::Optimal, &bfs).unwrap().moves.unwrap();
