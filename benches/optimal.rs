@@ -43,11 +43,12 @@ fn lookup(c: &mut Criterion) {
     let tile = (0..p.tile_count())
         .find(|&t| pos[t] == from)
         .expect("a tile");
+    group.bench_function("child", |b| {
+        b.iter(|| black_box(t.bound.child(&state, black_box(&pos), tile, blank as u8)))
+    });
     group.bench_function("step+undo", |b| {
         b.iter(|| {
-            let (h, u) = t
-                .bound
-                .step(&mut state, black_box(&pos), tile, blank as u8, u32::MAX);
+            let (h, u) = t.bound.step(&mut state, black_box(&pos), tile, blank as u8);
             t.bound.undo(&mut state, u);
             black_box(h)
         })

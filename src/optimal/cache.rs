@@ -15,7 +15,7 @@ use std::sync::{Arc, LazyLock, Mutex, OnceLock};
 use std::time::Instant;
 
 use super::geometry::Geometry;
-use super::pdb::{PatternDb, placements};
+use super::pdb::{Abstraction, PatternDb, placements};
 
 /// Version of the file layout and of the table's meaning; a file of another version is
 /// rebuilt.
@@ -41,6 +41,8 @@ pub struct TableReport {
     pub tiles: usize,
     /// Table bytes.
     pub bytes: u64,
+    /// The abstraction of its values.
+    pub abstraction: Abstraction,
     /// `memory` (already loaded in this process), `disk` (read and verified), or `built`.
     pub source: &'static str,
     /// Why a file on disk was not used, when one was there.
@@ -51,15 +53,16 @@ pub struct TableReport {
     pub seconds: f64,
 }
 
-/// The header text of a pattern's table: every fact the table depends on.
-pub fn header(geometry: &Geometry, goal: &[u8]) -> String {
+/// The header text of a pattern's table: every fact the table depends on. (The free-cell
+/// header is the one format 2 always had, so existing cache files stay valid.)
+pub fn header(geometry: &Geometry, goal: &[u8], abstraction: Abstraction) -> String {
     let goal_cells: Vec<usize> = goal
         .iter()
         .map(|&g| geometry.board_cell(g as usize))
         .collect();
     let text = serde_json::json!({
         "format": FORMAT_VERSION,
-        "abstraction": "free cells: only the pattern's tiles move, into any cell no pattern tile holds",
+        "abstraction": abstraction.describe(),
         "rows": geometry.rows(),
         "cols": geometry.cols(),
         "walls": geometry.walls(),
@@ -112,8 +115,13 @@ pub fn file_name(geometry: &Geometry, goal: &[u8], header: &str) -> String {
 
 /// Reads and verifies a cache file against the expected header. `Err` says why the file cannot
 /// be used.
-pub fn read(path: &Path, geometry: &Geometry, goal: &[u8]) -> Result<PatternDb, String> {
-    let expected = header(geometry, goal);
+pub fn read(
+    path: &Path,
+    geometry: &Geometry,
+    goal: &[u8],
+    abstraction: Abstraction,
+) -> Result<PatternDb, String> {
+    let expected = header(geometry, goal, abstraction);
     let entries = placements(geometry.len(), goal.len()).ok_or("pattern too large")?;
     let mut file = std::fs::File::open(path).map_err(|e| format!("cannot open: {e}"))?;
     let len = file.metadata().map_err(|e| e.to_string())?.len();
@@ -123,31 +131,38 @@ pub fn read(path: &Path, geometry: &Geometry, goal: &[u8]) -> Result<PatternDb, 
             "size {len} bytes, expected {want} (truncated or stale)"
         ));
     }
-    let mut bytes = Vec::with_capacity(len as usize);
-    file.read_to_end(&mut bytes)
+    let mut prefix = vec![0u8; 16 + expected.len()];
+    file.read_exact(&mut prefix)
         .map_err(|e| format!("cannot read: {e}"))?;
-    if &bytes[..8] != MAGIC {
+    if &prefix[..8] != MAGIC {
         return Err("not a pattern database file".into());
     }
-    let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
+    let version = u32::from_le_bytes(prefix[8..12].try_into().expect("4 bytes"));
     if version != FORMAT_VERSION {
         return Err(format!(
             "format version {version}, expected {FORMAT_VERSION}"
         ));
     }
-    let hlen = u32::from_le_bytes(bytes[12..16].try_into().expect("4 bytes")) as usize;
-    if hlen != expected.len() || &bytes[16..16 + hlen] != expected.as_bytes() {
+    let hlen = u32::from_le_bytes(prefix[12..16].try_into().expect("4 bytes")) as usize;
+    if hlen != expected.len() || &prefix[16..] != expected.as_bytes() {
         return Err("header does not match this board, goal and pattern".into());
     }
-    let body = bytes.len() - 8;
-    let stored = u64::from_le_bytes(bytes[body..].try_into().expect("8 bytes"));
-    if stored != checksum(&bytes[..body]) {
+    // Straight into its final (huge-page) buffer: no copy of a large table.
+    let mut table = super::pdb::table_vec(entries as usize);
+    (&mut file)
+        .take(entries)
+        .read_to_end(&mut table)
+        .map_err(|e| format!("cannot read: {e}"))?;
+    let mut sum = [0u8; 8];
+    file.read_exact(&mut sum)
+        .map_err(|e| format!("cannot read: {e}"))?;
+    if table.len() as u64 != entries
+        || u64::from_le_bytes(sum) != checksum_parts(&[&prefix, &table])
+    {
         return Err("checksum mismatch (corrupt file)".into());
     }
-    bytes.truncate(body);
-    bytes.drain(..16 + hlen); // in place: no second copy of a large table
-    let table = bytes;
-    PatternDb::from_table(geometry.len(), goal.to_vec(), table).map_err(|e| e.to_string())
+    PatternDb::from_table(geometry.len(), abstraction, goal.to_vec(), table)
+        .map_err(|e| e.to_string())
 }
 
 /// Writes a table to `path` through a temporary file and a rename, so that `path` never holds
@@ -156,7 +171,7 @@ pub fn read(path: &Path, geometry: &Geometry, goal: &[u8]) -> Result<PatternDb, 
 /// # Errors
 /// I/O errors (the temporary file is removed).
 pub fn write(path: &Path, geometry: &Geometry, db: &PatternDb) -> std::io::Result<()> {
-    let head = header(geometry, db.goal());
+    let head = header(geometry, db.goal(), db.abstraction());
     let mut prefix = Vec::with_capacity(16 + head.len());
     prefix.extend_from_slice(MAGIC);
     prefix.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
@@ -189,15 +204,17 @@ pub fn load_or_build_in(
     dir: Option<&Path>,
     geometry: &Geometry,
     goal: &[u8],
+    abstraction: Abstraction,
     progress: &(dyn Fn(u64) + Sync),
 ) -> (PatternDb, TableReport) {
     let started = Instant::now();
-    let head = header(geometry, goal);
+    let head = header(geometry, goal, abstraction);
     let path = dir.map(|d| d.join(file_name(geometry, goal, &head)));
     let mut report = TableReport {
         file: path.clone(),
         tiles: goal.len(),
         bytes: placements(geometry.len(), goal.len()).unwrap_or(0),
+        abstraction,
         source: "built",
         rejected: None,
         write_error: None,
@@ -206,7 +223,7 @@ pub fn load_or_build_in(
     if let Some(p) = &path
         && p.exists()
     {
-        match read(p, geometry, goal) {
+        match read(p, geometry, goal, abstraction) {
             Ok(db) => {
                 report.source = "disk";
                 report.seconds = started.elapsed().as_secs_f64();
@@ -215,7 +232,7 @@ pub fn load_or_build_in(
             Err(why) => report.rejected = Some(why),
         }
     }
-    let db = PatternDb::build(geometry, goal, progress);
+    let db = PatternDb::build_as(abstraction, geometry, goal, progress);
     if let Some(p) = &path
         && let Err(e) = write(p, geometry, &db)
     {
@@ -235,9 +252,10 @@ pub fn shared(
     dir: Option<&Path>,
     geometry: &Geometry,
     goal: &[u8],
+    abstraction: Abstraction,
     progress: &(dyn Fn(u64) + Sync),
 ) -> (Arc<PatternDb>, TableReport) {
-    let head = header(geometry, goal);
+    let head = header(geometry, goal, abstraction);
     let slot = LOADED
         .lock()
         .expect("registry lock")
@@ -247,7 +265,7 @@ pub fn shared(
     let mut report = None;
     let db = slot
         .get_or_init(|| {
-            let (db, r) = load_or_build_in(dir, geometry, goal, progress);
+            let (db, r) = load_or_build_in(dir, geometry, goal, abstraction, progress);
             report = Some(r);
             Arc::new(db)
         })
@@ -256,6 +274,7 @@ pub fn shared(
         file: None,
         tiles: goal.len(),
         bytes: db.table().len() as u64,
+        abstraction,
         source: "memory",
         rejected: None,
         write_error: None,
@@ -269,6 +288,8 @@ mod tests {
     use super::*;
     use crate::puzzle::Puzzle;
 
+    const FREE: Abstraction = Abstraction::FreeCells;
+
     fn setup(name: &str) -> (PathBuf, Geometry, Vec<u8>) {
         let dir = std::env::temp_dir().join(format!("sbp-pdb-test-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
@@ -279,18 +300,18 @@ mod tests {
     #[test]
     fn written_tables_are_read_back_and_damage_is_rebuilt() {
         let (dir, g, goal) = setup("damage");
-        let (built, r) = load_or_build_in(Some(&dir), &g, &goal, &|_| {});
+        let (built, r) = load_or_build_in(Some(&dir), &g, &goal, FREE, &|_| {});
         assert_eq!((r.source, r.rejected.as_deref()), ("built", None));
         let path = r.file.clone().unwrap();
-        let (again, r) = load_or_build_in(Some(&dir), &g, &goal, &|_| {});
+        let (again, r) = load_or_build_in(Some(&dir), &g, &goal, FREE, &|_| {});
         assert_eq!(r.source, "disk");
         assert_eq!(again, built);
 
         let good = std::fs::read(&path).unwrap();
         let check = |bytes: &[u8], why: &str| {
             std::fs::write(&path, bytes).unwrap();
-            assert!(read(&path, &g, &goal).unwrap_err().contains(why), "{why}");
-            let (db, r) = load_or_build_in(Some(&dir), &g, &goal, &|_| {});
+            assert!(read(&path, &g, &goal, FREE).unwrap_err().contains(why), "{why}");
+            let (db, r) = load_or_build_in(Some(&dir), &g, &goal, FREE, &|_| {});
             assert_eq!(r.source, "built");
             assert!(r.rejected.as_deref().unwrap().contains(why));
             assert_eq!(db, built);
@@ -312,8 +333,8 @@ mod tests {
         old[body..].copy_from_slice(&sum.to_le_bytes());
         check(&old, "version");
         // A header for another goal, same size.
-        let other = header(&g, &[1, 0, 2, 3]);
-        assert_eq!(other.len(), header(&g, &goal).len());
+        let other = header(&g, &[1, 0, 2, 3], FREE);
+        assert_eq!(other.len(), header(&g, &goal, FREE).len());
         let mut stale = good.clone();
         stale[16..16 + other.len()].copy_from_slice(other.as_bytes());
         check(&stale, "header");
@@ -324,7 +345,7 @@ mod tests {
     fn an_unwritable_directory_still_gives_a_table() {
         let (dir, g, goal) = setup("unwritable");
         std::fs::write(&dir, b"a file, not a directory").unwrap();
-        let (db, r) = load_or_build_in(Some(&dir), &g, &goal, &|_| {});
+        let (db, r) = load_or_build_in(Some(&dir), &g, &goal, FREE, &|_| {});
         assert!(r.write_error.is_some());
         assert_eq!(db.at(db.rank(&goal)), 0);
         let _ = std::fs::remove_file(&dir);

@@ -13,27 +13,31 @@ use crate::puzzle::{Board, Cell, Puzzle, TileId};
 pub const MAX_PATTERN: usize = 12;
 
 /// A lower bound that search can update move by move.
+///
+/// A search evaluates a position's children with [`child`](Bound::child), which only reads
+/// the state (so that the table reads of all children are independent and overlap in memory),
+/// then [`enter`](Bound::enter)s the one it descends into and [`undo`](Bound::undo)es it after.
 pub trait Bound: Sync {
     /// Incremental data of one position.
     type State: Clone + Send;
-    /// What [`step`](Bound::step) changed, to undo it.
+    /// What [`enter`](Bound::enter) needs to move the state to a child.
+    type Child: Copy + Default;
+    /// What [`enter`](Bound::enter) changed, to undo it.
     type Undo: Copy;
     /// The data and the bound of a position; `pos[t]` is the open cell of tile `t`.
     fn init(&self, pos: &[u8]) -> (Self::State, u32);
     /// The bound after tile `tile` moves from `pos[tile]` to the free cell `to` (`pos` is
-    /// the position before the move); updates `state`. When the bound is found to exceed
-    /// `budget`, the implementation may stop early and return any value above `budget` (the
-    /// state is then only fit to be undone).
-    fn step(
-        &self,
-        state: &mut Self::State,
-        pos: &[u8],
-        tile: usize,
-        to: u8,
-        budget: u32,
-    ) -> (u32, Self::Undo);
-    /// Reverts a [`step`](Bound::step).
+    /// the position before the move, `state` its data), and the data to enter that child.
+    fn child(&self, state: &Self::State, pos: &[u8], tile: usize, to: u8) -> (u32, Self::Child);
+    /// Moves `state` to a child computed by [`child`](Bound::child) from it.
+    fn enter(&self, state: &mut Self::State, child: &Self::Child) -> Self::Undo;
+    /// Reverts an [`enter`](Bound::enter).
     fn undo(&self, state: &mut Self::State, undo: Self::Undo);
+    /// [`child`](Bound::child) then [`enter`](Bound::enter): the bound after the move.
+    fn step(&self, state: &mut Self::State, pos: &[u8], tile: usize, to: u8) -> (u32, Self::Undo) {
+        let (h, c) = self.child(state, pos, tile, to);
+        (h, self.enter(state, &c))
+    }
 }
 
 /// Open-cell position of every tile of `board` (`pos[t]`), on `geometry`.
@@ -191,15 +195,18 @@ pub struct PdbState {
     rsum: u32,
 }
 
-/// What one [`PdbBound::step`] changed.
-#[derive(Debug, Clone, Copy)]
-pub struct PdbUndo {
+/// One pattern's rank and value after a move, direct and reflected, with the new sums: a child
+/// of a [`PdbState`] (and, saved before entering it, the undo record).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PdbChild {
     pattern: u16,
     rank: u64,
     value: u8,
+    sum: u32,
     rpattern: u16,
     rrank: u64,
     rvalue: u8,
+    rsum: u32,
 }
 
 /// The mirror image of each tile about the diagonal, when `goal` maps onto itself: the tile
@@ -309,7 +316,8 @@ impl PdbBound {
 
 impl Bound for PdbBound {
     type State = PdbState;
-    type Undo = PdbUndo;
+    type Child = PdbChild;
+    type Undo = PdbChild;
 
     fn init(&self, pos: &[u8]) -> (PdbState, u32) {
         let mut buf = [0u8; MAX_PATTERN];
@@ -341,68 +349,68 @@ impl Bound for PdbBound {
         (st, h)
     }
 
-    /// Skips the reflected lookup when the direct sum alone exceeds `budget` (one memory
-    /// access saved for most pruned children).
+    /// Only the moved tile's pattern changes: its rank is updated in `O(k)` and read once
+    /// directly and once reflected (both reads unconditional, so that the reads of sibling
+    /// children overlap).
     #[inline]
-    fn step(
-        &self,
-        st: &mut PdbState,
-        pos: &[u8],
-        tile: usize,
-        to: u8,
-        budget: u32,
-    ) -> (u32, PdbUndo) {
+    fn child(&self, st: &PdbState, pos: &[u8], tile: usize, to: u8) -> (u32, PdbChild) {
         let mut buf = [0u8; MAX_PATTERN];
         let (p, i) = self.slot[tile];
-        let (p, i) = (p as usize, i as usize);
-        let k = self.gather(p, pos, &mut buf);
-        let db = &self.dbs[p];
-        let r = (st.rank[p] as i64 + db.rank_delta(&buf[..k], i, to)) as u64;
-        let v = db.at(r);
-        let mut undo = PdbUndo {
-            pattern: p as u16,
-            rank: st.rank[p],
-            value: st.value[p],
+        let k = self.gather(p as usize, pos, &mut buf);
+        let db = &self.dbs[p as usize];
+        let rank = (st.rank[p as usize] as i64 + db.rank_delta(&buf[..k], i as usize, to)) as u64;
+        let value = db.at(rank);
+        let sum = st.sum + value as u32 - st.value[p as usize] as u32;
+        let mut c = PdbChild {
+            pattern: p,
+            rank,
+            value,
+            sum,
             rpattern: u16::MAX,
-            rrank: 0,
-            rvalue: 0,
+            ..PdbChild::default()
         };
-        st.sum = st.sum + v as u32 - st.value[p] as u32;
-        st.rank[p] = r;
-        st.value[p] = v;
-        if st.sum > budget {
-            return (st.sum, undo);
-        }
         if let Some(refl) = &self.reflection {
             let (q, j) = refl.slot[tile];
-            let (q, j) = (q as usize, j as usize);
-            let k = self.gather_reflected(refl, q, pos, &mut buf);
-            let db = &self.dbs[q];
-            let r =
-                (st.rrank[q] as i64 + db.rank_delta(&buf[..k], j, refl.cell[to as usize])) as u64;
-            let v = db.at(r);
-            undo.rpattern = q as u16;
-            undo.rrank = st.rrank[q];
-            undo.rvalue = st.rvalue[q];
-            st.rsum = st.rsum + v as u32 - st.rvalue[q] as u32;
-            st.rrank[q] = r;
-            st.rvalue[q] = v;
+            let k = self.gather_reflected(refl, q as usize, pos, &mut buf);
+            let db = &self.dbs[q as usize];
+            let delta = db.rank_delta(&buf[..k], j as usize, refl.cell[to as usize]);
+            c.rpattern = q;
+            c.rrank = (st.rrank[q as usize] as i64 + delta) as u64;
+            c.rvalue = db.at(c.rrank);
+            c.rsum = st.rsum + c.rvalue as u32 - st.rvalue[q as usize] as u32;
         }
-        (st.sum.max(st.rsum), undo)
+        (c.sum.max(c.rsum), c)
     }
 
     #[inline]
-    fn undo(&self, st: &mut PdbState, u: PdbUndo) {
-        let p = u.pattern as usize;
-        st.sum = st.sum + u.value as u32 - st.value[p] as u32;
-        st.rank[p] = u.rank;
-        st.value[p] = u.value;
-        if u.rpattern != u16::MAX {
-            let q = u.rpattern as usize;
-            st.rsum = st.rsum + u.rvalue as u32 - st.rvalue[q] as u32;
-            st.rrank[q] = u.rrank;
-            st.rvalue[q] = u.rvalue;
+    fn enter(&self, st: &mut PdbState, c: &PdbChild) -> PdbChild {
+        let p = c.pattern as usize;
+        let mut undo = PdbChild {
+            pattern: c.pattern,
+            rank: st.rank[p],
+            value: st.value[p],
+            sum: st.sum,
+            rpattern: c.rpattern,
+            ..PdbChild::default()
+        };
+        st.rank[p] = c.rank;
+        st.value[p] = c.value;
+        st.sum = c.sum;
+        if c.rpattern != u16::MAX {
+            let q = c.rpattern as usize;
+            undo.rrank = st.rrank[q];
+            undo.rvalue = st.rvalue[q];
+            undo.rsum = st.rsum;
+            st.rrank[q] = c.rrank;
+            st.rvalue[q] = c.rvalue;
+            st.rsum = c.rsum;
         }
+        undo
+    }
+
+    #[inline]
+    fn undo(&self, st: &mut PdbState, u: PdbChild) {
+        self.enter(st, &u);
     }
 }
 

@@ -71,15 +71,19 @@ struct Search<'a, B: Bound> {
 
 const INFINITE: u32 = u32::MAX;
 
+/// Children evaluated together: their table reads are independent, so the processor overlaps
+/// their cache misses (the search is bound by memory latency on large tables).
+const BATCH: usize = 8;
+
 impl<B: Bound> Search<'_, B> {
-    /// Depth-first search below the current position with `g` moves made; true when the goal
-    /// was reached (the path is then in `self.path`).
-    fn dfs(&mut self, g: u32, limit: u32, last: Option<(u8, u8)>) -> bool {
-        for bi in 0..self.at.blanks.len() {
-            let to = self.at.blanks[bi];
+    /// The slides from the current position that the pruning keeps, in the order they are
+    /// tried, written into `out` from index `skip` on (at most [`BATCH`]); returns how many
+    /// slides there are in all (a count beyond `skip + BATCH` means another batch follows).
+    fn slides(&self, last: Option<(u8, u8)>, skip: usize, out: &mut [(u8, u8); BATCH]) -> usize {
+        let mut count = 0;
+        for &to in &self.at.blanks {
             for &(from, _) in self.geometry.neighbors(to as usize) {
-                let code = self.at.cells[from as usize];
-                if code == 0 {
+                if self.at.cells[from as usize] == 0 {
                     continue;
                 }
                 if let Some((lf, lt)) = last {
@@ -96,18 +100,37 @@ impl<B: Bound> Search<'_, B> {
                         continue; // commutes with the last slide: only the other order
                     }
                 }
-                let tile = code as usize - 1;
-                let budget = limit.saturating_sub(g + 1);
-                let (h, undo) = self
-                    .bound
-                    .step(&mut self.state, &self.at.pos, tile, to, budget);
+                if count >= skip && count < skip + BATCH {
+                    out[count - skip] = (from, to);
+                }
+                count += 1;
+            }
+        }
+        count
+    }
+
+    /// Depth-first search below the current position with `g` moves made; true when the goal
+    /// was reached (the path is then in `self.path`). No allocation: children live in arrays
+    /// on the stack, the path's capacity is reserved up front.
+    fn dfs(&mut self, g: u32, limit: u32, last: Option<(u8, u8)>) -> bool {
+        let mut moves = [(0u8, 0u8); BATCH];
+        let mut kids = [(0u32, B::Child::default()); BATCH];
+        let mut skip = 0;
+        loop {
+            let total = self.slides(last, skip, &mut moves);
+            let n = total.saturating_sub(skip).min(BATCH);
+            for (kid, &(from, to)) in kids.iter_mut().zip(&moves[..n]) {
+                let tile = self.at.cells[from as usize] as usize - 1;
+                *kid = self.bound.child(&self.state, &self.at.pos, tile, to);
+            }
+            for (&(h, child), &(from, to)) in kids.iter().zip(&moves[..n]) {
                 let f = g + 1 + h;
                 if f > limit {
                     self.next = self.next.min(f);
-                    self.bound.undo(&mut self.state, undo);
                     continue;
                 }
                 self.nodes += 1;
+                let undo = self.bound.enter(&mut self.state, &child);
                 self.at.slide(from, to);
                 self.path.push((from, to));
                 if h == 0 && self.at.cells == self.goal {
@@ -126,8 +149,11 @@ impl<B: Bound> Search<'_, B> {
                     return false;
                 }
             }
+            skip += BATCH;
+            if total <= skip {
+                return false;
+            }
         }
-        false
     }
 }
 
@@ -157,7 +183,7 @@ pub fn ida_star<B: Bound>(
         goal: &goal.cells,
         at: start.clone(),
         state,
-        path: Vec::new(),
+        path: Vec::with_capacity(256),
         nodes: 0,
         next: INFINITE,
         limits,

@@ -34,6 +34,7 @@ use bibfs::{BfsOutcome, bidirectional_bfs};
 use cache::TableReport;
 use geometry::Geometry;
 use heuristic::{Partition, PdbBound, goal_mirror};
+use pdb::Abstraction;
 use ida::{IdaOutcome, Limits, ida_star};
 use position::Position;
 use wastar::{WeightedOptions, weighted_astar};
@@ -289,6 +290,7 @@ pub fn tables(puzzle: &Puzzle, options: &OptimalOptions) -> Result<Tables, Optim
     let dir = options.pdb_dir.resolve();
     let show = options.progress && std::io::stderr().is_terminal();
     let count = partition.0.len();
+    let blanks = puzzle.start.blanks().len();
     let mut dbs = Vec::with_capacity(count);
     let mut reports = Vec::with_capacity(count);
     for (p, group) in partition.0.iter().enumerate() {
@@ -316,7 +318,8 @@ pub fn tables(puzzle: &Puzzle, options: &OptimalOptions) -> Result<Tables, Optim
                 .inc(k);
             }
         };
-        let (db, report) = cache::shared(dir.as_deref(), &geometry, &goal, &progress);
+        let abstraction = Abstraction::choose(geometry.len(), goal.len(), blanks);
+        let (db, report) = cache::shared(dir.as_deref(), &geometry, &goal, abstraction, &progress);
         if let Some(b) = bar.get() {
             b.finish_and_clear();
         }

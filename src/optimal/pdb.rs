@@ -8,6 +8,12 @@
 //! lower bound with any number of blanks and any walls, and the values of disjoint patterns
 //! add up (a move shifts one tile, counted by one pattern only).
 //!
+//! With exactly one blank a stronger table is admissible ([`Abstraction::OneBlank`], after
+//! Korf and Felner's disjoint databases): the abstract state is the placement and the blank,
+//! a pattern tile moves only into the blank (cost 1), the blank passes the other tiles for
+//! free (cost 0), and the table keeps the minimum over the blank's cells. A pattern tile can
+//! then block the blank, which the free-cell table ignores.
+//!
 //! Placements are ranked as partial permutations: `rank = Σ cᵢ·multᵢ` with
 //! `cᵢ = posᵢ − #{j < i : posⱼ < posᵢ}` and `multᵢ = Π_{j>i} (n − j)`, a bijection onto
 //! `0..n!/(n−k)!`.
@@ -32,10 +38,56 @@ pub fn placements(n: usize, k: usize) -> Option<u64> {
     })
 }
 
+/// The abstraction a table's values are distances in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Abstraction {
+    /// Only the pattern's tiles move, into any cell no pattern tile holds: admissible with any
+    /// number of blanks.
+    #[default]
+    FreeCells,
+    /// Exactly one blank: pattern tiles move into the blank, the blank passes other tiles for
+    /// free; the minimum over the blank's cells. Admissible with one blank only.
+    OneBlank,
+}
+
+/// Most memory a one-blank build may use for its visited sets (8 bytes per placement): 1 GB,
+/// so 7-tile tables on 16 cells (461 MB) and 5-tile tables on 25 cells qualify, 8-tile tables
+/// on 16 cells (4.2 GB) do not and stay free-cell tables.
+pub const ONE_BLANK_BUILD_BYTES: u64 = 1 << 30;
+
+impl Abstraction {
+    /// The abstraction as the cache header names it.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Abstraction::FreeCells => {
+                "free cells: only the pattern's tiles move, into any cell no pattern tile holds"
+            }
+            Abstraction::OneBlank => {
+                "one blank: pattern tiles move into the blank, the blank passes other tiles for free; minimum over the blank's cells"
+            }
+        }
+    }
+
+    /// The strongest abstraction a pattern of `k` tiles on `n` open cells can use on a board
+    /// with `blanks` blanks: one-blank tables when there is one blank, at most 64 open cells
+    /// and the build fits [`ONE_BLANK_BUILD_BYTES`]; free-cell tables otherwise.
+    pub fn choose(n: usize, k: usize, blanks: usize) -> Abstraction {
+        let fits = n <= 64
+            && placements(n, k).is_some_and(|p| p.saturating_mul(8) <= ONE_BLANK_BUILD_BYTES);
+        if blanks == 1 && fits {
+            Abstraction::OneBlank
+        } else {
+            Abstraction::FreeCells
+        }
+    }
+}
+
 /// A built pattern database: the goal cells of its tiles and the distance of every placement.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct PatternDb {
     n: usize,
+    abstraction: Abstraction,
     goal: Vec<u8>,
     mult: Vec<u64>,
     table: Vec<u8>,
@@ -61,6 +113,37 @@ pub enum PdbError {
     Goal,
 }
 
+/// An empty vector with room for `len` elements, whose memory the kernel is asked to back
+/// with huge pages (Linux transparent huge pages, `madvise(MADV_HUGEPAGE)`; elsewhere a plain
+/// allocation). Search reads large tables at random, one read per node: with 4 KiB pages
+/// nearly every read also misses the TLB, with 2 MiB pages the TLB covers the table.
+pub fn table_vec<T>(len: usize) -> Vec<T> {
+    let v = Vec::with_capacity(len);
+    #[cfg(target_os = "linux")]
+    advise_huge_pages(v.as_ptr() as usize, len * std::mem::size_of::<T>());
+    v
+}
+
+#[cfg(target_os = "linux")]
+fn advise_huge_pages(addr: usize, bytes: usize) {
+    const PAGE: usize = 4096;
+    const HUGE: usize = 2 << 20;
+    const MADV_HUGEPAGE: i32 = 14;
+    if bytes < 2 * HUGE {
+        return;
+    }
+    let start = addr.next_multiple_of(PAGE);
+    let end = (addr + bytes) & !(PAGE - 1);
+    unsafe extern "C" {
+        fn madvise(addr: *mut std::ffi::c_void, len: usize, advice: i32) -> i32;
+    }
+    // SAFETY: the range lies inside an allocation this process owns and has not touched yet;
+    // MADV_HUGEPAGE only advises the kernel how to back it (a failure changes nothing).
+    unsafe {
+        madvise(start as *mut std::ffi::c_void, end - start, MADV_HUGEPAGE);
+    }
+}
+
 fn multipliers(n: usize, k: usize) -> Vec<u64> {
     let mut mult = vec![1u64; k];
     for i in (0..k.saturating_sub(1)).rev() {
@@ -80,7 +163,12 @@ impl PatternDb {
     ///
     /// # Errors
     /// A table of the wrong size or invalid goal cells.
-    pub fn from_table(n: usize, goal: Vec<u8>, table: Vec<u8>) -> Result<PatternDb, PdbError> {
+    pub fn from_table(
+        n: usize,
+        abstraction: Abstraction,
+        goal: Vec<u8>,
+        table: Vec<u8>,
+    ) -> Result<PatternDb, PdbError> {
         if !valid_goal(n, &goal) {
             return Err(PdbError::Goal);
         }
@@ -96,10 +184,16 @@ impl PatternDb {
         }
         Ok(PatternDb {
             n,
+            abstraction,
             mult: multipliers(n, k),
             goal,
             table,
         })
+    }
+
+    /// The abstraction of its values.
+    pub fn abstraction(&self) -> Abstraction {
+        self.abstraction
     }
 
     /// Open cells of the board it was built for.
@@ -198,11 +292,13 @@ impl PatternDb {
         let size = placements(n, k).expect("pattern database too large") as usize;
         let mut db = PatternDb {
             n,
+            abstraction: Abstraction::FreeCells,
             mult: multipliers(n, k),
             goal: goal.to_vec(),
             table: Vec::new(),
         };
-        let table: Vec<AtomicU8> = (0..size).map(|_| AtomicU8::new(UNREACHABLE)).collect();
+        let mut table: Vec<AtomicU8> = table_vec(size);
+        table.extend((0..size).map(|_| AtomicU8::new(UNREACHABLE)));
         table[db.rank(goal) as usize].store(0, Ordering::Relaxed);
         progress(1);
         let chunk = 1 << 14;
@@ -254,6 +350,156 @@ impl PatternDb {
     }
 }
 
+impl PatternDb {
+    /// Builds the table of `abstraction` ([`build`](PatternDb::build) or
+    /// [`build_one_blank`](PatternDb::build_one_blank)).
+    pub fn build_as(
+        abstraction: Abstraction,
+        geometry: &Geometry,
+        goal: &[u8],
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> PatternDb {
+        match abstraction {
+            Abstraction::FreeCells => PatternDb::build(geometry, goal, progress),
+            Abstraction::OneBlank => PatternDb::build_one_blank(geometry, goal, progress),
+        }
+    }
+
+    /// Builds the [`Abstraction::OneBlank`] table of the pattern with goal cells `goal`: a
+    /// breadth-first search backwards from the goal placement with the blank anywhere, whose
+    /// states are a placement and the region of free cells holding the blank (moving the blank
+    /// inside its region costs nothing, so a region is one state). Each level's states are
+    /// expanded in parallel (rayon); a state is claimed by an atomic OR of its region into the
+    /// placement's visited mask. A placement's value is the level it is first reached at.
+    ///
+    /// # Complexity
+    /// `O(S · k · n / 64)` time for the `S` (placement, region) states, `9·P` bytes for the
+    /// `P = n!/(n−k)!` placements plus the two levels' state lists.
+    ///
+    /// # Panics
+    /// With more than 64 open cells, invalid goal cells, or a table too large for memory.
+    pub fn build_one_blank(
+        geometry: &Geometry,
+        goal: &[u8],
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> PatternDb {
+        let n = geometry.len();
+        assert!(n <= 64, "one-blank tables need at most 64 open cells");
+        assert!(
+            valid_goal(n, goal),
+            "pattern goal cells must be distinct open cells"
+        );
+        let k = goal.len();
+        let size = placements(n, k).expect("pattern database too large") as usize;
+        let mut db = PatternDb {
+            n,
+            abstraction: Abstraction::OneBlank,
+            mult: multipliers(n, k),
+            goal: goal.to_vec(),
+            table: Vec::new(),
+        };
+        let near: Vec<u64> = (0..n)
+            .map(|c| {
+                geometry
+                    .neighbors(c)
+                    .iter()
+                    .fold(0u64, |m, &(t, _)| m | 1 << t)
+            })
+            .collect();
+        let all = if n == 64 { u64::MAX } else { (1u64 << n) - 1 };
+        // The free cells connected to `start` through free cells.
+        let region = |free: u64, start: u8| -> u64 {
+            let mut region = 1u64 << start;
+            let mut fresh = region;
+            while fresh != 0 {
+                let mut grow = 0;
+                let mut bits = fresh;
+                while bits != 0 {
+                    grow |= near[bits.trailing_zeros() as usize];
+                    bits &= bits - 1;
+                }
+                fresh = grow & free & !region;
+                region |= fresh;
+            }
+            region
+        };
+        let occupied = |pos: &[u8]| pos.iter().fold(0u64, |m, &p| m | 1 << p);
+        let mut table: Vec<AtomicU8> = table_vec(size);
+        table.extend((0..size).map(|_| AtomicU8::new(UNREACHABLE)));
+        let visited: Vec<AtomicU64> = (0..size).map(|_| AtomicU64::new(0)).collect();
+        // Level 0: the goal placement with the blank in any region.
+        let r0 = db.rank(goal);
+        table[r0 as usize].store(0, Ordering::Relaxed);
+        let free0 = all & !occupied(goal);
+        let mut level: Vec<u64> = Vec::new();
+        let mut rest = free0;
+        while rest != 0 {
+            let b = rest.trailing_zeros() as u8;
+            let reg = region(free0, b);
+            rest &= !reg;
+            visited[r0 as usize].fetch_or(reg, Ordering::Relaxed);
+            level.push(r0 << 8 | b as u64);
+        }
+        progress(1);
+        let mut depth = 0u8;
+        while !level.is_empty() && depth < UNREACHABLE - 1 {
+            let settled = AtomicU64::new(0);
+            let next: Vec<u64> = level
+                .par_chunks(1 << 12)
+                .flat_map_iter(|part| {
+                    let mut out = Vec::new();
+                    let mut pos = [0u8; super::heuristic::MAX_PATTERN];
+                    let pos = &mut pos[..k];
+                    let mut count = 0u64;
+                    for &state in part {
+                        let (r, blank) = (state >> 8, (state & 0xff) as u8);
+                        db.unrank(r, pos);
+                        let free = all & !occupied(pos);
+                        let reg = region(free, blank);
+                        for i in 0..k {
+                            let from = pos[i];
+                            let mut targets = near[from as usize] & reg;
+                            while targets != 0 {
+                                let to = targets.trailing_zeros() as u8;
+                                targets &= targets - 1;
+                                let next = (r as i64 + db.rank_delta(pos, i, to)) as usize;
+                                let bit = 1u64 << from;
+                                if visited[next].load(Ordering::Relaxed) & bit != 0 {
+                                    continue;
+                                }
+                                let free2 = (free & !(1 << to)) | bit;
+                                let reg2 = region(free2, from);
+                                if visited[next].fetch_or(reg2, Ordering::Relaxed) & bit != 0 {
+                                    continue; // another thread claimed this region first
+                                }
+                                out.push((next as u64) << 8 | from as u64);
+                                if table[next]
+                                    .compare_exchange(
+                                        UNREACHABLE,
+                                        depth + 1,
+                                        Ordering::Relaxed,
+                                        Ordering::Relaxed,
+                                    )
+                                    .is_ok()
+                                {
+                                    count += 1;
+                                }
+                            }
+                        }
+                    }
+                    settled.fetch_add(count, Ordering::Relaxed);
+                    out
+                })
+                .collect();
+            progress(settled.into_inner());
+            level = next;
+            depth += 1;
+        }
+        db.table = table.into_iter().map(AtomicU8::into_inner).collect();
+        db
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -277,7 +523,7 @@ mod tests {
         #[test]
         fn rank_is_a_bijection_and_deltas_agree(n in 2usize..12, k in 1usize..5, seed in any::<u64>()) {
             let k = k.min(n);
-            let db = PatternDb { n, goal: (0..k as u8).collect(), mult: multipliers(n, k), table: vec![] };
+            let db = PatternDb { n, abstraction: Abstraction::FreeCells, goal: (0..k as u8).collect(), mult: multipliers(n, k), table: vec![] };
             let size = placements(n, k).unwrap();
             let r = seed % size;
             let mut pos = vec![0u8; k];

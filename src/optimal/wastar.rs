@@ -171,7 +171,7 @@ pub fn weighted_astar<B: Bound>(
         }
         at.cells.copy_from_slice(arena.cells(i));
         rebuild(&mut at);
-        let (mut state, _) = bound.init(&at.pos);
+        let (state, _) = bound.init(&at.pos);
         let last = arena.slide[i as usize];
         let has_parent = arena.parent[i as usize] != u32::MAX;
         for bi in 0..at.blanks.len() {
@@ -181,8 +181,7 @@ pub fn weighted_astar<B: Bound>(
                 if code == 0 || (has_parent && from == last.1 && to == last.0) {
                     continue;
                 }
-                let (hc, undo) = bound.step(&mut state, &at.pos, code as usize - 1, to, u32::MAX);
-                bound.undo(&mut state, undo);
+                let (hc, _) = bound.child(&state, &at.pos, code as usize - 1, to);
                 let gc = g + 1;
                 if best.is_some_and(|(c, _)| gc + hc >= c) {
                     continue;
