@@ -571,4 +571,62 @@ mod tests {
         let db = PatternDb::build(&g, &[0, 1], &|_| {});
         assert_eq!(db.at(db.rank(&[1, 0])), 4);
     }
+
+    #[test]
+    fn one_blank_table_of_every_tile_is_the_true_distance() {
+        // With all five tiles of a 2×3 board in one pattern the one-blank abstraction is the
+        // puzzle itself: the table must equal a plain breadth-first search over arrangements
+        // (half of them unreachable), and dominate the free-cell table.
+        let g = geometry("1 2 3\n4 5 .\n");
+        let goal = [0u8, 1, 2, 3, 4];
+        let db = PatternDb::build_one_blank(&g, &goal, &|_| {});
+        let free = PatternDb::build(&g, &goal, &|_| {});
+        let mut dist = std::collections::HashMap::from([(goal.to_vec(), 0u8)]);
+        let mut layer = vec![goal.to_vec()];
+        for d in 1.. {
+            let mut next = Vec::new();
+            for pos in &layer {
+                let blank = (0..6u8).find(|c| !pos.contains(c)).unwrap();
+                for &(from, _) in g.neighbors(blank as usize) {
+                    let mut moved = pos.clone();
+                    let i = moved.iter().position(|&p| p == from).unwrap();
+                    moved[i] = blank;
+                    if let std::collections::hash_map::Entry::Vacant(e) = dist.entry(moved.clone()) {
+                        e.insert(d);
+                        next.push(moved);
+                    }
+                }
+            }
+            if next.is_empty() {
+                break;
+            }
+            layer = next;
+        }
+        let mut pos = [0u8; 5];
+        let mut reachable = 0;
+        for r in 0..placements(6, 5).unwrap() {
+            db.unrank(r, &mut pos);
+            let want = dist.get(&pos[..]).copied().unwrap_or(UNREACHABLE);
+            assert_eq!(db.at(r), want, "placement {pos:?}");
+            reachable += usize::from(want != UNREACHABLE);
+            assert!(free.at(r) <= db.at(r) || db.at(r) == UNREACHABLE);
+        }
+        assert_eq!(reachable, 360);
+    }
+
+    #[test]
+    fn one_blank_tables_dominate_free_cell_tables_and_see_blocking() {
+        // Tiles 1 and 2 swapped in the top row of a 2×3 board: with the free-cell rule 4 moves,
+        // with one blank the three-cycle round the board costs more.
+        let g = geometry("1 2 3\n4 5 .\n");
+        let goal = [0u8, 1];
+        let one = PatternDb::build_one_blank(&g, &goal, &|_| {});
+        let free = PatternDb::build(&g, &goal, &|_| {});
+        for r in 0..placements(6, 2).unwrap() {
+            assert!(free.at(r) <= one.at(r));
+        }
+        assert_eq!(free.at(free.rank(&[1, 0])), 4);
+        assert!(one.at(one.rank(&[1, 0])) > 4);
+        assert_eq!(one.abstraction(), Abstraction::OneBlank);
+    }
 }
