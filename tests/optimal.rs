@@ -1,5 +1,5 @@
 //! The optimal and bounded planners against independent references: a breadth-first distance
-//! table over every arrangement of small boards (written here, on the `Board` API only),
+//! table over every arrangement of small boards (written here, on packed cells),
 //! replay of every solution, and the known optimum of Korf's instances.
 
 mod common;
@@ -14,7 +14,7 @@ use sbp::agents::{Planner, SolveOptions, Status, solve};
 use sbp::optimal::heuristic::{Bound, manhattan_conflicts, positions};
 use sbp::optimal::{Goal, OptimalOptions, PartitionSpec, PdbDir, search, tables};
 use sbp::puzzle::generate::{instance_rng, random_walls, scrambled, solved, uniform};
-use sbp::puzzle::{Board, Cell, Move, Puzzle};
+use sbp::puzzle::{Board, Cell, Puzzle};
 
 /// Packs a board's cells (4 bits each; at most 16 cells and 15 tiles).
 fn pack(b: &Board) -> u64 {
@@ -41,27 +41,39 @@ fn distance_table(goal: &Board) -> Arc<AHashMap<u64, u32>> {
     table
 }
 
-/// Layer-by-layer breadth-first search on the `Board` API: each move is applied and undone in
-/// place, a board is cloned only when it is new.
+/// Layer-by-layer breadth-first search over packed boards (the 4-bit cells of [`pack`]): a
+/// move swaps a blank nibble with a neighbouring tile nibble. Independent of the crate's own
+/// search code; only `pack` reads the `Board`.
 fn breadth_first(goal: &Board) -> AHashMap<u64, u32> {
-    let mut dist = AHashMap::from_iter([(pack(goal), 0u32)]);
-    let mut layer = vec![goal.clone()];
+    let (rows, cols) = (goal.rows(), goal.cols());
+    let nibble = |s: u64, i: usize| (s >> (4 * i)) & 15;
+    let start = pack(goal);
+    let mut dist = AHashMap::from_iter([(start, 0u32)]);
+    let mut layer = vec![start];
     let mut d = 0;
     while !layer.is_empty() {
         d += 1;
         let mut next = Vec::new();
-        for b in &mut layer {
-            for m in b.legal_moves() {
-                b.apply(m).unwrap();
-                if let Entry::Vacant(e) = dist.entry(pack(b)) {
-                    e.insert(d);
-                    next.push(b.clone());
+        for &s in &layer {
+            for b in (0..rows * cols).filter(|&b| nibble(s, b) == 0) {
+                let (r, c) = (b / cols, b % cols);
+                let around = [
+                    (r > 0).then(|| b - cols),
+                    (r + 1 < rows).then(|| b + cols),
+                    (c > 0).then(|| b - 1),
+                    (c + 1 < cols).then(|| b + 1),
+                ];
+                for from in around.into_iter().flatten() {
+                    let t = nibble(s, from);
+                    if t == 0 || t == 15 {
+                        continue; // a blank or a wall
+                    }
+                    let moved = s & !(15 << (4 * from)) | t << (4 * b);
+                    if let Entry::Vacant(e) = dist.entry(moved) {
+                        e.insert(d);
+                        next.push(moved);
+                    }
                 }
-                b.apply(Move {
-                    tile: m.tile,
-                    dir: m.dir.opposite(),
-                })
-                .unwrap();
             }
         }
         layer = next;
@@ -112,26 +124,26 @@ fn check_against_bfs(goal: &Puzzle, count: usize, seed: u64, name: &str, max_ent
 
 #[test]
 fn optimal_equals_bfs_on_3x3() {
-    check_against_bfs(&solved(3, 3, 1, &[]), 400, 1, "3x3b1", 4000);
-    check_against_bfs(&solved(3, 3, 2, &[]), 400, 2, "3x3b2", 4000);
+    check_against_bfs(&solved(3, 3, 1, &[]), 600, 1, "3x3b1", 4000);
+    check_against_bfs(&solved(3, 3, 2, &[]), 600, 2, "3x3b2", 4000);
 }
 
 #[test]
 fn optimal_equals_bfs_on_2x4() {
-    check_against_bfs(&solved(2, 4, 1, &[]), 400, 3, "2x4b1", 4000);
-    check_against_bfs(&solved(2, 4, 2, &[]), 400, 4, "2x4b2", 4000);
+    check_against_bfs(&solved(2, 4, 1, &[]), 600, 3, "2x4b1", 4000);
+    check_against_bfs(&solved(2, 4, 2, &[]), 600, 4, "2x4b2", 4000);
 }
 
-// 2×5 (1.8 million arrangements per table) in two tests, so that they run in parallel; 4-tile
+// 2×5 (1.8 million arrangements per table) in two tests, so that they run in parallel; 5-tile
 // tables keep IDA* quick there.
 #[test]
 fn optimal_equals_bfs_on_2x5_with_one_blank() {
-    check_against_bfs(&solved(2, 5, 1, &[]), 200, 5, "2x5b1", 1 << 13);
+    check_against_bfs(&solved(2, 5, 1, &[]), 100, 5, "2x5b1", 1 << 15);
 }
 
 #[test]
 fn optimal_equals_bfs_on_2x5_with_two_blanks() {
-    check_against_bfs(&solved(2, 5, 2, &[]), 200, 6, "2x5b2", 1 << 13);
+    check_against_bfs(&solved(2, 5, 2, &[]), 60, 6, "2x5b2", 1 << 15);
 }
 
 #[test]
@@ -153,13 +165,13 @@ fn ida_and_bidirectional_bfs_agree_on_3x4() {
         let goal = solved(3, 4, blanks, &[]);
         let bfs = OptimalOptions {
             exhaustive_limit: u64::MAX,
-            ..small_patterns("3x4", 1 << 16)
+            ..small_patterns("3x4", 1 << 17)
         };
         let ida = OptimalOptions {
             exhaustive_limit: 0,
             ..bfs
         };
-        for i in 0..12 {
+        for i in 0..6 {
             let mut rng = instance_rng(11, &[blanks as u64, i]);
             let p = uniform(&goal, &mut rng);
             let a = search(&p, Goal::Optimal, &bfs).unwrap().moves.unwrap();

@@ -310,7 +310,10 @@ mod tests {
         let good = std::fs::read(&path).unwrap();
         let check = |bytes: &[u8], why: &str| {
             std::fs::write(&path, bytes).unwrap();
-            assert!(read(&path, &g, &goal, FREE).unwrap_err().contains(why), "{why}");
+            assert!(
+                read(&path, &g, &goal, FREE).unwrap_err().contains(why),
+                "{why}"
+            );
             let (db, r) = load_or_build_in(Some(&dir), &g, &goal, FREE, &|_| {});
             assert_eq!(r.source, "built");
             assert!(r.rejected.as_deref().unwrap().contains(why));

@@ -34,8 +34,8 @@ use bibfs::{BfsOutcome, bidirectional_bfs};
 use cache::TableReport;
 use geometry::Geometry;
 use heuristic::{Partition, PdbBound, goal_mirror};
-use pdb::Abstraction;
 use ida::{IdaOutcome, Limits, ida_star};
+use pdb::Abstraction;
 use position::Position;
 use wastar::{WeightedOptions, weighted_astar};
 

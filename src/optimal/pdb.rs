@@ -591,7 +591,8 @@ mod tests {
                     let mut moved = pos.clone();
                     let i = moved.iter().position(|&p| p == from).unwrap();
                     moved[i] = blank;
-                    if let std::collections::hash_map::Entry::Vacant(e) = dist.entry(moved.clone()) {
+                    if let std::collections::hash_map::Entry::Vacant(e) = dist.entry(moved.clone())
+                    {
                         e.insert(d);
                         next.push(moved);
                     }
