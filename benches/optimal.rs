@@ -1,8 +1,10 @@
 //! Pattern-database lookups and IDA* on Korf instances.
 //!
-//! Uses the 6-6-3 tables (about 11.5 MB, built into the cache directory on the first run,
-//! `$XDG_CACHE_HOME/sbp` or `~/.cache/sbp`) so that the bench starts in seconds;
-//! `SBP_BENCH_PARTITION=7-8` measures the 7-8 tables instead (576 MB, built once).
+//! Uses the 6-6-3 tables (one-blank tables, about 11.5 MB, built into the cache directory on
+//! the first run, `$XDG_CACHE_HOME/sbp` or `~/.cache/sbp`, in about half a minute) so that the
+//! bench starts quickly; `SBP_BENCH_PARTITION=7-7-1` measures the 7-7-1 tables instead (115 MB,
+//! a few minutes to build once), `SBP_BENCH_PARTITION=7-8` the 7-8 ones (the 8-tile table is a
+//! free-cell table, 576 MB).
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use sbp::experiment::korf::{KorfInstance, read_korf};
