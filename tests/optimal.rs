@@ -337,8 +337,9 @@ fn a_node_limit_reports_the_complete_planners_solution_and_a_true_bound() {
     assert!(sol.reason.unwrap().contains("node limit"));
 }
 
-/// All of Korf's 100 with the published lengths. Needs the 7-8 tables (576 MB, built once into
-/// the cache directory, a few minutes): `cargo test --release --test optimal -- --ignored`.
+/// All of Korf's 100 with the published lengths. Needs the one-blank 7-7-1 tables (115 MB,
+/// built once into the cache directory, a few minutes):
+/// `cargo test --release --test optimal -- --ignored`.
 #[test]
 #[ignore]
 fn korf_100_have_the_published_lengths() {
@@ -346,7 +347,7 @@ fn korf_100_have_the_published_lengths() {
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/data/korf100.txt")).unwrap();
     let all = sbp::experiment::korf::read_korf(&text, "korf100.txt").unwrap();
     let options = OptimalOptions {
-        partition: PartitionSpec::parse("7-8").unwrap(),
+        partition: PartitionSpec::parse("7-7-1").unwrap(),
         ..OptimalOptions::default()
     };
     for k in &all {
