@@ -1,8 +1,9 @@
 //! Short solutions: optimal and bounded-suboptimal search with pattern databases.
 //!
 //! - [`geometry`]: the open cells of a board as a compact graph.
-//! - [`pdb`]: additive pattern databases in the free-cell abstraction (admissible with any
-//!   number of blanks and any walls), built in parallel; [`cache`]: their files on disk.
+//! - [`pdb`]: additive pattern databases, built in parallel: one-blank tables (Korf and
+//!   Felner's, for boards with one blank) and free-cell tables (admissible with any number of
+//!   blanks), both with any walls; [`cache`]: their files on disk.
 //! - [`heuristic`]: Manhattan distance with linear conflicts, and the pattern-database bound
 //!   with its reflection about the diagonal.
 //! - [`bibfs`]: exhaustive bidirectional breadth-first search for small state spaces.
@@ -271,7 +272,9 @@ fn progress_bar(label: String, total: u64) -> indicatif::ProgressBar {
     bar
 }
 
-/// Loads (or builds and caches) the pattern databases for `puzzle`'s goal and walls.
+/// Loads (or builds and caches) the pattern databases for `puzzle`'s goal and walls: each
+/// pattern's table in the strongest abstraction admissible for the puzzle's blanks
+/// ([`Abstraction::choose`]).
 ///
 /// # Errors
 /// Boards too large, partitions that do not fit, tables over the memory limit.
