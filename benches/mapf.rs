@@ -89,7 +89,7 @@ fn first_solution(c: &mut Criterion) {
                         solve(&case.map, &case.agents, &options(guide, samples)).expect("solve");
                     assert_eq!(r.status, MapfStatus::Solved);
                     r.first.map(|f| f.elapsed)
-                })
+                });
             });
         }
     }

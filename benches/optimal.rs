@@ -37,7 +37,7 @@ fn lookup(c: &mut Criterion) {
     let mut group = c.benchmark_group("pdb");
     // A full evaluation (every pattern, direct and reflected) and one incremental step.
     group.bench_function("init", |b| {
-        b.iter(|| black_box(t.bound.init(black_box(&pos))))
+        b.iter(|| black_box(t.bound.init(black_box(&pos))));
     });
     let (mut state, _) = t.bound.init(&pos);
     let blank = g.open_index(p.start.blanks()[0]).expect("open");
@@ -46,14 +46,14 @@ fn lookup(c: &mut Criterion) {
         .find(|&t| pos[t] == from)
         .expect("a tile");
     group.bench_function("child", |b| {
-        b.iter(|| black_box(t.bound.child(&state, black_box(&pos), tile, blank as u8)))
+        b.iter(|| black_box(t.bound.child(&state, black_box(&pos), tile, blank as u8)));
     });
     group.bench_function("step+undo", |b| {
         b.iter(|| {
             let (h, u) = t.bound.step(&mut state, black_box(&pos), tile, blank as u8);
             t.bound.undo(&mut state, u);
             black_box(h)
-        })
+        });
     });
     group.finish();
 }
@@ -76,7 +76,7 @@ fn ida(c: &mut Criterion) {
             out.report.nodes
         );
         group.bench_with_input(BenchmarkId::from_parameter(id), &k.puzzle, |b, p| {
-            b.iter(|| black_box(search(p, Goal::Optimal, &opts)))
+            b.iter(|| black_box(search(p, Goal::Optimal, &opts)));
         });
     }
     group.finish();

@@ -42,7 +42,7 @@ fn planners(c: &mut Criterion) {
                 continue; // Reported above; too slow to repeat ten times.
             }
             group.bench_with_input(BenchmarkId::new(name, format!("{n}x{n}")), &p, |b, p| {
-                b.iter(|| black_box(solve(p, &options)))
+                b.iter(|| black_box(solve(p, &options)));
             });
         }
     }
@@ -66,7 +66,7 @@ fn many_small(c: &mut Criterion) {
             for p in &boards {
                 black_box(solve(p, &SolveOptions::default()));
             }
-        })
+        });
     });
     group.finish();
 }

@@ -1,21 +1,23 @@
 //! The sliding-block puzzle as a multi-agent harmonic-field system.
 //!
-//! - [`stepper`]: the paper's method as such — per-tile purpose fields, a conflict-resolving
+//! - `stepper`: the paper's method as such — per-tile purpose fields, a conflict-resolving
 //!   field, a stepper moving by the combined flow. Best effort.
-//! - [`serial`]: the complete field-guided serialization (leader along its purpose field,
+//! - `serial`: the complete field-guided serialization (leader along its purpose field,
 //!   blanks along their own fields, frozen tiles, exhaustive search of the remainder), every
 //!   field on a small window and recalled when an identical window was solved before
-//!   ([`fields::window_field`]).
+//!   (`fields::window_field`).
+//! - Walled boards that are not open rectangles go to [`crate::pebble`] (complete on any
+//!   board) unless exhaustive search decides them first.
 //! - [`solve`] runs a [`Planner`], strips waste from the moves and replays them on the start
 //!   board: a solution is reported solved only when the replay reaches the goal;
 //!   [`solve_into`] streams the moves to a [`MoveSink`] instead of keeping them.
 
-pub mod fields;
+pub(crate) mod fields;
 mod line;
-pub mod output;
-pub mod serial;
-pub mod stepper;
-pub mod strip;
+pub(crate) mod output;
+pub(crate) mod serial;
+pub(crate) mod stepper;
+pub(crate) mod strip;
 
 use std::time::Instant;
 
@@ -29,6 +31,7 @@ use fields::FieldCount;
 pub use fields::heat_map;
 use output::Replayed;
 pub use output::{KeptMoves, MoveSink};
+pub use serial::SerialError;
 use serial::{Serial, normalized_goal};
 use stepper::{StepperEnd, StepperOptions};
 
@@ -41,8 +44,8 @@ pub const STRIP_WINDOW: usize = 1 << 12;
 #[serde(rename_all = "lowercase")]
 pub enum Planner {
     /// The complete serialization on open rectangles (opened by the field stepper only with
-    /// [`SolveOptions::stepper_first`]), exact search on small walled boards, the field stepper
-    /// on other walled boards.
+    /// [`SolveOptions::stepper_first`]), exact search on small walled boards, the complete
+    /// pebble-motion planner ([`crate::pebble::plan::complete`]) on other walled boards.
     #[default]
     Hybrid,
     /// The field stepper alone (best effort).
@@ -213,7 +216,8 @@ pub fn default_budget(puzzle: &Puzzle) -> usize {
 /// The hybrid planner handles: open rectangles (walls only outside them) of any size — lines
 /// exactly, 2×2 by search, larger ones by serialization (optionally opened by the field
 /// stepper, [`SolveOptions::stepper_first`]); walled boards decided by exhaustive search by
-/// that search's shortest solution; other walled boards by the field stepper, best effort.
+/// that search's shortest solution; other walled boards by the complete pebble-motion planner
+/// ([`crate::pebble::plan::complete`]). The field stepper alone is [`Planner::Field`].
 ///
 /// # Complexity
 /// On an open rectangle, `O(moves)` time and `O(cells + moves)` memory (9 bytes a move).
@@ -344,7 +348,9 @@ fn plan(
             }
         }
         (Planner::Hybrid, None, Some(found)) => {
-            found.into_iter().for_each(|m| emit(m, Phase::Search));
+            for m in found {
+                emit(m, Phase::Search);
+            }
             None
         }
         (Planner::Hybrid, None, None) => {
@@ -352,7 +358,9 @@ fn plan(
             {
                 Ok((done, f)) => {
                     fields.solved += f;
-                    done.into_iter().for_each(|(m, p)| emit(m, p));
+                    for (m, p) in done {
+                        emit(m, p);
+                    }
                     None
                 }
                 Err(crate::pebble::work::Stuck::TimeLimit) => {
@@ -386,7 +394,7 @@ fn finalize(
             Err(e) => {
                 failure = Some(format!(
                     "internal error: the planner's moves do not replay to the goal: {e}"
-                ))
+                ));
             }
         }
     }
@@ -416,7 +424,7 @@ fn finalize(
 /// with the part that made it, and the number of fields solved.
 ///
 /// # Errors
-/// A [`serial::SerialError`], which only an unsolvable board produces.
+/// A [`SerialError`], which only an unsolvable board produces.
 pub fn complete_rectangle(
     puzzle: &Puzzle,
     board: &Board,
@@ -426,7 +434,7 @@ pub fn complete_rectangle(
 ) -> Result<(Vec<(Move, Phase)>, usize), serial::SerialError> {
     let mut moves = Vec::new();
     let count = complete_rectangle_into(puzzle, board, rect, crf_weight, deadline, &mut |m, p| {
-        moves.push((m, p))
+        moves.push((m, p));
     })?;
     Ok((moves, count.solved))
 }
@@ -446,7 +454,9 @@ pub fn complete_rectangle_into(
     let cols = board.cols();
     if rect.rows == 1 || rect.cols == 1 {
         let moves = line::solve_line(board, &puzzle.goal, &rect.cells(cols));
-        moves.into_iter().for_each(|m| emit(m, Phase::Serial));
+        for m in moves {
+            emit(m, Phase::Serial);
+        }
         return Ok(FieldCount::default());
     }
     if rect.rows == 2 && rect.cols == 2 {
@@ -454,7 +464,9 @@ pub fn complete_rectangle_into(
         let want: Vec<_> = cells.iter().map(|&c| puzzle.goal.cell(c)).collect();
         return match bfs_within(board, &cells, |c| c == want.as_slice(), 100) {
             SearchOutcome::Found(m) => {
-                m.into_iter().for_each(|m| emit(m, Phase::Search));
+                for m in m {
+                    emit(m, Phase::Search);
+                }
                 Ok(FieldCount::default())
             }
             _ => Err(serial::SerialError::BlockUnsolvable),

@@ -20,14 +20,13 @@ use std::cell::RefCell;
 
 use ahash::AHashMap;
 
+use crate::puzzle::geometry::Rect;
 use crate::puzzle::geometry::manhattan;
 use crate::puzzle::search::{SearchOutcome, bfs_within};
 use crate::puzzle::{Board, Cell, Move, TileId};
 
 use super::Phase;
-use super::fields::{
-    CostModel, Downhill, FieldCount, MEMO_CELLS, Rect, window_descent, window_field,
-};
+use super::fields::{CostModel, Downhill, FieldCount, MEMO_CELLS, window_descent, window_field};
 
 /// Longest reach of one leg of a leader or a blank: its field lives on the box from where it
 /// is towards where it goes, at most `LEG × LEG` cells (plus a margin of one for blanks), so
@@ -67,7 +66,7 @@ pub struct Line {
 /// The lines to freeze in order and the final rectangle for exhaustive search. `O(cells)`.
 pub fn freeze_plan(mut region: Rect, board_cols: usize) -> (Vec<Line>, Rect) {
     let mut lines = Vec::new();
-    while !matches!((region.rows, region.cols), (2, 2) | (2, 3) | (3, 2)) {
+    while !matches!((region.rows, region.cols), (2 | 3, 2) | (2, 3)) {
         if region.rows >= region.cols {
             let cells = (0..region.cols)
                 .map(|c| region.r0 * board_cols + region.c0 + c)
@@ -653,13 +652,14 @@ fn block_slides(rows: usize, cols: usize, contents: &[Cell], want: &[Want]) -> B
     let (mut code, mut wanted) = ([0u8; BLOCK_MAX], [u8::MAX; BLOCK_MAX]);
     for (k, c) in contents.iter().enumerate() {
         code[k] = match c {
-            Cell::Tile(t) => match want.iter().position(|w| *w == Want::Tile(*t)) {
-                Some(slot) => 1 + slot as u8,
-                None => {
+            Cell::Tile(t) => {
+                if let Some(slot) = want.iter().position(|w| *w == Want::Tile(*t)) {
+                    1 + slot as u8
+                } else {
                     other += 1;
                     1 + n as u8 + other
                 }
-            },
+            }
             _ => 0,
         };
     }

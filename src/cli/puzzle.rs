@@ -1,5 +1,6 @@
 //! `sbp solve`, `sbp check` and `sbp gen`.
 
+use std::fmt::Write as _;
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -51,8 +52,8 @@ pub struct SearchArgs {
     /// Optimal/bounded: give up after this many search nodes.
     #[arg(long, value_name = "N")]
     pub max_nodes: Option<u64>,
-    /// Directory of the pattern database cache (default: $XDG_CACHE_HOME/sbp, else
-    /// ~/.cache/sbp).
+    /// Directory of the pattern database cache (default: `$XDG_CACHE_HOME/sbp`, else
+    /// `~/.cache/sbp`).
     #[arg(long, value_name = "DIR")]
     pub pdb_dir: Option<PathBuf>,
     /// Pattern sizes in goal order, e.g. `7-8` or `6-6-3` for the 15-puzzle; `auto` picks
@@ -95,6 +96,10 @@ impl SearchArgs {
 
 /// Arguments of `sbp solve`.
 #[derive(Debug, Args)]
+#[expect(
+    clippy::struct_excessive_bools,
+    reason = "command-line flags: clap maps each switch to a bool"
+)]
 #[command(group(clap::ArgGroup::new("motion").args(["animate", "svg"]).multiple(true)))]
 pub struct SolveArgs {
     /// Puzzle file (start board, optional goal board), or a MovingAI map (`.map`) with
@@ -221,27 +226,27 @@ fn wants_plan(args: &SolveArgs) -> bool {
     args.plan || args.out_plan.is_some() || args.scen.is_some() || super::maps::is_map(&args.file)
 }
 
-pub fn run_solve(args: SolveArgs) -> anyhow::Result<u8> {
+pub fn run_solve(args: &SolveArgs) -> anyhow::Result<u8> {
     let loaded = super::maps::load(&args.file, args.scen.as_deref(), args.agents)?;
     let puzzle = loaded.puzzle;
-    let opts = options(&args)?;
+    let opts = options(args)?;
     if args.field.is_some() {
-        return super::pictures::write_tile_field(&puzzle, &args);
+        return super::pictures::write_tile_field(&puzzle, args);
     }
-    super::pictures::check_solve_pictures(&args)?;
+    super::pictures::check_solve_pictures(args)?;
     if args.animate {
         // Bad --fps or no terminal: say so before spending time on the solve.
-        super::animate::check(&args)?;
+        super::animate::check(args)?;
     }
     if let Some(path) = &args.out_moves {
         let mut file = super::moves_file::MovesFile::create(path, &puzzle.labels)?;
         let sol = solve_into(&puzzle, &opts, &mut file);
         file.commit()?;
-        write_result(&mut std::io::stdout().lock(), &args, &puzzle, &sol)?;
+        write_result(&mut std::io::stdout().lock(), args, &puzzle, &sol)?;
         return Ok(exit_code(sol.status));
     }
     let sol = solve(&puzzle, &opts);
-    super::pictures::write_solve_pictures(&puzzle, &sol, &args)?;
+    super::pictures::write_solve_pictures(&puzzle, &sol, args)?;
     if let Some(path) = &args.out_plan {
         let scheduled = match sol.status {
             Status::Solved => Some(super::maps::schedule(&puzzle, &sol)?),
@@ -255,9 +260,9 @@ pub fn run_solve(args: SolveArgs) -> anyhow::Result<u8> {
         super::write_atomically(path, text.as_bytes())?;
     }
     if args.animate {
-        return super::animate::run(&puzzle, &sol, &args).map(|()| exit_code(sol.status));
+        return super::animate::run(&puzzle, &sol, args).map(|()| exit_code(sol.status));
     }
-    write_result(&mut std::io::stdout().lock(), &args, &puzzle, &sol)?;
+    write_result(&mut std::io::stdout().lock(), args, &puzzle, &sol)?;
     Ok(exit_code(sol.status))
 }
 
@@ -352,27 +357,66 @@ fn bound_line(sol: &Solution) -> String {
     if s.optimal {
         line.push_str(" (the solution is optimal)");
     } else if let Some(r) = ratio(sol) {
-        line.push_str(&format!(" (moves {r:.3}× the bound)"));
+        write!(line, " (moves {r:.3}× the bound)").unwrap();
     }
     if let Some(r) = &sol.search {
-        line.push_str(&format!("; {}", r.engine));
+        write!(line, "; {}", r.engine).unwrap();
         if let Some(w) = r.weight {
-            line.push_str(&format!(" weight {w}"));
+            write!(line, " weight {w}").unwrap();
         }
         if r.nodes > 0 {
-            line.push_str(&format!(", {} nodes", r.nodes));
+            write!(line, ", {} nodes", r.nodes).unwrap();
         }
         if let Some(p) = &r.partition {
-            line.push_str(&format!(
+            write!(
+                line,
                 ", pattern databases {p}{} ({:.1} MB, {:.2} s to load or build)",
                 if r.reflected { " with reflection" } else { "" },
                 r.pdb_bytes as f64 / 1e6,
                 r.pdb_seconds
-            ));
+            )
+            .unwrap();
         }
-        line.push_str(&format!(", search {:.3} s", r.search_seconds));
+        write!(line, ", search {:.3} s", r.search_seconds).unwrap();
     }
     line
+}
+
+/// Where a solution's moves came from, for the `solved:` line: the field stepper's share and
+/// the completion's by phase, or the search that found it.
+fn move_breakdown(sol: &Solution) -> Vec<String> {
+    let s = &sol.stats;
+    if sol.search.is_some() {
+        return vec![format!("{} search", sol.planner.name())];
+    }
+    let mut parts = Vec::new();
+    if s.stepper_moves > 0 || s.completion_moves == 0 {
+        parts.push(format!("field stepper {}", s.stepper_moves));
+    }
+    if s.completion_moves > 0 {
+        let named = [
+            ("serialization", s.serial_moves),
+            ("search", s.search_moves),
+            ("transport", s.transport_moves),
+            ("exchange", s.exchange_moves),
+        ];
+        let listed: Vec<String> = named
+            .iter()
+            .filter(|&&(name, n)| {
+                n > 0
+                    || (name == "serialization"
+                        && s.search_moves == 0
+                        && s.transport_moves + s.exchange_moves == 0)
+            })
+            .map(|(name, n)| format!("{name} {n}"))
+            .collect();
+        parts.push(format!(
+            "completion {}: {}",
+            s.completion_moves,
+            listed.join(", ")
+        ));
+    }
+    parts
 }
 
 fn plural(n: usize, word: &str) -> String {
@@ -410,42 +454,12 @@ fn write_text(
                     }
                 )?,
             }
-            let mut parts = Vec::new();
-            if s.stepper_moves > 0 || s.completion_moves == 0 {
-                parts.push(format!("field stepper {}", s.stepper_moves));
-            }
-            if s.completion_moves > 0 {
-                let named = [
-                    ("serialization", s.serial_moves),
-                    ("search", s.search_moves),
-                    ("transport", s.transport_moves),
-                    ("exchange", s.exchange_moves),
-                ];
-                let listed: Vec<String> = named
-                    .iter()
-                    .filter(|&&(name, n)| {
-                        n > 0
-                            || (name == "serialization"
-                                && s.search_moves == 0
-                                && s.transport_moves + s.exchange_moves == 0)
-                    })
-                    .map(|(name, n)| format!("{name} {n}"))
-                    .collect();
-                parts.push(format!(
-                    "completion {}: {}",
-                    s.completion_moves,
-                    listed.join(", ")
-                ));
-            }
-            if sol.search.is_some() {
-                parts = vec![format!("{} search", sol.planner.name())];
-            }
             writeln!(out, "{}", bound_line(sol))?;
             writeln!(
                 out,
                 "solved: {} ({}) in {:.3} ms",
                 plural(s.moves, "move"),
-                parts.join("; "),
+                move_breakdown(sol).join("; "),
                 s.time_ms
             )?;
         }
@@ -495,7 +509,7 @@ pub struct CheckArgs {
     pub format: Format,
 }
 
-pub fn run_check(args: CheckArgs) -> anyhow::Result<u8> {
+pub fn run_check(args: &CheckArgs) -> anyhow::Result<u8> {
     let p = super::maps::load(&args.file, args.scen.as_deref(), args.agents)?.puzzle;
     let v = solvability(&p);
     let mut out = std::io::stdout().lock();
@@ -589,7 +603,7 @@ pub fn parse_size(s: &str) -> Result<(usize, usize), String> {
     Ok((r, c))
 }
 
-pub fn run_gen(args: GenArgs) -> anyhow::Result<u8> {
+pub fn run_gen(args: &GenArgs) -> anyhow::Result<u8> {
     if let (Some(map), Some(agents)) = (&args.map, args.agents) {
         let text = super::maps::gen_on_map(map, agents, args.seed, args.puzzle)?;
         match &args.out {

@@ -101,6 +101,12 @@ pub struct MovesChart {
 pub const SIZE: (u32, u32) = (820, 460);
 /// Width of the legend panel.
 const LEGEND_WIDTH: u32 = 240;
+
+/// The picture's size for a legend of `entries` lines: [`SIZE`], taller when the legend needs
+/// it (the chart itself keeps [`SIZE`]'s height; the legend runs on below it).
+fn picture_size(entries: usize) -> (u32, u32) {
+    (SIZE.0, SIZE.1.max(46 + 22 * entries as u32 + 10))
+}
 const FONT: &str = "sans-serif";
 
 /// Stroke kinds of legend entries.
@@ -200,6 +206,10 @@ fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
 }
 
 /// Tick label of an x position: an integer when it is one (sizes, counts), else one decimal.
+#[expect(
+    clippy::trivially_copy_pass_by_ref,
+    reason = "plotters label formatters take `&f64`"
+)]
 fn x_tick(x: &f64) -> String {
     if (x - x.round()).abs() < 1e-9 {
         format!("{}", x.round())
@@ -209,6 +219,10 @@ fn x_tick(x: &f64) -> String {
 }
 
 /// A number of moves, short: `950`, `12k`, `3.4M`.
+#[expect(
+    clippy::trivially_copy_pass_by_ref,
+    reason = "plotters label formatters take `&f64`"
+)]
 fn moves_tick(y: &f64) -> String {
     let y = *y;
     if y >= 1e6 {
@@ -276,9 +290,11 @@ pub fn rate_svg(chart: &RateChart) -> Result<String, DrawError> {
     let offset = dodge(chart.series.len(), min_gap(points().map(|p| p.x)));
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        let dims = picture_size(chart.series.len());
+        let root = SVGBackend::with_string(&mut svg, dims).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
-        let (area, side) = root.split_horizontally(SIZE.0 - LEGEND_WIDTH);
+        let (left, side) = root.split_horizontally(SIZE.0 - LEGEND_WIDTH);
+        let (area, _) = left.split_vertically(SIZE.1);
         let mut ch = ChartBuilder::on(&area)
             .caption(&chart.title, (FONT, 17))
             .margin(12)
@@ -353,15 +369,9 @@ fn power_line(law: &PowerLaw, series: &[MovesSeries], lo: f64, hi: f64) -> Optio
     )
 }
 
-/// The moves chart as an SVG document (log–log axes).
-///
-/// # Errors
-/// [`DrawError::Empty`] without any measured point; [`DrawError::BadValue`] for a value that is
-/// not finite and positive (logarithmic axes).
-///
-/// # Complexity
-/// `O(points)`.
-pub fn moves_svg(chart: &MovesChart) -> Result<String, DrawError> {
+/// A moves chart needs a measured point, and every point (bounds included) finite and
+/// positive on its logarithmic axes.
+fn check_moves_points(chart: &MovesChart) -> Result<(), DrawError> {
     let measured = || chart.series.iter().flat_map(|s| s.points.iter());
     let all = || measured().chain(chart.bounds.iter().flat_map(|s| s.points.iter()));
     if measured().next().is_none() {
@@ -375,6 +385,21 @@ pub fn moves_svg(chart: &MovesChart) -> Result<String, DrawError> {
             p.moves, p.x
         )));
     }
+    Ok(())
+}
+
+/// The moves chart as an SVG document (log–log axes).
+///
+/// # Errors
+/// [`DrawError::Empty`] without any measured point; [`DrawError::BadValue`] for a value that is
+/// not finite and positive (logarithmic axes).
+///
+/// # Complexity
+/// `O(points)`.
+pub fn moves_svg(chart: &MovesChart) -> Result<String, DrawError> {
+    check_moves_points(chart)?;
+    let measured = || chart.series.iter().flat_map(|s| s.points.iter());
+    let all = || measured().chain(chart.bounds.iter().flat_map(|s| s.points.iter()));
     let (xlo, xhi) = span(all().map(|p| p.x));
     let reference = chart
         .reference
@@ -391,9 +416,12 @@ pub fn moves_svg(chart: &MovesChart) -> Result<String, DrawError> {
     let offset = dodge(chart.series.len(), log_gap);
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        let entries = chart.series.len() + chart.bounds.len() + usize::from(reference.is_some());
+        let dims = picture_size(entries);
+        let root = SVGBackend::with_string(&mut svg, dims).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
-        let (area, side) = root.split_horizontally(SIZE.0 - LEGEND_WIDTH);
+        let (left, side) = root.split_horizontally(SIZE.0 - LEGEND_WIDTH);
+        let (area, _) = left.split_vertically(SIZE.1);
         let mut ch = ChartBuilder::on(&area)
             .caption(&chart.title, (FONT, 17))
             .margin(12)

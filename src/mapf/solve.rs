@@ -125,21 +125,7 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
     let started = Instant::now();
     let deadline = options.time_limit.map(|t| started + t);
     let inst = Instance::new(map, agents);
-    let mut report = MapfReport {
-        status: MapfStatus::Failed,
-        reason: None,
-        first: None,
-        best: None,
-        soc_lb: 0,
-        makespan_lb: 0,
-        setup: Duration::ZERO,
-        elapsed: Duration::ZERO,
-        exhausted: false,
-        iterations: 0,
-        nodes: 0,
-        flat_share: 0.0,
-        improvements: Vec::new(),
-    };
+    let mut report = MapfReport::empty();
     if let Some(i) = inst.disconnected_agent() {
         let (x, y) = crate::puzzle::movingai::xy(agents.goals[i], map.cols());
         report.status = MapfStatus::Unsolvable;
@@ -154,18 +140,8 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
     let distances = (0..inst.agents()).map(|i| guides.distance(i, inst.starts[i]) as usize);
     report.soc_lb = distances.clone().sum();
     report.makespan_lb = distances.max().unwrap_or(0);
-    let search_options = SearchOptions {
-        deadline,
-        seed: options.seed,
-        rules: options.rules,
-        objective: options.objective,
-        refine: options.refine,
-        swap: options.swap,
-        samples: options.samples.max(1),
-        ..SearchOptions::default()
-    };
     let offset = started.elapsed();
-    let result = search(&inst, &guides, &search_options);
+    let result = search(&inst, &guides, &search_options(options, deadline));
     report.flat_share = guides.flat_share(&inst);
     report.iterations = result.iterations;
     report.nodes = result.nodes;
@@ -187,23 +163,62 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
     };
     report.first = result.first.as_ref().map(check).transpose()?;
     report.best = result.best.as_ref().map(check).transpose()?;
-    report.status = match result.status {
-        SearchStatus::Solved => MapfStatus::Solved,
-        SearchStatus::Unsolvable => {
-            report.reason = Some("every reachable configuration was explored".into());
-            MapfStatus::Unsolvable
-        }
-        SearchStatus::TimedOut => {
-            report.reason = Some("time limit reached".into());
-            MapfStatus::Failed
-        }
-        SearchStatus::OutOfMemory => {
-            report.reason = Some("search memory limit reached".into());
-            MapfStatus::Failed
-        }
-    };
+    let (status, reason) = outcome(result.status);
+    report.status = status;
+    report.reason = reason;
     report.elapsed = started.elapsed();
     Ok(report)
+}
+
+impl MapfReport {
+    /// A report of nothing done yet: failed, no plan, zero counts.
+    fn empty() -> MapfReport {
+        MapfReport {
+            status: MapfStatus::Failed,
+            reason: None,
+            first: None,
+            best: None,
+            soc_lb: 0,
+            makespan_lb: 0,
+            setup: Duration::ZERO,
+            elapsed: Duration::ZERO,
+            exhausted: false,
+            iterations: 0,
+            nodes: 0,
+            flat_share: 0.0,
+            improvements: Vec::new(),
+        }
+    }
+}
+
+/// The search's options from the planner's.
+fn search_options(options: &MapfOptions, deadline: Option<Instant>) -> SearchOptions {
+    SearchOptions {
+        deadline,
+        seed: options.seed,
+        rules: options.rules,
+        objective: options.objective,
+        refine: options.refine,
+        swap: options.swap,
+        samples: options.samples.max(1),
+        ..SearchOptions::default()
+    }
+}
+
+/// The report's status and reason for the search's outcome.
+fn outcome(status: SearchStatus) -> (MapfStatus, Option<String>) {
+    match status {
+        SearchStatus::Solved => (MapfStatus::Solved, None),
+        SearchStatus::Unsolvable => (
+            MapfStatus::Unsolvable,
+            Some("every reachable configuration was explored".into()),
+        ),
+        SearchStatus::TimedOut => (MapfStatus::Failed, Some("time limit reached".into())),
+        SearchStatus::OutOfMemory => (
+            MapfStatus::Failed,
+            Some("search memory limit reached".into()),
+        ),
+    }
 }
 
 /// The plan of a solution: vertices back to row-major cells, trailing idle steps dropped.

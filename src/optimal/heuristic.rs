@@ -41,6 +41,9 @@ pub trait Bound: Sync {
 }
 
 /// Open-cell position of every tile of `board` (`pos[t]`), on `geometry`.
+///
+/// # Panics
+/// When one of the tiles `0..tiles` is not on `board`.
 pub fn positions(geometry: &Geometry, board: &Board, tiles: usize) -> Vec<u8> {
     (0..tiles as TileId)
         .map(|t| {
@@ -300,7 +303,6 @@ impl PdbBound {
     }
 
     fn gather_reflected(
-        &self,
         r: &Reflection,
         p: usize,
         pos: &[u8],
@@ -334,15 +336,15 @@ impl Bound for PdbBound {
             let r = db.rank(&buf[..k]);
             st.rank.push(r);
             st.value.push(db.at(r));
-            st.sum += db.at(r) as u32;
+            st.sum += u32::from(db.at(r));
         }
         if let Some(refl) = &self.reflection {
             for (p, db) in self.dbs.iter().enumerate() {
-                let k = self.gather_reflected(refl, p, pos, &mut buf);
+                let k = Self::gather_reflected(refl, p, pos, &mut buf);
                 let r = db.rank(&buf[..k]);
                 st.rrank.push(r);
                 st.rvalue.push(db.at(r));
-                st.rsum += db.at(r) as u32;
+                st.rsum += u32::from(db.at(r));
             }
         }
         let h = st.sum.max(st.rsum);
@@ -360,7 +362,7 @@ impl Bound for PdbBound {
         let db = &self.dbs[p as usize];
         let rank = (st.rank[p as usize] as i64 + db.rank_delta(&buf[..k], i as usize, to)) as u64;
         let value = db.at(rank);
-        let sum = st.sum + value as u32 - st.value[p as usize] as u32;
+        let sum = st.sum + u32::from(value) - u32::from(st.value[p as usize]);
         let mut c = PdbChild {
             pattern: p,
             rank,
@@ -371,13 +373,13 @@ impl Bound for PdbBound {
         };
         if let Some(refl) = &self.reflection {
             let (q, j) = refl.slot[tile];
-            let k = self.gather_reflected(refl, q as usize, pos, &mut buf);
+            let k = Self::gather_reflected(refl, q as usize, pos, &mut buf);
             let db = &self.dbs[q as usize];
             let delta = db.rank_delta(&buf[..k], j as usize, refl.cell[to as usize]);
             c.rpattern = q;
             c.rrank = (st.rrank[q as usize] as i64 + delta) as u64;
             c.rvalue = db.at(c.rrank);
-            c.rsum = st.rsum + c.rvalue as u32 - st.rvalue[q as usize] as u32;
+            c.rsum = st.rsum + u32::from(c.rvalue) - u32::from(st.rvalue[q as usize]);
         }
         (c.sum.max(c.rsum), c)
     }

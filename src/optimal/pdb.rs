@@ -129,14 +129,14 @@ fn advise_huge_pages(addr: usize, bytes: usize) {
     const PAGE: usize = 4096;
     const HUGE: usize = 2 << 20;
     const MADV_HUGEPAGE: i32 = 14;
+    unsafe extern "C" {
+        fn madvise(addr: *mut std::ffi::c_void, len: usize, advice: i32) -> i32;
+    }
     if bytes < 2 * HUGE {
         return;
     }
     let start = addr.next_multiple_of(PAGE);
     let end = (addr + bytes) & !(PAGE - 1);
-    unsafe extern "C" {
-        fn madvise(addr: *mut std::ffi::c_void, len: usize, advice: i32) -> i32;
-    }
     // SAFETY: the range lies inside an allocation this process owns and has not touched yet;
     // MADV_HUGEPAGE only advises the kernel how to back it (a failure changes nothing).
     unsafe {
@@ -216,7 +216,7 @@ impl PatternDb {
         let mut r = 0;
         for (i, &p) in pos.iter().enumerate() {
             let below = pos[..i].iter().filter(|&&q| q < p).count();
-            r += (p as u64 - below as u64) * self.mult[i];
+            r += (u64::from(p) - below as u64) * self.mult[i];
         }
         r
     }
@@ -251,7 +251,7 @@ impl PatternDb {
         } else {
             (to, from, -1i64)
         };
-        let mut delta = (to as i64 - from as i64) * self.mult[i] as i64;
+        let mut delta = (i64::from(to) - i64::from(from)) * self.mult[i] as i64;
         if hi - lo > 1 {
             for (j, &p) in pos.iter().enumerate() {
                 if p > lo && p < hi {
@@ -406,97 +406,129 @@ impl PatternDb {
                     .fold(0u64, |m, &(t, _)| m | 1 << t)
             })
             .collect();
-        let all = if n == 64 { u64::MAX } else { (1u64 << n) - 1 };
-        // The free cells connected to `start` through free cells.
-        let region = |free: u64, start: u8| -> u64 {
-            let mut region = 1u64 << start;
-            let mut fresh = region;
-            while fresh != 0 {
-                let mut grow = 0;
-                let mut bits = fresh;
-                while bits != 0 {
-                    grow |= near[bits.trailing_zeros() as usize];
-                    bits &= bits - 1;
-                }
-                fresh = grow & free & !region;
-                region |= fresh;
-            }
-            region
-        };
-        let occupied = |pos: &[u8]| pos.iter().fold(0u64, |m, &p| m | 1 << p);
         let mut table: Vec<AtomicU8> = table_vec(size);
         table.extend((0..size).map(|_| AtomicU8::new(UNREACHABLE)));
-        let visited: Vec<AtomicU64> = (0..size).map(|_| AtomicU64::new(0)).collect();
-        // Level 0: the goal placement with the blank in any region.
-        let r0 = db.rank(goal);
-        table[r0 as usize].store(0, Ordering::Relaxed);
-        let free0 = all & !occupied(goal);
-        let mut level: Vec<u64> = Vec::new();
-        let mut rest = free0;
-        while rest != 0 {
-            let b = rest.trailing_zeros() as u8;
-            let reg = region(free0, b);
-            rest &= !reg;
-            visited[r0 as usize].fetch_or(reg, Ordering::Relaxed);
-            level.push(r0 << 8 | b as u64);
-        }
+        let search = OneBlankSearch {
+            db: &db,
+            near: &near,
+            all: if n == 64 { u64::MAX } else { (1u64 << n) - 1 },
+            table: &table,
+            visited: (0..size).map(|_| AtomicU64::new(0)).collect(),
+        };
+        let mut level = search.goal_level();
         progress(1);
         let mut depth = 0u8;
         while !level.is_empty() && depth < UNREACHABLE - 1 {
             let settled = AtomicU64::new(0);
-            let next: Vec<u64> = level
+            level = level
                 .par_chunks(1 << 12)
-                .flat_map_iter(|part| {
-                    let mut out = Vec::new();
-                    let mut pos = [0u8; super::heuristic::MAX_PATTERN];
-                    let pos = &mut pos[..k];
-                    let mut count = 0u64;
-                    for &state in part {
-                        let (r, blank) = (state >> 8, (state & 0xff) as u8);
-                        db.unrank(r, pos);
-                        let free = all & !occupied(pos);
-                        let reg = region(free, blank);
-                        for i in 0..k {
-                            let from = pos[i];
-                            let mut targets = near[from as usize] & reg;
-                            while targets != 0 {
-                                let to = targets.trailing_zeros() as u8;
-                                targets &= targets - 1;
-                                let next = (r as i64 + db.rank_delta(pos, i, to)) as usize;
-                                let bit = 1u64 << from;
-                                if visited[next].load(Ordering::Relaxed) & bit != 0 {
-                                    continue;
-                                }
-                                let free2 = (free & !(1 << to)) | bit;
-                                let reg2 = region(free2, from);
-                                if visited[next].fetch_or(reg2, Ordering::Relaxed) & bit != 0 {
-                                    continue; // another thread claimed this region first
-                                }
-                                out.push((next as u64) << 8 | from as u64);
-                                if table[next]
-                                    .compare_exchange(
-                                        UNREACHABLE,
-                                        depth + 1,
-                                        Ordering::Relaxed,
-                                        Ordering::Relaxed,
-                                    )
-                                    .is_ok()
-                                {
-                                    count += 1;
-                                }
-                            }
-                        }
-                    }
-                    settled.fetch_add(count, Ordering::Relaxed);
-                    out
-                })
+                .flat_map_iter(|part| search.expand(part, depth, &settled))
                 .collect();
             progress(settled.into_inner());
-            level = next;
             depth += 1;
         }
+        drop(search);
         db.table = table.into_iter().map(AtomicU8::into_inner).collect();
         db
+    }
+}
+
+/// The free cells connected to `start` through free cells (`near[c]`: the neighbour mask of
+/// cell `c`).
+fn region(near: &[u64], free: u64, start: u8) -> u64 {
+    let mut region = 1u64 << start;
+    let mut fresh = region;
+    while fresh != 0 {
+        let mut grow = 0;
+        let mut bits = fresh;
+        while bits != 0 {
+            grow |= near[bits.trailing_zeros() as usize];
+            bits &= bits - 1;
+        }
+        fresh = grow & free & !region;
+        region |= fresh;
+    }
+    region
+}
+
+fn occupied(pos: &[u8]) -> u64 {
+    pos.iter().fold(0u64, |m, &p| m | 1 << p)
+}
+
+/// The shared data of a one-blank build; states are `rank << 8 | blank cell`.
+struct OneBlankSearch<'a> {
+    db: &'a PatternDb,
+    near: &'a [u64],
+    all: u64,
+    table: &'a [AtomicU8],
+    /// Per placement, the free cells of the regions already reached.
+    visited: Vec<AtomicU64>,
+}
+
+impl OneBlankSearch<'_> {
+    /// Level 0: the goal placement with the blank in each of its regions.
+    fn goal_level(&self) -> Vec<u64> {
+        let r0 = self.db.rank(&self.db.goal);
+        self.table[r0 as usize].store(0, Ordering::Relaxed);
+        let free0 = self.all & !occupied(&self.db.goal);
+        let mut level = Vec::new();
+        let mut rest = free0;
+        while rest != 0 {
+            let b = rest.trailing_zeros() as u8;
+            let reg = region(self.near, free0, b);
+            rest &= !reg;
+            self.visited[r0 as usize].fetch_or(reg, Ordering::Relaxed);
+            level.push(r0 << 8 | u64::from(b));
+        }
+        level
+    }
+
+    /// The states first reached from `part` (states at `depth`): a pattern tile next to the
+    /// blank's region moves into it, the blank takes its cell. Counts newly settled
+    /// placements into `settled`.
+    fn expand(&self, part: &[u64], depth: u8, settled: &AtomicU64) -> Vec<u64> {
+        let k = self.db.goal.len();
+        let mut out = Vec::new();
+        let mut buf = [0u8; super::heuristic::MAX_PATTERN];
+        let pos = &mut buf[..k];
+        let mut count = 0u64;
+        for &state in part {
+            let (r, blank) = (state >> 8, (state & 0xff) as u8);
+            self.db.unrank(r, pos);
+            let free = self.all & !occupied(pos);
+            let reg = region(self.near, free, blank);
+            for i in 0..k {
+                let from = pos[i];
+                let bit = 1u64 << from;
+                let mut targets = self.near[from as usize] & reg;
+                while targets != 0 {
+                    let to = targets.trailing_zeros() as u8;
+                    targets &= targets - 1;
+                    let next = (r as i64 + self.db.rank_delta(pos, i, to)) as usize;
+                    if self.visited[next].load(Ordering::Relaxed) & bit != 0 {
+                        continue;
+                    }
+                    let reg2 = region(self.near, (free & !(1 << to)) | bit, from);
+                    if self.visited[next].fetch_or(reg2, Ordering::Relaxed) & bit != 0 {
+                        continue; // another thread claimed this region first
+                    }
+                    out.push((next as u64) << 8 | u64::from(from));
+                    if self.table[next]
+                        .compare_exchange(
+                            UNREACHABLE,
+                            depth + 1,
+                            Ordering::Relaxed,
+                            Ordering::Relaxed,
+                        )
+                        .is_ok()
+                    {
+                        count += 1;
+                    }
+                }
+            }
+        }
+        settled.fetch_add(count, Ordering::Relaxed);
+        out
     }
 }
 

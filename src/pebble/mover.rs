@@ -124,7 +124,7 @@ pub fn move_tile_leaving(
         debug_assert_eq!(u, target);
         let mut min = need.clone();
         min[i] = 0;
-        bounce_with(work, g, &layout, u, i, vec![usize::MAX; m], min)?;
+        bounce_with(work, g, &layout, u, i, vec![usize::MAX; m], &min)?;
     }
     Ok(())
 }
@@ -212,7 +212,12 @@ fn search(
             }
         }
     }
-    let mut at = found?;
+    Some(transitions(&parent, &via, key0, found?))
+}
+
+/// The transitions `(from, to, how)` from `key0` to `end` along the search's parents.
+fn transitions(parent: &[u32], via: &[Via], key0: usize, end: usize) -> Vec<(usize, usize, Via)> {
+    let mut at = end;
     let mut out = Vec::new();
     while at != key0 {
         let p = parent[at] as usize;
@@ -220,7 +225,7 @@ fn search(
         at = p;
     }
     out.reverse();
-    Some(out)
+    out
 }
 
 fn next_open(jump: &mut [u32], x: usize) -> usize {
@@ -301,7 +306,7 @@ fn bounce(
     let m = layout.sep.components(u);
     let mut desired = vec![usize::MAX; m];
     desired[j] = b;
-    bounce_with(work, g, layout, u, i, desired, vec![0; m])
+    bounce_with(work, g, layout, u, i, desired, &vec![0; m])
 }
 
 /// The tile on `u` steps into component `i` and back; meanwhile the blanks of the other
@@ -314,7 +319,7 @@ fn bounce_with(
     u: usize,
     i: usize,
     mut desired: Vec<usize>,
-    min: Vec<usize>,
+    min: &[usize],
 ) -> Result<(), Stuck> {
     let sep = &layout.sep;
     // Step into component i, preferring a neighbour that is already blank.
@@ -352,7 +357,7 @@ fn bounce_with(
     }
     let total: usize = cur.iter().sum::<usize>() + usize::from(is_blank(work, g, u));
     desired[i] = cur[i];
-    fill_at_least(&mut desired, &min, &cur, &cap, total - 1)?;
+    fill_at_least(&mut desired, min, &cur, &cap, total - 1)?;
     arrange(work, g, &part, &desired, Some(u))?;
     work.slide(g.cell(w), g.cell(u))
 }

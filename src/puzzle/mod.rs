@@ -6,13 +6,13 @@ pub mod generate;
 pub mod geometry;
 pub mod movingai;
 pub mod parse;
-pub mod search;
-pub mod solvability;
+pub(crate) mod search;
+pub(crate) mod solvability;
 
 use std::path::Path;
 
 pub use board::{Board, Cell, Dir, Move, MoveError, MoveList, ReplayError, TileId};
-pub use solvability::{Solvability, Verdict, solvability, solvability_and_search};
+pub use solvability::{SEARCH_LIMIT, Solvability, Verdict, solvability, solvability_and_search};
 
 use crate::text::{ParseError, ReadError, read_text, source_name};
 
@@ -123,6 +123,9 @@ impl Puzzle {
 
     /// Sum over tiles of the Manhattan distance from start to goal: a lower bound on the number
     /// of moves (each move shifts one tile by one cell).
+    ///
+    /// # Panics
+    /// When a tile of the goal board is missing from the start board (a `Puzzle` never has that).
     pub fn manhattan_lower_bound(&self) -> usize {
         let cols = self.cols();
         (0..self.tile_count() as TileId)

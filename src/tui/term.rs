@@ -209,6 +209,9 @@ fn terminal_size() -> io::Result<Size> {
 ///
 /// # Errors
 /// [`TuiError::NotATerminal`] when standard output is not a terminal; terminal I/O errors.
+///
+/// # Panics
+/// In debug builds, on purpose, when `SBP_DEBUG_PANIC_IN_ANIMATION` is set (see above).
 pub fn run_interactive(player: &mut Player) -> Result<(), TuiError> {
     let guard = TerminalGuard::enter()?;
     let started = Instant::now();
@@ -227,9 +230,10 @@ pub fn run_interactive(player: &mut Player) -> Result<(), TuiError> {
             stdout.flush()?;
             shown = Some(screen);
             #[cfg(debug_assertions)]
-            if std::env::var_os("SBP_DEBUG_PANIC_IN_ANIMATION").is_some() {
-                panic!("SBP_DEBUG_PANIC_IN_ANIMATION is set: panicking inside the animation");
-            }
+            assert!(
+                std::env::var_os("SBP_DEBUG_PANIC_IN_ANIMATION").is_none(),
+                "SBP_DEBUG_PANIC_IN_ANIMATION is set: panicking inside the animation"
+            );
         }
         let now = Instant::now();
         let timeout = if player.playing() {
