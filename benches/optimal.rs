@@ -1,8 +1,10 @@
 //! Pattern-database lookups and IDA* on Korf instances.
 //!
-//! Uses the 6-6-3 tables (about 11.5 MB, built into the cache directory on the first run,
-//! `$XDG_CACHE_HOME/sbp` or `~/.cache/sbp`) so that the bench starts in seconds;
-//! `SBP_BENCH_PARTITION=7-8` measures the 7-8 tables instead (576 MB, built once).
+//! Uses the 6-6-3 tables (one-blank tables, about 11.5 MB, built into the cache directory on
+//! the first run, `$XDG_CACHE_HOME/sbp` or `~/.cache/sbp`, in about half a minute) so that the
+//! bench starts quickly; `SBP_BENCH_PARTITION=7-7-1` measures the 7-7-1 tables instead (115 MB,
+//! a few minutes to build once), `SBP_BENCH_PARTITION=7-8` the 7-8 ones (the 8-tile table is a
+//! free-cell table, 576 MB).
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use sbp::experiment::korf::{KorfInstance, read_korf};
@@ -43,11 +45,12 @@ fn lookup(c: &mut Criterion) {
     let tile = (0..p.tile_count())
         .find(|&t| pos[t] == from)
         .expect("a tile");
+    group.bench_function("child", |b| {
+        b.iter(|| black_box(t.bound.child(&state, black_box(&pos), tile, blank as u8)));
+    });
     group.bench_function("step+undo", |b| {
         b.iter(|| {
-            let (h, u) = t
-                .bound
-                .step(&mut state, black_box(&pos), tile, blank as u8, u32::MAX);
+            let (h, u) = t.bound.step(&mut state, black_box(&pos), tile, blank as u8);
             t.bound.undo(&mut state, u);
             black_box(h)
         });

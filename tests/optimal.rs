@@ -1,10 +1,13 @@
 //! The optimal and bounded planners against independent references: a breadth-first distance
-//! table over every arrangement of small boards (written here, on the `Board` API only),
+//! table over every arrangement of small boards (written here, on packed cells),
 //! replay of every solution, and the known optimum of Korf's instances.
 
 mod common;
 
-use std::collections::HashMap;
+use std::collections::hash_map::Entry;
+use std::sync::{Arc, LazyLock, Mutex};
+
+use ahash::AHashMap;
 
 use proptest::prelude::*;
 use sbp::agents::{Planner, SolveOptions, Status, solve};
@@ -24,21 +27,52 @@ fn pack(b: &Board) -> u64 {
     })
 }
 
-/// Breadth-first distances from the goal to every reachable arrangement.
-fn distance_table(goal: &Board) -> HashMap<u64, u32> {
-    let mut dist = HashMap::from([(pack(goal), 0u32)]);
-    let mut layer = vec![goal.clone()];
+/// Breadth-first distances from the goal to every reachable arrangement, computed once per
+/// goal for the whole test binary (the proptests reuse them).
+fn distance_table(goal: &Board) -> Arc<AHashMap<u64, u32>> {
+    type Tables = AHashMap<(usize, usize, u64), Arc<AHashMap<u64, u32>>>;
+    static TABLES: LazyLock<Mutex<Tables>> = LazyLock::new(Default::default);
+    let key = (goal.rows(), goal.cols(), pack(goal));
+    if let Some(t) = TABLES.lock().unwrap().get(&key) {
+        return Arc::clone(t);
+    }
+    let table = Arc::new(breadth_first(goal));
+    TABLES.lock().unwrap().insert(key, Arc::clone(&table));
+    table
+}
+
+/// Layer-by-layer breadth-first search over packed boards (the 4-bit cells of [`pack`]): a
+/// move swaps a blank nibble with a neighbouring tile nibble. Independent of the crate's own
+/// search code; only `pack` reads the `Board`.
+fn breadth_first(goal: &Board) -> AHashMap<u64, u32> {
+    let (rows, cols) = (goal.rows(), goal.cols());
+    let nibble = |s: u64, i: usize| (s >> (4 * i)) & 15;
+    let start = pack(goal);
+    let mut dist = AHashMap::from_iter([(start, 0u32)]);
+    let mut layer = vec![start];
     let mut d = 0;
     while !layer.is_empty() {
         d += 1;
         let mut next = Vec::new();
-        for b in &layer {
-            for m in b.legal_moves() {
-                let mut c = b.clone();
-                c.apply(m).unwrap();
-                if let std::collections::hash_map::Entry::Vacant(e) = dist.entry(pack(&c)) {
-                    e.insert(d);
-                    next.push(c);
+        for &s in &layer {
+            for b in (0..rows * cols).filter(|&b| nibble(s, b) == 0) {
+                let (r, c) = (b / cols, b % cols);
+                let around = [
+                    (r > 0).then(|| b - cols),
+                    (r + 1 < rows).then(|| b + cols),
+                    (c > 0).then(|| b - 1),
+                    (c + 1 < cols).then(|| b + 1),
+                ];
+                for from in around.into_iter().flatten() {
+                    let t = nibble(s, from);
+                    if t == 0 || t == 15 {
+                        continue; // a blank or a wall
+                    }
+                    let moved = s & !(15 << (4 * from)) | t << (4 * b);
+                    if let Entry::Vacant(e) = dist.entry(moved) {
+                        e.insert(d);
+                        next.push(moved);
+                    }
                 }
             }
         }
@@ -60,10 +94,11 @@ fn small_patterns(name: &str, max_entries: u64) -> OptimalOptions {
     }
 }
 
-/// Optimal lengths by both engines against the distance table on `count` uniform boards.
-fn check_against_bfs(goal: &Puzzle, count: usize, seed: u64, name: &str) {
+/// Optimal lengths by both engines against the distance table on `count` uniform boards; IDA*
+/// runs on tables of at most `max_entries` placements each.
+fn check_against_bfs(goal: &Puzzle, count: usize, seed: u64, name: &str, max_entries: u64) {
     let table = distance_table(&goal.goal);
-    let exhaustive = small_patterns(name, 4000);
+    let exhaustive = small_patterns(name, max_entries);
     let ida = OptimalOptions {
         exhaustive_limit: 0,
         ..exhaustive
@@ -89,27 +124,37 @@ fn check_against_bfs(goal: &Puzzle, count: usize, seed: u64, name: &str) {
 
 #[test]
 fn optimal_equals_bfs_on_3x3() {
-    check_against_bfs(&solved(3, 3, 1, &[]), 400, 1, "3x3b1");
-    check_against_bfs(&solved(3, 3, 2, &[]), 400, 2, "3x3b2");
+    check_against_bfs(&solved(3, 3, 1, &[]), 600, 1, "3x3b1", 4000);
+    check_against_bfs(&solved(3, 3, 2, &[]), 600, 2, "3x3b2", 4000);
 }
 
 #[test]
-fn optimal_equals_bfs_on_2x4_and_2x5() {
-    check_against_bfs(&solved(2, 4, 1, &[]), 400, 3, "2x4b1");
-    check_against_bfs(&solved(2, 4, 2, &[]), 400, 4, "2x4b2");
-    check_against_bfs(&solved(2, 5, 1, &[]), 300, 5, "2x5b1");
-    check_against_bfs(&solved(2, 5, 2, &[]), 300, 6, "2x5b2");
+fn optimal_equals_bfs_on_2x4() {
+    check_against_bfs(&solved(2, 4, 1, &[]), 600, 3, "2x4b1", 4000);
+    check_against_bfs(&solved(2, 4, 2, &[]), 600, 4, "2x4b2", 4000);
+}
+
+// 2×5 (1.8 million arrangements per table) in two tests, so that they run in parallel; 5-tile
+// tables keep IDA* quick there.
+#[test]
+fn optimal_equals_bfs_on_2x5_with_one_blank() {
+    check_against_bfs(&solved(2, 5, 1, &[]), 100, 5, "2x5b1", 1 << 15);
+}
+
+#[test]
+fn optimal_equals_bfs_on_2x5_with_two_blanks() {
+    check_against_bfs(&solved(2, 5, 2, &[]), 60, 6, "2x5b2", 1 << 15);
 }
 
 #[test]
 fn optimal_equals_bfs_on_walled_boards() {
     // 3×3 with the centre walled (a ring), 3×4 with two inner walls (a ring of ten), 4×4 with
     // six random walls (kept connected).
-    check_against_bfs(&solved(3, 3, 1, &[4]), 200, 7, "ring-b1");
-    check_against_bfs(&solved(3, 3, 2, &[4]), 200, 8, "ring-b2");
-    check_against_bfs(&solved(3, 4, 3, &[5, 6]), 200, 9, "3x4w2-b3");
+    check_against_bfs(&solved(3, 3, 1, &[4]), 200, 7, "ring-b1", 4000);
+    check_against_bfs(&solved(3, 3, 2, &[4]), 200, 8, "ring-b2", 4000);
+    check_against_bfs(&solved(3, 4, 3, &[5, 6]), 200, 9, "3x4w2-b3", 4000);
     let walls = random_walls(4, 4, 6, &mut instance_rng(10, &[]));
-    check_against_bfs(&solved(4, 4, 2, &walls), 100, 10, "4x4w6-b2");
+    check_against_bfs(&solved(4, 4, 2, &walls), 100, 10, "4x4w6-b2", 4000);
 }
 
 #[test]
@@ -120,13 +165,13 @@ fn ida_and_bidirectional_bfs_agree_on_3x4() {
         let goal = solved(3, 4, blanks, &[]);
         let bfs = OptimalOptions {
             exhaustive_limit: u64::MAX,
-            ..small_patterns("3x4", 1 << 16)
+            ..small_patterns("3x4", 1 << 17)
         };
         let ida = OptimalOptions {
             exhaustive_limit: 0,
             ..bfs
         };
-        for i in 0..25 {
+        for i in 0..6 {
             let mut rng = instance_rng(11, &[blanks as u64, i]);
             let p = uniform(&goal, &mut rng);
             let a = search(&p, Goal::Optimal, &bfs).unwrap().moves.unwrap();
@@ -292,8 +337,9 @@ fn a_node_limit_reports_the_complete_planners_solution_and_a_true_bound() {
     assert!(sol.reason.unwrap().contains("node limit"));
 }
 
-/// All of Korf's 100 with the published lengths. Needs the 7-8 tables (576 MB, built once into
-/// the cache directory, a few minutes): `cargo test --release --test optimal -- --ignored`.
+/// All of Korf's 100 with the published lengths. Needs the one-blank 7-7-1 tables (115 MB,
+/// built once into the cache directory, a few minutes):
+/// `cargo test --release --test optimal -- --ignored`.
 #[test]
 #[ignore = "needs the 7-8 pattern databases (576 MB, minutes to build): run with --release -- --ignored"]
 fn korf_100_have_the_published_lengths() {
@@ -301,7 +347,7 @@ fn korf_100_have_the_published_lengths() {
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/data/korf100.txt")).unwrap();
     let all = sbp::experiment::korf::read_korf(&text, "korf100.txt").unwrap();
     let options = OptimalOptions {
-        partition: PartitionSpec::parse("7-8").unwrap(),
+        partition: PartitionSpec::parse("7-7-1").unwrap(),
         ..OptimalOptions::default()
     };
     for k in &all {

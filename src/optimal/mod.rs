@@ -1,8 +1,9 @@
 //! Short solutions: optimal and bounded-suboptimal search with pattern databases.
 //!
 //! - [`geometry`]: the open cells of a board as a compact graph.
-//! - `pdb`: additive pattern databases in the free-cell abstraction (admissible with any
-//!   number of blanks and any walls), built in parallel; `cache`: their files on disk.
+//! - `pdb`: additive pattern databases, built in parallel: one-blank tables (Korf and
+//!   Felner's, for boards with one blank) and free-cell tables (admissible with any number of
+//!   blanks), both with any walls; `cache`: their files on disk.
 //! - [`heuristic`]: Manhattan distance with linear conflicts, and the pattern-database bound
 //!   with its reflection about the diagonal.
 //! - `bibfs`: exhaustive bidirectional breadth-first search for small state spaces.
@@ -35,6 +36,7 @@ use cache::TableReport;
 use geometry::Geometry;
 use heuristic::{Partition, PdbBound, goal_mirror};
 use ida::{IdaOutcome, Limits, ida_star};
+use pdb::Abstraction;
 use position::Position;
 use wastar::{WeightedOptions, weighted_astar};
 
@@ -273,7 +275,9 @@ fn progress_bar(label: String, total: u64) -> indicatif::ProgressBar {
     bar
 }
 
-/// Loads (or builds and caches) the pattern databases for `puzzle`'s goal and walls.
+/// Loads (or builds and caches) the pattern databases for `puzzle`'s goal and walls: each
+/// pattern's table in the strongest abstraction admissible for the puzzle's blanks
+/// (`pdb::Abstraction::choose`).
 ///
 /// # Errors
 /// Boards too large, partitions that do not fit, tables over the memory limit.
@@ -295,6 +299,7 @@ pub fn tables(puzzle: &Puzzle, options: &OptimalOptions) -> Result<Tables, Optim
     let dir = options.pdb_dir.resolve();
     let show = options.progress && std::io::stderr().is_terminal();
     let count = partition.0.len();
+    let blanks = puzzle.start.blanks().len();
     let mut dbs = Vec::with_capacity(count);
     let mut reports = Vec::with_capacity(count);
     for (p, group) in partition.0.iter().enumerate() {
@@ -322,7 +327,8 @@ pub fn tables(puzzle: &Puzzle, options: &OptimalOptions) -> Result<Tables, Optim
                 .inc(k);
             }
         };
-        let (db, report) = cache::shared(dir.as_deref(), &geometry, &goal, &progress);
+        let abstraction = Abstraction::choose(geometry.len(), goal.len(), blanks);
+        let (db, report) = cache::shared(dir.as_deref(), &geometry, &goal, abstraction, &progress);
         if let Some(b) = bar.get() {
             b.finish_and_clear();
         }
