@@ -54,14 +54,19 @@ pub fn positions(geometry: &Geometry, board: &Board, tiles: usize) -> Vec<u8> {
 }
 
 /// Sum over tiles of the shortest-path distance from start to goal on the open cells (the
-/// Manhattan distance on open rectangles), plus linear conflicts on open rectangles: for each
+/// Manhattan distance on open boards), plus linear conflicts on boards without walls: for each
 /// row (column), two moves for every tile that must leave it so that the tiles of that row
 /// (column) already in their goal row (column) stand in goal order (Hansson, Mayer and Yung
 /// 1992, in its admissible "fewest tiles removed" form). Admissible for any number of blanks.
 ///
 /// # Complexity
-/// `O(cells²)` once for the distances; `O(T log T)` after that.
+/// Boards without walls, any size: `O(cells + T log T)`. Walled boards of at most
+/// [`super::geometry::MAX_OPEN`] open cells: `O(cells²)` for the distances; larger walled boards
+/// get the plain Manhattan distance.
 pub fn manhattan_conflicts(puzzle: &Puzzle) -> usize {
+    if puzzle.wall_count() == 0 {
+        return open_board_bound(puzzle);
+    }
     let Some(g) = Geometry::of(&puzzle.start) else {
         return puzzle.manhattan_lower_bound();
     };
@@ -75,28 +80,48 @@ pub fn manhattan_conflicts(puzzle: &Puzzle) -> usize {
             None => return usize::MAX, // no tile walk at all: unsolvable
         }
     }
-    if !g.is_open_rectangle() {
-        return total;
+    total
+}
+
+/// Every tile's cell on `board`, by tile id (one pass over the cells).
+fn tile_cells(board: &Board, tiles: usize) -> Vec<usize> {
+    let mut at = vec![usize::MAX; tiles];
+    for (c, cell) in board.cells().iter().enumerate() {
+        if let Cell::Tile(t) = *cell {
+            at[t as usize] = c;
+        }
     }
-    let cols = g.cols();
-    let rc = |cell: u8| (cell as usize / cols, cell as usize % cols);
-    for by_row in [true, false] {
-        let lines = if by_row { g.rows() } else { cols };
-        for line in 0..lines {
-            // Tiles now in this line whose goal is in it, ordered by where they stand; the
-            // sequence of their goal positions must be increasing.
-            let mut here: Vec<(usize, usize)> = (0..tiles)
-                .filter_map(|t| {
-                    let ((sr, sc), (gr, gc)) = (rc(start[t]), rc(goal[t]));
-                    match by_row {
-                        true if sr == line && gr == line => Some((sc, gc)),
-                        false if sc == line && gc == line => Some((sr, gr)),
-                        _ => None,
-                    }
-                })
-                .collect();
-            here.sort_unstable();
-            let seq: Vec<usize> = here.iter().map(|&(_, g)| g).collect();
+    at
+}
+
+/// [`manhattan_conflicts`] on a board without walls: Manhattan distances from coordinates, and
+/// the linear conflicts of each row and column from the tiles bucketed by line.
+fn open_board_bound(puzzle: &Puzzle) -> usize {
+    let cols = puzzle.cols();
+    let tiles = puzzle.tile_count();
+    let (start, goal) = (
+        tile_cells(&puzzle.start, tiles),
+        tile_cells(&puzzle.goal, tiles),
+    );
+    let rc = |cell: usize| (cell / cols, cell % cols);
+    let mut total = 0;
+    // (line, position now, goal position) of every tile whose start and goal share a row, and
+    // likewise for columns.
+    let (mut rows, mut columns) = (Vec::new(), Vec::new());
+    for t in 0..tiles {
+        let ((sr, sc), (gr, gc)) = (rc(start[t]), rc(goal[t]));
+        total += sr.abs_diff(gr) + sc.abs_diff(gc);
+        if sr == gr {
+            rows.push((sr, sc, gc));
+        }
+        if sc == gc {
+            columns.push((sc, sr, gr));
+        }
+    }
+    for mut lines in [rows, columns] {
+        lines.sort_unstable();
+        for line in lines.chunk_by(|a, b| a.0 == b.0) {
+            let seq: Vec<usize> = line.iter().map(|&(_, _, g)| g).collect();
             total += 2 * (seq.len() - longest_increasing(&seq));
         }
     }
