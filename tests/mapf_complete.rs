@@ -6,7 +6,7 @@ mod mapf_check;
 
 use std::collections::{HashMap, VecDeque};
 
-use mapf_check::{check_plan, legal_step, map, open_neighbours};
+use mapf_check::{check_plan, legal_step, map, open_neighbours, random_map, xorshift};
 use proptest::prelude::*;
 use sbp::mapf::guide::Ties;
 use sbp::mapf::lacam::{Objective, SearchOptions, SearchStatus, search};
@@ -317,22 +317,8 @@ fn reachable_instance() -> impl Strategy<Value = (Board, Agents)> {
     (5usize..=8, 5usize..=8, 2usize..=10, any::<u64>()).prop_filter_map(
         "too few open cells",
         |(r, c, n, seed)| {
-            let mut s = seed | 1;
-            let mut next = move |k: usize| {
-                s ^= s << 13;
-                s ^= s >> 7;
-                s ^= s << 17;
-                (s % k as u64) as usize
-            };
-            let rows: Vec<String> = (0..r)
-                .map(|_| {
-                    (0..c)
-                        .map(|_| if next(7) == 0 { '@' } else { '.' })
-                        .collect()
-                })
-                .collect();
-            let refs: Vec<&str> = rows.iter().map(String::as_str).collect();
-            let m = map(&refs);
+            let mut next = xorshift(seed);
+            let m = random_map(r, c, 7, &mut next);
             let mut open: Vec<usize> = (0..r * c).filter(|&k| m.cell(k) != Cell::Wall).collect();
             if open.len() < n + 2 {
                 return None;

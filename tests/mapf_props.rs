@@ -3,7 +3,7 @@
 
 mod mapf_check;
 
-use mapf_check::{legal_step, map};
+use mapf_check::{legal_step, random_map, xorshift};
 use proptest::prelude::*;
 use sbp::field::PairSolver;
 use sbp::graph::Grid;
@@ -20,22 +20,8 @@ fn instance() -> impl Strategy<Value = (Board, Agents, u64)> {
     (3usize..=7, 3usize..=7, 1usize..=12, any::<u64>()).prop_filter_map(
         "too few open cells",
         |(r, c, n, seed)| {
-            let mut s = seed | 1;
-            let mut next = move |k: usize| {
-                s ^= s << 13;
-                s ^= s >> 7;
-                s ^= s << 17;
-                (s % k as u64) as usize
-            };
-            let rows: Vec<String> = (0..r)
-                .map(|_| {
-                    (0..c)
-                        .map(|_| if next(6) == 0 { '@' } else { '.' })
-                        .collect()
-                })
-                .collect();
-            let refs: Vec<&str> = rows.iter().map(String::as_str).collect();
-            let m = map(&refs);
+            let mut next = xorshift(seed);
+            let m = random_map(r, c, 6, &mut next);
             let open: Vec<usize> = (0..r * c).filter(|&k| m.cell(k) != Cell::Wall).collect();
             if open.len() < n + 1 {
                 return None;

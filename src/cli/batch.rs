@@ -663,7 +663,8 @@ fn emit(
     }
 }
 
-fn opt(x: Option<f64>, digits: usize) -> String {
+/// `x` with `digits` decimals, or `-` when absent.
+pub(super) fn opt(x: Option<f64>, digits: usize) -> String {
     x.map_or_else(|| "-".to_string(), |v| format!("{v:.digits$}"))
 }
 
@@ -784,16 +785,23 @@ fn table(stats: &[GroupStats]) -> String {
             opt(s.soc_mean, 0),
         ]);
     }
-    let widths: Vec<usize> = (0..header.len())
+    aligned(&rows, &[0, 3])
+}
+
+/// Rows of cells as a plain table: columns two spaces apart, the columns in `left`
+/// left-aligned and the rest right-aligned.
+pub(super) fn aligned(rows: &[Vec<String>], left: &[usize]) -> String {
+    let columns = rows.first().map_or(0, Vec::len);
+    let widths: Vec<usize> = (0..columns)
         .map(|k| rows.iter().map(|r| r[k].chars().count()).max().unwrap_or(0))
         .collect();
     let mut out = String::new();
-    for row in &rows {
+    for row in rows {
         let cells: Vec<String> = row
             .iter()
             .enumerate()
             .map(|(k, c)| {
-                if k == 0 || k == 3 {
+                if left.contains(&k) {
                     format!("{c:<w$}", w = widths[k])
                 } else {
                     format!("{c:>w$}", w = widths[k])

@@ -11,7 +11,7 @@ use clap::Args;
 use rayon::prelude::*;
 use serde_json::json;
 
-use super::batch::BatchFormat;
+use super::batch::{BatchFormat, opt};
 use super::mapf::{GuideArg, ObjectiveArg, TiesArg};
 use super::{EXIT_NOT_SOLVED, EXIT_OK, write_atomically};
 use sbp::mapf::experiment::{MapfGroup, MapfRecord, RunKey, summarize_mapf};
@@ -479,10 +479,6 @@ fn csv_text(groups: &[MapfGroup]) -> anyhow::Result<String> {
     )?)
 }
 
-fn opt(x: Option<f64>, digits: usize) -> String {
-    x.map_or_else(|| "-".to_string(), |v| format!("{v:.digits$}"))
-}
-
 /// An aligned plain-text table (map and guide left-aligned).
 fn table(groups: &[MapfGroup]) -> String {
     let header = [
@@ -532,24 +528,5 @@ fn table(groups: &[MapfGroup]) -> String {
             opt(g.makespan_over_lb, 3),
         ]);
     }
-    let widths: Vec<usize> = (0..header.len())
-        .map(|k| rows.iter().map(|r| r[k].chars().count()).max().unwrap_or(0))
-        .collect();
-    let mut out = String::new();
-    for row in &rows {
-        let cells: Vec<String> = row
-            .iter()
-            .enumerate()
-            .map(|(k, c)| {
-                if k == 0 || k == 2 {
-                    format!("{c:<w$}", w = widths[k])
-                } else {
-                    format!("{c:>w$}", w = widths[k])
-                }
-            })
-            .collect();
-        out.push_str(cells.join("  ").trim_end());
-        out.push('\n');
-    }
-    out
+    super::batch::aligned(&rows, &[0, 2])
 }

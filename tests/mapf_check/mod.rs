@@ -20,6 +20,35 @@ pub fn map(rows: &[&str]) -> Board {
 }
 
 /// Open 4-neighbours of `c`.
+/// A deterministic xorshift stream from `seed`: each call gives a number below its argument.
+pub fn xorshift(seed: u64) -> impl FnMut(usize) -> usize {
+    let mut s = seed | 1;
+    move |k: usize| {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s % k as u64) as usize
+    }
+}
+
+/// An `r`×`c` map whose cells are walls with probability `1 / one_in`, drawn from `next`.
+pub fn random_map(
+    r: usize,
+    c: usize,
+    one_in: usize,
+    next: &mut impl FnMut(usize) -> usize,
+) -> Board {
+    let rows: Vec<String> = (0..r)
+        .map(|_| {
+            (0..c)
+                .map(|_| if next(one_in) == 0 { '@' } else { '.' })
+                .collect()
+        })
+        .collect();
+    let refs: Vec<&str> = rows.iter().map(String::as_str).collect();
+    map(&refs)
+}
+
 pub fn open_neighbours(m: &Board, c: usize) -> Vec<usize> {
     let (r, col) = (c / m.cols(), c % m.cols());
     let mut out = Vec::new();
