@@ -251,7 +251,7 @@ pub fn wilson95(successes: usize, trials: usize) -> Option<[f64; 2]> {
 }
 
 /// Median of sorted values (mean of the middle two for an even count).
-fn median(sorted: &[f64]) -> Option<f64> {
+pub(crate) fn median(sorted: &[f64]) -> Option<f64> {
     let n = sorted.len();
     match n {
         0 => None,
@@ -269,12 +269,14 @@ fn percentile(sorted: &[f64], q: f64) -> Option<f64> {
     Some(sorted[rank - 1])
 }
 
-fn mean(values: impl Iterator<Item = f64>) -> Option<f64> {
+/// Arithmetic mean, `None` for no values.
+pub(crate) fn mean(values: impl Iterator<Item = f64>) -> Option<f64> {
     let (sum, n) = values.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
     (n > 0).then(|| sum / n as f64)
 }
 
-fn sorted(mut v: Vec<f64>) -> Vec<f64> {
+/// The values in increasing order.
+pub(crate) fn sorted(mut v: Vec<f64>) -> Vec<f64> {
     v.sort_by(f64::total_cmp);
     v
 }

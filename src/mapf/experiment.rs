@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 use super::guide::GuideKind;
 use super::lacam::Objective;
 use super::solve::{MapfReport, MapfStatus};
+use crate::experiment::stats::{mean, median, sorted};
 use crate::experiment::wilson95;
 
 /// One run of `sbp batch mapf` (one line of its `jsonl` output).
@@ -187,26 +188,14 @@ pub struct MapfGroup {
     pub makespan_over_lb: Option<f64>,
 }
 
-fn mean(v: &[f64]) -> Option<f64> {
-    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
-}
-
-fn median(mut v: Vec<f64>) -> Option<f64> {
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    match n {
-        0 => None,
-        _ if n % 2 == 1 => Some(v[n / 2]),
-        _ => Some(0.5 * (v[n / 2 - 1] + v[n / 2])),
-    }
-}
-
-fn ratios(rs: &[&MapfRecord], pick: impl Fn(&MapfRecord) -> Option<(usize, usize)>) -> Vec<f64> {
+fn ratios<'a>(
+    rs: &'a [&MapfRecord],
+    pick: impl Fn(&MapfRecord) -> Option<(usize, usize)> + 'a,
+) -> impl Iterator<Item = f64> + 'a {
     rs.iter()
-        .filter_map(|r| pick(r))
+        .filter_map(move |r| pick(r))
         .filter(|&(_, lb)| lb > 0)
         .map(|(x, lb)| x as f64 / lb as f64)
-        .collect()
 }
 
 /// Groups records by (map, agents, guide) in that order and summarises each group. The result
@@ -250,15 +239,15 @@ fn group(rs: &[&MapfRecord]) -> MapfGroup {
         unsolvable,
         success_rate: (solvable > 0).then(|| solved as f64 / solvable as f64),
         success_ci95: wilson95(solved, solvable),
-        first_ms_mean: mean(&first),
+        first_ms_mean: mean(first.iter().copied()),
         first_ms_max: first.iter().copied().reduce(f64::max),
-        first_ms_median: median(first),
-        first_soc_over_lb: mean(&ratios(&ok, |r| r.first_soc.map(|s| (s, r.soc_lb)))),
-        first_makespan_over_lb: mean(&ratios(&ok, |r| {
+        first_ms_median: median(&sorted(first)),
+        first_soc_over_lb: mean(ratios(&ok, |r| r.first_soc.map(|s| (s, r.soc_lb)))),
+        first_makespan_over_lb: mean(ratios(&ok, |r| {
             r.first_makespan.map(|s| (s, r.makespan_lb))
         })),
-        soc_over_lb: mean(&ratios(&ok, |r| r.soc.map(|s| (s, r.soc_lb)))),
-        makespan_over_lb: mean(&ratios(&ok, |r| r.makespan.map(|s| (s, r.makespan_lb)))),
+        soc_over_lb: mean(ratios(&ok, |r| r.soc.map(|s| (s, r.soc_lb)))),
+        makespan_over_lb: mean(ratios(&ok, |r| r.makespan.map(|s| (s, r.makespan_lb)))),
     }
 }
 

@@ -144,6 +144,14 @@ fn advise_huge_pages(addr: usize, bytes: usize) {
     }
 }
 
+/// Gives an unreached table entry its distance; true when this call did (an entry is settled
+/// once, by whichever thread reaches it first).
+fn settle(entry: &AtomicU8, depth: u8) -> bool {
+    entry
+        .compare_exchange(UNREACHABLE, depth, Ordering::Relaxed, Ordering::Relaxed)
+        .is_ok()
+}
+
 fn multipliers(n: usize, k: usize) -> Vec<u64> {
     let mut mult = vec![1u64; k];
     for i in (0..k.saturating_sub(1)).rev() {
@@ -323,17 +331,7 @@ impl PatternDb {
                                 continue;
                             }
                             let next = (r as i64 + db.rank_delta(&pos, i, to)) as usize;
-                            if table[next]
-                                .compare_exchange(
-                                    UNREACHABLE,
-                                    depth + 1,
-                                    Ordering::Relaxed,
-                                    Ordering::Relaxed,
-                                )
-                                .is_ok()
-                            {
-                                count += 1;
-                            }
+                            count += u64::from(settle(&table[next], depth + 1));
                         }
                     }
                 }
@@ -513,17 +511,7 @@ impl OneBlankSearch<'_> {
                         continue; // another thread claimed this region first
                     }
                     out.push((next as u64) << 8 | u64::from(from));
-                    if self.table[next]
-                        .compare_exchange(
-                            UNREACHABLE,
-                            depth + 1,
-                            Ordering::Relaxed,
-                            Ordering::Relaxed,
-                        )
-                        .is_ok()
-                    {
-                        count += 1;
-                    }
+                    count += u64::from(settle(&self.table[next], depth + 1));
                 }
             }
         }
