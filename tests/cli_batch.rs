@@ -1,7 +1,7 @@
 //! `sbp batch`: success statistics, determinism across job counts, sharding and merging,
 //! streaming output and the Korf input.
 
-mod common;
+use crate::common;
 
 use common::{sbp, temp_path as tmp};
 use std::path::PathBuf;

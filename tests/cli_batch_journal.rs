@@ -2,7 +2,7 @@
 //! failed write stopping the run, kills by SIGINT, SIGTERM and SIGKILL at any moment followed
 //! by `--resume`, and merges that count each run once.
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeMap;
 use std::io::{BufRead, BufReader};

@@ -1,7 +1,7 @@
 //! `sbp graph field` end to end: the paper's numbers in JSON, and bad input failing with exit
 //! code 2 and a message that names the line.
 
-mod common;
+use crate::common;
 
 use common::{sbp, temp_file};
 

@@ -1,7 +1,7 @@
 //! `sbp graph mstar|astar|shortest|study` and `sbp route` end to end: JSON keys and values on
 //! the paper's graph, and bad input exiting with 2 and a clear message.
 
-mod common;
+use crate::common;
 
 use std::fmt::Write as _;
 

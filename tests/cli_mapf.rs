@@ -1,8 +1,8 @@
 //! `sbp mapf` and `sbp batch mapf` end to end: exit codes, plan files (written atomically,
 //! checked here by an independent parser and checker), `--check`, JSON, errors.
 
-mod common;
-mod mapf_check;
+use crate::common;
+use crate::mapf_check;
 
 use common::{sbp, temp_file, temp_path};
 use mapf_check::{check_plan, parse_plan_lines};

@@ -2,7 +2,7 @@
 //! parallel plan in JSON and in the lacam plan file validated independently), `sbp check` on
 //! a map, `sbp gen --map`, `sbp batch --input FILE.scen --agents ...`, and bad input.
 
-mod common;
+use crate::common;
 
 use common::{sbp, temp_path};
 use std::path::Path;

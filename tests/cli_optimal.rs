@@ -1,7 +1,7 @@
 //! `sbp solve` and `sbp batch` with the optimal and bounded planners: output, exit codes, the
 //! pattern-database cache on disk.
 
-mod common;
+use crate::common;
 
 use common::{sbp, temp_path};
 use sbp::puzzle::Puzzle;

@@ -2,7 +2,7 @@
 //! numbers: batch charts, the routing figure, field images of grids and tiles, animated
 //! solutions and still frames; asciicast recordings; completions, man pages and `--version`.
 
-mod common;
+use crate::common;
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};

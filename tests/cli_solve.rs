@@ -1,6 +1,6 @@
 //! `sbp solve`, `sbp check` and `sbp gen` end to end, with every printed solution replayed.
 
-mod common;
+use crate::common;
 
 use common::{sbp, temp_file};
 

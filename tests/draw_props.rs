@@ -2,7 +2,7 @@
 //! every arrow downhill, animations end where the goal board's still frame puts every tile,
 //! recordings have one event per frame in time order, and charts draw what they are given.
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeMap;
 

@@ -2,7 +2,7 @@
 //! equivalent cost exactly, and edges made negligible are contracted with the proven error
 //! bound (the field then equals the one on the explicitly contracted graph).
 
-mod common;
+use crate::common;
 
 use common::graph_with_pair;
 use proptest::prelude::*;

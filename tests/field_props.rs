@@ -1,7 +1,7 @@
 //! Property tests of the DHPF core over random connected graphs and walled grids
 //! (the paper's Props. 1–4 and 7, and Rayleigh monotonicity).
 
-mod common;
+use crate::common;
 
 use common::{connected_graph, connected_graph_sized, graph_with_pair};
 use proptest::prelude::*;

@@ -2,7 +2,7 @@
 //! breadth-first search over joint configurations written here, and every plan checked by an
 //! independent checker written here (not `sbp::mapf::plan::validate`).
 
-mod mapf_check;
+use crate::mapf_check;
 
 use std::collections::{HashMap, VecDeque};
 

@@ -1,7 +1,7 @@
 //! Property tests of the MAPF building blocks on random maps: PIBT steps are legal and honour
 //! their constraints, the guides are what their definitions say.
 
-mod mapf_check;
+use crate::mapf_check;
 
 use mapf_check::{legal_step, random_map, xorshift};
 use proptest::prelude::*;

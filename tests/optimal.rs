@@ -2,7 +2,7 @@
 //! table over every arrangement of small boards (written here, on packed cells),
 //! replay of every solution, and the known optimum of Korf's instances.
 
-mod common;
+use crate::common;
 
 use std::collections::hash_map::Entry;
 use std::sync::{Arc, LazyLock, Mutex};

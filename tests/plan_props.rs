@@ -2,7 +2,7 @@
 //! (issue 6, "Must show"). M* is *not* asserted optimal (Prop. 6 is false, see the README): it
 //! must return a valid path of cost at least Dijkstra's.
 
-mod common;
+use crate::common;
 
 use common::graph_with_pair;
 use proptest::prelude::*;

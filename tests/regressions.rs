@@ -1,7 +1,7 @@
 //! The reproducers of the reliability review, one test each: panics, aborts and wrong numbers
 //! that used to exit 0, now either a verified answer or a located refusal.
 
-mod common;
+use crate::common;
 
 use std::fmt::Write as _;
 use std::time::{Duration, Instant};

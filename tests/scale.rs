@@ -2,7 +2,7 @@
 //! against replay in `src/agents/strip.rs`): streamed solves against kept ones, `--out-moves` files against the puzzle's replay,
 //! and the board geometry (open rectangle, flood fill) against brute force.
 
-mod common;
+use crate::common;
 
 use std::collections::VecDeque;
 
