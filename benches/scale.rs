@@ -8,9 +8,10 @@
 
 use std::time::Instant;
 
-use sbp::agents::{SolveOptions, Status, solve};
+use sbp::solution::Status;
+use sbp::solve::{SolveOptions, solve};
 use sbp::puzzle::Puzzle;
-use sbp::puzzle::generate::{instance_rng, solved, uniform};
+use sbp::generate::{instance_rng, solved, uniform};
 
 /// Parberry's expected moves per n³ for his real-time algorithm.
 const PARBERRY: f64 = 8.0 / 3.0;
@@ -50,7 +51,7 @@ fn main() {
                 sol.status,
                 Status::Solved,
                 "{n}x{n} seed {seed}: {:?}",
-                sol.reason
+                sol.failure
             );
             ratios.push(sol.stats.moves as f64 / (n * n * n) as f64);
             times.push(secs);

@@ -3,9 +3,10 @@
 //! before timing.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use sbp::agents::{Planner, SolveOptions, solve};
+use sbp::solution::Planner;
+use sbp::solve::{SolveOptions, solve};
 use sbp::puzzle::Puzzle;
-use sbp::puzzle::generate::{instance_rng, solved, uniform};
+use sbp::generate::{instance_rng, solved, uniform};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -23,11 +24,9 @@ fn planners(c: &mut Criterion) {
         let hybrid = SolveOptions::default();
         // The field stepper solves a field per candidate tile per move on the whole board;
         // above 8×8 it gets a budget of 2 moves per cell so that a run ends in seconds.
-        let field = SolveOptions {
-            planner: Planner::Field,
-            max_moves: (n > 8).then_some(2 * n * n),
-            ..SolveOptions::default()
-        };
+        let field = SolveOptions::default()
+            .planner(Planner::Field)
+            .max_moves((n > 8).then_some(2 * n * n));
         for (name, options) in [("hybrid", hybrid), ("field", field)] {
             let sol = solve(&p, &options);
             eprintln!(

@@ -1,6 +1,6 @@
 //! Solves one puzzle file many times (for profilers): `cargo run --release --example
 //! profile_solve -- FILE [REPEATS]`.
-use sbp::agents::{SolveOptions, solve};
+use sbp::solve::{SolveOptions, solve};
 use sbp::puzzle::Puzzle;
 
 fn main() {
@@ -12,10 +12,7 @@ fn main() {
     for seed in 0..n {
         let sol = solve(
             &p,
-            &SolveOptions {
-                seed: seed as u64,
-                ..SolveOptions::default()
-            },
+            &SolveOptions::default().seed(seed as u64),
         );
         moves += sol.moves.len();
     }

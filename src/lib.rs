@@ -13,8 +13,15 @@
 //! - [`mapf`]: multi-agent path finding: parallel plans, their validation and plan files.
 //! - [`optimal`]: shortest and bounded-suboptimal solutions (pattern databases, IDA*,
 //!   weighted A*, exhaustive bidirectional search).
-//! - [`pebble`]: pebble motion on any board: exact verdicts and the complete planner.
-//! - [`agents`]: the multi-agent planners (field stepper, complete serialization) and [`agents::solve`].
+//! - [`pebble`]: pebble motion on any board: exact verdicts, [`pebble::solvability()`], and the
+//!   complete planner.
+//! - [`agents`]: the rectangle engine (field stepper, complete serialization).
+//! - [`cell_field`]: harmonic fields on board cells (purpose fields, the conflict-resolving
+//!   cost), shared by the engines.
+//! - [`solution`]: what a solve produces — planners, phases, statistics, typed failures, the
+//!   one replay check.
+//! - [`solve`](mod@solve): the one dispatcher over the engines; [`solve()`] is the entry point.
+//! - [`generate`]: seeded puzzle generators.
 //! - [`text`]: located parse errors shared by the readers.
 //! - [`tui`]: terminal animation of solutions (pure renderer, playback, crossterm loop) and
 //!   its asciicast recording.
@@ -23,14 +30,22 @@
 #![warn(missing_docs)]
 
 pub mod agents;
+pub mod cell_field;
 pub mod draw;
 pub mod experiment;
 pub mod field;
+pub mod generate;
 pub mod graph;
 pub mod mapf;
 pub mod optimal;
 pub mod pebble;
 pub mod plan;
 pub mod puzzle;
+pub mod solution;
+pub mod solve;
 pub mod text;
 pub mod tui;
+
+pub use puzzle::{Board, Move, Puzzle};
+pub use solution::{Failure, Phase, Planner, Solution, Stats, Status};
+pub use solve::{SolveOptions, solve, solve_into};

@@ -23,7 +23,8 @@ use std::time::{Duration, Instant};
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError, TestRunner};
-use sbp::agents::{Planner, SolveOptions, Status, solve};
+use sbp::solution::{Planner, Status};
+use sbp::solve::{SolveOptions, solve};
 use sbp::field::{GaussSeidel, PairSolver, gauss_seidel_pair};
 use sbp::graph::{LabeledGraph, read_dimacs, read_edge_list};
 use sbp::plan::{Bound, Realization, astar, mstar, shortest_path};
@@ -360,12 +361,10 @@ fn puzzle_commands(p: &sbp::puzzle::Puzzle) -> Result<(), TestCaseError> {
         Planner::Field
     };
     {
-        let options = SolveOptions {
-            planner,
-            max_moves: Some(if planner == Planner::Field { 100 } else { 500 }),
-            time_limit: Some(Duration::from_secs(2)),
-            ..SolveOptions::default()
-        };
+        let options = SolveOptions::default()
+            .planner(planner)
+            .max_moves(Some(if planner == Planner::Field { 100 } else { 500 }))
+            .time_limit(Some(Duration::from_secs(2)));
         let sol = solve(p, &options);
         if sol.status == Status::Solved {
             SOLVED.fetch_add(1, Relaxed);

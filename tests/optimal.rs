@@ -10,10 +10,11 @@ use std::sync::{Arc, LazyLock, Mutex};
 use ahash::AHashMap;
 
 use proptest::prelude::*;
-use sbp::agents::{Planner, SolveOptions, Status, solve};
+use sbp::solution::{Planner, Status};
+use sbp::solve::{SolveOptions, solve};
 use sbp::optimal::heuristic::{Bound, manhattan_conflicts, positions};
 use sbp::optimal::{Goal, OptimalOptions, PartitionSpec, PdbDir, search, tables};
-use sbp::puzzle::generate::{instance_rng, random_walls, scrambled, solved, uniform};
+use sbp::generate::{instance_rng, random_walls, scrambled, solved, uniform};
 use sbp::puzzle::{Board, Cell, Puzzle};
 
 /// Packs a board's cells (4 bits each; at most 16 cells and 15 tiles).
@@ -264,19 +265,17 @@ fn bounded_on_5x5_stays_within_the_weight() {
     for blanks in [1, 2] {
         let goal = solved(5, 5, blanks, &[]);
         for w in [2.0, 3.0] {
-            let options = SolveOptions {
-                planner: Planner::Bounded,
-                optimal: OptimalOptions {
+            let options = SolveOptions::default()
+                .planner(Planner::Bounded)
+                .optimal(OptimalOptions {
                     weight: w,
                     ..small_patterns("5x5", 400_000)
-                },
-                ..SolveOptions::default()
-            };
+                });
             for i in 0..3 {
                 let mut rng = instance_rng(14, &[blanks as u64, i]);
                 let p = uniform(&goal, &mut rng);
                 let sol = solve(&p, &options);
-                assert_eq!(sol.status, Status::Solved, "{:?}", sol.reason);
+                assert_eq!(sol.status, Status::Solved, "{:?}", sol.failure);
                 p.verify(&sol.moves).unwrap();
                 let lb = sol.stats.lower_bound;
                 assert!(lb >= manhattan_conflicts(&p).min(sol.moves.len()));
@@ -319,14 +318,12 @@ fn a_node_limit_reports_the_complete_planners_solution_and_a_true_bound() {
         "/puzzles/15-1blank.txt"
     )))
     .unwrap();
-    let options = SolveOptions {
-        planner: Planner::Optimal,
-        optimal: OptimalOptions {
+    let options = SolveOptions::default()
+        .planner(Planner::Optimal)
+        .optimal(OptimalOptions {
             max_nodes: Some(5000),
             ..small_patterns("limit", 1 << 16)
-        },
-        ..SolveOptions::default()
-    };
+        });
     let sol = solve(&p, &options);
     assert_eq!(sol.status, Status::Failed);
     assert!(!sol.stats.optimal);
@@ -334,7 +331,7 @@ fn a_node_limit_reports_the_complete_planners_solution_and_a_true_bound() {
     // Korf's instance 1 has optimum 57.
     assert!(sol.stats.lower_bound <= 57 && sol.stats.lower_bound >= manhattan_conflicts(&p));
     assert!(sol.moves.len() > 57);
-    assert!(sol.reason.unwrap().contains("node limit"));
+    assert_eq!(sol.failure, Some(sbp::Failure::NodeLimit { limit: 5000 }).map(|why| sbp::Failure::NotProven { why: Box::new(why), moves: sol.moves.len(), lower_bound: sol.stats.lower_bound }));
 }
 
 /// All of Korf's 100 with the published lengths. Needs the one-blank 7-7-1 tables (115 MB,

@@ -4,10 +4,11 @@
 
 use proptest::prelude::*;
 use rand::SeedableRng;
-use sbp::agents::{SolveOptions, Status, solve};
+use sbp::solution::Status;
+use sbp::solve::{SolveOptions, solve};
 use sbp::pebble::plan::complete;
 use sbp::pebble::verdict::decide;
-use sbp::puzzle::generate::{instance_rng, random_walk, random_walls, solved, uniform};
+use sbp::generate::{instance_rng, random_walk, random_walls, solved, uniform};
 use sbp::puzzle::{Board, Cell, Move, Puzzle, Verdict};
 
 fn key(c: Cell) -> i64 {
@@ -73,7 +74,8 @@ fn shape(text: &str) -> (usize, usize, Vec<usize>) {
 }
 
 fn plan_and_replay(p: &Puzzle) -> Result<Vec<Move>, String> {
-    let (moves, _) = complete(p, &p.start, 2.0, None).map_err(|e| e.to_string())?;
+    let (moves, _) = complete(p, &p.start, 2.0, None, &sbp::agents::complete_rectangle)
+        .map_err(|e| e.to_string())?;
     let plain: Vec<Move> = moves.into_iter().map(|(m, _)| m).collect();
     p.verify(&plain).map_err(|e| e.to_string())?;
     Ok(plain)
@@ -183,7 +185,7 @@ fn generated_walled_boards_are_all_solved() {
             Status::Solved,
             "{}\n{:?}",
             p.to_text(false),
-            sol.reason
+            sol.failure
         );
         p.verify(&sol.moves).unwrap();
     }

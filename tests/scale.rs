@@ -8,8 +8,9 @@ use std::collections::VecDeque;
 
 use common::{sbp, temp_file, temp_path};
 use proptest::prelude::*;
-use sbp::agents::{KeptMoves, SolveOptions, Status, solve, solve_into};
-use sbp::puzzle::generate::{instance_rng, random_walls, solved, uniform};
+use sbp::solution::{KeptMoves, Status};
+use sbp::solve::{SolveOptions, solve, solve_into};
+use sbp::generate::{instance_rng, random_walls, solved, uniform};
 use sbp::puzzle::geometry::{Rect, flood_fill, open_rectangle};
 use sbp::puzzle::{Board, Cell, Dir, Move, Puzzle};
 

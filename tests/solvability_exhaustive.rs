@@ -8,8 +8,9 @@ use std::collections::{HashSet, VecDeque};
 use proptest::prelude::*;
 use rand::SeedableRng;
 use sbp::pebble::verdict::decide;
-use sbp::puzzle::generate::{random_walk, solved};
-use sbp::puzzle::{Board, Cell, Puzzle, Verdict, solvability};
+use sbp::generate::{random_walk, solved};
+use sbp::pebble::solvability;
+use sbp::puzzle::{Board, Cell, Puzzle, Verdict};
 
 /// Every board reachable from `goal`.
 fn reachable(goal: &Board) -> HashSet<Vec<Cell>> {

@@ -2,8 +2,9 @@
 //! solvable one-blank rectangle; field may fail but never claims a solve the replay denies.
 
 use proptest::prelude::*;
-use sbp::agents::{Planner, SolveOptions, Status, solve};
-use sbp::puzzle::generate::{instance_rng, solved, uniform};
+use sbp::solution::{Planner, Status};
+use sbp::solve::{SolveOptions, solve};
+use sbp::generate::{instance_rng, solved, uniform};
 use sbp::puzzle::{Board, Cell, Puzzle};
 
 fn board(rows: usize, cols: usize, blanks: usize, seed: u64) -> Puzzle {
@@ -17,7 +18,7 @@ fn assert_solved(p: &Puzzle, options: &SolveOptions) -> Result<(), TestCaseError
         sol.status,
         Status::Solved,
         "{:?}\n{}",
-        sol.reason,
+        sol.failure,
         p.to_text(false)
     );
     prop_assert!(p.verify(&sol.moves).is_ok());
@@ -41,20 +42,20 @@ proptest! {
 
     #[test]
     fn hybrid_with_the_stepper_opening(rows in 2usize..=6, cols in 2usize..=6, blanks in 1usize..=3, seed in any::<u64>()) {
-        let options = SolveOptions { stepper_first: true, ..SolveOptions::default() };
+        let options = SolveOptions::default().stepper_first(true);
         assert_solved(&board(rows, cols, blanks, seed), &options)?;
     }
 
     #[test]
     fn field_never_claims_a_false_solve(rows in 2usize..=4, cols in 2usize..=4, blanks in 1usize..=2, seed in any::<u64>()) {
         let p = board(rows, cols, blanks, seed);
-        let options = SolveOptions { planner: Planner::Field, seed, ..SolveOptions::default() };
+        let options = SolveOptions::default().planner(Planner::Field).seed(seed);
         let sol = solve(&p, &options);
         if sol.status == Status::Solved {
             prop_assert!(p.verify(&sol.moves).is_ok());
         } else {
             prop_assert_eq!(sol.status, Status::Failed);
-            prop_assert!(sol.reason.is_some());
+            prop_assert!(sol.failure.is_some());
             // The moves it made are legal even when it gives up.
             prop_assert!(p.start.replay(&sol.moves).is_ok());
         }

@@ -25,31 +25,14 @@ use crate::puzzle::geometry::manhattan;
 use crate::puzzle::search::{SearchOutcome, bfs_within};
 use crate::puzzle::{Board, Cell, Move, TileId};
 
-use super::Phase;
-use super::fields::{CostModel, Downhill, FieldCount, MEMO_CELLS, window_descent, window_field};
+use crate::solution::{Phase, SerialError};
+use crate::cell_field::{CostModel, Downhill, FieldCount, MEMO_CELLS, window_descent, window_field};
 
 /// Longest reach of one leg of a leader or a blank: its field lives on the box from where it
 /// is towards where it goes, at most `LEG × LEG` cells (plus a margin of one for blanks), so
 /// that every field of a solve is small enough to be recalled by content.
 pub const LEG: usize = 5;
 
-/// Why serialization could not finish. None of these happens on a solvable board; they are
-/// reported instead of panicking so that a bug shows up as a failed solve.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum SerialError {
-    /// No blank could be routed to the cell a leader needed.
-    #[error("no blank can reach cell {0}")]
-    BlankCutOff(usize),
-    /// A purpose field had no path to the target.
-    #[error("tile {0} has no path to its target")]
-    NoPath(TileId),
-    /// The exhaustive search of a small block found no solution.
-    #[error("the final block has no solution (the board is unsolvable)")]
-    BlockUnsolvable,
-    /// The deadline passed.
-    #[error("the time limit was reached")]
-    TimeLimit,
-}
 
 /// One line of the freezing order: its cells from the first to the corner, the offset of the
 /// cell one step inward (`cols` for a row, 1 for a column), and the region it is cut from.

@@ -17,46 +17,17 @@ use ahash::AHashSet;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::puzzle::generate::random_walk;
+use crate::puzzle::walk::random_walk;
 use crate::puzzle::{Board, Cell, Move, Puzzle, TileId};
+use crate::solution::StepperEnd;
 
-use super::fields::{CellField, crf_cost};
-use super::strip::{board_hash, tile_key};
+use crate::cell_field::{CellField, crf_cost};
+use crate::solution::strip::{board_hash, tile_key};
 use crate::puzzle::geometry::Rect;
 
 /// Weight of the "opens a cell another tile wants" term.
 const PULL: f64 = 0.5;
 
-/// How the stepper ended.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum StepperEnd {
-    /// The goal was reached.
-    Solved,
-    /// The move budget ran out.
-    Budget,
-    /// Every legal move returns to a visited state.
-    Cycle,
-    /// No tile reached its target for too long.
-    Stalled,
-    /// The first move without positive score (only when asked to stop there).
-    FirstStall,
-    /// The deadline passed.
-    TimeLimit,
-}
-
-impl StepperEnd {
-    /// A sentence for reports.
-    pub fn describe(&self) -> &'static str {
-        match self {
-            StepperEnd::Solved => "solved",
-            StepperEnd::Budget => "the move budget ran out",
-            StepperEnd::Cycle => "every legal move returns to a state already visited (a cycle)",
-            StepperEnd::Stalled => "stalled: no new tile reached its target for too long",
-            StepperEnd::FirstStall => "no move with a positive combined flow is left",
-            StepperEnd::TimeLimit => "the time limit was reached",
-        }
-    }
-}
 
 /// Result of a stepper run.
 #[derive(Debug, Clone)]

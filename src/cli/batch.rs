@@ -12,7 +12,8 @@ use serde_json::json;
 
 use super::puzzle::{PlannerArg, SearchArgs, parse_size};
 use super::{EXIT_BAD_INPUT, EXIT_NOT_SOLVED, EXIT_OK, write_atomically};
-use sbp::agents::{Planner, SolveOptions};
+use sbp::solution::Planner;
+use sbp::solve::SolveOptions;
 use sbp::experiment::boards::{self, Amount};
 use sbp::experiment::{self, BatchControl, GroupStats, InputFormat, Record, summarize};
 
@@ -469,13 +470,11 @@ fn watch_signals(
 /// (exit 0), anything else (a full disk) exit 2 naming the file.
 /// The solver options every run of the batch shares.
 fn base_options(a: &RunArgs) -> anyhow::Result<SolveOptions> {
-    Ok(SolveOptions {
-        escapes: a.escapes.unwrap_or(usize::MAX),
-        max_moves: a.max_moves,
-        time_limit: a.time_limit,
-        optimal: a.search.options(a.time_limit)?,
-        ..SolveOptions::default()
-    })
+    Ok(SolveOptions::default()
+        .escapes(a.escapes.unwrap_or(usize::MAX))
+        .max_moves(a.max_moves)
+        .time_limit(a.time_limit)
+        .optimal(a.search.options(a.time_limit)?))
 }
 
 /// Records in instance order, then planner, then CRF weight.

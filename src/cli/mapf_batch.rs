@@ -14,7 +14,7 @@ use serde_json::json;
 use super::batch::{BatchFormat, opt};
 use super::mapf::{GuideArg, ObjectiveArg, TiesArg};
 use super::{EXIT_NOT_SOLVED, EXIT_OK, write_atomically};
-use sbp::mapf::experiment::{MapfGroup, MapfRecord, RunKey, summarize_mapf};
+use sbp::experiment::mapf::{MapfGroup, MapfRecord, RunKey, summarize_mapf};
 use sbp::mapf::guide::Ties;
 use sbp::mapf::{GuideKind, MapfError, MapfOptions, Objective, Rules, solve};
 use sbp::puzzle::Board;

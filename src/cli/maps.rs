@@ -9,7 +9,7 @@ use anyhow::{Context, bail};
 use rand::RngExt;
 use serde_json::json;
 
-use sbp::agents::Solution;
+use sbp::solution::Solution;
 use sbp::mapf::plan::{PlanHeader, write_plan_file};
 use sbp::mapf::schedule::parallelize;
 use sbp::mapf::{Plan, PlanCosts, Rules, validate};
@@ -231,7 +231,7 @@ pub fn gen_on_map(
     for v in 0..g.len() {
         by_region[comp[v]].push(v);
     }
-    let mut rng = sbp::puzzle::generate::instance_rng(
+    let mut rng = sbp::generate::instance_rng(
         seed,
         &[map.rows() as u64, map.cols() as u64, agents as u64],
     );

@@ -5,7 +5,7 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use sbp::agents::{MoveSink, Phase};
+use sbp::solution::{MoveSink, Phase};
 use sbp::puzzle::Move;
 
 /// Moves per line of a moves file.

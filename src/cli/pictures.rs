@@ -10,7 +10,7 @@ use clap::Args;
 
 use super::puzzle::{SolveArgs, parse_size};
 use super::write_atomically;
-use sbp::agents::{Solution, Status};
+use sbp::solution::{Solution, Status};
 use sbp::draw::board::{Timing, animation_svg, frame_svg};
 use sbp::draw::field::FieldPicture;
 use sbp::draw::hops::{HopPlot, hops_svg};
@@ -285,7 +285,7 @@ fn tile_field(puzzle: &Puzzle, label: &str, name: &str) -> anyhow::Result<FieldP
     if source == sink {
         bail!("{name}: tile {label} is on its goal cell already, so it has no purpose field");
     }
-    let potentials = sbp::agents::heat_map(puzzle, board, tile)
+    let potentials = sbp::cell_field::heat_map(puzzle, board, tile)
         .with_context(|| format!("{name}: tile {label} cannot reach its goal cell"))?;
     let labels = board
         .cells()

@@ -9,10 +9,12 @@ use clap::{Args, ValueEnum};
 use serde_json::json;
 
 use super::{EXIT_NOT_SOLVED, EXIT_OK, EXIT_UNSOLVABLE, Format};
-use sbp::agents::{Planner, Solution, SolveOptions, Status, solve, solve_into};
+use sbp::solution::{Planner, Solution, Status};
+use sbp::solve::{SolveOptions, solve, solve_into};
 use sbp::optimal::{OptimalOptions, PartitionSpec, PdbDir};
-use sbp::puzzle::generate::{instance_rng, random_walls, scrambled, solved, uniform};
-use sbp::puzzle::{MoveList, Puzzle, Verdict, solvability};
+use sbp::generate::{instance_rng, random_walls, scrambled, solved, uniform};
+use sbp::pebble::solvability;
+use sbp::puzzle::{MoveList, Puzzle, Verdict};
 use sbp::text::source_name;
 
 /// Planner choice on the command line.
@@ -200,16 +202,15 @@ pub fn options(args: &SolveArgs) -> anyhow::Result<SolveOptions> {
             args.crf_weight
         );
     }
-    Ok(SolveOptions {
-        planner: args.planner.into(),
-        crf_weight: args.crf_weight,
-        seed: args.seed,
-        max_moves: args.max_moves,
-        stepper_first: args.stepper_first,
-        escapes: args.escapes.unwrap_or(usize::MAX),
-        time_limit: args.time_limit,
-        optimal: args.search.options(args.time_limit)?,
-    })
+    Ok(SolveOptions::default()
+        .planner(args.planner.into())
+        .crf_weight(args.crf_weight)
+        .seed(args.seed)
+        .max_moves(args.max_moves)
+        .stepper_first(args.stepper_first)
+        .escapes(args.escapes.unwrap_or(usize::MAX))
+        .time_limit(args.time_limit)
+        .optimal(args.search.options(args.time_limit)?))
 }
 
 /// Exit code of a solve.
@@ -328,7 +329,7 @@ pub fn solution_json(puzzle: &Puzzle, sol: &Solution) -> serde_json::Value {
         "moves": moves,
         "stats": sol.stats,
         "solvability": {"verdict": sol.solvability.verdict, "reason": sol.solvability.reason},
-        "reason": sol.reason,
+        "reason": sol.reason(),
         "lower_bound": sol.stats.lower_bound,
         "optimal": sol.stats.optimal,
         "moves_over_lower_bound": ratio(sol),
@@ -483,7 +484,7 @@ fn write_text(
                 "not solved after {} in {:.3} ms: {}",
                 plural(s.moves, "move"),
                 s.time_ms,
-                sol.reason.as_deref().unwrap_or("gave up")
+                sol.reason().unwrap_or_else(|| "gave up".into())
             )?;
         }
         Status::Unsolvable => {

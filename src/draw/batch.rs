@@ -214,7 +214,7 @@ fn bound_series(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::agents::{Planner, Status};
+    use crate::solution::{Planner, Status};
     use crate::experiment::summarize;
 
     fn record(index: usize, n: usize, blanks: usize, planner: Planner, solved: bool) -> Record {

@@ -349,7 +349,8 @@ pub fn frame_svg(puzzle: &Puzzle, board: &Board, moving: Option<TileId>, caption
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::agents::{SolveOptions, Status, solve};
+    use crate::solution::Status;
+    use crate::solve::{SolveOptions, solve};
 
     #[test]
     fn key_times_start_at_zero_end_at_one_and_never_fall() {

@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 
 use super::chart::{MovesChart, MovesPoint, MovesSeries, RateChart, RatePoint, RateSeries};
 use crate::mapf::MapfStatus;
-use crate::mapf::experiment::{MapfGroup, MapfRecord};
+use crate::experiment::mapf::{MapfGroup, MapfRecord};
 
 /// The map's name without its `.map` extension.
 fn stem(map: &str) -> &str {
@@ -140,7 +140,7 @@ pub fn cost_chart(records: &[MapfRecord]) -> MovesChart {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mapf::experiment::{RunKey, summarize_mapf};
+    use crate::experiment::mapf::{RunKey, summarize_mapf};
     use crate::mapf::{GuideKind, Objective};
 
     fn record(

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use rand::RngExt;
 
 use super::Instance;
-use crate::puzzle::generate::{instance_rng, random_walls, scrambled, solved, uniform};
+use crate::generate::{instance_rng, random_walls, scrambled, solved, uniform};
 use crate::puzzle::movingai::{ScenarioError, read_map_file, read_scen_file};
 use crate::text::ReadError;
 

@@ -162,7 +162,8 @@ fn korf_board(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::puzzle::{Verdict, solvability};
+    use crate::pebble::solvability;
+    use crate::puzzle::Verdict;
 
     #[test]
     fn reads_the_bundled_korf_file() {

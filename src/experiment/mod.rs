@@ -1,8 +1,10 @@
 //! Batch solvability experiments: deterministic instances, a parallel runner that
-//! replay-validates every solution, and statistics that merge across shards.
+//! replay-validates every solution, and statistics that merge across shards; [`mapf`]: the
+//! records and statistics of `sbp batch mapf`.
 
 pub mod boards;
 pub mod korf;
+pub mod mapf;
 pub mod stats;
 
 use std::path::{Path, PathBuf};
@@ -10,9 +12,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 
-use crate::agents::{Planner, SolveOptions, Status, solve};
+use crate::solution::{Planner, Status};
+use crate::solve::{SolveOptions, solve};
 use crate::puzzle::Puzzle;
-use crate::puzzle::generate::{instance_rng, scrambled, solved, uniform};
+use crate::generate::{instance_rng, scrambled, solved, uniform};
 use crate::text::{ReadError, read_text};
 use rand::RngExt;
 
@@ -199,13 +202,13 @@ pub fn run_one(
         (Status::Unsolvable, _) => (
             Status::Unsolvable,
             Some(Failure::Unsolvable {
-                reason: sol.reason.clone().unwrap_or_default(),
+                reason: sol.reason().unwrap_or_default(),
             }),
         ),
         (s, _) => (
             s,
             Some(Failure::GaveUp {
-                reason: sol.reason.clone().unwrap_or_default(),
+                reason: sol.reason().unwrap_or_default(),
             }),
         ),
     };
@@ -272,7 +275,7 @@ pub fn run_key(instance: &Instance, planner: Planner, crf_weight: f64) -> Record
 
 /// Checks a solve's claims against a known optimum: a proven-optimal length must equal it and
 /// no lower bound may exceed it.
-pub fn optimality_check(stats: &crate::agents::Stats, known: Option<usize>) -> Option<Failure> {
+pub fn optimality_check(stats: &crate::solution::Stats, known: Option<usize>) -> Option<Failure> {
     let known = known?;
     if stats.optimal && stats.moves != known {
         return Some(Failure::WrongOptimum {

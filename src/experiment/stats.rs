@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::agents::{Planner, Status};
+use crate::solution::{Planner, Status};
 
 /// Why an instance of a batch was not solved, typed so that callers match on it; its
 /// `Display` is the record's `reason` text.

@@ -6,10 +6,8 @@
 //! - [`pibt`]: one step of all agents by priority inheritance with backtracking.
 //! - [`lacam`]: the complete search over configurations (LaCAM, LaCAM*).
 //! - [`solve`](mod@solve): the planner end to end, every plan validated.
-//! - [`experiment`]: records and statistics of `sbp batch mapf`.
 //! - [`schedule`]: sequential solutions (one move at a time) as parallel plans.
 
-pub mod experiment;
 pub mod guide;
 pub mod instance;
 pub mod lacam;

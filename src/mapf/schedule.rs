@@ -87,7 +87,7 @@ mod tests {
     use super::*;
     use crate::mapf::plan::{Rules, validate};
     use crate::puzzle::Puzzle;
-    use crate::puzzle::generate::{instance_rng, random_walk};
+    use crate::generate::{instance_rng, random_walk};
     use proptest::prelude::*;
 
     fn check(p: &Puzzle, moves: &[Move]) -> crate::mapf::PlanCosts {
@@ -128,7 +128,7 @@ mod tests {
         fn random_walks_schedule_validly(rows in 2usize..6, cols in 2usize..6, blanks in 1usize..4,
                                          len in 0usize..200, seed in 0u64..1000) {
             prop_assume!(blanks < rows * cols);
-            let goal = crate::puzzle::generate::solved(rows, cols, blanks, &[]);
+            let goal = crate::generate::solved(rows, cols, blanks, &[]);
             let mut board = goal.goal.clone();
             let mut rng = instance_rng(seed, &[]);
             let moves = random_walk(&mut board, len, &mut rng);

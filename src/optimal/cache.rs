@@ -15,7 +15,8 @@ use std::sync::{Arc, LazyLock, Mutex, OnceLock};
 use std::time::Instant;
 
 use super::geometry::Geometry;
-use super::pdb::{Abstraction, PatternDb, placements};
+use super::pdb::{PatternDb, placements};
+use crate::solution::{Abstraction, TableReport};
 
 /// Version of the file layout and of the table's meaning; a file of another version is
 /// rebuilt.
@@ -32,26 +33,6 @@ pub fn default_dir() -> Option<PathBuf> {
         .or_else(|| nonempty("HOME").map(|h| PathBuf::from(h).join(".cache").join("sbp")))
 }
 
-/// What loading one table did.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct TableReport {
-    /// The cache file (when a directory was given).
-    pub file: Option<PathBuf>,
-    /// Pattern tiles.
-    pub tiles: usize,
-    /// Table bytes.
-    pub bytes: u64,
-    /// The abstraction of its values.
-    pub abstraction: Abstraction,
-    /// `memory` (already loaded in this process), `disk` (read and verified), or `built`.
-    pub source: &'static str,
-    /// Why a file on disk was not used, when one was there.
-    pub rejected: Option<String>,
-    /// Why the built table could not be written, when it could not.
-    pub write_error: Option<String>,
-    /// Seconds spent reading or building.
-    pub seconds: f64,
-}
 
 /// The header text of a pattern's table: every fact the table depends on. (The free-cell
 /// header is the one format 2 always had, so existing cache files stay valid.)

@@ -8,8 +8,8 @@
 //!   with its reflection about the diagonal.
 //! - `bibfs`: exhaustive bidirectional breadth-first search for small state spaces.
 //! - `ida`: IDA*; `wastar`: weighted (and anytime) A*.
-//! - [`search`] picks the engine for a puzzle; [`solve`] turns its outcome into an
-//!   [`agents::Solution`](crate::agents::Solution), falling back on the complete planner for
+//! - [`search`] picks the engine for a puzzle and reports its [`Outcome`]; the dispatcher
+//!   ([`crate::solve`]) turns that into a solution, falling back on the complete planner for
 //!   the best solution when a limit stops the search.
 
 pub(crate) mod bibfs;
@@ -27,16 +27,15 @@ use std::path::{Path, PathBuf};
 use std::sync::{LazyLock, Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
-use crate::agents::{Planner, Solution, SolveOptions, Stats, Status};
 use crate::puzzle::search::arrangement_count;
-use crate::puzzle::{Move, Puzzle, Solvability, Verdict};
+use crate::puzzle::{Move, Puzzle};
+use crate::solution::failure::MEMORY_LIMIT;
+pub use crate::solution::{Abstraction, Failure, OptimalError, SearchReport, TableReport};
 
 use bibfs::{BfsOutcome, bidirectional_bfs};
-use cache::TableReport;
 use geometry::Geometry;
 use heuristic::{Partition, PdbBound, goal_mirror};
 use ida::{IdaOutcome, Limits, ida_star};
-use pdb::Abstraction;
 use position::Position;
 use wastar::{WeightedOptions, weighted_astar};
 
@@ -214,36 +213,7 @@ impl Default for OptimalOptions {
     }
 }
 
-/// Memory allowed for tables and search: 2 GB.
-pub const MEMORY_LIMIT: u64 = 2_000_000_000;
 
-/// Why the search could not run.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum OptimalError {
-    /// More open cells or tiles than the search represents.
-    #[error(
-        "the board has {cells} open cells and {tiles} tiles; the optimal and bounded planners handle at most {} cells and {} tiles",
-        geometry::MAX_OPEN,
-        position::MAX_TILES
-    )]
-    TooLarge {
-        /// Open cells.
-        cells: usize,
-        /// Tiles.
-        tiles: usize,
-    },
-    /// The partition does not fit the puzzle.
-    #[error("{0}")]
-    Partition(String),
-    /// The tables would not fit the memory limit.
-    #[error(
-        "the pattern databases would take {bytes} bytes, more than the {MEMORY_LIMIT}-byte limit; choose smaller patterns"
-    )]
-    Memory {
-        /// Bytes the tables need.
-        bytes: u64,
-    },
-}
 
 /// The pattern databases of a puzzle's goal, ready for search.
 #[derive(Debug, Clone)]
@@ -349,6 +319,8 @@ fn geometry_of(puzzle: &Puzzle) -> Result<Geometry, OptimalError> {
     let too_large = || OptimalError::TooLarge {
         cells: puzzle.rows() * puzzle.cols() - puzzle.wall_count(),
         tiles: puzzle.tile_count(),
+        max_cells: geometry::MAX_OPEN,
+        max_tiles: position::MAX_TILES,
     };
     if puzzle.tile_count() > position::MAX_TILES {
         return Err(too_large());
@@ -365,33 +337,6 @@ pub enum Goal {
     Bounded,
 }
 
-/// What a search did, for the output.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct SearchReport {
-    /// `bidirectional bfs`, `ida*`, `weighted a*`, `anytime weighted a*` or `exhaustive
-    /// search` (the solvability check's own search of a small walled board).
-    pub engine: &'static str,
-    /// Nodes generated (IDA*), expanded (A*) or states visited (BFS).
-    pub nodes: u64,
-    /// IDA* iterations.
-    pub iterations: u32,
-    /// The bound of the start position.
-    pub initial_bound: usize,
-    /// The bounded planner's weight.
-    pub weight: Option<f64>,
-    /// Group sizes of the partition, `6-6-3`.
-    pub partition: Option<String>,
-    /// True when the reflected lookup was used.
-    pub reflected: bool,
-    /// Table bytes.
-    pub pdb_bytes: u64,
-    /// Seconds spent loading or building tables.
-    pub pdb_seconds: f64,
-    /// Each table.
-    pub tables: Vec<TableReport>,
-    /// Seconds of search (after the tables).
-    pub search_seconds: f64,
-}
 
 /// The result of [`search`].
 #[derive(Debug, Clone)]
@@ -407,7 +352,7 @@ pub struct Outcome {
     /// True when the goal is unreachable (the search exhausted every position).
     pub unreachable: bool,
     /// Why the search stopped early.
-    pub stopped: Option<String>,
+    pub stopped: Option<Failure>,
     /// Figures.
     pub report: SearchReport,
 }
@@ -596,7 +541,9 @@ fn bounded_outcome(
     let memory_out = out.stored >= max_states;
     let stopped = (!out.complete).then(|| {
         if memory_out {
-            format!("the memory limit ({max_states} stored positions) was reached")
+            Failure::SearchMemory {
+                positions: max_states as u64,
+            }
         } else {
             limit_reason(options, out.expanded)
         }
@@ -611,180 +558,13 @@ fn bounded_outcome(
     }
 }
 
-fn limit_reason(options: &OptimalOptions, nodes: u64) -> String {
+fn limit_reason(options: &OptimalOptions, nodes: u64) -> Failure {
     match (options.time_limit, options.max_nodes) {
-        (_, Some(m)) if nodes >= m => format!("the node limit ({m}) was reached"),
-        (Some(t), _) => format!(
-            "the time limit ({} s) was reached after {nodes} nodes",
-            t.as_secs_f64()
-        ),
-        _ => format!("stopped after {nodes} nodes"),
-    }
-}
-
-/// The optimal or bounded planner as [`agents::solve`](crate::agents::solve) runs it:
-/// `shortest` is the solvability check's own exhaustive search of a small walled board, when
-/// it ran (a shortest solution already). When the search stops at a limit, the complete
-/// planner's solution is reported with the proven lower bound, and the status is solved only
-/// if that solution meets the promise anyway (its length equals the bound; for `bounded`, is
-/// within the weight of it).
-pub fn solve(
-    puzzle: &Puzzle,
-    options: &SolveOptions,
-    verdict: Solvability,
-    shortest: Option<Vec<Move>>,
-    started: Instant,
-) -> Solution {
-    let goal = if options.planner == Planner::Bounded {
-        Goal::Bounded
-    } else {
-        Goal::Optimal
-    };
-    let mut sol = Solution {
-        status: Status::Failed,
-        planner: options.planner,
-        moves: Vec::new(),
-        phases: Vec::new(),
-        solvability: verdict,
-        reason: None,
-        stats: Stats::default(),
-        search: None,
-    };
-    let outcome = match shortest {
-        Some(moves) => Ok(Outcome {
-            lower_bound: moves.len(),
-            moves: Some(moves),
-            complete: true,
-            unreachable: false,
-            stopped: None,
-            report: SearchReport {
-                engine: "exhaustive search",
-                nodes: 0,
-                iterations: 0,
-                initial_bound: 0,
-                weight: None,
-                partition: None,
-                reflected: false,
-                pdb_bytes: 0,
-                pdb_seconds: 0.0,
-                tables: Vec::new(),
-                search_seconds: 0.0,
-            },
-        }),
-        None => search(puzzle, goal, &options.optimal),
-    };
-    let weight = if goal == Goal::Bounded {
-        options.optimal.weight.max(1.0)
-    } else {
-        1.0
-    };
-    let mut lower_bound = heuristic::manhattan_conflicts(puzzle);
-    match outcome {
-        Err(e) => {
-            sol.reason = Some(e.to_string());
-            fallback(puzzle, options, &mut sol, lower_bound, weight);
-        }
-        Ok(out) if out.unreachable => {
-            sol.status = Status::Unsolvable;
-            sol.reason = Some("exhaustive search: the goal is unreachable".into());
-            if sol.solvability.verdict != Verdict::Unsolvable {
-                sol.solvability = Solvability {
-                    verdict: Verdict::Unsolvable,
-                    reason: format!(
-                        "{} visited every reachable position without reaching the goal",
-                        out.report.engine
-                    ),
-                };
-            }
-            sol.search = Some(out.report);
-        }
-        Ok(out) => {
-            lower_bound = lower_bound.max(out.lower_bound);
-            sol.search = Some(out.report.clone());
-            match (out.moves, out.stopped) {
-                (Some(moves), _) => {
-                    // A limit may have cut the anytime search short: its incumbent is still
-                    // within the weight of the bound.
-                    sol.moves = moves;
-                    sol.status = Status::Solved;
-                }
-                (None, stopped) => {
-                    sol.reason = stopped;
-                    fallback(puzzle, options, &mut sol, lower_bound, weight);
-                }
-            }
-        }
-    }
-    finish(puzzle, &mut sol, lower_bound, weight, started);
-    sol
-}
-
-/// The complete planner's solution when the search could not finish.
-fn fallback(
-    puzzle: &Puzzle,
-    options: &SolveOptions,
-    sol: &mut Solution,
-    lower_bound: usize,
-    weight: f64,
-) {
-    let complete = crate::agents::solve(
-        puzzle,
-        &SolveOptions {
-            planner: Planner::Hybrid,
-            ..*options
+        (_, Some(limit)) if nodes >= limit => Failure::NodeLimit { limit },
+        (Some(t), _) => Failure::SearchTimeLimit {
+            seconds: t.as_secs_f64(),
+            nodes,
         },
-    );
-    let why = sol.reason.take().unwrap_or_default();
-    if complete.status == Status::Solved {
-        sol.moves = complete.moves;
-        let len = sol.moves.len();
-        if len as f64 <= weight * lower_bound as f64 {
-            sol.status = Status::Solved;
-        }
-        sol.reason = (sol.status != Status::Solved).then(|| {
-            format!(
-                "{why}; the best solution found (by the complete planner) has {len} moves, and every solution has at least {lower_bound}"
-            )
-        });
-    } else {
-        sol.moves = complete.moves;
-        sol.reason = Some(format!(
-            "{why}; the complete planner did not solve it either: {}",
-            complete.reason.unwrap_or_default()
-        ));
+        _ => Failure::SearchStopped { nodes },
     }
-}
-
-/// Replays the solution, records the bound, and refuses any claim the bound contradicts.
-fn finish(puzzle: &Puzzle, sol: &mut Solution, lower_bound: usize, weight: f64, started: Instant) {
-    if sol.status == Status::Solved && puzzle.verify(&sol.moves).is_err() {
-        sol.status = Status::Failed;
-        sol.reason = Some("internal error: the search's moves do not replay to the goal".into());
-    }
-    if sol.status == Status::Solved
-        && (sol.moves.len() < lower_bound || sol.moves.len() as f64 > weight * lower_bound as f64)
-    {
-        sol.status = Status::Failed;
-        sol.reason = Some(format!(
-            "internal error: {} moves against the proven bound {lower_bound} (weight {weight})",
-            sol.moves.len()
-        ));
-    }
-    let moves = sol.moves.len();
-    sol.stats.moves = moves;
-    sol.stats.search_moves = moves;
-    sol.stats.completion_moves = moves;
-    sol.stats.raw_moves = moves;
-    if sol.status != Status::Unsolvable {
-        // A solution shorter than a proven bound would be a bug: never claim it.
-        let lb = if sol.status == Status::Solved {
-            lower_bound.min(moves)
-        } else {
-            lower_bound
-        };
-        sol.stats.lower_bound = lb;
-        sol.stats.optimal = sol.status == Status::Solved && moves == lb;
-    }
-    sol.phases = vec![crate::agents::Phase::Search; moves];
-    sol.stats.time_ms = started.elapsed().as_secs_f64() * 1e3;
 }

@@ -23,6 +23,7 @@ use std::sync::atomic::{AtomicU8, AtomicU64, Ordering};
 use rayon::prelude::*;
 
 use super::geometry::Geometry;
+pub use crate::solution::Abstraction;
 
 /// Table value of a placement from which the goal cannot be reached (walls separate them).
 pub const UNREACHABLE: u8 = u8::MAX;
@@ -38,18 +39,6 @@ pub fn placements(n: usize, k: usize) -> Option<u64> {
     })
 }
 
-/// The abstraction a table's values are distances in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Abstraction {
-    /// Only the pattern's tiles move, into any cell no pattern tile holds: admissible with any
-    /// number of blanks.
-    #[default]
-    FreeCells,
-    /// Exactly one blank: pattern tiles move into the blank, the blank passes other tiles for
-    /// free; the minimum over the blank's cells. Admissible with one blank only.
-    OneBlank,
-}
 
 /// Most memory a one-blank build may use for its visited sets (8 bytes per placement): 1 GB,
 /// so 7-tile tables on 16 cells (461 MB) and 5-tile tables on 25 cells qualify, 8-tile tables
@@ -57,18 +46,6 @@ pub enum Abstraction {
 pub const ONE_BLANK_BUILD_BYTES: u64 = 1 << 30;
 
 impl Abstraction {
-    /// The abstraction as the cache header names it.
-    pub fn describe(self) -> &'static str {
-        match self {
-            Abstraction::FreeCells => {
-                "free cells: only the pattern's tiles move, into any cell no pattern tile holds"
-            }
-            Abstraction::OneBlank => {
-                "one blank: pattern tiles move into the blank, the blank passes other tiles for free; minimum over the blank's cells"
-            }
-        }
-    }
-
     /// The strongest abstraction a pattern of `k` tiles on `n` open cells can use on a board
     /// with `blanks` blanks: one-blank tables when there is one blank, at most 64 open cells
     /// and the build fits [`ONE_BLANK_BUILD_BYTES`]; free-cell tables otherwise.

@@ -15,7 +15,8 @@
 
 use super::mover::{move_tile, move_tile_leaving};
 use super::structure::CellGraph;
-use super::work::{Stuck, Work};
+use super::work::Work;
+use crate::solution::Stuck;
 use crate::puzzle::search::{SearchOutcome, bfs_within};
 use crate::puzzle::{Cell, TileId};
 
@@ -493,7 +494,7 @@ pub fn cycle3(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::agents::Phase;
+    use crate::solution::Phase;
     use crate::puzzle::Puzzle;
 
     #[test]

@@ -4,7 +4,9 @@
 //! - [`structure`]: the open cells as a graph; cut vertices and what they separate; blocks.
 //! - `reach`: exact single-tile reachability (which states of one tile are mutually
 //!   reachable when the others are unlabelled).
-//! - [`verdict`]: the exact solvability verdict on any board.
+//! - [`verdict`]: the exact solvability verdict on any board; [`solvability()`]: the verdict
+//!   on every board (rectangles by the classical rules), with a shortest solution of small
+//!   walled boards.
 //! - `work`: the board being solved, moves, undo, conjugation, carrying a blank.
 //! - `mover`: moving one tile to a chosen cell whenever that is possible.
 //! - `transport`: unlabelled motion (blanks to their goal cells) and turning cycles.
@@ -19,10 +21,12 @@ pub(crate) mod peel;
 pub mod plan;
 pub(crate) mod reach;
 pub(crate) mod rotation;
+pub mod solvability;
 pub mod structure;
 pub(crate) mod transport;
 pub mod verdict;
 pub(crate) mod work;
 
 pub use reach::MAX_KEYS;
-pub use work::Stuck;
+pub use solvability::{solvability, solvability_and_search};
+pub use crate::solution::Stuck;

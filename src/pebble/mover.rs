@@ -7,7 +7,8 @@ use std::collections::VecDeque;
 
 use super::reach::{Layout, companion_range, step_targets};
 use super::structure::CellGraph;
-use super::work::{Stuck, Work};
+use super::work::Work;
+use crate::solution::Stuck;
 use crate::puzzle::{Cell, TileId};
 
 /// How the search reached a key.
@@ -474,7 +475,7 @@ fn arrange(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::agents::Phase;
+    use crate::solution::Phase;
     use crate::pebble::reach::Reach;
     use crate::puzzle::Puzzle;
 

@@ -16,9 +16,10 @@
 
 use super::mover::move_tile;
 use super::structure::CellGraph;
-use super::work::{Stuck, Work};
-use crate::agents::Phase;
-use crate::agents::fields::{CellField, crf_cost};
+use super::work::Work;
+use crate::solution::Stuck;
+use crate::solution::Phase;
+use crate::cell_field::{CellField, crf_cost};
 use crate::puzzle::geometry::Rect;
 use crate::puzzle::{Cell, TileId};
 

@@ -20,14 +20,33 @@ use super::rotation::Rotations;
 use super::structure::CellGraph;
 use super::transport::{align_cycle, transport};
 use super::verdict::{OwnedBlock, block_cycle, regions, rooted_blocks};
-use super::work::{Stuck, Work};
-use crate::agents::Phase;
+use super::work::Work;
+use crate::solution::{Phase, SerialError, Stuck};
 use crate::puzzle::geometry::Rect;
 use crate::puzzle::search::{SearchOutcome, arrangement_count, bfs_within};
 use crate::puzzle::{Board, Cell, Move, Puzzle, TileId};
 
 /// Blocks with at most this many arrangements are solved by exhaustive search.
 const BLOCK_SEARCH: u64 = 100_000;
+
+/// The engine the planner hands its rectangular regions to (the dispatcher passes the
+/// field-guided serialization, `crate::agents::complete_rectangle`): the moves from `board`
+/// to `sub`'s goal inside `rect`, with the phase of each, and the fields solved.
+pub type RectangleEngine<'a> = dyn Fn(
+        &Puzzle,
+        &Board,
+        Rect,
+        f64,
+        Option<std::time::Instant>,
+    ) -> Result<(Vec<(Move, Phase)>, usize), SerialError>
+    + 'a;
+
+/// What every step of the planner needs besides the board: the CRF weight and the rectangle
+/// engine.
+struct Ctx<'a> {
+    crf: f64,
+    rectangles: &'a RectangleEngine<'a>,
+}
 
 /// Moves from `board` to `puzzle.goal` on every region, or why the planner got stuck (which,
 /// for a solvable puzzle, is a bug: the caller reports it). The moves carry their phases.
@@ -39,11 +58,16 @@ pub fn complete(
     board: &Board,
     crf_weight: f64,
     deadline: Option<std::time::Instant>,
+    rectangles: &RectangleEngine<'_>,
 ) -> Result<(Vec<(Move, Phase)>, usize), Stuck> {
     let mut work = Work::new(board.clone(), Phase::Transport);
     work.deadline = deadline;
+    let ctx = Ctx {
+        crf: crf_weight,
+        rectangles,
+    };
     for region in regions(board) {
-        solve_region(&mut work, puzzle, &region.graph, crf_weight)?;
+        solve_region(&mut work, puzzle, &region.graph, &ctx)?;
     }
     Ok((work.moves, work.fields))
 }
@@ -73,7 +97,7 @@ fn rectangle(g: &CellGraph) -> Option<Rect> {
     (rect.rows * rect.cols == cells.len()).then_some(rect)
 }
 
-fn solve_region(work: &mut Work, puzzle: &Puzzle, g: &CellGraph, crf: f64) -> Result<(), Stuck> {
+fn solve_region(work: &mut Work, puzzle: &Puzzle, g: &CellGraph, ctx: &Ctx<'_>) -> Result<(), Stuck> {
     let goal = goal_of(puzzle, g);
     if is_done(work, g, &goal) {
         return Ok(());
@@ -90,17 +114,17 @@ fn solve_region(work: &mut Work, puzzle: &Puzzle, g: &CellGraph, crf: f64) -> Re
         && g.len() > 1
     {
         let sub = with_goal(puzzle, &work.board, g, &goal);
-        return serialize_rectangle(work, &sub, rect, crf);
+        return serialize_rectangle(work, &sub, rect, ctx);
     }
     if g.is_cycle() {
         work.phase = Phase::Exchange;
         return align_cycle(work, g, &goal);
     }
     // The fast pass: field-guided serialization; exchanges finish what it leaves.
-    let frozen = peel(work, g, &goal, crf);
+    let frozen = peel(work, g, &goal, ctx.crf);
     let open = open_part(work, g, &frozen);
     if holes == 1 {
-        return one_blank(work, puzzle, g, &open, &goal, crf);
+        return one_blank(work, puzzle, g, &open, &goal, ctx);
     }
     work.phase = Phase::Transport;
     let target: Vec<bool> = (0..open.len())
@@ -177,10 +201,14 @@ fn with_goal(puzzle: &Puzzle, board: &Board, g: &CellGraph, goal: &[Cell]) -> Pu
     }
 }
 
-fn serialize_rectangle(work: &mut Work, sub: &Puzzle, rect: Rect, crf: f64) -> Result<(), Stuck> {
-    let (moves, fields) =
-        crate::agents::complete_rectangle(sub, &work.board, rect, crf, work.deadline)
-            .map_err(|e| Stuck::Internal(format!("rectangle serialization: {e}")))?;
+fn serialize_rectangle(
+    work: &mut Work,
+    sub: &Puzzle,
+    rect: Rect,
+    ctx: &Ctx<'_>,
+) -> Result<(), Stuck> {
+    let (moves, fields) = (ctx.rectangles)(sub, &work.board, rect, ctx.crf, work.deadline)
+        .map_err(|e| Stuck::Internal(format!("rectangle serialization: {e}")))?;
     work.fields += fields;
     for (mv, phase) in moves {
         work.phase = phase;
@@ -208,7 +236,7 @@ fn one_blank(
     g: &CellGraph,
     open: &CellGraph,
     goal: &[Cell],
-    crf: f64,
+    ctx: &Ctx<'_>,
 ) -> Result<(), Stuck> {
     let omega = (0..g.len())
         .find(|&v| goal[v] == Cell::Blank)
@@ -236,7 +264,7 @@ fn one_blank(
             .ok_or_else(|| Stuck::Internal("a block out of reach".into()))?;
         let cells: Vec<usize> = path.iter().map(|&v| g.cell(v)).collect();
         work.carry_blank(&cells)?;
-        solve_block(work, puzzle, g, &block, goal, crf)?;
+        solve_block(work, puzzle, g, &block, goal, ctx)?;
         work.phase = Phase::Transport;
         let back: Vec<usize> = cells.iter().rev().copied().collect();
         work.carry_blank(&back)?;
@@ -256,7 +284,7 @@ fn solve_block(
     g: &CellGraph,
     block: &OwnedBlock,
     goal: &[Cell],
-    crf: f64,
+    ctx: &Ctx<'_>,
 ) -> Result<(), Stuck> {
     let cells: Vec<usize> = block.vertices.iter().map(|&v| g.cell(v)).collect();
     let bg = CellGraph::new(work.board.rows(), work.board.cols(), cells.clone());
@@ -276,7 +304,7 @@ fn solve_block(
     }
     if let Some(rect) = rectangle(&bg) {
         let sub = with_goal(puzzle, &work.board, &bg, &block_goal);
-        return serialize_rectangle(work, &sub, rect, crf);
+        return serialize_rectangle(work, &sub, rect, ctx);
     }
     if arrangement_count(bg.len(), 1) <= BLOCK_SEARCH {
         work.phase = Phase::Search;

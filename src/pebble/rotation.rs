@@ -18,7 +18,8 @@ use std::collections::VecDeque;
 use ahash::AHashMap;
 
 use super::structure::CellGraph;
-use super::work::{Stuck, Work};
+use super::work::Work;
+use crate::solution::Stuck;
 
 const BLANK: u32 = u32::MAX;
 
@@ -317,7 +318,7 @@ fn theta_rotations(g: &CellGraph, base: usize) -> Option<(Vec<usize>, Vec<usize>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::agents::Phase;
+    use crate::solution::Phase;
     use crate::puzzle::{Cell, Puzzle};
 
     #[test]

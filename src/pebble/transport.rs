@@ -2,7 +2,8 @@
 //! not matter), and turning the tiles of a cycle to their goal.
 
 use super::structure::CellGraph;
-use super::work::{Stuck, Work};
+use super::work::Work;
+use crate::solution::Stuck;
 use crate::puzzle::Cell;
 
 fn is_blank(work: &Work, g: &CellGraph, v: usize) -> bool {
@@ -108,7 +109,7 @@ pub fn align_cycle(work: &mut Work, g: &CellGraph, goal: &[Cell]) -> Result<(), 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::agents::Phase;
+    use crate::solution::Phase;
     use crate::puzzle::Puzzle;
 
     #[test]

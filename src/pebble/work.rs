@@ -2,22 +2,9 @@
 //! planner shares: sliding, undoing, conjugating (inverting a stretch of moves by position) and
 //! transporting a blank along a path.
 
-use crate::agents::Phase;
+use crate::solution::{Phase, Stuck};
 use crate::puzzle::{Board, Cell, Move};
 
-/// Why a planning step could not be carried out.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum Stuck {
-    /// The step is impossible from here (a tile cannot reach a cell, a gadget does not fit).
-    #[error("{0}")]
-    Blocked(String),
-    /// A planner invariant was broken (an illegal slide): a bug, reported instead of a panic.
-    #[error("internal error: {0}")]
-    Internal(String),
-    /// The solve's time limit passed.
-    #[error("the time limit was reached")]
-    TimeLimit,
-}
 
 /// The current board, the moves made so far (each with the planner part that made it) and the
 /// cells of every move, so that any stretch can be undone or replayed backwards by position.

@@ -1,18 +1,18 @@
 //! Sliding-block puzzles: boards with walls and labelled tiles, the file format, moves and
-//! replay, solvability, exact search for small boards, and instance generators.
+//! replay, the solvability verdict type, and exact search for small boards.
 
 pub mod board;
-pub mod generate;
 pub mod geometry;
 pub mod movingai;
 pub mod parse;
 pub(crate) mod search;
-pub(crate) mod solvability;
+pub mod verdict;
+pub mod walk;
 
 use std::path::Path;
 
 pub use board::{Board, Cell, Dir, Move, MoveError, MoveList, ReplayError, TileId};
-pub use solvability::{SEARCH_LIMIT, Solvability, Verdict, solvability, solvability_and_search};
+pub use verdict::{SEARCH_LIMIT, Solvability, Verdict};
 
 use crate::text::{ParseError, ReadError, read_text, source_name};
 

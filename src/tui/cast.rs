@@ -124,7 +124,7 @@ pub fn write_cast(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::agents::{SolveOptions, solve};
+    use crate::solve::{SolveOptions, solve};
     use crate::puzzle::Puzzle;
 
     #[test]

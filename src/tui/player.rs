@@ -5,7 +5,7 @@ use std::time::Duration;
 
 use super::TuiError;
 use super::render::{Frame, View};
-use crate::agents::{Phase, Planner, Solution, Status};
+use crate::solution::{Phase, Planner, Solution, Status};
 use crate::puzzle::{Board, Move, Puzzle};
 
 /// The slowest playback, in moves per second.
@@ -263,7 +263,7 @@ impl<'a> Player<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::agents::{SolveOptions, solve};
+    use crate::solve::{SolveOptions, solve};
 
     fn eight() -> (Puzzle, Solution) {
         let p = Puzzle::read_file(std::path::Path::new("puzzles/8-1blank.txt")).unwrap();

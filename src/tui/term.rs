@@ -316,7 +316,7 @@ pub fn write_plain(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::agents::{SolveOptions, solve};
+    use crate::solve::{SolveOptions, solve};
     use crate::puzzle::Puzzle;
     use crate::tui::style::Line;
 

@@ -4,11 +4,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::guide::GuideKind;
-use super::lacam::Objective;
-use super::solve::{MapfReport, MapfStatus};
-use crate::experiment::stats::{mean, median, sorted};
-use crate::experiment::wilson95;
+use crate::mapf::guide::GuideKind;
+use crate::mapf::lacam::Objective;
+use crate::mapf::solve::{MapfReport, MapfStatus};
+use super::stats::{mean, median, sorted};
+use super::stats::wilson95;
 
 /// One run of `sbp batch mapf` (one line of its `jsonl` output).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -1,36 +1,9 @@
-//! Deciding whether the goal is reachable from the start.
+//! Deciding whether the goal is reachable from the start: rectangles by the classical rules,
+//! every other board by the exact pebble-motion rules of [`super::verdict::decide`].
 
-use super::Puzzle;
-use super::board::{Board, Cell};
-use super::search::{SearchOutcome, arrangement_count, bfs};
-
-/// The verdict of [`solvability`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Verdict {
-    /// The goal is reachable.
-    Solvable,
-    /// The goal is provably unreachable.
-    Unsolvable,
-    /// Not decided: deciding would exceed a stated resource limit (see
-    /// [`crate::pebble::MAX_KEYS`]); never the answer on boards of practical size.
-    Unknown,
-}
-
-/// A verdict with the reason it holds.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Solvability {
-    /// Solvable, unsolvable or unknown.
-    pub verdict: Verdict,
-    /// Why, in a sentence.
-    pub reason: String,
-}
-
-/// Walled boards with at most this many arrangements of their pieces are also searched
-/// exhaustively by [`solvability_and_search`], for a shortest solution.
-pub const SEARCH_LIMIT: usize = 60_000;
-
-pub use super::geometry::open_rectangle;
+use crate::puzzle::geometry::{Rect, open_rectangle};
+use crate::puzzle::search::{SearchOutcome, arrangement_count, bfs};
+use crate::puzzle::{Board, Cell, Move, Puzzle, SEARCH_LIMIT, Solvability, Verdict};
 
 /// Decides reachability (Johnson–Story 1879; Wilson 1974; README "Solvability"):
 /// - open cells forming a rectangle of one row or column: tiles cannot pass each other, so the
@@ -39,7 +12,7 @@ pub use super::geometry::open_rectangle;
 /// - one blank: reachable iff the permutation parity (blank counted as a piece) equals the
 ///   parity of the blank's Manhattan displacement (Johnson–Story; Wilson);
 /// - every other board, walls anywhere: the exact pebble-motion rules of
-///   [`crate::pebble::verdict::decide`], region by region (tiles never cross walls; one blank:
+///   [`super::verdict::decide`], region by region (tiles never cross walls; one blank:
 ///   blocks and Wilson's parity; two or more: single-tile reachability classes).
 ///
 /// # Complexity
@@ -48,17 +21,18 @@ pub use super::geometry::open_rectangle;
 ///
 /// # Example
 /// ```
-/// use sbp::puzzle::{Puzzle, Verdict, solvability};
+/// use sbp::pebble::solvability;
+/// use sbp::puzzle::{Puzzle, Verdict};
 /// let swapped = Puzzle::parse("1 2 3\n4 5 6\n8 7 .\n", "p").unwrap();
 /// assert_eq!(solvability(&swapped).verdict, Verdict::Unsolvable);
 /// ```
 pub fn solvability(p: &Puzzle) -> Solvability {
     let say = |verdict, reason: String| Solvability { verdict, reason };
-    let Some(super::geometry::Rect {
+    let Some(Rect {
         rows: h, cols: w, ..
     }) = open_rectangle(&p.start)
     else {
-        return crate::pebble::verdict::decide(p);
+        return super::verdict::decide(p);
     };
     if h == 1 || w == 1 {
         let order = |b: &Board| -> Vec<Cell> {
@@ -95,7 +69,7 @@ pub fn solvability(p: &Puzzle) -> Solvability {
 /// [`solvability`], and for solvable walled boards (not open rectangles) with at most
 /// [`SEARCH_LIMIT`](crate::puzzle::SEARCH_LIMIT) arrangements, a shortest solution by exhaustive search (so that a planner
 /// need not search again).
-pub fn solvability_and_search(p: &Puzzle) -> (Solvability, Option<Vec<super::Move>>) {
+pub fn solvability_and_search(p: &Puzzle) -> (Solvability, Option<Vec<Move>>) {
     let verdict = solvability(p);
     let open = p.start.cells().len() - p.wall_count();
     if verdict.verdict != Verdict::Solvable

@@ -4,10 +4,10 @@
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::Puzzle;
-use super::board::{Board, Cell, Move, TileId};
-use super::geometry::{Rect, flood_fill, open_rectangle};
-use super::solvability::{Verdict, solvability};
+use crate::pebble::solvability;
+pub use crate::puzzle::walk::random_walk;
+use crate::puzzle::geometry::{Rect, flood_fill, open_rectangle};
+use crate::puzzle::{Board, Cell, Puzzle, TileId, Verdict};
 
 /// The solved board for `rows`×`cols` with the given wall cells and `blanks` blanks: tiles
 /// labelled `1..=n` row-major over the open cells, blanks last. Returns the board and labels.
@@ -113,31 +113,6 @@ pub fn scrambled(goal: &Puzzle, k: usize, rng: &mut ChaCha8Rng) -> Puzzle {
         start: board,
         goal: goal.goal.clone(),
     }
-}
-
-/// Makes `k` random legal moves on `board`, never immediately undoing the last one unless it
-/// must, and returns them. `O(k · blanks)`.
-///
-/// # Panics
-/// Never: only moves found legal on `board` are applied.
-pub fn random_walk(board: &mut Board, k: usize, rng: &mut ChaCha8Rng) -> Vec<Move> {
-    let mut made: Vec<Move> = Vec::with_capacity(k);
-    for _ in 0..k {
-        let moves = board.legal_moves();
-        let fresh: Vec<Move> = moves
-            .iter()
-            .copied()
-            .filter(|m| Some(m.inverse()) != made.last().copied())
-            .collect();
-        let pool = if fresh.is_empty() { &moves } else { &fresh };
-        if pool.is_empty() {
-            break;
-        }
-        let mv = pool[rng.random_range(0..pool.len())];
-        board.apply(mv).expect("legal move");
-        made.push(mv);
-    }
-    made
 }
 
 /// `count` random wall cells that leave the open cells connected (tried in random order;

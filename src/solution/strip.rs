@@ -254,7 +254,7 @@ mod tests {
     use super::*;
     use crate::puzzle::Puzzle;
 
-    use crate::puzzle::generate::{instance_rng, random_walk, solved, uniform};
+    use crate::generate::{instance_rng, random_walk, solved, uniform};
     use proptest::prelude::*;
 
     fn board(rows: usize, cols: usize, blanks: usize, seed: u64) -> Puzzle {

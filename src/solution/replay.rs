@@ -29,15 +29,20 @@ impl MoveSink for KeptMoves {
 
 /// Counts the moves that pass, by phase, and replays them on the start board: the independent
 /// check behind "solved". `O(1)` per move.
-pub(crate) struct Replayed<'a> {
+pub struct Replayed<'a> {
+    /// The board after the moves so far.
     pub board: Board,
+    /// Moves seen.
     pub moves: usize,
+    /// Moves seen, by [`Phase`] (in declaration order).
     pub by_phase: [usize; 5],
+    /// The first illegal move (its index and why), if any.
     pub illegal: Option<(usize, MoveError)>,
     sink: &'a mut dyn MoveSink,
 }
 
 impl<'a> Replayed<'a> {
+    /// A replay from `start` that passes every move on to `sink`.
     pub fn new(start: &Board, sink: &'a mut dyn MoveSink) -> Replayed<'a> {
         Replayed {
             board: start.clone(),
@@ -48,6 +53,7 @@ impl<'a> Replayed<'a> {
         }
     }
 
+    /// Applies `mv` (recording the first illegal one) and hands it to the sink.
     pub fn push(&mut self, mv: Move, phase: Phase) {
         if self.illegal.is_none()
             && let Err(e) = self.board.apply(mv)

@@ -1,0 +1,201 @@
+//! Why a solve failed, as types: the dispatcher's [`Failure`] and the engines' own errors it
+//! wraps (so that every engine can name them without knowing the others).
+
+use crate::puzzle::{TileId, VerifyError};
+
+/// Why serialization could not finish. None of these happens on a solvable board; they are
+/// reported instead of panicking so that a bug shows up as a failed solve.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SerialError {
+    /// No blank could be routed to the cell a leader needed.
+    #[error("no blank can reach cell {0}")]
+    BlankCutOff(usize),
+    /// A purpose field had no path to the target.
+    #[error("tile {0} has no path to its target")]
+    NoPath(TileId),
+    /// The exhaustive search of a small block found no solution.
+    #[error("the final block has no solution (the board is unsolvable)")]
+    BlockUnsolvable,
+    /// The deadline passed.
+    #[error("the time limit was reached")]
+    TimeLimit,
+}
+
+/// Why a planning step could not be carried out.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum Stuck {
+    /// The step is impossible from here (a tile cannot reach a cell, a gadget does not fit).
+    #[error("{0}")]
+    Blocked(String),
+    /// A planner invariant was broken (an illegal slide): a bug, reported instead of a panic.
+    #[error("internal error: {0}")]
+    Internal(String),
+    /// The solve's time limit passed.
+    #[error("the time limit was reached")]
+    TimeLimit,
+}
+
+/// How the stepper ended.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum StepperEnd {
+    /// The goal was reached.
+    Solved,
+    /// The move budget ran out.
+    Budget,
+    /// Every legal move returns to a visited state.
+    Cycle,
+    /// No tile reached its target for too long.
+    Stalled,
+    /// The first move without positive score (only when asked to stop there).
+    FirstStall,
+    /// The deadline passed.
+    TimeLimit,
+}
+
+impl StepperEnd {
+    /// A sentence for reports.
+    pub fn describe(&self) -> &'static str {
+        match self {
+            StepperEnd::Solved => "solved",
+            StepperEnd::Budget => "the move budget ran out",
+            StepperEnd::Cycle => "every legal move returns to a state already visited (a cycle)",
+            StepperEnd::Stalled => "stalled: no new tile reached its target for too long",
+            StepperEnd::FirstStall => "no move with a positive combined flow is left",
+            StepperEnd::TimeLimit => "the time limit was reached",
+        }
+    }
+}
+
+/// Memory allowed for tables and search: 2 GB.
+pub const MEMORY_LIMIT: u64 = 2_000_000_000;
+
+/// Why the search could not run.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum OptimalError {
+    /// More open cells or tiles than the search represents.
+    #[error(
+        "the board has {cells} open cells and {tiles} tiles; the optimal and bounded planners handle at most {} cells and {} tiles",
+        max_cells,
+        max_tiles
+    )]
+    TooLarge {
+        /// Open cells.
+        cells: usize,
+        /// Tiles.
+        tiles: usize,
+        /// Most open cells handled.
+        max_cells: usize,
+        /// Most tiles handled.
+        max_tiles: usize,
+    },
+    /// The partition does not fit the puzzle.
+    #[error("{0}")]
+    Partition(String),
+    /// The tables would not fit the memory limit.
+    #[error(
+        "the pattern databases would take {bytes} bytes, more than the {}-byte limit; choose smaller patterns",
+        MEMORY_LIMIT
+    )]
+    Memory {
+        /// Bytes the tables need.
+        bytes: u64,
+    },
+}
+
+/// Why a solve did not end solved: every reason a planner gives, with its figures.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Failure {
+    /// The goal is provably unreachable; the verdict's reason.
+    #[error("{0}")]
+    Unsolvable(String),
+    /// The exhaustive search visited every reachable position without the goal.
+    #[error("exhaustive search: the goal is unreachable")]
+    Unreachable,
+    /// The solve's time limit passed.
+    #[error("the time limit was reached")]
+    TimeLimit,
+    /// The field stepper (best effort) gave up.
+    #[error("the field stepper gave up after {escapes} random-walk escapes: {}", end.describe())]
+    StepperGaveUp {
+        /// Random-walk escapes it made.
+        escapes: usize,
+        /// How it ended.
+        end: StepperEnd,
+    },
+    /// The rectangle serialization could not finish.
+    #[error("completion failed: {0}")]
+    Completion(SerialError),
+    /// The pebble-motion planner could not carry out a step.
+    #[error("the pebble planner got stuck: {0}")]
+    PebbleStuck(Stuck),
+    /// The optimal or bounded search could not run.
+    #[error("{0}")]
+    Search(OptimalError),
+    /// The search stopped at its node limit.
+    #[error("the node limit ({limit}) was reached")]
+    NodeLimit {
+        /// The limit.
+        limit: u64,
+    },
+    /// The search stopped at its time limit.
+    #[error("the time limit ({seconds} s) was reached after {nodes} nodes")]
+    SearchTimeLimit {
+        /// The limit in seconds.
+        seconds: f64,
+        /// Nodes searched.
+        nodes: u64,
+    },
+    /// The search stopped at its memory limit.
+    #[error("the memory limit ({positions} stored positions) was reached")]
+    SearchMemory {
+        /// Positions stored.
+        positions: u64,
+    },
+    /// The search stopped for another reason.
+    #[error("stopped after {nodes} nodes")]
+    SearchStopped {
+        /// Nodes searched.
+        nodes: u64,
+    },
+    /// The search stopped, and the complete planner's solution does not meet the promise
+    /// (optimal, or within the weight of the bound).
+    #[error("{why}; the best solution found (by the complete planner) has {moves} moves, and every solution has at least {lower_bound}")]
+    NotProven {
+        /// Why the search stopped.
+        why: Box<Failure>,
+        /// Moves of the complete planner's solution.
+        moves: usize,
+        /// The proven lower bound.
+        lower_bound: usize,
+    },
+    /// The search stopped and the complete planner failed too.
+    #[error("{why}; the complete planner did not solve it either: {then}")]
+    FallbackFailed {
+        /// Why the search stopped.
+        why: Box<Failure>,
+        /// Why the complete planner failed.
+        then: Box<Failure>,
+    },
+    /// The solution is longer than the move cap.
+    #[error("the solution has {moves} moves, more than --max-moves {cap}")]
+    MoveCap {
+        /// Moves in the solution.
+        moves: usize,
+        /// The cap.
+        cap: usize,
+    },
+    /// A planner's moves do not replay to the goal: a bug, reported instead of claimed.
+    #[error("internal error: the planner's moves do not replay to the goal: {0}")]
+    Replay(VerifyError),
+    /// A solution's length contradicts the proven bound: a bug, reported instead of claimed.
+    #[error("internal error: {moves} moves against the proven bound {bound} (weight {weight})")]
+    BoundContradicted {
+        /// Moves in the solution.
+        moves: usize,
+        /// The proven bound.
+        bound: usize,
+        /// The promised weight.
+        weight: f64,
+    },
+}
