@@ -55,6 +55,67 @@ pub enum ReadError {
     /// The contents do not parse.
     #[error(transparent)]
     Parse(#[from] ParseError),
+    /// The input is larger than the limit (an endless stream such as `/dev/zero`, or the wrong
+    /// file).
+    #[error(
+        "{}: larger than the input limit of {} MiB (an endless stream, or not the file meant?)",
+        path.display(),
+        limit >> 20
+    )]
+    TooLarge {
+        /// The path read.
+        path: PathBuf,
+        /// The limit in bytes.
+        limit: u64,
+    },
+}
+
+/// The largest input any reader accepts, in bytes (256 MiB): several times the largest
+/// MovingAI map, scenario or puzzle within the solve limits, and small enough that an endless
+/// stream such as `/dev/zero` is refused within a fraction of a second.
+pub const MAX_INPUT_BYTES: u64 = 256 << 20;
+
+/// Reads at most `limit` bytes of `path` (`-` for standard input), streaming: an input longer
+/// than `limit` is refused as soon as the byte after the limit arrives, so memory stays within
+/// `limit` whatever the source (a FIFO, a device, an endless stream).
+///
+/// # Errors
+/// I/O failures and [`ReadError::TooLarge`].
+pub fn read_bytes(path: &Path, limit: u64) -> Result<Vec<u8>, ReadError> {
+    use std::io::Read;
+    let io = |source| ReadError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut buf = Vec::new();
+    if path.as_os_str() == "-" {
+        std::io::stdin()
+            .lock()
+            .take(limit + 1)
+            .read_to_end(&mut buf)
+            .map_err(io)?;
+    } else {
+        let file = std::fs::File::open(path).map_err(io)?;
+        if let Ok(meta) = file.metadata() {
+            if meta.is_dir() {
+                return Err(io(std::io::Error::new(
+                    std::io::ErrorKind::InvalidInput,
+                    "is a directory, not a file",
+                )));
+            }
+            if meta.is_file() {
+                buf.reserve(usize::try_from(meta.len().min(limit + 1)).unwrap_or(0));
+            }
+        }
+        file.take(limit + 1).read_to_end(&mut buf).map_err(io)?;
+    }
+    if buf.len() as u64 > limit {
+        return Err(ReadError::TooLarge {
+            path: path.to_path_buf(),
+            limit,
+        });
+    }
+    Ok(buf)
 }
 
 /// The name `path` goes by in messages: `<stdin>` for `-`, else the path as given.
@@ -66,26 +127,24 @@ pub fn source_name(path: &Path) -> String {
     }
 }
 
-/// Reads `path` as UTF-8 text, `-` meaning standard input. A leading byte-order mark is
-/// dropped; invalid UTF-8 is a [`ParseError`] at the first bad byte.
+/// Reads `path` as UTF-8 text, `-` meaning standard input, up to [`MAX_INPUT_BYTES`]. A
+/// leading byte-order mark is dropped; invalid UTF-8 is a [`ParseError`] at the first bad byte.
 ///
 /// # Errors
-/// I/O failures and invalid UTF-8.
+/// I/O failures, an input above the limit, and invalid UTF-8.
+pub fn read_text(path: &Path) -> Result<String, ReadError> {
+    read_text_limited(path, MAX_INPUT_BYTES)
+}
+
+/// [`read_text`] with a size limit of `limit` bytes (see [`read_bytes`]).
+///
+/// # Errors
+/// I/O failures, [`ReadError::TooLarge`] and invalid UTF-8.
 ///
 /// # Panics
 /// Never: the bytes before the first invalid one are valid UTF-8.
-pub fn read_text(path: &Path) -> Result<String, ReadError> {
-    let io = |source| ReadError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let bytes = if path.as_os_str() == "-" {
-        let mut buf = Vec::new();
-        std::io::Read::read_to_end(&mut std::io::stdin().lock(), &mut buf).map_err(io)?;
-        buf
-    } else {
-        std::fs::read(path).map_err(io)?
-    };
+pub fn read_text_limited(path: &Path, limit: u64) -> Result<String, ReadError> {
+    let bytes = read_bytes(path, limit)?;
     let mut text = String::from_utf8(bytes).map_err(|e| {
         let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         let text = std::str::from_utf8(good).expect("valid prefix");

@@ -45,8 +45,11 @@ fn journal_of(out: &Path) -> PathBuf {
     PathBuf::from(format!("{}.partial.jsonl", out.display()))
 }
 
+/// Record lines of a jsonl file (a journal's first line records its arguments, not a run).
 fn lines(path: &Path) -> usize {
-    std::fs::read_to_string(path).map_or(0, |t| t.lines().count())
+    std::fs::read_to_string(path).map_or(0, |t| {
+        t.lines().filter(|l| !l.starts_with("{\"sbp_journal\"")).count()
+    })
 }
 
 /// Records of a jsonl file by key (source, planner), with their times (which differ between

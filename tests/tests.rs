@@ -11,6 +11,7 @@ mod cli_batch_journal;
 mod cli_graph_field;
 mod cli_graph_plan;
 mod cli_mapf;
+mod cli_mapf_journal;
 mod cli_maps;
 mod cli_optimal;
 mod cli_pictures;

@@ -30,7 +30,7 @@ pub fn check(args: &SolveArgs) -> anyhow::Result<()> {
     if check_fps(args.fps).is_err() {
         bail!(
             "--fps must be between {MIN_FPS} and {MAX_FPS} moves per second, got {}",
-            args.fps
+            super::short_number(args.fps)
         );
     }
     if !args.plain && args.cast.is_none() && !std::io::stdout().is_terminal() {

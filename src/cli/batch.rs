@@ -10,6 +10,7 @@ use anyhow::{Context, bail};
 use clap::{Args, Subcommand, ValueEnum};
 use serde_json::json;
 
+use super::journal;
 use super::puzzle::{PlannerArg, SearchArgs, parse_size};
 use super::{EXIT_BAD_INPUT, EXIT_NOT_SOLVED, EXIT_OK, write_atomically};
 use sbp::agents::{Planner, SolveOptions};
@@ -109,8 +110,8 @@ struct RunArgs {
     /// costs (always on for scenarios).
     #[arg(long)]
     plan: bool,
-    /// Instances per (size, blanks); with --input, at most this many instances.
-    #[arg(long)]
+    /// Instances per (size, blanks), at most 10^6; with --input, at most this many instances.
+    #[arg(long, value_parser = super::at_most::<1_000_000>)]
     count: Option<usize>,
     /// Seed of the instance generator.
     #[arg(long, default_value_t = 0)]
@@ -128,11 +129,12 @@ struct RunArgs {
     /// Field stepper move budget per instance (default 200 per cell).
     #[arg(long)]
     max_moves: Option<usize>,
-    /// Random walks of this many moves from the goal instead of uniform instances.
-    #[arg(long)]
+    /// Random walks of this many moves (at most 10^8) from the goal instead of uniform
+    /// instances.
+    #[arg(long, value_parser = super::at_most::<100_000_000>)]
     scramble: Option<usize>,
-    /// Worker threads (1 runs serially); default: all cores.
-    #[arg(long)]
+    /// Worker threads (1 runs serially, at most 1024); default: all cores.
+    #[arg(long, value_parser = super::at_most::<1024>)]
     jobs: Option<usize>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = BatchFormat::Table)]
@@ -143,14 +145,15 @@ struct RunArgs {
     #[arg(long)]
     out: Option<PathBuf>,
     /// Complete an interrupted run: keep the records in `FILE.partial.jsonl` (from `--out`)
-    /// and run only the instances that have none (same arguments as the first run).
+    /// and run only the instances that have none. The journal records the first run's
+    /// arguments and refuses a resume with others.
     #[arg(long, requires = "out")]
     resume: bool,
     /// Per-instance time limit in seconds: a solve still running then stops, not solved.
     #[arg(long, value_parser = super::parse_time_limit)]
     time_limit: Option<std::time::Duration>,
     /// Run only shard I of N (`I/N`, 1-based): the instances whose index is I−1 mod N.
-    #[arg(long, value_parser = parse_shard)]
+    #[arg(long, value_parser = journal::parse_shard)]
     shard: Option<(usize, usize)>,
     /// Inputs instead of generated instances: a directory of `*.txt` puzzles, one puzzle file,
     /// a Korf-format file such as data/korf100.txt, or MovingAI scenarios (a `.scen` file or
@@ -203,24 +206,6 @@ struct MergeArgs {
     plots: super::pictures::PlotArgs,
 }
 
-fn parse_shard(s: &str) -> Result<(usize, usize), String> {
-    let (i, n) = s
-        .split_once('/')
-        .ok_or_else(|| format!("`{s}` is not `I/N`"))?;
-    let (i, n): (usize, usize) = (
-        i.trim()
-            .parse()
-            .map_err(|_| format!("`{i}` is not a shard number"))?,
-        n.trim()
-            .parse()
-            .map_err(|_| format!("`{n}` is not a shard count"))?,
-    );
-    if n == 0 || i == 0 || i > n {
-        return Err(format!("shard {i}/{n}: need 1 <= I <= N"));
-    }
-    Ok((i, n))
-}
-
 pub fn run(args: BatchArgs) -> anyhow::Result<u8> {
     match args.sub {
         Some(BatchSub::Merge(m)) => merge(&m),
@@ -230,6 +215,7 @@ pub fn run(args: BatchArgs) -> anyhow::Result<u8> {
 }
 
 fn run_batch(a: &RunArgs) -> anyhow::Result<u8> {
+    super::pictures::check_plot_paths(&a.plots)?;
     let instances = batch_instances(a)?;
     let configs: Vec<(Planner, f64)> = a
         .planner
@@ -244,12 +230,19 @@ fn run_batch(a: &RunArgs) -> anyhow::Result<u8> {
     }
     // Records stream to the journal (or, for jsonl without --out, to stdout) as they finish,
     // so an interrupted run keeps everything it completed.
-    let journal = a.out.as_ref().map(|out| journal_path(out));
+    let journal = a.out.as_deref().map(journal::journal_path);
     // Signals are watched before the journal exists, so a journal on disk means a signal
     // will be handled.
-    let sink: Arc<Mutex<Box<dyn Write + Send>>> = Arc::new(Mutex::new(Box::new(std::io::sink())));
-    watch_signals(Arc::clone(&sink), journal.clone())?;
-    let earlier = open_sink(&sink, journal.as_deref(), a)?;
+    let sink = journal::null_sink();
+    journal::watch_signals(Arc::clone(&sink), journal.clone())?;
+    let earlier: Vec<Record> = journal::open_sink(
+        &sink,
+        journal.as_deref(),
+        a.format == BatchFormat::Jsonl,
+        &journal_args(a),
+        a.resume,
+        "batch record",
+    )?;
     let sink_name = journal.as_ref().map_or_else(
         || "standard output".to_string(),
         |p| p.display().to_string(),
@@ -263,12 +256,7 @@ fn run_batch(a: &RunArgs) -> anyhow::Result<u8> {
         }
         let mut line = serde_json::to_string(r).expect("records serialize");
         line.push('\n');
-        let mut sink = sink
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner);
-        if let Err(e) = sink.write_all(line.as_bytes()).and_then(|()| sink.flush()) {
-            stop_on_write_error(&e, &sink_name);
-        }
+        journal::append(&sink, &line, &sink_name);
         bar.inc(1);
     };
     let base = base_options(a)?;
@@ -318,7 +306,10 @@ fn run_batch(a: &RunArgs) -> anyhow::Result<u8> {
 fn batch_instances(a: &RunArgs) -> anyhow::Result<Vec<experiment::Instance>> {
     for &w in &a.crf_weight {
         if !(w.is_finite() && w >= 0.0) {
-            bail!("--crf-weight values must be finite and >= 0, got {w}");
+            bail!(
+                "--crf-weight values must be finite and >= 0, got {}",
+                super::short_number(w)
+            );
         }
     }
     let sizes: Vec<(usize, usize)> = a.size.iter().flat_map(|s| s.0.iter().copied()).collect();
@@ -386,87 +377,6 @@ fn batch_instances(a: &RunArgs) -> anyhow::Result<Vec<experiment::Instance>> {
     Ok(instances)
 }
 
-/// The journal of `--out FILE`: `FILE.partial.jsonl`.
-fn journal_path(out: &Path) -> PathBuf {
-    PathBuf::from(format!("{}.partial.jsonl", out.display()))
-}
-
-/// Opens the journal for appending. An existing journal with records is never truncated:
-/// with `resume` its records are returned (a last line cut short by a kill is dropped from
-/// the file), without it the run is refused.
-fn open_journal(path: &Path, resume: bool) -> anyhow::Result<(Vec<Record>, File)> {
-    let exists = path.exists();
-    let (records, valid_len) = if exists {
-        read_journal(path)?
-    } else {
-        (Vec::new(), 0)
-    };
-    if exists && !resume && !records.is_empty() {
-        bail!(
-            "{} holds {} finished records of an earlier run: pass --resume to complete that run, or remove the file to start afresh",
-            path.display(),
-            records.len()
-        );
-    }
-    let mut file = std::fs::OpenOptions::new()
-        .create(true)
-        .truncate(false)
-        .write(true)
-        .open(path)
-        .with_context(|| format!("cannot open {}", path.display()))?;
-    let keep = if resume { valid_len } else { 0 };
-    file.set_len(keep)
-        .and_then(|()| file.seek(std::io::SeekFrom::End(0)).map(|_| ()))
-        .with_context(|| format!("cannot prepare {}", path.display()))?;
-    Ok((if resume { records } else { Vec::new() }, file))
-}
-
-/// The complete records of a journal and the byte length they span (a last line without its
-/// newline, cut short by a kill, is not counted).
-fn read_journal(path: &Path) -> anyhow::Result<(Vec<Record>, u64)> {
-    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let complete = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-    let text = std::str::from_utf8(&bytes[..complete])
-        .with_context(|| format!("{}: not UTF-8 text", path.display()))?;
-    let records = parse_records(text, path)?;
-    if complete < bytes.len() {
-        eprintln!(
-            "sbp: {}: dropping a record cut short by an interruption",
-            path.display()
-        );
-    }
-    Ok((records, complete as u64))
-}
-
-/// On SIGINT or SIGTERM: wait for the journal line being written (the sink lock), flush, and
-/// exit with 128 + the signal (130, 143), leaving the journal for `--resume`.
-fn watch_signals(
-    sink: Arc<Mutex<Box<dyn Write + Send>>>,
-    journal: Option<PathBuf>,
-) -> anyhow::Result<()> {
-    use signal_hook::consts::{SIGINT, SIGTERM};
-    let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM])?;
-    std::thread::Builder::new()
-        .name("sbp-signals".into())
-        .spawn(move || {
-            if let Some(sig) = signals.forever().next() {
-                let mut guard = sink.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-                let _ = guard.flush();
-                match &journal {
-                    Some(p) if p.exists() => eprintln!(
-                        "sbp: interrupted; finished records are in {}: rerun with --resume to complete the batch",
-                        p.display()
-                    ),
-                    _ => eprintln!("sbp: interrupted"),
-                }
-                std::process::exit(128 + sig);
-            }
-        })?;
-    Ok(())
-}
-
-/// A failed record write ends the batch at once: a closed pipe (`| head`) is a normal end
-/// (exit 0), anything else (a full disk) exit 2 naming the file.
 /// The solver options every run of the batch shares.
 fn base_options(a: &RunArgs) -> anyhow::Result<SolveOptions> {
     Ok(SolveOptions {
@@ -487,28 +397,6 @@ fn sort_records(records: &mut [Record]) {
             y.crf_weight.to_bits(),
         ))
     });
-}
-
-/// Points `sink` at the journal (its earlier records, with `--resume`, are returned), at
-/// standard output for jsonl without `--out`, or nowhere.
-fn open_sink(
-    sink: &Mutex<Box<dyn Write + Send>>,
-    journal: Option<&Path>,
-    a: &RunArgs,
-) -> anyhow::Result<Vec<Record>> {
-    let mut slot = sink
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
-    let (records, writer): (Vec<Record>, Box<dyn Write + Send>) = match (journal, a.format) {
-        (Some(p), _) => {
-            let (records, file) = open_journal(p, a.resume)?;
-            (records, Box::new(std::io::BufWriter::new(file)))
-        }
-        (None, BatchFormat::Jsonl) => (Vec::new(), Box::new(std::io::stdout())),
-        (None, _) => (Vec::new(), Box::new(std::io::sink())),
-    };
-    *slot = writer;
-    Ok(records)
 }
 
 /// Writes the batch's result: the records (jsonl to `--out`; on standard output they were
@@ -534,14 +422,6 @@ fn write_output(
     Ok(())
 }
 
-fn stop_on_write_error(e: &std::io::Error, sink_name: &str) -> ! {
-    if e.kind() == std::io::ErrorKind::BrokenPipe {
-        std::process::exit(i32::from(EXIT_OK));
-    }
-    eprintln!("sbp: cannot write the records to {sink_name}: {e}");
-    std::process::exit(i32::from(EXIT_BAD_INPUT));
-}
-
 /// A progress bar on standard error counting `unit` (hidden when it is not a terminal).
 pub(super) fn progress_bar(total: u64, done: u64, unit: &str) -> indicatif::ProgressBar {
     if !std::io::stderr().is_terminal() {
@@ -556,6 +436,35 @@ pub(super) fn progress_bar(total: u64, done: u64, unit: &str) -> indicatif::Prog
     );
     bar.set_position(done);
     bar
+}
+
+/// What decides a batch's runs and their results, recorded in its journal: `--resume`
+/// refuses a journal of other arguments. (`--jobs`, `--out` and `--resume` are left out: they
+/// change neither which runs there are nor what they compute.)
+fn journal_args(a: &RunArgs) -> serde_json::Value {
+    json!({
+        "sizes": a.size.iter().flat_map(|s| s.0.iter()).map(|(r, c)| format!("{r}x{c}")).collect::<Vec<_>>(),
+        "blanks": a.blanks.iter().map(ToString::to_string).collect::<Vec<_>>(),
+        "walls": a.walls.iter().map(ToString::to_string).collect::<Vec<_>>(),
+        "agents": a.agents,
+        "map": a.map.as_ref().map(|p| p.display().to_string()),
+        "plan": a.plan,
+        "count": a.count,
+        "seed": a.seed,
+        "planners": a.planner.iter().map(|&p| Planner::from(p).name()).collect::<Vec<_>>(),
+        "crf_weights": a.crf_weight,
+        "escapes": a.escapes,
+        "max_moves": a.max_moves,
+        "scramble": a.scramble,
+        "time_limit": a.time_limit.map(|d| d.as_secs_f64()),
+        "shard": a.shard.map(|(i, n)| format!("{i}/{n}")),
+        "input": a.input.as_ref().map(|p| p.display().to_string()),
+        "input_format": format!("{:?}", a.input_format),
+        "weight": a.search.weight,
+        "anytime": a.search.anytime,
+        "max_nodes": a.search.max_nodes,
+        "partition": format!("{:?}", a.search.partition),
+    })
 }
 
 /// The `config` object of json output.
@@ -592,9 +501,10 @@ fn merge(m: &MergeArgs) -> anyhow::Result<u8> {
     if m.format == BatchFormat::Jsonl {
         bail!("merge writes statistics: use --format table, json or csv");
     }
+    super::pictures::check_plot_paths(&m.plots)?;
     let mut records = Vec::new();
     for f in &m.files {
-        records.extend(read_records(f)?);
+        records.extend(journal::read_records::<Record>(f, "batch record")?);
     }
     // The same run (source, seed, planner, CRF weight) in several files counts once.
     let (records, duplicates) = experiment::deduplicate(records);
@@ -612,33 +522,6 @@ fn merge(m: &MergeArgs) -> anyhow::Result<u8> {
     super::pictures::write_batch_plots(&m.plots, &stats, &records)?;
     emit(m.format, &config, &stats, m.out.as_deref())?;
     Ok(EXIT_OK)
-}
-
-/// Reads a jsonl record file. A last line cut short (an interrupted write) is skipped with a
-/// warning; any other bad line is an error naming it.
-fn read_records(path: &Path) -> anyhow::Result<Vec<Record>> {
-    let (records, _) = read_journal(path)?;
-    Ok(records)
-}
-
-/// Parses jsonl records; a bad line is an error naming file, line and column.
-fn parse_records(text: &str, path: &Path) -> anyhow::Result<Vec<Record>> {
-    let mut out = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        if line.trim().is_empty() {
-            continue;
-        }
-        match serde_json::from_str::<Record>(line) {
-            Ok(r) => out.push(r),
-            Err(e) => bail!(
-                "{}:{}:{}: not a batch record: {e}",
-                path.display(),
-                i + 1,
-                e.column()
-            ),
-        }
-    }
-    Ok(out)
 }
 
 /// Writes statistics in `format` to stdout or atomically to `out`.

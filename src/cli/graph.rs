@@ -112,11 +112,11 @@ pub enum GraphCommand {
         /// Random graph family.
         #[arg(long, value_enum, default_value_t = FamilyArg::Random)]
         family: FamilyArg,
-        /// About this many vertices per graph.
-        #[arg(long, default_value_t = 100)]
+        /// About this many vertices per graph (at most 10^6).
+        #[arg(long, default_value_t = 100, value_parser = super::at_most::<1_000_000>)]
         nodes: usize,
-        /// Number of graphs (one random source/target pair each).
-        #[arg(long, default_value_t = 100)]
+        /// Number of graphs (one random source/target pair each; at most 10^6).
+        #[arg(long, default_value_t = 100, value_parser = super::at_most::<1_000_000>)]
         count: usize,
         /// Master seed.
         #[arg(long, default_value_t = 0)]

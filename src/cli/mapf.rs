@@ -94,8 +94,8 @@ pub struct MapfArgs {
     #[arg(long)]
     pub agents: Option<usize>,
     /// Time limit in seconds for guides and search together.
-    #[arg(long, default_value_t = 10.0)]
-    pub time_limit: f64,
+    #[arg(long, default_value = "10", value_parser = super::parse_time_limit)]
+    pub time_limit: Duration,
     /// Seed of the planner's tie-breaking.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -141,23 +141,17 @@ pub fn load_instance(
 ) -> anyhow::Result<(Board, Agents, String)> {
     let board = read_map_file(map)?;
     let scenario = read_scen_file(scen)?;
+    super::maps::warn_other_map(map, scen, &scenario);
     let n = n.unwrap_or(scenario.agents.len());
     let agents = scenario.agents(&board, n)?;
     Ok((board, agents, scenario.map_file))
-}
-
-fn time_limit(seconds: f64) -> anyhow::Result<Duration> {
-    if !(seconds.is_finite() && seconds > 0.0) {
-        bail!("--time-limit must be a positive number of seconds, got {seconds}");
-    }
-    Ok(Duration::from_secs_f64(seconds))
 }
 
 pub fn run(args: &MapfArgs) -> anyhow::Result<u8> {
     if let Some(plan) = &args.check {
         return run_check(args, plan);
     }
-    let limit = time_limit(args.time_limit)?;
+    let limit = args.time_limit;
     let (board, agents, _) = load_instance(&args.map, &args.scen, args.agents)?;
     let options = MapfOptions {
         guide: args.guide.into(),
@@ -181,11 +175,12 @@ pub fn run(args: &MapfArgs) -> anyhow::Result<u8> {
     }
     let mut stdout = std::io::stdout().lock();
     match args.format {
-        Format::Text => write_text(&mut stdout, args, &report)?,
+        Format::Text => write_text(&mut stdout, args, agents.starts.len(), &report)?,
         Format::Json => {
-            let mut s = serde_json::to_string_pretty(&report_json(args, &board, &report))?;
-            s.push('\n');
-            stdout.write_all(s.as_bytes())?;
+            let mut w = std::io::BufWriter::with_capacity(1 << 16, &mut stdout);
+            serde_json::to_writer_pretty(&mut w, &report_json(args, &board, &agents, &report))?;
+            w.write_all(b"\n")?;
+            w.flush()?;
         }
     }
     Ok(match report.status {
@@ -219,13 +214,17 @@ fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1000.0
 }
 
-fn write_text(w: &mut impl Write, args: &MapfArgs, r: &MapfReport) -> anyhow::Result<()> {
+fn write_text(
+    w: &mut impl Write,
+    args: &MapfArgs,
+    n: usize,
+    r: &MapfReport,
+) -> anyhow::Result<()> {
     let status = match r.status {
         MapfStatus::Solved => "solved",
         MapfStatus::Failed => "not solved",
         MapfStatus::Unsolvable => "unsolvable",
     };
-    let n = r.best.as_ref().map_or(0, |b| b.plan.agents());
     writeln!(w, "status: {status}")?;
     if let Some(reason) = &r.reason {
         writeln!(w, "reason: {reason}")?;
@@ -286,22 +285,29 @@ fn costs_json(p: &FoundPlan, r: &MapfReport) -> serde_json::Value {
     })
 }
 
-fn report_json(args: &MapfArgs, board: &Board, r: &MapfReport) -> serde_json::Value {
-    let cols = board.cols();
-    let plan = r.best.as_ref().map(|b| {
-        b.plan
-            .steps
-            .iter()
-            .map(|s| s.iter().map(|&c| xy(c, cols)).collect::<Vec<_>>())
-            .collect::<Vec<_>>()
-    });
-    json!({
+/// The JSON document of a run: the summary (absent values left out, not `null`) and the plan,
+/// streamed step by step.
+#[derive(serde::Serialize)]
+struct ReportDoc<'a> {
+    #[serde(flatten)]
+    summary: serde_json::Value,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    plan: Option<super::maps::StepsJson<'a>>,
+}
+
+fn report_json<'a>(
+    args: &MapfArgs,
+    board: &Board,
+    agents: &Agents,
+    r: &'a MapfReport,
+) -> ReportDoc<'a> {
+    let mut summary = json!({
         "status": r.status,
         "reason": r.reason,
         "solver": solver_name(args),
         "map": args.map.display().to_string(),
         "scen": args.scen.display().to_string(),
-        "agents": r.best.as_ref().map(|b| b.plan.agents()),
+        "agents": agents.starts.len(),
         "guide": GuideKind::from(args.guide).name(),
         "objective": Objective::from(args.objective).name(),
         "rotations": !args.no_rotations,
@@ -323,8 +329,15 @@ fn report_json(args: &MapfArgs, board: &Board, r: &MapfReport) -> serde_json::Va
             "flat_share": r.flat_share,
             "improvements": r.improvements.iter().map(|&(t, c)| json!([ms(t), c])).collect::<Vec<_>>(),
         },
-        "plan": plan,
-    })
+    });
+    super::strip_nulls(&mut summary);
+    ReportDoc {
+        summary,
+        plan: r
+            .best
+            .as_ref()
+            .map(|b| super::maps::StepsJson::new(&b.plan.steps, board.cols())),
+    }
 }
 
 fn solver_name(args: &MapfArgs) -> String {
@@ -358,12 +371,16 @@ fn plan_file(args: &MapfArgs, board: &Board, agents: &Agents, r: &MapfReport) ->
 
 fn run_check(args: &MapfArgs, plan_path: &Path) -> anyhow::Result<u8> {
     let text = sbp::text::read_text(plan_path)?;
-    let file = read_plan_file(&text, &source_name(plan_path))?;
-    let n = match args.agents {
-        Some(n) => Some(n),
-        None => file.steps.first().map(Vec::len),
+    let name = source_name(plan_path);
+    let file = read_plan_file(&text, &name)?;
+    let n = match (args.agents, file.agents()) {
+        (Some(asked), Some(planned)) if asked != planned => bail!(
+            "{name}: the plan is for {planned} agents, but --agents asks for {asked}"
+        ),
+        (asked, planned) => asked.or(planned),
     };
     let (board, agents, _) = load_instance(&args.map, &args.scen, n)?;
+    file.check_instance(&name, board.cols(), &agents.starts, &agents.goals)?;
     let rules = Rules {
         rotations: !args.no_rotations,
     };
@@ -390,6 +407,8 @@ fn run_check(args: &MapfArgs, plan_path: &Path) -> anyhow::Result<u8> {
                 Err(e) => json!({"valid": false, "agents": agents.starts.len(),
                     "steps": file.steps.len(), "error": e.to_string()}),
             };
+            let mut v = v;
+            super::strip_nulls(&mut v);
             writeln!(stdout, "{}", serde_json::to_string_pretty(&v)?)?;
         }
     }

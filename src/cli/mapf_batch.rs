@@ -3,7 +3,7 @@
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
@@ -12,6 +12,7 @@ use rayon::prelude::*;
 use serde_json::json;
 
 use super::batch::{BatchFormat, opt};
+use super::journal;
 use super::mapf::{GuideArg, ObjectiveArg, TiesArg};
 use super::{EXIT_NOT_SOLVED, EXIT_OK, write_atomically};
 use sbp::mapf::experiment::{MapfGroup, MapfRecord, RunKey, summarize_mapf};
@@ -35,7 +36,8 @@ pub struct MapfBatchArgs {
     /// of one experiment, or a stored run).
     #[arg(long, value_delimiter = ',', conflicts_with_all = ["scen", "map"])]
     merge: Vec<PathBuf>,
-    /// Agent counts; counts above a scenario's size are skipped for it.
+    /// Agent counts; counts above a scenario's size are skipped for it (a scenario that none
+    /// fits is an error, as in `sbp batch --input`).
     #[arg(long, value_delimiter = ',', default_value = "50,100,200,400")]
     agents: Vec<usize>,
     /// Guides to sweep.
@@ -47,8 +49,8 @@ pub struct MapfBatchArgs {
     )]
     guide: Vec<GuideArg>,
     /// Time limit per run, seconds (guides included).
-    #[arg(long, default_value_t = 10.0)]
-    time_limit: f64,
+    #[arg(long, default_value = "10", value_parser = super::parse_time_limit)]
+    time_limit: Duration,
     /// Seed of the planner.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -70,16 +72,27 @@ pub struct MapfBatchArgs {
     /// How the harmonic guides break ties and flat regions.
     #[arg(long, value_enum, default_value_t = TiesArg::Additive)]
     ties: TiesArg,
-    /// Runs at once (default 1: timings are the point of the experiment).
-    #[arg(long, default_value_t = 1)]
+    /// Runs at once (default 1: timings are the point of the experiment; at most 1024).
+    #[arg(long, default_value_t = 1, value_parser = super::at_most::<1024>)]
     jobs: usize,
     /// Output format.
     #[arg(long, value_enum, default_value_t = BatchFormat::Table)]
     format: BatchFormat,
-    /// Write the output here (table/json/csv atomically, records streaming to
-    /// `FILE.partial.jsonl` meanwhile; jsonl streams into FILE).
+    /// Write the output here, complete or not at all (written when the batch is done);
+    /// meanwhile finished records stream to the journal `FILE.partial.jsonl`, which an
+    /// interrupted run (SIGINT, SIGTERM, a kill) leaves behind for `--resume`.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Complete an interrupted run: keep the records in `FILE.partial.jsonl` (from `--out`)
+    /// and run only the runs that have none. The journal records the first run's arguments
+    /// and refuses a resume with others.
+    #[arg(long, requires = "out")]
+    resume: bool,
+    /// Run only shard I of N (`I/N`, 1-based): the runs whose index is I−1 mod N (indices
+    /// count over every map, scenario, agent count and guide, as without --shard), e.g. one
+    /// shard per task of a Slurm job array; `--merge` the shards' jsonl files afterwards.
+    #[arg(long, value_parser = super::journal::parse_shard)]
+    shard: Option<(usize, usize)>,
     /// Draw the success rate against the number of agents as SVG: one line per (map, guide),
     /// 95% Wilson intervals as error bars.
     #[arg(long, value_name = "FILE.svg")]
@@ -165,37 +178,6 @@ fn cases(a: &MapfBatchArgs) -> anyhow::Result<Vec<Case>> {
     Ok(cases)
 }
 
-/// Reads `jsonl` MAPF records. A last line cut short (an interrupted run) is skipped with a
-/// warning; any other bad line is an error naming it.
-fn read_records(path: &Path) -> anyhow::Result<Vec<MapfRecord>> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let lines: Vec<&str> = text.lines().collect();
-    let mut out = Vec::new();
-    for (i, line) in lines.iter().enumerate() {
-        if line.trim().is_empty() {
-            continue;
-        }
-        match serde_json::from_str::<MapfRecord>(line) {
-            Ok(r) => out.push(r),
-            Err(e) if i + 1 == lines.len() && e.is_eof() => {
-                eprintln!(
-                    "sbp: {}:{}: skipping a truncated last record",
-                    path.display(),
-                    i + 1
-                );
-            }
-            Err(e) => bail!(
-                "{}:{}:{}: not a MAPF batch record: {e}",
-                path.display(),
-                i + 1,
-                e.column()
-            ),
-        }
-    }
-    Ok(out)
-}
-
 /// Writes the charts `--plot` and `--plot-cost` ask for.
 fn write_plots(
     a: &MapfBatchArgs,
@@ -205,7 +187,7 @@ fn write_plots(
     if let Some(path) = &a.plot {
         let svg = sbp::draw::chart::rate_svg(&sbp::draw::mapf::rate_chart(groups))
             .with_context(|| format!("cannot draw {}", path.display()))?;
-        write_atomically(path, svg.as_bytes())?;
+        super::write_atomically(path, svg.as_bytes())?;
     }
     if let Some(path) = &a.plot_cost {
         let svg = sbp::draw::chart::moves_svg(&sbp::draw::mapf::cost_chart(records))
@@ -221,7 +203,10 @@ fn merge(a: &MapfBatchArgs) -> anyhow::Result<u8> {
     }
     let mut records = Vec::new();
     for f in &a.merge {
-        records.extend(read_records(f)?);
+        records.extend(super::journal::read_records::<MapfRecord>(
+            f,
+            "MAPF batch record",
+        )?);
     }
     let config = json!({
         "merged": a.merge.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
@@ -234,34 +219,46 @@ fn merge(a: &MapfBatchArgs) -> anyhow::Result<u8> {
 }
 
 pub fn run(a: &MapfBatchArgs) -> anyhow::Result<u8> {
+    if let Some(p) = &a.plot {
+        super::pictures::check_svg_path("--plot", p)?;
+    }
+    if let Some(p) = &a.plot_cost {
+        super::pictures::check_svg_path("--plot-cost", p)?;
+    }
     if !a.merge.is_empty() {
         return merge(a);
     }
     check_run_args(a)?;
     let cases = cases(a)?;
     let runs = plan_runs(a, &cases)?;
-    let stream_path = match (&a.out, a.format) {
-        (Some(out), BatchFormat::Jsonl) => Some(out.clone()),
-        (Some(out), _) => Some(PathBuf::from(format!("{}.partial.jsonl", out.display()))),
-        (None, _) => None,
-    };
-    let sink: Mutex<Box<dyn Write + Send>> = Mutex::new(match (&stream_path, a.format) {
-        (Some(p), _) => Box::new(
-            std::fs::File::create(p).with_context(|| format!("cannot create {}", p.display()))?,
-        ),
-        (None, BatchFormat::Jsonl) => Box::new(std::io::stdout()),
-        (None, _) => Box::new(std::io::sink()),
-    });
-    let bar = super::batch::progress_bar(runs.len() as u64, 0, "runs");
-    let write_error: Mutex<Option<std::io::Error>> = Mutex::new(None);
+    let journal = a.out.as_deref().map(journal::journal_path);
+    // Signals are watched before the journal exists, so a journal on disk means a signal
+    // will be handled.
+    let sink = journal::null_sink();
+    journal::watch_signals(Arc::clone(&sink), journal.clone())?;
+    let earlier: Vec<MapfRecord> = journal::open_sink(
+        &sink,
+        journal.as_deref(),
+        a.format == BatchFormat::Jsonl,
+        &journal_args(a, &cases, runs.len()),
+        a.resume,
+        "MAPF batch record",
+    )?;
+    let sink_name = journal.as_ref().map_or_else(
+        || "standard output".to_string(),
+        |p| p.display().to_string(),
+    );
+    let done: ahash::AHashSet<usize> = earlier.iter().map(|r| r.index).collect();
+    let todo: Vec<usize> = (0..runs.len())
+        .filter(|&i| a.shard.is_none_or(|(s, n)| i % n == s - 1))
+        .filter(|i| !done.contains(i))
+        .collect();
+    let bar = super::batch::progress_bar((todo.len() + earlier.len()) as u64, earlier.len() as u64, "runs");
     let run_one = |index: usize| -> MapfRecord {
         let record = run_case(a, &cases, runs[index], index);
         let mut line = serde_json::to_string(&record).expect("records serialize");
         line.push('\n');
-        let mut sink = sink.lock().expect("sink lock");
-        if let Err(e) = sink.write_all(line.as_bytes()).and_then(|()| sink.flush()) {
-            write_error.lock().expect("error lock").get_or_insert(e);
-        }
+        journal::append(&sink, &line, &sink_name);
         bar.inc(1);
         record
     };
@@ -270,25 +267,40 @@ pub fn run(a: &MapfBatchArgs) -> anyhow::Result<u8> {
         .stack_size(512 << 20)
         .build()
         .context("cannot start the worker threads")?;
-    let records: Vec<MapfRecord> =
-        pool.install(|| (0..runs.len()).into_par_iter().map(run_one).collect());
+    let fresh: Vec<MapfRecord> = pool.install(|| todo.par_iter().map(|&i| run_one(i)).collect());
     bar.finish_and_clear();
-    if let Some(e) = write_error.into_inner().expect("error lock") {
-        return Err(anyhow::Error::new(e).context("cannot write the records"));
-    }
+    // From here on the sink lock is held, so a signal waits until the output is complete.
+    let mut sink = sink
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    sink.flush()
+        .with_context(|| format!("cannot write the records to {sink_name}"))?;
+    let mut records = earlier;
+    records.extend(fresh);
+    records.sort_by_key(|r| r.index);
     let invalid = report_invalid_plans(&records);
     write_plots(a, &summarize_mapf(&records), &records)?;
-    if a.format != BatchFormat::Jsonl {
-        emit(
-            a.format,
+    match (a.format, &a.out) {
+        (BatchFormat::Jsonl, None) => {}
+        (BatchFormat::Jsonl, Some(out)) => {
+            let mut text = String::new();
+            for r in &records {
+                text.push_str(&serde_json::to_string(r)?);
+                text.push('\n');
+            }
+            write_atomically(out, text.as_bytes())?;
+        }
+        (format, out) => emit(
+            format,
             &run_config(a, &cases, runs.len()),
             &summarize_mapf(&records),
-            a.out.as_deref(),
-        )?;
-        if let Some(p) = &stream_path {
-            let _ = std::fs::remove_file(p);
-        }
+            out.as_deref(),
+        )?,
     }
+    if let Some(p) = &journal {
+        let _ = std::fs::remove_file(p);
+    }
+    drop(sink);
     Ok(if invalid > 0 {
         EXIT_NOT_SOLVED
     } else {
@@ -296,10 +308,22 @@ pub fn run(a: &MapfBatchArgs) -> anyhow::Result<u8> {
     })
 }
 
-fn check_run_args(a: &MapfBatchArgs) -> anyhow::Result<()> {
-    if !(a.time_limit.is_finite() && a.time_limit > 0.0) {
-        bail!("--time-limit must be a positive number of seconds");
+/// What decides the batch's runs and their results, recorded in its journal: `--resume`
+/// refuses a journal of other arguments (`--jobs`, `--out`, `--resume`, the format and the
+/// plots are left out).
+fn journal_args(a: &MapfBatchArgs, cases: &[Case], runs: usize) -> serde_json::Value {
+    let mut args = run_config(a, cases, runs);
+    if let Some(o) = args.as_object_mut() {
+        o.remove("jobs");
+        o.insert(
+            "cases".into(),
+            json!(cases.iter().map(|c| format!("{} on {}", c.scen_name, c.map_name)).collect::<Vec<_>>()),
+        );
     }
+    args
+}
+
+fn check_run_args(a: &MapfBatchArgs) -> anyhow::Result<()> {
     if a.jobs == 0 {
         bail!("--jobs must be at least 1");
     }
@@ -317,8 +341,12 @@ type Run = (usize, usize, GuideKind);
 fn plan_runs(a: &MapfBatchArgs, cases: &[Case]) -> anyhow::Result<Vec<Run>> {
     let mut runs: Vec<Run> = Vec::new();
     for (c, case) in cases.iter().enumerate() {
+        // Counts above the scenario's size are skipped for it (as `sbp batch --input` does);
+        // when none fits, the smallest is asked for and its error reported.
+        let fits = |n: usize| n <= case.scen.agents.len();
+        let smallest = a.agents.iter().copied().min().unwrap_or(1);
         for &n in &a.agents {
-            if n > case.scen.agents.len() {
+            if !fits(n) && (a.agents.iter().any(|&m| fits(m)) || n != smallest) {
                 continue;
             }
             case.scen
@@ -355,7 +383,7 @@ fn run_case(a: &MapfBatchArgs, cases: &[Case], (c, n, guide): Run, index: usize)
         ties: a.ties.into(),
         objective,
         rules,
-        time_limit: Some(Duration::from_secs_f64(a.time_limit)),
+        time_limit: Some(a.time_limit),
         seed: a.seed,
         refine: a.refine,
         swap: !a.no_swap,
@@ -396,7 +424,7 @@ fn run_config(a: &MapfBatchArgs, cases: &[Case], runs: usize) -> serde_json::Val
         "scenarios": cases.len(),
         "agents": a.agents,
         "guides": a.guide.iter().map(|&g| GuideKind::from(g).name()).collect::<Vec<_>>(),
-        "time_limit_s": a.time_limit,
+        "time_limit_s": a.time_limit.as_secs_f64(),
         "seed": a.seed,
         "refine": a.refine,
         "objective": objective.name(),
@@ -406,6 +434,7 @@ fn run_config(a: &MapfBatchArgs, cases: &[Case], runs: usize) -> serde_json::Val
         "ties": Ties::from(a.ties).name(),
         "jobs": a.jobs,
         "runs": runs,
+        "shard": a.shard.map(|(i, n)| format!("{i}/{n}")),
     })
 }
 

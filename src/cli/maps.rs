@@ -7,15 +7,15 @@ use std::path::Path;
 
 use anyhow::{Context, bail};
 use rand::RngExt;
-use serde_json::json;
 
 use sbp::agents::Solution;
 use sbp::mapf::plan::{PlanHeader, write_plan_file};
 use sbp::mapf::schedule::parallelize;
 use sbp::mapf::{Plan, PlanCosts, Rules, validate};
 use sbp::pebble::structure::CellGraph;
-use sbp::puzzle::movingai::{read_map_file, read_scen_file, xy};
-use sbp::puzzle::{Board, Cell, Puzzle};
+use sbp::puzzle::movingai::{Scenario, read_map_file, read_scen_file, xy};
+use sbp::puzzle::{Board, Cell, MAX_PUZZLE_BYTES, Puzzle, parse};
+use sbp::text::{read_text_limited, source_name};
 
 /// A puzzle as loaded from the command line, and where it came from.
 #[derive(Debug)]
@@ -32,20 +32,67 @@ pub fn is_map(path: &Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("map"))
 }
 
-/// Loads a puzzle file, or a map with the first `agents` agents of a scenario.
+/// The most cells of a board `solve` and `check` take (as `gen --size` enforces): larger
+/// MovingAI maps are refused at once rather than worked on past `--time-limit`.
+pub const MAX_SOLVE_CELLS: usize = 1 << 20;
+
+/// Reads a puzzle file: `blank`, when given, is the label that stands for the blank
+/// (`--blank 0`); a line that looks like a `#` comment gets a warning on standard error.
+fn read_puzzle(file: &Path, blank: Option<&str>) -> anyhow::Result<Puzzle> {
+    let name = source_name(file);
+    let mut text = read_text_limited(file, MAX_PUZZLE_BYTES)?;
+    for (line, row) in parse::comment_like_rows(&text) {
+        eprintln!(
+            "sbp: warning: {name}:{line}:1: `{row}` is read as a board row (a wall `#` and tiles); puzzle comments start with `;`"
+        );
+    }
+    if let Some(label) = blank {
+        text = parse::with_blank_label(&text, label);
+    }
+    Ok(Puzzle::parse(&text, &name)?)
+}
+
+/// Warns when the scenario names another map file than the one given (the sizes agreeing;
+/// a size mismatch is refused when the agents are placed).
+pub fn warn_other_map(map: &Path, scen_path: &Path, scen: &Scenario) {
+    let given = map.file_name().map(|f| f.to_string_lossy().into_owned());
+    let named = Path::new(&scen.map_file)
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned());
+    if let (Some(given), Some(named)) = (given, named)
+        && !scen.map_file.is_empty()
+        && given != named
+    {
+        eprintln!(
+            "sbp: warning: {} is a scenario for {named}, but the map given is {given}",
+            source_name(scen_path)
+        );
+    }
+}
+
+/// Loads a puzzle file, or a map with the first `agents` agents of a scenario; `blank` is a
+/// puzzle file's label for the blank (`--blank`).
 ///
 /// # Errors
 /// Unreadable or malformed files (located), a map without `--scen`, `--scen`/`--agents` on a
-/// puzzle file, agents that do not fit the map.
-pub fn load(file: &Path, scen: Option<&Path>, agents: Option<usize>) -> anyhow::Result<Loaded> {
+/// puzzle file, a map above [`MAX_SOLVE_CELLS`], agents that do not fit the map.
+pub fn load(
+    file: &Path,
+    scen: Option<&Path>,
+    agents: Option<usize>,
+    blank: Option<&str>,
+) -> anyhow::Result<Loaded> {
     if !is_map(file) && scen.is_none() {
         if agents.is_some() {
             bail!("--agents needs a map and its scenario (`MAP.map --scen FILE.scen`)");
         }
         return Ok(Loaded {
-            puzzle: Puzzle::read_file(file)?,
+            puzzle: read_puzzle(file, blank)?,
             map_file: None,
         });
+    }
+    if blank.is_some() {
+        bail!("--blank is for puzzle files: on a map, every passable cell without an agent is blank");
     }
     let Some(scen) = scen else {
         bail!(
@@ -54,7 +101,17 @@ pub fn load(file: &Path, scen: Option<&Path>, agents: Option<usize>) -> anyhow::
         );
     };
     let map = read_map_file(file)?;
+    let cells = map.rows() * map.cols();
+    if cells > MAX_SOLVE_CELLS {
+        bail!(
+            "{}: the map has {cells} cells ({}×{}, width×height), above the {MAX_SOLVE_CELLS} (2^20) cells `solve` and `check` take; `sbp mapf` plans all agents at once on maps of any size",
+            source_name(file),
+            map.cols(),
+            map.rows()
+        );
+    }
     let s = read_scen_file(scen)?;
+    warn_other_map(file, scen, &s);
     let n = agents.unwrap_or(s.agents.len());
     let a = s.agents(&map, n)?;
     let puzzle = a.puzzle(&map)?;
@@ -142,31 +199,63 @@ fn distance_bounds(board: &Board, starts: &[usize], goals: &[usize]) -> (usize, 
     (sum, max)
 }
 
-/// The plan as JSON: costs, bounds and the cells of every agent at every step as `[x, y]`.
-pub fn plan_json(puzzle: &Puzzle, s: &Scheduled) -> serde_json::Value {
-    let cols = puzzle.cols();
-    let steps: Vec<Vec<[usize; 2]>> = s
-        .plan
-        .steps
-        .iter()
-        .map(|row| {
-            row.iter()
-                .map(|&c| {
-                    let (x, y) = xy(c, cols);
+/// The plan as JSON: costs, bounds and the cells of every agent at every step as `[x, y]`,
+/// serialized straight to the writer (one step at a time, no value per cell held).
+#[derive(serde::Serialize)]
+pub struct PlanJson<'a> {
+    agents: usize,
+    makespan: usize,
+    soc: usize,
+    makespan_lb: usize,
+    soc_lb: usize,
+    validated: bool,
+    steps: StepsJson<'a>,
+}
+
+/// Plan steps as `[[[x, y], ...], ...]`.
+pub struct StepsJson<'a> {
+    steps: &'a [Vec<usize>],
+    cols: usize,
+}
+
+impl<'a> StepsJson<'a> {
+    /// The steps (row-major cells) of a plan on a map of `cols` columns.
+    pub fn new(steps: &'a [Vec<usize>], cols: usize) -> StepsJson<'a> {
+        StepsJson { steps, cols }
+    }
+}
+
+impl serde::Serialize for StepsJson<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        struct Step<'a>(&'a [usize], usize);
+        impl serde::Serialize for Step<'_> {
+            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                s.collect_seq(self.0.iter().map(|&c| {
+                    let (x, y) = xy(c, self.1);
                     [x, y]
-                })
-                .collect()
-        })
-        .collect();
-    json!({
-        "agents": s.starts.len(),
-        "makespan": s.costs.makespan,
-        "soc": s.costs.soc,
-        "makespan_lb": s.makespan_lb,
-        "soc_lb": s.soc_lb,
-        "validated": true,
-        "steps": steps,
-    })
+                }))
+            }
+        }
+        s.collect_seq(self.steps.iter().map(|row| Step(row, self.cols)))
+    }
+}
+
+impl<'a> PlanJson<'a> {
+    /// The JSON view of a scheduled plan on `puzzle`.
+    pub fn new(puzzle: &Puzzle, s: &'a Scheduled) -> PlanJson<'a> {
+        PlanJson {
+            agents: s.starts.len(),
+            makespan: s.costs.makespan,
+            soc: s.costs.soc,
+            makespan_lb: s.makespan_lb,
+            soc_lb: s.soc_lb,
+            validated: true,
+            steps: StepsJson {
+                steps: &s.plan.steps,
+                cols: puzzle.cols(),
+            },
+        }
+    }
 }
 
 /// The plan in the lacam / mapf-visualizer text format; an unsolved instance gets `solved=0`

@@ -7,6 +7,7 @@ mod mapf;
 mod mapf_batch;
 mod maps;
 mod moves_file;
+pub mod output;
 mod pictures;
 mod puzzle;
 mod route;
@@ -123,32 +124,46 @@ pub fn with_time_limit(
     }
 }
 
-/// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so
-/// that `path` never holds a half-written result.
+/// Writes `bytes` to `path`: atomically (a temporary file renamed into place) for a regular or
+/// new file, in place for a FIFO or a device, through a symlink to its target. Every command's
+/// output files go through here or through [`output::Output`].
 pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> anyhow::Result<()> {
-    use anyhow::Context;
-    use std::io::Write;
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(std::path::Path::new("."));
-    let name = path.file_name().context("output path has no file name")?;
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| -> anyhow::Result<()> {
-        let mut f = std::fs::File::create(&tmp)
-            .with_context(|| format!("cannot create {}", tmp.display()))?;
-        f.write_all(bytes)
-            .and_then(|()| f.sync_all())
-            .with_context(|| format!("cannot write {}", path.display()))?;
-        std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+    output::write_file(path, bytes)
+}
+
+/// Removes every `null` member of the JSON objects in `v` (recursively): absent values are
+/// left out of the output rather than printed as `null`.
+pub fn strip_nulls(v: &mut serde_json::Value) {
+    match v {
+        serde_json::Value::Object(map) => {
+            map.retain(|_, x| !x.is_null());
+            map.values_mut().for_each(strip_nulls);
+        }
+        serde_json::Value::Array(items) => items.iter_mut().for_each(strip_nulls),
+        _ => {}
     }
-    result
+}
+
+/// `x` for messages: plain for ordinary magnitudes, in exponent form (`1e300`, `1e-300`)
+/// outside `[1e-3, 1e6)`, so that extreme values do not print hundreds of digits.
+pub fn short_number(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-3..1e6).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// Parses a count of at most `MAX` (a clap value parser): counts that would allocate or loop
+/// without bound (`--count 18446744073709551615`) are usage errors, not hours of work or an
+/// allocation failure.
+pub fn at_most<const MAX: usize>(s: &str) -> Result<usize, String> {
+    let n: usize = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a non-negative integer"))?;
+    if n > MAX {
+        return Err(format!("{n} is above the limit of {MAX}"));
+    }
+    Ok(n)
 }

@@ -38,6 +38,44 @@ pub struct PlotArgs {
     pub plot_moves: Option<PathBuf>,
 }
 
+/// Refuses a picture path whose extension is not `.svg` (`--plot x.png`): every picture is
+/// SVG, and SVG bytes in a `.png` file open nowhere. A path without an extension (a FIFO,
+/// `/dev/stdout`) is taken as it is.
+///
+/// # Errors
+/// The path and the way out.
+pub fn check_svg_path(flag: &str, path: &Path) -> anyhow::Result<()> {
+    match path.extension() {
+        Some(ext) if !ext.eq_ignore_ascii_case("svg") => bail!(
+            "{flag} {}: sbp draws SVG only; name the file `.svg` (and convert it if needed, e.g. `rsvg-convert -o {} {}`)",
+            path.display(),
+            path.display(),
+            path.with_extension("svg").display()
+        ),
+        _ => Ok(()),
+    }
+}
+
+/// [`check_svg_path`] for both charts of `args`, before a batch runs.
+///
+/// # Errors
+/// A chart path that is not `.svg`.
+pub fn check_plot_paths(args: &PlotArgs) -> anyhow::Result<()> {
+    if let Some(p) = &args.plot {
+        check_svg_path("--plot", p)?;
+    }
+    if let Some(p) = &args.plot_moves {
+        check_svg_path("--plot-moves", p)?;
+    }
+    Ok(())
+}
+
+/// Writes an SVG document to `path` (checked to be `.svg`, see [`check_svg_path`]).
+fn write_svg(flag: &str, path: &Path, svg: &str) -> anyhow::Result<()> {
+    check_svg_path(flag, path)?;
+    write_atomically(path, svg.as_bytes())
+}
+
 /// Writes the charts `args` asks for from a batch's statistics and records.
 pub fn write_batch_plots(
     args: &PlotArgs,
@@ -47,12 +85,12 @@ pub fn write_batch_plots(
     if let Some(path) = &args.plot {
         let svg = chart::rate_svg(&batch::rate_chart(stats))
             .with_context(|| format!("cannot draw {}", path.display()))?;
-        write_atomically(path, svg.as_bytes())?;
+        write_svg("--plot", path, &svg)?;
     }
     if let Some(path) = &args.plot_moves {
         let svg = chart::moves_svg(&batch::moves_chart(stats, records))
             .with_context(|| format!("cannot draw {} (no instance was solved?)", path.display()))?;
-        write_atomically(path, svg.as_bytes())?;
+        write_svg("--plot-moves", path, &svg)?;
     }
     Ok(())
 }
@@ -61,7 +99,7 @@ pub fn write_batch_plots(
 pub fn write_hop_plot(path: &Path, title: String, hops: Vec<Option<usize>>) -> anyhow::Result<()> {
     let svg = hops_svg(&HopPlot { title, hops })
         .with_context(|| format!("cannot draw {}", path.display()))?;
-    write_atomically(path, svg.as_bytes())
+    write_svg("--plot", path, &svg)
 }
 
 /// A grid graph for `sbp graph field --grid`: the open cells connected to the source, vertices
@@ -201,7 +239,7 @@ pub fn write_grid_field(
     )
     .with_context(|| format!("cannot draw {}", path.display()))?
     .with_title(title);
-    write_atomically(path, picture.to_svg().as_bytes())
+    write_svg("--svg", path, &picture.to_svg())
 }
 
 /// `sbp solve FILE --field TILE --svg OUT`: draws the tile's purpose field on the start board
@@ -211,6 +249,7 @@ pub fn write_tile_field(puzzle: &Puzzle, args: &SolveArgs) -> anyhow::Result<u8>
     let (Some(label), Some(path)) = (&args.field, &args.svg) else {
         bail!("--field needs --svg FILE");
     };
+    check_svg_path("--svg", path)?;
     let svg = tile_field(puzzle, label, &name)?.to_svg();
     write_atomically(path, svg.as_bytes())?;
     Ok(super::EXIT_OK)
@@ -218,10 +257,13 @@ pub fn write_tile_field(puzzle: &Puzzle, args: &SolveArgs) -> anyhow::Result<u8>
 
 /// Checks the picture options of `sbp solve` before solving: the speed of an animated SVG.
 pub fn check_solve_pictures(args: &SolveArgs) -> anyhow::Result<()> {
+    if let Some(p) = &args.svg {
+        check_svg_path("--svg", p)?;
+    }
     if args.svg.is_some() && check_fps(args.fps).is_err() {
         bail!(
             "--fps must be between {MIN_FPS} and {MAX_FPS} moves per second, got {}",
-            args.fps
+            super::short_number(args.fps)
         );
     }
     Ok(())
@@ -235,6 +277,7 @@ pub fn write_solve_pictures(
     args: &SolveArgs,
 ) -> anyhow::Result<()> {
     let name = source_name(&args.file);
+    check_picture_size(puzzle, sol, args)?;
     if let Some(path) = &args.svg {
         let timing = Timing {
             seconds_per_move: 1.0 / args.fps,
@@ -247,10 +290,43 @@ pub fn write_solve_pictures(
             &solution_caption(puzzle, sol, &name),
         )
         .with_context(|| format!("cannot draw {}", path.display()))?;
-        write_atomically(path, svg.as_bytes())?;
+        write_svg("--svg", path, &svg)?;
     }
     if let Some(dir) = &args.svg_frames {
         write_frames(dir, puzzle, sol, &name)?;
+    }
+    Ok(())
+}
+
+/// Most moves an animated `--svg` draws (the document grows by about 50 bytes a move per
+/// moving tile).
+pub const SVG_MAX_MOVES: usize = 200_000;
+/// Most tile·move steps an animated `--svg` computes (its time is `O(tiles · moves)`).
+pub const SVG_MAX_WORK: u64 = 200_000_000;
+/// Most moves `--svg-frames` writes frames for (one file per move, plus the start).
+pub const MAX_FRAMES_MOVES: usize = 10_000;
+
+/// Refuses `--svg` and `--svg-frames` for solutions above [`SVG_MAX_MOVES`] /
+/// [`SVG_MAX_WORK`] and [`MAX_FRAMES_MOVES`], before anything is written, naming the
+/// alternatives.
+fn check_picture_size(puzzle: &Puzzle, sol: &Solution, args: &SolveArgs) -> anyhow::Result<()> {
+    let moves = sol.moves.len();
+    let tiles = puzzle.labels.len() as u64;
+    if let Some(path) = &args.svg
+        && (moves > SVG_MAX_MOVES || tiles.saturating_mul(moves as u64) > SVG_MAX_WORK)
+    {
+        bail!(
+            "{}: not drawn: the solution has {moves} moves of {tiles} tiles, and an animated SVG is limited to {SVG_MAX_MOVES} moves and {SVG_MAX_WORK} tile·moves (larger ones take minutes and hundreds of MB, and browsers cannot play them); write the moves with --out-moves FILE or a recording with --animate --cast FILE.cast instead",
+            path.display()
+        );
+    }
+    if let Some(dir) = &args.svg_frames
+        && moves > MAX_FRAMES_MOVES
+    {
+        bail!(
+            "{}: not written: the solution has {moves} moves, and --svg-frames writes at most {MAX_FRAMES_MOVES} moves (one file each); write the moves with --out-moves FILE or a recording with --animate --cast FILE.cast instead",
+            dir.display()
+        );
     }
     Ok(())
 }
@@ -313,7 +389,8 @@ fn tile_field(puzzle: &Puzzle, label: &str, name: &str) -> anyhow::Result<FieldP
     )))
 }
 
-/// One still SVG per frame: `DIR/frame-0000.svg` (the start) to `frame-N.svg` (after N moves).
+/// One still SVG per frame: `DIR/frame-0000.svg` (the start) to `frame-N.svg` (after N moves),
+/// numbers zero-padded to the width of N (at least 4 digits) so that the names sort in order.
 fn write_frames(dir: &Path, puzzle: &Puzzle, sol: &Solution, name: &str) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let digits = sol.moves.len().to_string().len().max(4);
@@ -347,8 +424,9 @@ pub fn write_cast_file(
     args: &SolveArgs,
 ) -> anyhow::Result<()> {
     let mut player = Player::new(puzzle, sol, args.fps).context("cannot animate the solution")?;
-    let mut buf = Vec::new();
     let title = format!("sbp solve {}", source_name(&args.file));
-    write_cast(&mut buf, &mut player, args.heat, &title)?;
-    write_atomically(path, &buf)
+    super::output::write_with(path, |out| {
+        write_cast(out, &mut player, args.heat, &title)?;
+        Ok(())
+    })
 }

@@ -42,7 +42,7 @@ impl From<PlannerArg> for Planner {
 /// Options of the optimal and bounded planners, shared by `sbp solve` and `sbp batch`.
 #[derive(Debug, Args, Clone)]
 pub struct SearchArgs {
-    /// Bounded planner: every solution is at most W times the optimum (W >= 1).
+    /// Bounded planner: every solution is at most W times the optimum (1 <= W <= 1e6).
     #[arg(long, default_value_t = 2.0)]
     pub weight: f64,
     /// Bounded planner: keep improving the solution until --time-limit (or until it is proven
@@ -72,8 +72,20 @@ impl SearchArgs {
         &self,
         time_limit: Option<std::time::Duration>,
     ) -> anyhow::Result<OptimalOptions> {
-        if !(self.weight.is_finite() && self.weight >= 1.0) {
-            bail!("--weight must be a finite number >= 1, got {}", self.weight);
+        if !(self.weight.is_finite() && (1.0..=1e6).contains(&self.weight)) {
+            bail!(
+                "--weight must be a number between 1 and 1e6, got {}",
+                super::short_number(self.weight)
+            );
+        }
+        if let Some(dir) = &self.pdb_dir
+            && dir.exists()
+            && !dir.is_dir()
+        {
+            bail!(
+                "--pdb-dir {}: not a directory (it is a file); give a directory for the pattern database cache, or a path that does not exist yet",
+                dir.display()
+            );
         }
         if self.anytime && time_limit.is_none() && self.max_nodes.is_none() {
             bail!("--anytime needs --time-limit or --max-nodes to know when to stop");
@@ -112,6 +124,10 @@ pub struct SolveArgs {
     /// With --scen: how many agents, the first N of the scenario (default: all).
     #[arg(long, requires = "scen")]
     pub agents: Option<usize>,
+    /// The label that stands for the blank in the puzzle file, e.g. `--blank 0` for the
+    /// common convention of writing the blank as 0 (the file's own blank is `.`).
+    #[arg(long, value_name = "LABEL")]
+    pub blank: Option<String>,
     /// Also schedule the solution as a parallel plan, validated (JSON carries it; text gives
     /// its makespan and sum of costs). Always on for maps.
     #[arg(long)]
@@ -197,7 +213,7 @@ pub fn options(args: &SolveArgs) -> anyhow::Result<SolveOptions> {
     if !(args.crf_weight.is_finite() && args.crf_weight >= 0.0) {
         bail!(
             "--crf-weight must be a finite number >= 0, got {}",
-            args.crf_weight
+            super::short_number(args.crf_weight)
         );
     }
     Ok(SolveOptions {
@@ -227,7 +243,7 @@ fn wants_plan(args: &SolveArgs) -> bool {
 }
 
 pub fn run_solve(args: &SolveArgs) -> anyhow::Result<u8> {
-    let loaded = super::maps::load(&args.file, args.scen.as_deref(), args.agents)?;
+    let loaded = super::maps::load(&args.file, args.scen.as_deref(), args.agents, args.blank.as_deref())?;
     let puzzle = loaded.puzzle;
     let opts = options(args)?;
     if args.field.is_some() {
@@ -282,15 +298,12 @@ pub fn write_result(
     };
     match args.format {
         Format::Json => {
-            let mut doc = solution_json(puzzle, sol);
-            if let Some(s) = &scheduled {
-                doc["plan"] = super::maps::plan_json(puzzle, s);
-            }
-            writeln!(
-                out,
-                "{}",
-                serde_json::to_string(&with_moves_file(doc, args))?
-            )?;
+            let doc = SolutionDoc::new(puzzle, sol, scheduled.as_ref(), args);
+            // Streamed: the moves (and plan steps) go straight to the writer, one at a time.
+            let mut w = std::io::BufWriter::with_capacity(1 << 16, &mut *out);
+            serde_json::to_writer(&mut w, &doc)?;
+            w.write_all(b"\n")?;
+            w.flush()?;
         }
         Format::Text => {
             write_text(out, args, puzzle, sol)?;
@@ -311,42 +324,107 @@ pub fn write_result(
     Ok(())
 }
 
-/// The solution as the JSON object of the README's "JSON" section.
-pub fn solution_json(puzzle: &Puzzle, sol: &Solution) -> serde_json::Value {
-    let moves: Vec<serde_json::Value> = sol
-        .moves
-        .iter()
-        .map(|m| json!({"tile": puzzle.labels[m.tile as usize], "dir": m.dir}))
-        .collect();
-    json!({
-        "status": sol.status,
-        "planner": sol.planner.name(),
-        "rows": puzzle.rows(),
-        "cols": puzzle.cols(),
-        "blanks": puzzle.blank_count(),
-        "walls": puzzle.wall_count(),
-        "moves": moves,
-        "stats": sol.stats,
-        "solvability": {"verdict": sol.solvability.verdict, "reason": sol.solvability.reason},
-        "reason": sol.reason,
-        "lower_bound": sol.stats.lower_bound,
-        "optimal": sol.stats.optimal,
-        "moves_over_lower_bound": ratio(sol),
-        "search": sol.search,
-    })
+/// The solution as the JSON object of the README's "JSON" section, serialized straight to the
+/// writer: the moves as a compact array of `{"tile", "dir"}` objects produced one at a time.
+/// Absent values (no reason, no ratio, no search report, no plan) are left out, not `null`.
+#[derive(serde::Serialize)]
+struct SolutionDoc<'a> {
+    status: Status,
+    planner: &'static str,
+    rows: usize,
+    cols: usize,
+    blanks: usize,
+    walls: usize,
+    moves: MovesJson<'a>,
+    stats: &'a sbp::agents::Stats,
+    solvability: SolvabilityJson<'a>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    reason: Option<&'a str>,
+    lower_bound: usize,
+    optimal: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    moves_over_lower_bound: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    search: Option<serde_json::Value>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    plan: Option<super::maps::PlanJson<'a>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    moves_file: Option<String>,
 }
 
-/// With `--out-moves`, the JSON names the moves file (its `moves` list is then empty).
-fn with_moves_file(mut value: serde_json::Value, args: &SolveArgs) -> serde_json::Value {
-    if let (Some(path), Some(map)) = (&args.out_moves, value.as_object_mut()) {
-        map.insert("moves_file".into(), json!(path.display().to_string()));
+/// `{"verdict": ..., "reason": ...}`.
+#[derive(serde::Serialize)]
+struct SolvabilityJson<'a> {
+    verdict: Verdict,
+    reason: &'a str,
+}
+
+/// The moves as `[{"tile": LABEL, "dir": D}, ...]`, serialized one move at a time.
+struct MovesJson<'a> {
+    moves: &'a [sbp::puzzle::Move],
+    labels: &'a [String],
+}
+
+impl serde::Serialize for MovesJson<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        #[derive(serde::Serialize)]
+        struct One<'a> {
+            tile: &'a str,
+            dir: sbp::puzzle::Dir,
+        }
+        s.collect_seq(self.moves.iter().map(|m| One {
+            tile: &self.labels[m.tile as usize],
+            dir: m.dir,
+        }))
     }
-    value
 }
 
-/// Solution length over the proven lower bound, when the solve got that far.
+impl<'a> SolutionDoc<'a> {
+    fn new(
+        puzzle: &'a Puzzle,
+        sol: &'a Solution,
+        scheduled: Option<&'a super::maps::Scheduled>,
+        args: &SolveArgs,
+    ) -> SolutionDoc<'a> {
+        SolutionDoc {
+            status: sol.status,
+            planner: sol.planner.name(),
+            rows: puzzle.rows(),
+            cols: puzzle.cols(),
+            blanks: puzzle.blank_count(),
+            walls: puzzle.wall_count(),
+            moves: MovesJson {
+                moves: &sol.moves,
+                labels: &puzzle.labels,
+            },
+            stats: &sol.stats,
+            solvability: SolvabilityJson {
+                verdict: sol.solvability.verdict,
+                reason: &sol.solvability.reason,
+            },
+            reason: sol.reason.as_deref(),
+            lower_bound: sol.stats.lower_bound,
+            optimal: sol.stats.optimal,
+            moves_over_lower_bound: ratio(sol),
+            // Small (not per move): a value, its absent members left out.
+            search: sol.search.as_ref().and_then(|r| {
+                let mut v = serde_json::to_value(r).ok()?;
+                super::strip_nulls(&mut v);
+                Some(v)
+            }),
+            plan: scheduled.map(|s| super::maps::PlanJson::new(puzzle, s)),
+            moves_file: args
+                .out_moves
+                .as_ref()
+                .map(|p| p.display().to_string()),
+        }
+    }
+}
+
+/// Solution length over the proven lower bound, for a solution (a failed solve's moves are no
+/// solution, so they get no ratio).
 fn ratio(sol: &Solution) -> Option<f64> {
-    (sol.status != Status::Unsolvable && sol.stats.lower_bound > 0)
+    (sol.status == Status::Solved && sol.stats.lower_bound > 0)
         .then(|| sol.stats.moves as f64 / sol.stats.lower_bound as f64)
 }
 
@@ -362,7 +440,7 @@ fn bound_line(sol: &Solution) -> String {
     if let Some(r) = &sol.search {
         write!(line, "; {}", r.engine).unwrap();
         if let Some(w) = r.weight {
-            write!(line, " weight {w}").unwrap();
+            write!(line, " weight {}", super::short_number(w)).unwrap();
         }
         if r.nodes > 0 {
             write!(line, ", {} nodes", r.nodes).unwrap();
@@ -504,13 +582,16 @@ pub struct CheckArgs {
     /// With --scen: the first N agents (default: all).
     #[arg(long, requires = "scen")]
     pub agents: Option<usize>,
+    /// The label that stands for the blank in the puzzle file (`--blank 0`).
+    #[arg(long, value_name = "LABEL")]
+    pub blank: Option<String>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
 }
 
 pub fn run_check(args: &CheckArgs) -> anyhow::Result<u8> {
-    let p = super::maps::load(&args.file, args.scen.as_deref(), args.agents)?.puzzle;
+    let p = super::maps::load(&args.file, args.scen.as_deref(), args.agents, args.blank.as_deref())?.puzzle;
     let v = solvability(&p);
     let mut out = std::io::stdout().lock();
     match args.format {
@@ -572,11 +653,12 @@ pub struct GenArgs {
     /// Seed.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// A random walk of this many moves from the goal instead of a uniform draw.
-    #[arg(long)]
+    /// A random walk of this many moves (at most 10^8) from the goal instead of a uniform
+    /// draw.
+    #[arg(long, value_parser = super::at_most::<100_000_000>)]
     pub scramble: Option<usize>,
-    /// Walls: a count of random wall cells (kept connected), or cells `r,c;r,c;...`
-    /// (0-based).
+    /// Walls: a count of random wall cells (kept connected), a percentage of all cells
+    /// (`25%`), or cells `r,c;r,c;...` (0-based).
     #[arg(long)]
     pub walls: Option<String>,
     /// Write here (atomically) instead of standard output.
@@ -616,8 +698,13 @@ pub fn run_gen(args: &GenArgs) -> anyhow::Result<u8> {
     let mut rng = instance_rng(args.seed, &[rows as u64, cols as u64, args.blanks as u64]);
     let walls = match &args.walls {
         None => Vec::new(),
-        Some(spec) if spec.trim().chars().all(|c| c.is_ascii_digit()) => {
-            let count: usize = spec.trim().parse().context("wall count")?;
+        Some(spec)
+            if spec.trim().ends_with('%') || spec.trim().chars().all(|c| c.is_ascii_digit()) =>
+        {
+            // A count, or a percentage of all cells (as `sbp batch --walls` takes it).
+            let count = sbp::experiment::boards::Amount::parse(spec)
+                .map_err(|e| anyhow::anyhow!("--walls {e}"))?
+                .of(rows * cols);
             let walls = random_walls(rows, cols, count, &mut rng);
             if walls.len() < count {
                 bail!(

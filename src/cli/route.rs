@@ -24,8 +24,8 @@ pub struct RouteArgs {
     /// Router the packet is for.
     #[arg(long, allow_hyphen_values = true)]
     target: String,
-    /// Number of independent trials.
-    #[arg(long, default_value_t = 1000)]
+    /// Number of independent trials (at most 10^7).
+    #[arg(long, default_value_t = 1000, value_parser = super::at_most::<10_000_000>)]
     trials: usize,
     /// Random routers (other than the holder and the target) down at each hop.
     #[arg(long, default_value_t = 0)]
@@ -33,11 +33,12 @@ pub struct RouteArgs {
     /// Seed of start potentials, faults and update orders.
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// Potential-update rounds per hop in the decentralized mode (the paper's procedure: 1).
-    #[arg(long, default_value_t = 1)]
+    /// Potential-update rounds per hop in the decentralized mode (the paper's procedure: 1;
+    /// at most 10^6).
+    #[arg(long, default_value_t = 1, value_parser = super::at_most::<1_000_000>)]
     sweeps: usize,
-    /// Give up on a packet after this many rounds.
-    #[arg(long, default_value_t = 1000)]
+    /// Give up on a packet after this many rounds (at most 10^8).
+    #[arg(long, default_value_t = 1000, value_parser = super::at_most::<100_000_000>)]
     max_hops: usize,
     /// Hop by hop while potentials settle, or converge first and lay the whole path.
     #[arg(long, value_enum, default_value_t = ModeArg::Decentralized)]

@@ -29,8 +29,12 @@ pub struct ManArgs {
 /// Prints the completion script for a shell.
 pub fn completions(args: &CompletionsArgs) -> anyhow::Result<u8> {
     let mut cmd = Cli::command();
+    // Generated into memory first: clap_complete panics on a failed write, and a closed pipe
+    // (`sbp completions zsh | head -1`) is a normal end.
+    let mut buf = Vec::new();
+    clap_complete::generate(args.shell, &mut cmd, "sbp", &mut buf);
     let mut out = std::io::stdout().lock();
-    clap_complete::generate(args.shell, &mut cmd, "sbp", &mut out);
+    out.write_all(&buf)?;
     out.flush()?;
     Ok(EXIT_OK)
 }

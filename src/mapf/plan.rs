@@ -44,7 +44,8 @@ pub struct PlanCosts {
     pub makespan: usize,
 }
 
-/// The first thing wrong with a plan. Cells are reported as `(x, y)` = (column, row).
+/// The first thing wrong with a plan. Cells are `(x, y)` = (column, row), and messages name
+/// them so: `x=4, y=0`.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum PlanError {
     /// The plan has no time steps.
@@ -61,7 +62,7 @@ pub enum PlanError {
         agents: usize,
     },
     /// An agent does not start on its start cell.
-    #[error("agent {agent} starts at {at:?}, its start is {start:?}")]
+    #[error("agent {agent} starts at x={}, y={}, its start is x={}, y={}", .at.0, .at.1, .start.0, .start.1)]
     NotAtStart {
         /// The agent.
         agent: usize,
@@ -71,7 +72,7 @@ pub enum PlanError {
         start: (usize, usize),
     },
     /// An agent is off the map or on a blocked cell.
-    #[error("step {step}: agent {agent} is on {at:?}, which is {why}")]
+    #[error("step {step}: agent {agent} is on x={}, y={}, which is {why}", .at.0, .at.1)]
     Blocked {
         /// The step.
         step: usize,
@@ -83,7 +84,10 @@ pub enum PlanError {
         why: &'static str,
     },
     /// An agent moves between cells that are not neighbours.
-    #[error("step {step}: agent {agent} jumps from {from:?} to {to:?}, which are not neighbours")]
+    #[error(
+        "step {step}: agent {agent} jumps from x={}, y={} to x={}, y={}, which are not neighbours",
+        .from.0, .from.1, .to.0, .to.1
+    )]
     Jump {
         /// The step it arrives.
         step: usize,
@@ -95,7 +99,7 @@ pub enum PlanError {
         to: (usize, usize),
     },
     /// Two agents on one cell.
-    #[error("step {step}: agents {a} and {b} are both on {at:?} (vertex conflict)")]
+    #[error("step {step}: agents {a} and {b} are both on x={}, y={} (vertex conflict)", .at.0, .at.1)]
     Vertex {
         /// The step.
         step: usize,
@@ -107,7 +111,10 @@ pub enum PlanError {
         at: (usize, usize),
     },
     /// Two agents swap cells along an edge.
-    #[error("step {step}: agents {a} and {b} swap {from:?} and {to:?} (edge conflict)")]
+    #[error(
+        "step {step}: agents {a} and {b} swap x={}, y={} and x={}, y={} (edge conflict)",
+        .from.0, .from.1, .to.0, .to.1
+    )]
     Swap {
         /// The step they arrive.
         step: usize,
@@ -131,7 +138,7 @@ pub enum PlanError {
         agents: Vec<usize>,
     },
     /// An agent is not on its goal at the end.
-    #[error("agent {agent} ends at {at:?}, its goal is {goal:?}")]
+    #[error("agent {agent} ends at x={}, y={}, its goal is x={}, y={}", .at.0, .at.1, .goal.0, .goal.1)]
     NotAtGoal {
         /// The agent.
         agent: usize,
@@ -509,6 +516,21 @@ pub struct PlanFile {
     pub goals: Option<Vec<(usize, usize)>>,
     /// One list of `(x, y)` per step.
     pub steps: Vec<Vec<(usize, usize)>>,
+    /// Where things are in the file, for messages.
+    pub located: PlanLocations,
+}
+
+/// Lines and columns (1-based) of a plan file's parts, for located messages.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct PlanLocations {
+    /// The `agents=` line and the column of its value.
+    pub agents: Option<(usize, usize)>,
+    /// The `starts=` line and the column of each tuple.
+    pub starts: Option<(usize, Vec<usize>)>,
+    /// The `goals=` line and the column of each tuple.
+    pub goals: Option<(usize, Vec<usize>)>,
+    /// The line of each step.
+    pub steps: Vec<usize>,
 }
 
 impl PlanFile {
@@ -535,15 +557,85 @@ impl PlanFile {
         }
         Ok(Plan { steps })
     }
+
+    /// The number of agents the file is for: its `agents=` header, else the first step's
+    /// count, else the `starts=` count (`None` for a file that says nothing).
+    pub fn agents(&self) -> Option<usize> {
+        self.header_agents()
+            .or_else(|| self.steps.first().map(Vec::len))
+            .or_else(|| self.starts.as_ref().map(Vec::len))
+    }
+
+    /// The `agents=` header's value (checked by [`read_plan_file`] to be a positive integer).
+    fn header_agents(&self) -> Option<usize> {
+        self.header
+            .iter()
+            .find(|(k, _)| k == "agents")
+            .and_then(|(_, v)| v.parse().ok())
+    }
+
+    /// Checks the file's `starts=` and `goals=` lines (when present) against the instance:
+    /// the same number of agents, and agent `i`'s tuple equal to `(x, y)` of `starts[i]` and
+    /// `goals[i]` (row-major cells on a map of `cols` columns). `O(N)`.
+    ///
+    /// # Errors
+    /// The first disagreement, located at its line and column, the two cells given as
+    /// `(x, y)`.
+    pub fn check_instance(
+        &self,
+        file: &str,
+        cols: usize,
+        starts: &[usize],
+        goals: &[usize],
+    ) -> Result<(), ParseError> {
+        let lists = [
+            ("starts", &self.starts, &self.located.starts, starts),
+            ("goals", &self.goals, &self.located.goals, goals),
+        ];
+        for (what, given, at, cells) in lists {
+            let (Some(given), Some((line, columns))) = (given, at) else {
+                continue;
+            };
+            if given.len() != cells.len() {
+                return Err(ParseError::new(
+                    file,
+                    *line,
+                    1,
+                    format!(
+                        "`{what}=` lists {} agents, the instance has {}",
+                        given.len(),
+                        cells.len()
+                    ),
+                ));
+            }
+            for (agent, (&(x, y), &cell)) in given.iter().zip(cells).enumerate() {
+                let (ix, iy) = xy(cell, cols);
+                if (x, y) != (ix, iy) {
+                    return Err(ParseError::new(
+                        file,
+                        *line,
+                        columns[agent],
+                        format!(
+                            "`{what}=` puts agent {agent} at x={x}, y={y}, but the instance's {} is x={ix}, y={iy}",
+                            &what[..what.len() - 1]
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Parses a plan file written by [`write_plan_file`], the lacam tools or any solver that
 /// follows their format. The trailing comma after the last tuple is optional; step numbers
-/// must count up from 0. `O(length)`.
+/// must count up from 0. The header must agree with the steps: `agents=`, when given, is a
+/// positive integer and every step, `starts=` and `goals=` list that many agents; without it
+/// they all list as many as the first of them. `O(length)`.
 ///
 /// # Errors
 /// Located errors: a line that is neither `key=value` nor a step, a malformed tuple, a step
-/// out of order.
+/// out of order, a header that disagrees with the steps.
 pub fn read_plan_file(text: &str, file: &str) -> Result<PlanFile, ParseError> {
     let mut out = PlanFile::default();
     let mut in_solution = false;
@@ -566,18 +658,47 @@ pub fn read_plan_file(text: &str, file: &str) -> Result<PlanFile, ParseError> {
                     format!("expected step {expected}, found `{t}`"),
                 ));
             }
-            out.steps.push(tuples(rest, file, n, t.len() + 2)?);
+            let column = t.chars().count() + 2;
+            let (cells, _) = tuples(rest, file, n, column)?;
+            out.steps.push(cells);
+            out.located.steps.push(n);
             continue;
         }
         let Some((key, value)) = line.split_once('=') else {
             return Err(ParseError::new(file, n, 1, "expected `key=value`"));
         };
-        let column = key.len() + 2;
+        let column = key.chars().count() + 2;
         match key.trim() {
             "solution" => in_solution = true,
-            "starts" => out.starts = Some(tuples(value, file, n, column)?),
-            "goals" => out.goals = Some(tuples(value, file, n, column)?),
-            k => out.header.push((k.to_string(), value.trim().to_string())),
+            "starts" => {
+                let (cells, columns) = tuples(value, file, n, column)?;
+                out.starts = Some(cells);
+                out.located.starts = Some((n, columns));
+            }
+            "goals" => {
+                let (cells, columns) = tuples(value, file, n, column)?;
+                out.goals = Some(cells);
+                out.located.goals = Some((n, columns));
+            }
+            k => {
+                if k == "agents" {
+                    if out.located.agents.is_some() {
+                        return Err(ParseError::new(file, n, 1, "a second `agents=` line"));
+                    }
+                    let v = value.trim();
+                    if !matches!(v.parse::<usize>(), Ok(a) if a > 0 && v.bytes().all(|b| b.is_ascii_digit()))
+                    {
+                        return Err(ParseError::new(
+                            file,
+                            n,
+                            column,
+                            format!("`agents={v}`: the number of agents must be a positive integer"),
+                        ));
+                    }
+                    out.located.agents = Some((n, column));
+                }
+                out.header.push((k.to_string(), value.trim().to_string()));
+            }
         }
     }
     if !in_solution {
@@ -588,17 +709,63 @@ pub fn read_plan_file(text: &str, file: &str) -> Result<PlanFile, ParseError> {
             "no `solution=` line: the file holds no plan",
         ));
     }
+    check_counts(&out, file)?;
     Ok(out)
 }
 
+/// Every step and the `starts=`/`goals=` lists name as many agents as `agents=` (or, without
+/// it, as the first of them).
+fn check_counts(f: &PlanFile, file: &str) -> Result<(), ParseError> {
+    let Some(n) = f.agents() else {
+        return Ok(());
+    };
+    let source = match f.located.agents {
+        Some((line, _)) => format!("`agents={n}` on line {line}"),
+        None if !f.steps.is_empty() => format!("step 0 (line {})", f.located.steps[0]),
+        None => "`starts=`".to_string(),
+    };
+    let lists = [
+        ("`starts=`", f.starts.as_ref(), f.located.starts.as_ref().map(|s| s.0)),
+        ("`goals=`", f.goals.as_ref(), f.located.goals.as_ref().map(|s| s.0)),
+    ];
+    for (what, list, line) in lists {
+        if let (Some(list), Some(line)) = (list, line)
+            && list.len() != n
+        {
+            return Err(ParseError::new(
+                file,
+                line,
+                1,
+                format!("{what} lists {} agents, but {source} says {n}", list.len()),
+            ));
+        }
+    }
+    for (step, cells) in f.steps.iter().enumerate() {
+        if cells.len() != n {
+            return Err(ParseError::new(
+                file,
+                f.located.steps[step],
+                1,
+                format!(
+                    "step {step} lists {} agents, but {source} says {n}",
+                    cells.len()
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Parses `(x,y),(x,y),...` with an optional trailing comma; `column` is where `text` starts.
+/// Returns the tuples and the column of each.
 fn tuples(
     text: &str,
     file: &str,
     line: usize,
     column: usize,
-) -> Result<Vec<(usize, usize)>, ParseError> {
+) -> Result<(Vec<(usize, usize)>, Vec<usize>), ParseError> {
     let mut out = Vec::new();
+    let mut columns = Vec::new();
     let chars: Vec<char> = text.chars().collect();
     let mut k = 0;
     let bad = |k: usize, msg: &str| ParseError::new(file, line, column + k, msg);
@@ -617,11 +784,12 @@ fn tuples(
     loop {
         skip_space(&mut k);
         if k == chars.len() {
-            return Ok(out);
+            return Ok((out, columns));
         }
         if chars[k] != '(' {
             return Err(bad(k, "expected `(`"));
         }
+        columns.push(column + k);
         k += 1;
         let x = number(&mut k).ok_or_else(|| bad(k, "expected a column number"))?;
         if chars.get(k) != Some(&',') {
@@ -637,7 +805,7 @@ fn tuples(
         skip_space(&mut k);
         match chars.get(k) {
             Some(',') => k += 1,
-            None => return Ok(out),
+            None => return Ok((out, columns)),
             Some(_) => return Err(bad(k, "expected `,` after a tuple")),
         }
     }

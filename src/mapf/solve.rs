@@ -130,7 +130,7 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
         let (x, y) = crate::puzzle::movingai::xy(agents.goals[i], map.cols());
         report.status = MapfStatus::Unsolvable;
         report.reason = Some(format!(
-            "agent {i}'s goal ({x}, {y}) is not reachable from its start"
+            "agent {i}'s goal x={x}, y={y} is not reachable from its start"
         ));
         report.elapsed = started.elapsed();
         return Ok(report);

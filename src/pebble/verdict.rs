@@ -74,7 +74,7 @@ pub fn decide(p: &Puzzle) -> Solvability {
     let say = |verdict, reason: String| Solvability { verdict, reason };
     let regions = regions(&p.start);
     let cols = p.cols();
-    let at = |cell: usize| format!("({}, {})", cell / cols, cell % cols);
+    let at = |cell: usize| format!("(row {}, column {})", cell / cols, cell % cols);
     let label = |t: TileId| p.labels[t as usize].as_str();
     // Tiles and blanks stay in their region.
     let mut region_of = vec![usize::MAX; p.start.cells().len()];

@@ -14,7 +14,7 @@ use std::path::Path;
 pub use board::{Board, Cell, Dir, Move, MoveError, MoveList, ReplayError, TileId};
 pub use solvability::{SEARCH_LIMIT, Solvability, Verdict, solvability, solvability_and_search};
 
-use crate::text::{ParseError, ReadError, read_text, source_name};
+use crate::text::{ParseError, ReadError, read_text_limited, source_name};
 
 /// A puzzle: tile labels, a start board and a goal board of the same shape, walls and labels.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -41,6 +41,10 @@ pub enum VerifyError {
     },
 }
 
+/// The longest puzzle file read (64 MiB): a start and a goal board of 2^20 cells with
+/// seven-character labels take 16 MiB.
+pub const MAX_PUZZLE_BYTES: u64 = 64 << 20;
+
 impl Puzzle {
     /// Parses puzzle text (see [`parse::parse`]).
     ///
@@ -50,12 +54,13 @@ impl Puzzle {
         parse::parse(text, file)
     }
 
-    /// Reads and parses a puzzle file (`-` for standard input).
+    /// Reads and parses a puzzle file (`-` for standard input), at most
+    /// [`MAX_PUZZLE_BYTES`] long.
     ///
     /// # Errors
-    /// I/O errors and located parse errors.
+    /// I/O errors, a file above the limit, and located parse errors.
     pub fn read_file(path: &Path) -> Result<Puzzle, ReadError> {
-        let text = read_text(path)?;
+        let text = read_text_limited(path, MAX_PUZZLE_BYTES)?;
         Ok(parse::parse(&text, &source_name(path))?)
     }
 

@@ -89,12 +89,22 @@ fn map_header<'t>(
         }
     };
     let (n, kind) = header("type")?;
-    if kind.is_none() {
-        return Err(err(
-            n,
-            1,
-            "expected `type <name>` (e.g. `type octile`)".into(),
-        ));
+    match kind.as_deref() {
+        None => {
+            return Err(err(
+                n,
+                1,
+                "expected `type <name>` (e.g. `type octile`)".into(),
+            ));
+        }
+        Some(k) if !k.eq_ignore_ascii_case("octile") => {
+            return Err(err(
+                n,
+                6,
+                format!("map type `{k}` is not supported: only `type octile` grids are read"),
+            ));
+        }
+        Some(_) => {}
     }
     let mut size = |key: &str| -> Result<usize, ParseError> {
         let (n, value) = header(key)?;
@@ -170,6 +180,10 @@ pub struct ScenAgent {
     pub octile_length: f64,
     /// 1-based line of the agent in its file, for messages.
     pub line: usize,
+    /// `(width, height)` of the map as this line states it.
+    pub size: (usize, usize),
+    /// 1-based columns of the width, the start x and the goal x on the line, for messages.
+    pub columns: [usize; 3],
 }
 
 /// A `.scen` file: the map it names, the map size it states, and its agents in file order.
@@ -191,7 +205,8 @@ pub struct Scenario {
 ///
 /// # Errors
 /// A missing version line, a line with the wrong number of fields, a field that is not a
-/// number, or a map name or size that differs from the first agent's — located.
+/// number, or a map size that differs from the one most agent lines state — located at that
+/// line.
 pub fn read_scen(text: &str, file: &str) -> Result<Scenario, ParseError> {
     let err = |line, column, msg: String| ParseError::new(file, line, column, msg);
     let mut lines = text
@@ -207,26 +222,35 @@ pub fn read_scen(text: &str, file: &str) -> Result<Scenario, ParseError> {
         agents: Vec::new(),
     };
     for (n, line) in lines {
-        let AgentLine {
-            agent,
-            map,
-            size,
-            size_column,
-        } = scen_agent(line, n, file)?;
+        let AgentLine { agent, map } = scen_agent(line, n, file)?;
         if scen.agents.is_empty() {
             scen.map_file = map.to_string();
-            scen.size = size;
-        } else if size != scen.size {
+        }
+        scen.agents.push(agent);
+    }
+    // The size most lines state; the first line that states another is the one reported (so
+    // that a wrong first agent line is reported at its own line, not at the next one).
+    let mut counts: ahash::AHashMap<(usize, usize), usize> = ahash::AHashMap::new();
+    for a in &scen.agents {
+        *counts.entry(a.size).or_default() += 1;
+    }
+    if let Some(first) = scen.agents.first() {
+        let common = counts
+            .iter()
+            .max_by_key(|&(size, &c)| (c, *size == first.size))
+            .map(|(&size, _)| size)
+            .expect("at least one agent");
+        if let Some(odd) = scen.agents.iter().find(|a| a.size != common) {
             return Err(err(
-                n,
-                size_column,
+                odd.line,
+                odd.columns[0],
                 format!(
-                    "map size {}×{} differs from the first agent's {}×{}",
-                    size.0, size.1, scen.size.0, scen.size.1
+                    "map size {}×{} (width×height) differs from the {}×{} the other agent lines state",
+                    odd.size.0, odd.size.1, common.0, common.1
                 ),
             ));
         }
-        scen.agents.push(agent);
+        scen.size = common;
     }
     Ok(scen)
 }
@@ -256,10 +280,6 @@ struct AgentLine<'l> {
     agent: ScenAgent,
     /// The map file it names.
     map: &'l str,
-    /// `(width, height)` as it states them.
-    size: (usize, usize),
-    /// Column of the width, for a size that differs from the first agent's.
-    size_column: usize,
 }
 
 /// Agent line `n` of a `.scen` file.
@@ -317,12 +337,12 @@ fn scen_agent<'l>(line: &'l str, n: usize, file: &str) -> Result<AgentLine<'l>, 
         goal,
         octile_length,
         line: n,
+        size,
+        columns: [t[2].column, t[4].column, t[6].column],
     };
     Ok(AgentLine {
         agent,
         map: t[1].text,
-        size,
-        size_column: t[2].column,
     })
 }
 
@@ -340,11 +360,15 @@ pub fn read_scen_file(path: &Path) -> Result<Scenario, ReadError> {
 pub enum ScenarioError {
     /// The scenario states another map size than the map has.
     #[error(
-        "{file}: the scenario is for a {w}×{h} map, but the map is {cols}×{rows} (width×height)"
+        "{file}:{line}:{column}: the scenario is for a {w}×{h} map, but the map is {cols}×{rows} (width×height)"
     )]
     SizeMismatch {
         /// The scenario file.
         file: String,
+        /// Line of the first agent (where the size is stated).
+        line: usize,
+        /// Column of its width.
+        column: usize,
         /// Width the scenario states.
         w: usize,
         /// Height the scenario states.
@@ -368,12 +392,14 @@ pub enum ScenarioError {
     #[error("at least one agent is needed")]
     NoAgents,
     /// A start or goal is off the map or on a blocked cell.
-    #[error("{file}:{line}: agent {agent}'s {what} ({x}, {y}) is {why}")]
+    #[error("{file}:{line}:{column}: agent {agent}'s {what} x={x}, y={y} is {why}")]
     BadCell {
         /// The scenario file.
         file: String,
         /// Line of the agent.
         line: usize,
+        /// Column of the cell's x.
+        column: usize,
         /// Agent index (0-based, scenario order).
         agent: usize,
         /// `start` or `goal`.
@@ -386,12 +412,14 @@ pub enum ScenarioError {
         why: &'static str,
     },
     /// Two agents share a start or a goal.
-    #[error("{file}:{line}: agents {first} and {second} have the same {what} ({x}, {y})")]
+    #[error("{file}:{line}:{column}: agents {first} and {second} have the same {what} x={x}, y={y}")]
     Shared {
         /// The scenario file.
         file: String,
         /// Line of the later agent.
         line: usize,
+        /// Column of the later agent's x.
+        column: usize,
         /// The earlier agent.
         first: usize,
         /// The later agent.
@@ -433,9 +461,13 @@ impl Scenario {
         if n == 0 {
             return Err(ScenarioError::NoAgents);
         }
-        if !self.agents.is_empty() && self.size != (map.cols(), map.rows()) {
+        if let Some(first) = self.agents.first()
+            && self.size != (map.cols(), map.rows())
+        {
             return Err(ScenarioError::SizeMismatch {
                 file: self.file.clone(),
+                line: first.line,
+                column: first.columns[0],
                 w: self.size.0,
                 h: self.size.1,
                 cols: map.cols(),
@@ -456,13 +488,14 @@ impl Scenario {
             goals: Vec::with_capacity(n),
         };
         for (i, a) in self.agents[..n].iter().enumerate() {
-            for (what, (x, y), owner) in [
-                ("start", a.start, &mut owner_start),
-                ("goal", a.goal, &mut owner_goal),
+            for (what, (x, y), column, owner) in [
+                ("start", a.start, a.columns[1], &mut owner_start),
+                ("goal", a.goal, a.columns[2], &mut owner_goal),
             ] {
                 let bad = |why| ScenarioError::BadCell {
                     file: self.file.clone(),
                     line: a.line,
+                    column,
                     agent: i,
                     what,
                     x,
@@ -480,6 +513,7 @@ impl Scenario {
                     return Err(ScenarioError::Shared {
                         file: self.file.clone(),
                         line: a.line,
+                        column,
                         first: owner[cell],
                         second: i,
                         what,
@@ -505,13 +539,15 @@ impl Agents {
     /// and in the goal. `O(cells)`.
     ///
     /// # Errors
-    /// [`ScenarioError::NoBlank`] when the agents fill every passable cell.
+    /// [`ScenarioError::NoBlank`] when the agents fill every passable cell and some agent is
+    /// off its goal (agents all on their goals make a solved puzzle, blank or not).
     ///
     /// # Panics
     /// If a cell is off `map`, blocked or shared (what [`Scenario::agents`] checks).
     pub fn puzzle(&self, map: &Board) -> Result<Puzzle, ScenarioError> {
         let open = map.cells().len() - map.wall_count();
-        if self.starts.len() >= open {
+        // Agents all on their goals need no blank: the puzzle is solved as it stands.
+        if self.starts.len() >= open && self.starts != self.goals {
             return Err(ScenarioError::NoBlank {
                 agents: self.starts.len(),
                 open,

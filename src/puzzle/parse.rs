@@ -31,12 +31,21 @@ fn classify<'a>(file: &str, line: usize, tok: Token<'a>) -> Result<RawCell<'a>, 
                 .enumerate()
                 .find(|&(_, ch)| !(ch.is_alphanumeric() || ch == '_' || ch == '-'))
             {
+                let hint = if text.chars().count() > 1 && (ch == '.' || ch == '#') {
+                    let spaced: Vec<String> = text.chars().map(String::from).collect();
+                    format!(
+                        "; cells are separated by spaces or tabs: did you mean `{}`?",
+                        spaced.join(" ")
+                    )
+                } else {
+                    String::new()
+                };
                 return Err(ParseError::new(
                     file,
                     line,
                     tok.column + offset,
                     format!(
-                        "invalid character `{ch}` in `{text}`: a cell is `.` (blank), `#` (wall) or a label of letters, digits, `_` and `-`"
+                        "invalid character `{ch}` in `{text}`: a cell is `.` (blank), `#` (wall) or a label of letters, digits, `_` and `-`{hint}"
                     ),
                 ));
             }
@@ -124,6 +133,56 @@ fn label_order(labels: &[&str]) -> Vec<usize> {
         None => order.sort_by(|&a, &b| labels[a].cmp(labels[b])),
     }
     order
+}
+
+/// Lines that look like a `#` comment rather than a board row: the first token is `#` and
+/// another is a word of two or more letters (`# my puzzle`). The parser reads such a line as a
+/// wall and tiles; puzzle comments start with `;`. Returns `(line, text)` pairs, 1-based.
+/// `O(length)`.
+pub fn comment_like_rows(text: &str) -> Vec<(usize, &str)> {
+    text.lines()
+        .enumerate()
+        .filter(|(_, line)| {
+            let t = tokens(line);
+            t.first().is_some_and(|f| f.text == "#")
+                && t[1..]
+                    .iter()
+                    .any(|w| w.text.chars().count() >= 2 && w.text.chars().all(char::is_alphabetic))
+        })
+        .map(|(i, line)| (i + 1, line.trim()))
+        .collect()
+}
+
+/// Replaces every cell token equal to `label` by `.` (padded with spaces to the token's width,
+/// so columns in messages stay those of the file): `--blank 0` for files that write the blank
+/// as `0`. Comment lines are left alone. `O(length)`.
+pub fn with_blank_label(text: &str, label: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for line in text.split_inclusive('\n') {
+        if line.trim_start().starts_with(';') {
+            out.push_str(line);
+            continue;
+        }
+        let mut rest = line;
+        let mut pos = 0;
+        for tok in tokens(line) {
+            let byte = line
+                .char_indices()
+                .nth(tok.column - 1)
+                .map_or(line.len(), |(b, _)| b);
+            out.push_str(&line[pos..byte]);
+            if tok.text == label {
+                out.push('.');
+                out.extend(std::iter::repeat_n(' ', tok.text.chars().count() - 1));
+            } else {
+                out.push_str(tok.text);
+            }
+            pos = byte + tok.text.len();
+        }
+        rest = &rest[pos..];
+        out.push_str(rest);
+    }
+    out
 }
 
 /// Parses a puzzle file: a start board and an optional goal board.
@@ -218,11 +277,23 @@ fn start_labels<'a>(file: &str, start: &Grid<'a>) -> Result<Vec<&'a str>, ParseE
         }
     }
     if !start.cells.iter().any(|c| matches!(c, RawCell::Blank)) {
+        let zero = start
+            .cells
+            .iter()
+            .position(|c| matches!(c, RawCell::Label("0")));
+        let (line, column, hint) = match zero {
+            Some(k) => (
+                start.at[k].0,
+                start.at[k].1,
+                " (`0` here is a tile label; if it is meant as the blank, write `.` or pass `--blank 0`)",
+            ),
+            None => (start.first_line, 1, ""),
+        };
         return Err(ParseError::new(
             file,
-            start.first_line,
-            1,
-            "the start board has no blank `.`: no tile could move",
+            line,
+            column,
+            format!("the start board has no blank `.`: no tile could move{hint}"),
         ));
     }
     if names.len() >= TileId::MAX as usize {

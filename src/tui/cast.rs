@@ -36,34 +36,40 @@ pub struct CastSummary {
     pub frames: usize,
 }
 
-/// The frame screens of `player` from the first to the last, each with its time, rendered
-/// for an unbounded terminal (to measure) with the heat map as asked. Leaves the player at its
-/// last frame.
-fn screens(player: &mut Player, heat: bool, size: Size) -> Vec<(f64, Screen)> {
+/// Calls `each(time, screen)` for the frame screens of `player` from the first to the last,
+/// rendered for a terminal of `size` with the heat map as asked; one screen is held at a time.
+/// Leaves the player at its last frame.
+fn for_each_screen<E>(
+    player: &mut Player,
+    heat: bool,
+    size: Size,
+    mut each: impl FnMut(f64, &Screen) -> Result<(), E>,
+) -> Result<usize, E> {
     if player.heat() != heat {
         player.handle(Key::ToggleHeat);
     }
     player.seek(0);
     let interval = player.interval().as_secs_f64();
-    let mut out = Vec::with_capacity(player.len() + 1);
+    let mut frames = 0;
     loop {
         let t = player.index() as f64 * interval;
         let view = player.view(Some(Duration::from_secs_f64(t)), true, false);
-        out.push((t, render(&player.frame(), &view, size).screen));
+        each(t, &render(&player.frame(), &view, size).screen)?;
+        frames += 1;
         if !player.step_forward() {
-            return out;
+            return Ok(frames);
         }
     }
 }
 
-/// The smallest terminal that shows every screen whole.
-fn fitting_size(screens: &[(f64, Screen)]) -> Size {
-    let width = screens.iter().map(|(_, s)| s.width()).max().unwrap_or(0);
-    let height = screens
-        .iter()
-        .map(|(_, s)| s.lines.len())
-        .max()
-        .unwrap_or(0);
+/// The smallest terminal that shows every screen of `player` whole (one pass, nothing held).
+fn fitting_size(player: &mut Player, heat: bool) -> Size {
+    let (mut width, mut height) = (0, 0);
+    let _ = for_each_screen(player, heat, Size::UNBOUNDED, |_, s| {
+        width = width.max(s.width());
+        height = height.max(s.lines.len());
+        Ok::<(), std::convert::Infallible>(())
+    });
     Size::new(width.max(MIN_WIDTH), height.max(1))
 }
 
@@ -84,15 +90,15 @@ fn seconds(t: f64) -> f64 {
 ///
 /// # Complexity
 /// Two renders per frame (one to measure, one at the final size), so `O(frames · cells)`, plus
-/// two field solves per frame with the heat map.
+/// two field solves per frame with the heat map; one screen is held at a time, so memory is
+/// that of the player, not of the recording.
 pub fn write_cast(
     out: &mut impl Write,
     player: &mut Player,
     heat: bool,
     title: &str,
 ) -> Result<CastSummary, TuiError> {
-    let size = fitting_size(&screens(player, heat, Size::UNBOUNDED));
-    let frames = screens(player, heat, size);
+    let size = fitting_size(player, heat);
     let header = json!({
         "version": 2,
         "width": size.width,
@@ -102,23 +108,23 @@ pub fn write_cast(
     });
     writeln!(out, "{header}")?;
     let mut buf = Vec::new();
-    for (i, (t, screen)) in frames.iter().enumerate() {
+    let mut last = 0.0;
+    let frames = for_each_screen(player, heat, size, |t, screen| -> Result<(), TuiError> {
         buf.clear();
-        if i == 0 {
+        if t == 0.0 {
             // Hide the cursor and start from a clear screen, as the live animation does.
             buf.extend_from_slice(b"\x1b[?25l\x1b[2J");
         }
         draw(&mut buf, screen, size)?;
-        let data = String::from_utf8(buf.clone()).expect("the renderer writes UTF-8");
-        writeln!(out, "{}", json!([seconds(*t), "o", data]))?;
-    }
-    let end = frames.last().map_or(0.0, |f| f.0) + HOLD.as_secs_f64();
+        let data = std::str::from_utf8(&buf).expect("the renderer writes UTF-8");
+        writeln!(out, "{}", json!([seconds(t), "o", data]))?;
+        last = t;
+        Ok(())
+    })?;
+    let end = last + HOLD.as_secs_f64();
     writeln!(out, "{}", json!([seconds(end), "o", "\u{1b}[0m"]))?;
     out.flush()?;
-    Ok(CastSummary {
-        size,
-        frames: frames.len(),
-    })
+    Ok(CastSummary { size, frames })
 }
 
 #[cfg(test)]
