@@ -48,7 +48,9 @@ fn journal_of(out: &Path) -> PathBuf {
 /// Record lines of a jsonl file (a journal's first line records its arguments, not a run).
 fn lines(path: &Path) -> usize {
     std::fs::read_to_string(path).map_or(0, |t| {
-        t.lines().filter(|l| !l.starts_with("{\"sbp_journal\"")).count()
+        t.lines()
+            .filter(|l| !l.starts_with("{\"sbp_journal\""))
+            .count()
     })
 }
 

@@ -110,7 +110,11 @@ fn interrupt_and_resume(name: &str, signal: Signal, at: usize) {
     // Other arguments: refused, the journal kept.
     let other = run(&args(&out, &["--seed", "5", "--resume"]));
     assert_eq!(other.status.code(), Some(2), "{name}: {}", stderr(&other));
-    assert!(stderr(&other).contains("seed: 0 there, 5 now"), "{}", stderr(&other));
+    assert!(
+        stderr(&other).contains("seed: 0 there, 5 now"),
+        "{}",
+        stderr(&other)
+    );
     assert_eq!(std::fs::read_to_string(&journal).unwrap(), text);
     // Without --resume: refused too (never truncated).
     let fresh = run(&args(&out, &[]));
@@ -128,7 +132,10 @@ fn interrupt_and_resume(name: &str, signal: Signal, at: usize) {
     for (index, rec) in &kept {
         assert_eq!(all.get(index), Some(rec), "{name}: run {index} was rerun");
     }
-    assert!(!journal.exists(), "{name}: the journal is removed once complete");
+    assert!(
+        !journal.exists(),
+        "{name}: the journal is removed once complete"
+    );
 }
 
 #[test]
@@ -172,7 +179,14 @@ fn batch_mapf_shards_together_hold_the_whole_run() {
         .join(",");
     let merged = sbp(&["batch", "mapf", "--merge", &list, "--format", "csv"]);
     assert!(merged.status.success(), "{}", stderr(&merged));
-    let whole_csv = sbp(&["batch", "mapf", "--merge", whole.to_str().unwrap(), "--format", "csv"]);
+    let whole_csv = sbp(&[
+        "batch",
+        "mapf",
+        "--merge",
+        whole.to_str().unwrap(),
+        "--format",
+        "csv",
+    ]);
     let counts = |o: &std::process::Output| -> Vec<String> {
         String::from_utf8_lossy(&o.stdout)
             .lines()

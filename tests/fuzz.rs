@@ -537,11 +537,8 @@ fn long_fuzz() {
 /// The tiny map and scenario of [`SAMPLES`] and a valid plan for its two agents, as `sbp mapf
 /// --out` writes it.
 fn plan_instance() -> &'static (sbp::puzzle::Board, sbp::puzzle::movingai::Agents, String) {
-    static CELL: std::sync::OnceLock<(
-        sbp::puzzle::Board,
-        sbp::puzzle::movingai::Agents,
-        String,
-    )> = std::sync::OnceLock::new();
+    static CELL: std::sync::OnceLock<(sbp::puzzle::Board, sbp::puzzle::movingai::Agents, String)> =
+        std::sync::OnceLock::new();
     CELL.get_or_init(|| {
         let map = sbp::puzzle::movingai::read_map(SAMPLES[12].1, "tiny.map").unwrap();
         let scen = sbp::puzzle::movingai::read_scen(SAMPLES[13].1, "tiny.scen").unwrap();
@@ -564,7 +561,10 @@ fn plan_instance() -> &'static (sbp::puzzle::Board, sbp::puzzle::movingai::Agent
 /// dropped, another `starts=`/`goals=` tuple).
 fn plans() -> impl Strategy<Value = String> {
     let edit = (0usize..8, any::<usize>(), any::<usize>());
-    (prop::collection::vec(edit, 0..4), prop::collection::vec((0usize..5, any::<usize>(), any::<usize>()), 0..3))
+    (
+        prop::collection::vec(edit, 0..4),
+        prop::collection::vec((0usize..5, any::<usize>(), any::<usize>()), 0..3),
+    )
         .prop_map(|(format_edits, byte_edits)| {
             let (_, _, base) = plan_instance();
             let mut lines: Vec<String> = base.lines().map(String::from).collect();
@@ -577,10 +577,28 @@ fn plans() -> impl Strategy<Value = String> {
 }
 
 /// One format-aware edit of a plan file's lines.
+#[expect(clippy::too_many_lines, reason = "one arm per kind of edit")]
 fn plan_edit(lines: &mut Vec<String>, kind: usize, a: usize, b: usize) {
-    const VALUES: &[&str] = &["0", "1", "2", "3", "40", "abc", "-1", "", " 2", "2 ", "+2", "18446744073709551616"];
+    const VALUES: &[&str] = &[
+        "0",
+        "1",
+        "2",
+        "3",
+        "40",
+        "abc",
+        "-1",
+        "",
+        " 2",
+        "2 ",
+        "+2",
+        "18446744073709551616",
+    ];
     let steps: Vec<usize> = (0..lines.len())
-        .filter(|&i| lines[i].split_once(':').is_some_and(|(t, _)| t.parse::<usize>().is_ok()))
+        .filter(|&i| {
+            lines[i]
+                .split_once(':')
+                .is_some_and(|(t, _)| t.parse::<usize>().is_ok())
+        })
         .collect();
     let tuples = |l: &str| -> Option<(String, Vec<String>)> {
         let k = l.find(['=', ':'])?;
@@ -592,10 +610,15 @@ fn plan_edit(lines: &mut Vec<String>, kind: usize, a: usize, b: usize) {
         Some((l[..=k].to_string(), list))
     };
     let join = |head: String, list: &[String]| -> String {
-        head + &list.iter().map(|t| format!("{t},")).collect::<String>()
+        list.iter().fold(head, |mut s, t| {
+            let _ = write!(s, "{t},");
+            s
+        })
     };
     let with_tuples: Vec<usize> = (0..lines.len())
-        .filter(|&i| lines[i].starts_with("starts=") || lines[i].starts_with("goals=") || steps.contains(&i))
+        .filter(|&i| {
+            lines[i].starts_with("starts=") || lines[i].starts_with("goals=") || steps.contains(&i)
+        })
         .collect();
     match kind {
         0 => {
@@ -603,7 +626,7 @@ fn plan_edit(lines: &mut Vec<String>, kind: usize, a: usize, b: usize) {
                 *l = format!("agents={}", VALUES[a % VALUES.len()]);
             }
         }
-        1 | 2 | 3 if !with_tuples.is_empty() => {
+        1..=3 if !with_tuples.is_empty() => {
             let i = with_tuples[a % with_tuples.len()];
             if let Some((head, mut list)) = tuples(&lines[i]) {
                 if list.is_empty() {
@@ -647,7 +670,9 @@ fn plan_edit(lines: &mut Vec<String>, kind: usize, a: usize, b: usize) {
         }
         7 => {
             // Drop a header line.
-            let header: Vec<usize> = (0..lines.len()).filter(|&i| lines[i].contains('=') && !lines[i].starts_with("solution")).collect();
+            let header: Vec<usize> = (0..lines.len())
+                .filter(|&i| lines[i].contains('=') && !lines[i].starts_with("solution"))
+                .collect();
             if !header.is_empty() {
                 lines.remove(header[a % header.len()]);
             }
@@ -737,7 +762,10 @@ fn judge_independently(
     {
         return Err(format!("agents={a}, not {n}"));
     }
-    for (what, list, cells) in [("starts", &ind.starts, &agents.starts), ("goals", &ind.goals, &agents.goals)] {
+    for (what, list, cells) in [
+        ("starts", &ind.starts, &agents.starts),
+        ("goals", &ind.goals, &agents.goals),
+    ] {
         if let Some(list) = list {
             let want: Vec<(usize, usize)> = cells.iter().map(|&c| xy(c)).collect();
             if list != &want {
@@ -762,7 +790,10 @@ fn judge_independently(
         return Err("not at the starts".into());
     }
     for t in 0..steps.len() {
-        if let Some(&c) = steps[t].iter().find(|&&c| map.cell(c) == sbp::puzzle::Cell::Wall) {
+        if let Some(&c) = steps[t]
+            .iter()
+            .find(|&&c| map.cell(c) == sbp::puzzle::Cell::Wall)
+        {
             return Err(format!("step {t}: a wall at {c}"));
         }
         for i in 0..n {
@@ -773,7 +804,8 @@ fn judge_independently(
             }
         }
         if t > 0 {
-            mapf_check::legal_step(map, &steps[t - 1], &steps[t], true).map_err(|e| format!("step {t}: {e}"))?;
+            mapf_check::legal_step(map, &steps[t - 1], &steps[t], true)
+                .map_err(|e| format!("step {t}: {e}"))?;
         }
     }
     if steps.last() != Some(&agents.goals) {
@@ -816,18 +848,31 @@ fn judge_plan(text: &str) -> Result<(), TestCaseError> {
         .map_err(|e| e.to_string())
         .and_then(|()| file.plan(map.cols(), map.rows()).map_err(|e| e.to_string()))
         .and_then(|plan| {
-            sbp::mapf::validate(map, &agents.starts, &agents.goals, &plan, sbp::mapf::Rules::default())
-                .map_err(|e| e.to_string())
+            sbp::mapf::validate(
+                map,
+                &agents.starts,
+                &agents.goals,
+                &plan,
+                sbp::mapf::Rules::default(),
+            )
+            .map_err(|e| e.to_string())
         });
     let Some(ind) = read_independently(text) else {
-        return Err(TestCaseError::fail(format!("sbp read a plan the independent reader cannot:\n{text}")));
+        return Err(TestCaseError::fail(format!(
+            "sbp read a plan the independent reader cannot:\n{text}"
+        )));
     };
     let independent = judge_independently(&ind, map, &agents);
     PLANS.fetch_add(1, Relaxed);
     match (&verdict, &independent) {
         (Ok(c), Ok((soc, makespan))) => {
             VALID_PLANS.fetch_add(1, Relaxed);
-            prop_assert_eq!((c.soc, c.makespan), (*soc, *makespan), "costs differ:\n{}", text);
+            prop_assert_eq!(
+                (c.soc, c.makespan),
+                (*soc, *makespan),
+                "costs differ:\n{}",
+                text
+            );
         }
         (Err(_), Err(_)) => {}
         (a, b) => {
@@ -845,7 +890,11 @@ fn maps_and_scenarios() -> impl Strategy<Value = String> {
     let edits = || prop::collection::vec((0usize..5, any::<usize>(), any::<usize>()), 0..4);
     (edits(), edits()).prop_map(|(m, s)| {
         // The two files in one string, split again by the checker.
-        format!("{}\u{1}{}", splice(SAMPLES[12].1, &m), splice(SAMPLES[13].1, &s))
+        format!(
+            "{}\u{1}{}",
+            splice(SAMPLES[12].1, &m),
+            splice(SAMPLES[13].1, &s)
+        )
     })
 }
 
@@ -874,8 +923,13 @@ fn map_and_scenario(text: &str) -> Result<(), TestCaseError> {
             && let Some(best) = &report.best
         {
             // The independent checker (it panics on a bad plan, which fails the case).
-            let checked = std::panic::catch_unwind(|| mapf_check::check_plan(&map, &agents, &best.plan, true));
-            prop_assert!(checked.is_ok(), "a MAPF plan the independent checker rejects");
+            let checked = std::panic::catch_unwind(|| {
+                mapf_check::check_plan(&map, &agents, &best.plan, true);
+            });
+            prop_assert!(
+                checked.is_ok(),
+                "a MAPF plan the independent checker rejects"
+            );
         }
     }
     if let Ok(p) = agents.puzzle(&map) {
@@ -888,14 +942,26 @@ fn map_and_scenario(text: &str) -> Result<(), TestCaseError> {
 
 /// Every extreme value a numeric flag gets in the long run.
 const EXTREMES: &[&str] = &[
-    "0", "-1", "NaN", "inf", "-inf", "1e300", "1e-300", "0.5", "4294967296",
-    "18446744073709551615", "18446744073709551616", "99999999999999999999999", "",
+    "0",
+    "-1",
+    "NaN",
+    "inf",
+    "-inf",
+    "1e300",
+    "1e-300",
+    "0.5",
+    "4294967296",
+    "18446744073709551615",
+    "18446744073709551616",
+    "99999999999999999999999",
+    "",
 ];
 
 /// The default (smoke) run's values.
 const SMOKE: &[&str] = &["0", "NaN", "1e300", "18446744073709551615"];
 
 /// Each command (with what it needs to run) and its numeric flags.
+#[expect(clippy::too_many_lines, reason = "one entry per command")]
 fn numeric_flags() -> Vec<(Vec<&'static str>, Vec<&'static str>)> {
     let scen = "data/maps/scen/empty-32-32-random-1.scen";
     let map = "data/maps/empty-32-32.map";
@@ -903,47 +969,111 @@ fn numeric_flags() -> Vec<(Vec<&'static str>, Vec<&'static str>)> {
     vec![
         (
             vec!["solve", "puzzles/8-1blank.txt"],
-            vec!["--seed", "--max-moves", "--crf-weight", "--escapes", "--time-limit"],
+            vec![
+                "--seed",
+                "--max-moves",
+                "--crf-weight",
+                "--escapes",
+                "--time-limit",
+            ],
         ),
         (
             vec!["solve", "puzzles/8-1blank.txt", "--planner", "bounded"],
             vec!["--weight", "--max-nodes"],
         ),
-        (vec!["solve", "puzzles/8-1blank.txt", "--svg", "target/fuzz-fps.svg"], vec!["--fps"]),
+        (
+            vec![
+                "solve",
+                "puzzles/8-1blank.txt",
+                "--svg",
+                "target/fuzz-fps.svg",
+            ],
+            vec!["--fps"],
+        ),
         (vec!["solve", map, "--scen", scen], vec!["--agents"]),
         (vec!["check", map, "--scen", scen], vec!["--agents"]),
-        (vec!["gen", "--size", "4x4"], vec!["--blanks", "--seed", "--scramble", "--walls"]),
+        (
+            vec!["gen", "--size", "4x4"],
+            vec!["--blanks", "--seed", "--scramble", "--walls"],
+        ),
         (vec!["gen", "--map", map], vec!["--agents"]),
         (vec!["gen"], vec!["--size"]),
         (
             vec!["batch", "--size", "3x3", "--count", "2"],
-            vec!["--seed", "--crf-weight", "--escapes", "--max-moves", "--scramble", "--jobs", "--time-limit", "--blanks", "--walls", "--weight", "--max-nodes", "--shard"],
+            vec![
+                "--seed",
+                "--crf-weight",
+                "--escapes",
+                "--max-moves",
+                "--scramble",
+                "--jobs",
+                "--time-limit",
+                "--blanks",
+                "--walls",
+                "--weight",
+                "--max-nodes",
+                "--shard",
+            ],
         ),
         (vec!["batch", "--size", "3x3"], vec!["--count"]),
         (vec!["batch", "--count", "1"], vec!["--size"]),
-        (vec!["batch", "--input", scen, "--count", "1"], vec!["--agents"]),
+        (
+            vec!["batch", "--input", scen, "--count", "1"],
+            vec!["--agents"],
+        ),
         (
             vec!["mapf", map, "--scen", scen, "--agents", "5"],
             vec!["--time-limit", "--seed", "--samples"],
         ),
         (vec!["mapf", map, "--scen", scen], vec!["--agents"]),
         (
-            vec!["batch", "mapf", "--scen", scen, "--agents", "5", "--guide", "distance"],
+            vec![
+                "batch", "mapf", "--scen", scen, "--agents", "5", "--guide", "distance",
+            ],
             vec!["--time-limit", "--seed", "--samples", "--jobs", "--shard"],
         ),
-        (vec!["batch", "mapf", "--scen", scen, "--guide", "distance"], vec!["--agents"]),
-        (vec!["graph", "field", graph, "--source", "1", "--target", "5"], vec!["--time-limit"]),
-        (vec!["graph", "shortest", graph, "--source", "1", "--target", "5"], vec!["--time-limit"]),
-        (vec!["graph", "astar", graph, "--source", "1", "--target", "5"], vec!["--time-limit"]),
-        (vec!["graph", "mstar", graph, "--source", "1", "--target", "5"], vec!["--time-limit"]),
-        (vec!["graph", "study", "--count", "2", "--nodes", "20"], vec!["--seed", "--pruned-limit"]),
+        (
+            vec!["batch", "mapf", "--scen", scen, "--guide", "distance"],
+            vec!["--agents"],
+        ),
+        (
+            vec!["graph", "field", graph, "--source", "1", "--target", "5"],
+            vec!["--time-limit"],
+        ),
+        (
+            vec!["graph", "shortest", graph, "--source", "1", "--target", "5"],
+            vec!["--time-limit"],
+        ),
+        (
+            vec!["graph", "astar", graph, "--source", "1", "--target", "5"],
+            vec!["--time-limit"],
+        ),
+        (
+            vec!["graph", "mstar", graph, "--source", "1", "--target", "5"],
+            vec!["--time-limit"],
+        ),
+        (
+            vec!["graph", "study", "--count", "2", "--nodes", "20"],
+            vec!["--seed", "--pruned-limit"],
+        ),
         (vec!["graph", "study", "--count", "2"], vec!["--nodes"]),
         (vec!["graph", "study", "--nodes", "20"], vec!["--count"]),
         (
-            vec!["route", graph, "--source", "1", "--target", "5", "--trials", "3"],
-            vec!["--faults-per-hop", "--seed", "--sweeps", "--max-hops", "--time-limit"],
+            vec![
+                "route", graph, "--source", "1", "--target", "5", "--trials", "3",
+            ],
+            vec![
+                "--faults-per-hop",
+                "--seed",
+                "--sweeps",
+                "--max-hops",
+                "--time-limit",
+            ],
         ),
-        (vec!["route", graph, "--source", "1", "--target", "5"], vec!["--trials"]),
+        (
+            vec!["route", graph, "--source", "1", "--target", "5"],
+            vec!["--trials"],
+        ),
     ]
 }
 
@@ -1007,7 +1137,10 @@ fn peak_kib(args: &[&str]) -> u64 {
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
-    err.lines().last().and_then(|l| l.trim().parse().ok()).unwrap_or_else(|| panic!("{args:?}: {err}"))
+    err.lines()
+        .last()
+        .and_then(|l| l.trim().parse().ok())
+        .unwrap_or_else(|| panic!("{args:?}: {err}"))
 }
 
 /// Every output of `sbp solve` (JSON, the moves file, the plan file, the recording) within a
@@ -1018,16 +1151,26 @@ fn every_output_format_stays_within_a_multiple_of_the_text_outputs_memory() {
         eprintln!("skipped: no /usr/bin/time");
         return;
     }
-    let gen = std::process::Command::new(env!("CARGO_BIN_EXE_sbp"))
+    let generated = std::process::Command::new(env!("CARGO_BIN_EXE_sbp"))
         .args(["gen", "--size", "24x24", "--blanks", "2", "--seed", "5"])
         .output()
         .unwrap();
     let board = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("fuzz-24.txt");
-    std::fs::write(&board, &gen.stdout).unwrap();
+    std::fs::write(&board, &generated.stdout).unwrap();
     let b = board.to_str().unwrap();
-    let scratch = |n: &str| std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(n).to_str().unwrap().to_string();
+    let scratch = |n: &str| {
+        std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+            .join(n)
+            .to_str()
+            .unwrap()
+            .to_string()
+    };
     let text = peak_kib(&["solve", b]);
-    let (moves, plan, cast) = (scratch("fuzz-24.moves"), scratch("fuzz-24.plan"), scratch("fuzz-24.cast"));
+    let (moves, plan, cast) = (
+        scratch("fuzz-24.moves"),
+        scratch("fuzz-24.plan"),
+        scratch("fuzz-24.cast"),
+    );
     for args in [
         vec!["solve", b, "--format", "json"],
         vec!["solve", b, "--format", "json", "--plan"],
@@ -1035,17 +1178,23 @@ fn every_output_format_stays_within_a_multiple_of_the_text_outputs_memory() {
         vec!["solve", b, "--out-plan", &plan],
     ] {
         let peak = peak_kib(&args);
-        assert!(peak <= 3 * text + 32 * 1024, "{args:?}: {peak} KiB against text {text} KiB");
+        assert!(
+            peak <= 3 * text + 32 * 1024,
+            "{args:?}: {peak} KiB against text {text} KiB"
+        );
     }
     // The recording of a smaller board (one screen is held at a time).
-    let gen = std::process::Command::new(env!("CARGO_BIN_EXE_sbp"))
+    let generated = std::process::Command::new(env!("CARGO_BIN_EXE_sbp"))
         .args(["gen", "--size", "8x8", "--blanks", "2", "--seed", "5"])
         .output()
         .unwrap();
     let small = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("fuzz-8.txt");
-    std::fs::write(&small, &gen.stdout).unwrap();
+    std::fs::write(&small, &generated.stdout).unwrap();
     let s = small.to_str().unwrap();
     let text = peak_kib(&["solve", s]);
     let peak = peak_kib(&["solve", s, "--animate", "--cast", &cast]);
-    assert!(peak <= 3 * text + 32 * 1024, "--cast: {peak} KiB against text {text} KiB");
+    assert!(
+        peak <= 3 * text + 32 * 1024,
+        "--cast: {peak} KiB against text {text} KiB"
+    );
 }

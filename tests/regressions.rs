@@ -404,17 +404,35 @@ fn s(p: &std::path::Path) -> &str {
 /// `batch mapf`, `batch merge`, `--plot`) given a symlink writes the link's target and leaves
 /// the link; given a FIFO writes through it and leaves it a FIFO.
 #[test]
+#[expect(
+    clippy::too_many_lines,
+    reason = "every writer, each with a symlink and a FIFO"
+)]
 fn outputs_write_through_symlinks_and_fifos_instead_of_replacing_them() {
     use std::os::unix::fs::FileTypeExt;
     let dir = scratch("links");
     let jsonl = dir.join("records.jsonl");
     let made = sbp(&[
-        "batch", "--size", "3x3", "--count", "3", "--format", "jsonl", "--out", s(&jsonl),
+        "batch",
+        "--size",
+        "3x3",
+        "--count",
+        "3",
+        "--format",
+        "jsonl",
+        "--out",
+        s(&jsonl),
     ]);
     assert!(made.status.success(), "{}", stderr(&made));
     let mapf_scen = s(std::path::Path::new(SCEN)).to_string();
     let writers: Vec<(&str, Vec<String>)> = vec![
-        ("gen", vec!["gen", "--size", "4x4", "--out"].into_iter().map(String::from).collect()),
+        (
+            "gen",
+            vec!["gen", "--size", "4x4", "--out"]
+                .into_iter()
+                .map(String::from)
+                .collect(),
+        ),
         (
             "mapf",
             ["mapf", MAP, "--scen", &mapf_scen, "--agents", "5", "--out"]
@@ -423,41 +441,65 @@ fn outputs_write_through_symlinks_and_fifos_instead_of_replacing_them() {
         ),
         (
             "out-plan",
-            ["solve", "puzzles/8-1blank.txt", "--out-plan"].map(String::from).to_vec(),
-        ),
-        (
-            "out-moves",
-            ["solve", "puzzles/8-1blank.txt", "--out-moves"].map(String::from).to_vec(),
-        ),
-        ("svg", ["solve", "puzzles/8-1blank.txt", "--svg"].map(String::from).to_vec()),
-        (
-            "cast",
-            ["solve", "puzzles/8-1blank.txt", "--animate", "--cast"].map(String::from).to_vec(),
-        ),
-        (
-            "batch",
-            ["batch", "--size", "3x3", "--count", "2", "--out"].map(String::from).to_vec(),
-        ),
-        (
-            "batch-mapf",
-            ["batch", "mapf", "--scen", &mapf_scen, "--agents", "5", "--guide", "distance", "--out"]
+            ["solve", "puzzles/8-1blank.txt", "--out-plan"]
                 .map(String::from)
                 .to_vec(),
         ),
         (
+            "out-moves",
+            ["solve", "puzzles/8-1blank.txt", "--out-moves"]
+                .map(String::from)
+                .to_vec(),
+        ),
+        (
+            "svg",
+            ["solve", "puzzles/8-1blank.txt", "--svg"]
+                .map(String::from)
+                .to_vec(),
+        ),
+        (
+            "cast",
+            ["solve", "puzzles/8-1blank.txt", "--animate", "--cast"]
+                .map(String::from)
+                .to_vec(),
+        ),
+        (
+            "batch",
+            ["batch", "--size", "3x3", "--count", "2", "--out"]
+                .map(String::from)
+                .to_vec(),
+        ),
+        (
+            "batch-mapf",
+            [
+                "batch", "mapf", "--scen", &mapf_scen, "--agents", "5", "--guide", "distance",
+                "--out",
+            ]
+            .map(String::from)
+            .to_vec(),
+        ),
+        (
             "merge",
-            ["batch", "merge", s(&jsonl), "--out"].map(String::from).to_vec(),
+            ["batch", "merge", s(&jsonl), "--out"]
+                .map(String::from)
+                .to_vec(),
         ),
         (
             "plot",
-            ["batch", "merge", s(&jsonl), "--plot"].map(String::from).to_vec(),
+            ["batch", "merge", s(&jsonl), "--plot"]
+                .map(String::from)
+                .to_vec(),
         ),
     ];
     for (name, args) in &writers {
         // A symlink (relative, as `ln -s` makes them) to a file in another directory.
         let target_dir = dir.join(format!("{name}-target"));
         std::fs::create_dir_all(&target_dir).unwrap();
-        let ext = if name.contains("svg") || *name == "plot" { "svg" } else { "out" };
+        let ext = if name.contains("svg") || *name == "plot" {
+            "svg"
+        } else {
+            "out"
+        };
         let target = target_dir.join(format!("real.{ext}"));
         std::fs::write(&target, "old").unwrap();
         let link = dir.join(format!("{name}-link.{ext}"));
@@ -466,9 +508,16 @@ fn outputs_write_through_symlinks_and_fifos_instead_of_replacing_them() {
         full.push(s(&link));
         let out = sbp(&full);
         no_panic(&out);
-        assert!(matches!(out.status.code(), Some(0 | 1)), "{name}: {}", stderr(&out));
+        assert!(
+            matches!(out.status.code(), Some(0 | 1)),
+            "{name}: {}",
+            stderr(&out)
+        );
         let meta = std::fs::symlink_metadata(&link).unwrap();
-        assert!(meta.file_type().is_symlink(), "{name}: the symlink was replaced");
+        assert!(
+            meta.file_type().is_symlink(),
+            "{name}: the symlink was replaced"
+        );
         let written = std::fs::read_to_string(&target).unwrap();
         assert_ne!(written, "old", "{name}: the target was not written");
         assert!(!written.is_empty(), "{name}");
@@ -476,7 +525,10 @@ fn outputs_write_through_symlinks_and_fifos_instead_of_replacing_them() {
         for d in [&dir, &target_dir] {
             for e in std::fs::read_dir(d).unwrap() {
                 let n = e.unwrap().file_name().to_string_lossy().into_owned();
-                assert!(!n.ends_with(".tmp"), "{name}: left {n}");
+                let tmp = std::path::Path::new(&n)
+                    .extension()
+                    .is_some_and(|e| e.eq_ignore_ascii_case("tmp"));
+                assert!(!tmp, "{name}: left {n}");
             }
         }
         // A FIFO is written through and stays a FIFO.
@@ -490,7 +542,11 @@ fn outputs_write_through_symlinks_and_fifos_instead_of_replacing_them() {
         full.push(s(&fifo));
         let out = sbp(&full);
         no_panic(&out);
-        assert!(matches!(out.status.code(), Some(0 | 1)), "{name}: {}", stderr(&out));
+        assert!(
+            matches!(out.status.code(), Some(0 | 1)),
+            "{name}: {}",
+            stderr(&out)
+        );
         let got = reader.join().unwrap();
         assert!(!got.is_empty(), "{name}: nothing came through the FIFO");
         let meta = std::fs::symlink_metadata(&fifo).unwrap();
@@ -501,14 +557,32 @@ fn outputs_write_through_symlinks_and_fifos_instead_of_replacing_them() {
     std::os::unix::fs::symlink("made-by-gen.txt", &link).unwrap();
     let out = sbp(&["gen", "--size", "3x3", "--out", s(&link)]);
     assert!(out.status.success(), "{}", stderr(&out));
-    assert!(std::fs::read_to_string(dir.join("made-by-gen.txt")).unwrap().contains("sbp gen"));
-    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+    assert!(
+        std::fs::read_to_string(dir.join("made-by-gen.txt"))
+            .unwrap()
+            .contains("sbp gen")
+    );
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
 }
 
 /// A plan for 5 agents of the sample scenario, as `sbp mapf --out` writes it.
 fn sample_plan(dir: &std::path::Path) -> String {
     let plan = dir.join("plan.txt");
-    let out = sbp(&["mapf", MAP, "--scen", SCEN, "--agents", "5", "--out", s(&plan)]);
+    let out = sbp(&[
+        "mapf",
+        MAP,
+        "--scen",
+        SCEN,
+        "--agents",
+        "5",
+        "--out",
+        s(&plan),
+    ]);
     assert!(out.status.success(), "{}", stderr(&out));
     std::fs::read_to_string(plan).unwrap()
 }
@@ -527,13 +601,28 @@ fn mapf_check_holds_the_header_to_the_steps_and_the_instance() {
     assert!(ok.status.success(), "{}", stderr(&ok));
     assert!(String::from_utf8_lossy(&ok.stdout).contains("valid: 5 agents"));
     // Header agent counts that disagree with the steps, or are not counts.
-    for (value, line) in [("4", 1), ("6", 1), ("40", 1), ("abc", 1), ("0", 1), ("-1", 1)] {
+    for (value, line) in [
+        ("4", 1),
+        ("6", 1),
+        ("40", 1),
+        ("abc", 1),
+        ("0", 1),
+        ("-1", 1),
+    ] {
         let text = good.replacen("agents=5", &format!("agents={value}"), 1);
         let out = check_plan_text(&dir, "agents.txt", &text);
         no_panic(&out);
-        assert_eq!(out.status.code(), Some(2), "agents={value}: {}", stderr(&out));
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "agents={value}: {}",
+            stderr(&out)
+        );
         let err = stderr(&out);
-        assert!(err.contains(&format!("agents.txt:{line}:")) || err.contains("agents.txt:"), "{err}");
+        assert!(
+            err.contains(&format!("agents.txt:{line}:")) || err.contains("agents.txt:"),
+            "{err}"
+        );
     }
     // A step with one agent fewer than the header says: located at its line.
     let lines: Vec<&str> = good.lines().collect();
@@ -543,7 +632,11 @@ fn mapf_check_holds_the_header_to_the_steps_and_the_instance() {
     cut[step1].truncate(last_tuple);
     let out = check_plan_text(&dir, "short.txt", &(cut.join("\n") + "\n"));
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert!(stderr(&out).contains(&format!("short.txt:{}:1: step 1 lists 4 agents", step1 + 1)), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains(&format!("short.txt:{}:1: step 1 lists 4 agents", step1 + 1)),
+        "{}",
+        stderr(&out)
+    );
     // starts= / goals= that contradict the instance: located at the tuple.
     for key in ["starts=", "goals="] {
         let i = lines.iter().position(|l| l.starts_with(key)).unwrap();
@@ -554,12 +647,24 @@ fn mapf_check_holds_the_header_to_the_steps_and_the_instance() {
         no_panic(&out);
         assert_eq!(out.status.code(), Some(2), "{key}: {}", stderr(&out));
         let err = stderr(&out);
-        assert!(err.contains(&format!("ends.txt:{}:{}:", i + 1, key.len() + 1)), "{err}");
+        assert!(
+            err.contains(&format!("ends.txt:{}:{}:", i + 1, key.len() + 1)),
+            "{err}"
+        );
         assert!(err.contains("x=31, y=31"), "{err}");
     }
     // --agents against the header.
     let path = dir.join("good.txt");
-    let out = sbp(&["mapf", MAP, "--scen", SCEN, "--agents", "4", "--check", s(&path)]);
+    let out = sbp(&[
+        "mapf",
+        MAP,
+        "--scen",
+        SCEN,
+        "--agents",
+        "4",
+        "--check",
+        s(&path),
+    ]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
 }
 
@@ -579,8 +684,14 @@ fn interrupt_when(args: &[&str], journal: &std::path::Path, lines: usize) {
         if n >= lines {
             break;
         }
-        assert!(child.try_wait().unwrap().is_none(), "the batch ended before the signal");
-        assert!(started.elapsed() < Duration::from_secs(120), "no records appeared");
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the batch ended before the signal"
+        );
+        assert!(
+            started.elapsed() < Duration::from_secs(120),
+            "no records appeared"
+        );
         std::thread::sleep(Duration::from_millis(2));
     }
     kill(Pid::from_raw(child.id() as i32), Signal::SIGINT).unwrap();
@@ -592,7 +703,11 @@ fn indices(path: &std::path::Path) -> Vec<u64> {
     let text = std::fs::read_to_string(path).unwrap();
     let mut v: Vec<u64> = text
         .lines()
-        .map(|l| serde_json::from_str::<Value>(l).unwrap()["index"].as_u64().unwrap())
+        .map(|l| {
+            serde_json::from_str::<Value>(l).unwrap()["index"]
+                .as_u64()
+                .unwrap()
+        })
         .collect();
     v.sort_unstable();
     v
@@ -606,8 +721,20 @@ fn batch_resume_refuses_a_journal_of_other_arguments() {
     let o = s(&out).to_string();
     let run = |seed: &'static str, extra: &[&'static str]| -> Vec<String> {
         let mut v: Vec<String> = [
-            "batch", "--size", "3x3,4x4", "--blanks", "1,2", "--count", "40", "--planner", "field",
-            "--format", "jsonl", "--seed", seed, "--out",
+            "batch",
+            "--size",
+            "3x3,4x4",
+            "--blanks",
+            "1,2",
+            "--count",
+            "40",
+            "--planner",
+            "field",
+            "--format",
+            "jsonl",
+            "--seed",
+            seed,
+            "--out",
         ]
         .map(String::from)
         .to_vec();
@@ -616,14 +743,25 @@ fn batch_resume_refuses_a_journal_of_other_arguments() {
         v
     };
     let args = run("7", &["--jobs", "1"]);
-    interrupt_when(&args.iter().map(String::as_str).collect::<Vec<_>>(), &journal, 4);
+    interrupt_when(
+        &args.iter().map(String::as_str).collect::<Vec<_>>(),
+        &journal,
+        4,
+    );
     let before = std::fs::read_to_string(&journal).unwrap();
-    assert!(before.lines().next().unwrap().contains("\"sbp_journal\""), "{before}");
+    assert!(
+        before.lines().next().unwrap().contains("\"sbp_journal\""),
+        "{before}"
+    );
     // Resuming with another seed is refused, naming the difference; the journal is kept.
     let other = run("8", &["--resume"]);
     let refused = sbp(&other.iter().map(String::as_str).collect::<Vec<_>>());
     assert_eq!(refused.status.code(), Some(2), "{}", stderr(&refused));
-    assert!(stderr(&refused).contains("seed: 7 there, 8 now"), "{}", stderr(&refused));
+    assert!(
+        stderr(&refused).contains("seed: 7 there, 8 now"),
+        "{}",
+        stderr(&refused)
+    );
     assert_eq!(std::fs::read_to_string(&journal).unwrap(), before);
     // The same arguments (another --jobs is fine) complete the run: every index once.
     let same = run("7", &["--resume", "--jobs", "2"]);
@@ -634,20 +772,61 @@ fn batch_resume_refuses_a_journal_of_other_arguments() {
 
 #[test]
 fn one_time_limit_parser_for_every_command() {
-    for value in ["1e19", "1e20", "1e300", "3.3e7", "1e10", "inf", "NaN", "0", "-1", "x"] {
+    for value in [
+        "1e19", "1e20", "1e300", "3.3e7", "1e10", "inf", "NaN", "0", "-1", "x",
+    ] {
         for args in [
-            vec!["mapf", MAP, "--scen", SCEN, "--agents", "2", "--time-limit", value],
-            vec!["batch", "mapf", "--scen", SCEN, "--agents", "2", "--time-limit", value],
+            vec![
+                "mapf",
+                MAP,
+                "--scen",
+                SCEN,
+                "--agents",
+                "2",
+                "--time-limit",
+                value,
+            ],
+            vec![
+                "batch",
+                "mapf",
+                "--scen",
+                SCEN,
+                "--agents",
+                "2",
+                "--time-limit",
+                value,
+            ],
             vec!["solve", "puzzles/8-1blank.txt", "--time-limit", value],
-            vec!["batch", "--size", "3x3", "--count", "1", "--time-limit", value],
+            vec![
+                "batch",
+                "--size",
+                "3x3",
+                "--count",
+                "1",
+                "--time-limit",
+                value,
+            ],
         ] {
             let out = sbp(&args);
             no_panic(&out);
             assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
-            assert!(stderr(&out).contains("--time-limit"), "{args:?}: {}", stderr(&out));
+            assert!(
+                stderr(&out).contains("--time-limit"),
+                "{args:?}: {}",
+                stderr(&out)
+            );
         }
     }
-    let ok = sbp(&["mapf", MAP, "--scen", SCEN, "--agents", "2", "--time-limit", "3.2e7"]);
+    let ok = sbp(&[
+        "mapf",
+        MAP,
+        "--scen",
+        SCEN,
+        "--agents",
+        "2",
+        "--time-limit",
+        "3.2e7",
+    ]);
     assert!(ok.status.success(), "{}", stderr(&ok));
 }
 
@@ -672,7 +851,11 @@ fn endless_inputs_are_refused_quickly_with_a_clear_error() {
         let out = sbp(&args);
         no_panic(&out);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
-        assert!(stderr(&out).contains("input limit"), "{args:?}: {}", stderr(&out));
+        assert!(
+            stderr(&out).contains("input limit"),
+            "{args:?}: {}",
+            stderr(&out)
+        );
     }
 }
 
@@ -688,7 +871,11 @@ fn maps_above_the_solve_limit_are_refused_by_solve_and_check() {
     let path = dir.join("big.map");
     std::fs::write(&path, map).unwrap();
     let scen = dir.join("big.scen");
-    std::fs::write(&scen, format!("version 1\n0\tbig.map\t{w}\t{h}\t0\t0\t5\t5\t7\n")).unwrap();
+    std::fs::write(
+        &scen,
+        format!("version 1\n0\tbig.map\t{w}\t{h}\t0\t0\t5\t5\t7\n"),
+    )
+    .unwrap();
     for cmd in ["solve", "check"] {
         let out = sbp(&[cmd, s(&path), "--scen", s(&scen), "--time-limit", "5"]
             [..if cmd == "check" { 4 } else { 6 }]);
@@ -700,7 +887,16 @@ fn maps_above_the_solve_limit_are_refused_by_solve_and_check() {
 #[test]
 fn json_output_prints_no_null_and_failed_mapf_runs_count_their_agents() {
     // An unsolved field-stepper run: no reason/ratio nulls.
-    let out = sbp(&["solve", "puzzles/15-2blank.txt", "--planner", "field", "--max-moves", "3", "--format", "json"]);
+    let out = sbp(&[
+        "solve",
+        "puzzles/15-2blank.txt",
+        "--planner",
+        "field",
+        "--max-moves",
+        "3",
+        "--format",
+        "json",
+    ]);
     no_panic(&out);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(!text.contains("null"), "{text}");
@@ -708,7 +904,14 @@ fn json_output_prints_no_null_and_failed_mapf_runs_count_their_agents() {
     assert_eq!(doc["status"], "failed");
     assert!(doc.get("moves_over_lower_bound").is_none(), "{text}");
     // Text: no "× the bound" ratio for moves that are no solution.
-    let out = sbp(&["solve", "puzzles/15-2blank.txt", "--planner", "field", "--max-moves", "3"]);
+    let out = sbp(&[
+        "solve",
+        "puzzles/15-2blank.txt",
+        "--planner",
+        "field",
+        "--max-moves",
+        "3",
+    ]);
     assert_eq!(out.status.code(), Some(1));
     assert!(!String::from_utf8_lossy(&out.stdout).contains("× the bound"));
     // A solved run with JSON: moves are `{"tile", "dir"}` objects and replay (checked by the
@@ -717,14 +920,34 @@ fn json_output_prints_no_null_and_failed_mapf_runs_count_their_agents() {
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(!text.contains("null"), "{text}");
     // A mapf run that cannot finish in time (a tiny limit) still names its agents.
-    let out = sbp(&["mapf", MAP, "--scen", SCEN, "--agents", "400", "--time-limit", "1e-9", "--format", "json"]);
+    let out = sbp(&[
+        "mapf",
+        MAP,
+        "--scen",
+        SCEN,
+        "--agents",
+        "400",
+        "--time-limit",
+        "1e-9",
+        "--format",
+        "json",
+    ]);
     no_panic(&out);
     let text = String::from_utf8_lossy(&out.stdout);
     if out.status.code() == Some(1) {
         let doc: Value = serde_json::from_str(&text).unwrap();
         assert_eq!(doc["agents"], 400, "{text}");
         assert!(!text.contains("null"), "{text}");
-        let t = sbp(&["mapf", MAP, "--scen", SCEN, "--agents", "400", "--time-limit", "1e-9"]);
+        let t = sbp(&[
+            "mapf",
+            MAP,
+            "--scen",
+            SCEN,
+            "--agents",
+            "400",
+            "--time-limit",
+            "1e-9",
+        ]);
         assert!(String::from_utf8_lossy(&t.stdout).contains("agents: 400"));
     }
 }
@@ -754,12 +977,20 @@ fn puzzle_file_mistakes_get_hints() {
     let p = temp_file("r3-comment.txt", "# my puzzle\n1 2 3\n4 5 6\n7 8 .\n");
     let out = sbp(&["check", s(&p)]);
     no_panic(&out);
-    assert!(stderr(&out).contains("comments start with `;`"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("comments start with `;`"),
+        "{}",
+        stderr(&out)
+    );
     // `0` as the blank: a hint at the 0, and --blank 0 reads it as the blank.
     let p = temp_file("r3-zero.txt", "1 2 3\n4 5 6\n7 8 0\n");
     let out = sbp(&["check", s(&p)]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("r3-zero.txt:3:5:"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("r3-zero.txt:3:5:"),
+        "{}",
+        stderr(&out)
+    );
     assert!(stderr(&out).contains("--blank 0"), "{}", stderr(&out));
     let out = sbp(&["solve", s(&p), "--blank", "0"]);
     assert!(out.status.success(), "{}", stderr(&out));
@@ -767,7 +998,11 @@ fn puzzle_file_mistakes_get_hints() {
     let p = temp_file("r3-nospace.txt", "123\n456\n78.\n");
     let out = sbp(&["check", s(&p)]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("separated by spaces"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("separated by spaces"),
+        "{}",
+        stderr(&out)
+    );
     assert!(stderr(&out).contains("`7 8 .`"), "{}", stderr(&out));
 }
 
@@ -778,13 +1013,25 @@ fn scenario_and_map_mistakes_are_named_and_located() {
     let other = "data/maps/scen/random-32-32-10-random-1.scen";
     let out = sbp(&["mapf", MAP, "--scen", other, "--agents", "2"]);
     no_panic(&out);
-    assert!(stderr(&out).contains("is a scenario for random-32-32-10.map"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("is a scenario for random-32-32-10.map"),
+        "{}",
+        stderr(&out)
+    );
     // Size mismatch: refused, located at the first agent's width.
     let scen = dir.join("small.scen");
-    std::fs::write(&scen, "version 1\n0\tempty-32-32.map\t31\t32\t0\t0\t1\t1\t2\n").unwrap();
+    std::fs::write(
+        &scen,
+        "version 1\n0\tempty-32-32.map\t31\t32\t0\t0\t1\t1\t2\n",
+    )
+    .unwrap();
     let out = sbp(&["mapf", MAP, "--scen", s(&scen)]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("small.scen:2:17:"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("small.scen:2:17:"),
+        "{}",
+        stderr(&out)
+    );
     // A wrong size on the first agent line is reported at that line, not the next.
     let scen = dir.join("second.scen");
     std::fs::write(
@@ -794,32 +1041,57 @@ fn scenario_and_map_mistakes_are_named_and_located() {
     .unwrap();
     let out = sbp(&["mapf", MAP, "--scen", s(&scen)]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("second.scen:2:9:"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("second.scen:2:9:"),
+        "{}",
+        stderr(&out)
+    );
     // `type hexagonal` is refused.
     let map = dir.join("hex.map");
     std::fs::write(&map, "type hexagonal\nheight 1\nwidth 2\nmap\n..\n").unwrap();
     let out = sbp(&["mapf", s(&map), "--scen", SCEN]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("hex.map:1:6: map type `hexagonal`"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("hex.map:1:6: map type `hexagonal`"),
+        "{}",
+        stderr(&out)
+    );
     // Start on an obstacle, off the map, and shared goals: file:line:column, x= and y= named.
     let tiny = dir.join("tiny.map");
     std::fs::write(&tiny, "type octile\nheight 2\nwidth 3\nmap\n.@.\n...\n").unwrap();
     for (line, want) in [
-        ("0\ttiny.map\t3\t2\t1\t0\t0\t1\t1", "bad.scen:2:15: agent 0's start x=1, y=0 is blocked"),
-        ("0\ttiny.map\t3\t2\t7\t0\t0\t1\t1", "bad.scen:2:15: agent 0's start x=7, y=0 is off the map"),
+        (
+            "0\ttiny.map\t3\t2\t1\t0\t0\t1\t1",
+            "bad.scen:2:15: agent 0's start x=1, y=0 is blocked",
+        ),
+        (
+            "0\ttiny.map\t3\t2\t7\t0\t0\t1\t1",
+            "bad.scen:2:15: agent 0's start x=7, y=0 is off the map",
+        ),
     ] {
         let scen = dir.join("bad.scen");
         std::fs::write(&scen, format!("version 1\n{line}\n")).unwrap();
-        for cmd in [vec!["mapf", s(&tiny), "--scen", s(&scen)], vec!["check", s(&tiny), "--scen", s(&scen)]] {
+        for cmd in [
+            vec!["mapf", s(&tiny), "--scen", s(&scen)],
+            vec!["check", s(&tiny), "--scen", s(&scen)],
+        ] {
             let out = sbp(&cmd);
             assert_eq!(out.status.code(), Some(2));
             assert!(stderr(&out).contains(want), "{cmd:?}: {}", stderr(&out));
         }
     }
     let scen = dir.join("shared.scen");
-    std::fs::write(&scen, "version 1\n0\ttiny.map\t3\t2\t0\t0\t2\t1\t1\n0\ttiny.map\t3\t2\t2\t0\t2\t1\t1\n").unwrap();
+    std::fs::write(
+        &scen,
+        "version 1\n0\ttiny.map\t3\t2\t0\t0\t2\t1\t1\n0\ttiny.map\t3\t2\t2\t0\t2\t1\t1\n",
+    )
+    .unwrap();
     let out = sbp(&["check", s(&tiny), "--scen", s(&scen)]);
-    assert!(stderr(&out).contains("shared.scen:3:19: agents 0 and 1 have the same goal x=2, y=1"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("shared.scen:3:19: agents 0 and 1 have the same goal x=2, y=1"),
+        "{}",
+        stderr(&out)
+    );
 }
 
 #[test]
@@ -836,14 +1108,27 @@ fn every_agent_on_its_goal_is_solved_in_every_command() {
     for cmd in ["solve", "check", "mapf"] {
         let out = sbp(&[cmd, s(&map), "--scen", s(&scen)]);
         no_panic(&out);
-        assert_eq!(out.status.code(), Some(0), "{cmd}: {}{}", String::from_utf8_lossy(&out.stdout), stderr(&out));
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{cmd}: {}{}",
+            String::from_utf8_lossy(&out.stdout),
+            stderr(&out)
+        );
     }
 }
 
 #[test]
 fn numbers_and_options_at_their_extremes_get_short_clear_messages() {
     for w in ["1e300", "1e-300"] {
-        let out = sbp(&["solve", "puzzles/8-1blank.txt", "--planner", "bounded", "--weight", w]);
+        let out = sbp(&[
+            "solve",
+            "puzzles/8-1blank.txt",
+            "--planner",
+            "bounded",
+            "--weight",
+            w,
+        ]);
         assert_eq!(out.status.code(), Some(2), "{w}");
         assert!(stderr(&out).len() < 200, "{}", stderr(&out));
         assert!(stderr(&out).contains(w), "{}", stderr(&out));
@@ -855,7 +1140,14 @@ fn numbers_and_options_at_their_extremes_get_short_clear_messages() {
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     // A --pdb-dir that is a file.
     let f = temp_file("r3-pdb-file", "x");
-    let out = sbp(&["solve", "puzzles/8-1blank.txt", "--planner", "optimal", "--pdb-dir", s(&f)]);
+    let out = sbp(&[
+        "solve",
+        "puzzles/8-1blank.txt",
+        "--planner",
+        "optimal",
+        "--pdb-dir",
+        s(&f),
+    ]);
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("not a directory"), "{}", stderr(&out));
     // --plot x.png is refused before the batch runs; gen --walls takes percentages.

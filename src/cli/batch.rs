@@ -1,10 +1,9 @@
 //! `sbp batch` and `sbp batch merge`.
 
-use std::fs::File;
-use std::io::{IsTerminal, Seek, Write};
+use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
-use std::sync::{Arc, Mutex};
 
 use anyhow::{Context, bail};
 use clap::{Args, Subcommand, ValueEnum};
@@ -12,7 +11,7 @@ use serde_json::json;
 
 use super::journal;
 use super::puzzle::{PlannerArg, SearchArgs, parse_size};
-use super::{EXIT_BAD_INPUT, EXIT_NOT_SOLVED, EXIT_OK, write_atomically};
+use super::{EXIT_NOT_SOLVED, EXIT_OK, write_atomically};
 use sbp::agents::{Planner, SolveOptions};
 use sbp::experiment::boards::{self, Amount};
 use sbp::experiment::{self, BatchControl, GroupStats, InputFormat, Record, summarize};

@@ -38,7 +38,8 @@ pub fn journal_path(out: &Path) -> PathBuf {
 
 /// True when `line` is a journal's argument line rather than a record.
 fn is_header(line: &str) -> bool {
-    line.trim_start().starts_with(&format!("{{\"{HEADER_KEY}\""))
+    line.trim_start()
+        .starts_with(&format!("{{\"{HEADER_KEY}\""))
 }
 
 /// A journal's contents: its recorded arguments (absent in journals of older versions), its

@@ -15,7 +15,7 @@ use sbp::mapf::{
     FoundPlan, GuideKind, MapfOptions, MapfReport, MapfStatus, Objective, Rules, solve, validate,
 };
 use sbp::puzzle::Board;
-use sbp::puzzle::movingai::{Agents, read_map_file, read_scen_file, xy};
+use sbp::puzzle::movingai::{Agents, read_map_file, read_scen_file};
 use sbp::text::source_name;
 
 /// Guide choice on the command line.
@@ -214,12 +214,7 @@ fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1000.0
 }
 
-fn write_text(
-    w: &mut impl Write,
-    args: &MapfArgs,
-    n: usize,
-    r: &MapfReport,
-) -> anyhow::Result<()> {
+fn write_text(w: &mut impl Write, args: &MapfArgs, n: usize, r: &MapfReport) -> anyhow::Result<()> {
     let status = match r.status {
         MapfStatus::Solved => "solved",
         MapfStatus::Failed => "not solved",
@@ -374,9 +369,9 @@ fn run_check(args: &MapfArgs, plan_path: &Path) -> anyhow::Result<u8> {
     let name = source_name(plan_path);
     let file = read_plan_file(&text, &name)?;
     let n = match (args.agents, file.agents()) {
-        (Some(asked), Some(planned)) if asked != planned => bail!(
-            "{name}: the plan is for {planned} agents, but --agents asks for {asked}"
-        ),
+        (Some(asked), Some(planned)) if asked != planned => {
+            bail!("{name}: the plan is for {planned} agents, but --agents asks for {asked}")
+        }
         (asked, planned) => asked.or(planned),
     };
     let (board, agents, _) = load_instance(&args.map, &args.scen, n)?;

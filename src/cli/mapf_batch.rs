@@ -24,6 +24,10 @@ use sbp::text::source_name;
 
 /// Arguments of `sbp batch mapf`.
 #[derive(Debug, Args)]
+#[expect(
+    clippy::struct_excessive_bools,
+    reason = "command-line flags: clap maps each switch to a bool"
+)]
 pub struct MapfBatchArgs {
     /// `.map` files or directories of them (default: the directory of each scenario and its
     /// parent). A scenario runs on the map its file names.
@@ -253,7 +257,11 @@ pub fn run(a: &MapfBatchArgs) -> anyhow::Result<u8> {
         .filter(|&i| a.shard.is_none_or(|(s, n)| i % n == s - 1))
         .filter(|i| !done.contains(i))
         .collect();
-    let bar = super::batch::progress_bar((todo.len() + earlier.len()) as u64, earlier.len() as u64, "runs");
+    let bar = super::batch::progress_bar(
+        (todo.len() + earlier.len()) as u64,
+        earlier.len() as u64,
+        "runs",
+    );
     let run_one = |index: usize| -> MapfRecord {
         let record = run_case(a, &cases, runs[index], index);
         let mut line = serde_json::to_string(&record).expect("records serialize");
@@ -279,24 +287,7 @@ pub fn run(a: &MapfBatchArgs) -> anyhow::Result<u8> {
     records.extend(fresh);
     records.sort_by_key(|r| r.index);
     let invalid = report_invalid_plans(&records);
-    write_plots(a, &summarize_mapf(&records), &records)?;
-    match (a.format, &a.out) {
-        (BatchFormat::Jsonl, None) => {}
-        (BatchFormat::Jsonl, Some(out)) => {
-            let mut text = String::new();
-            for r in &records {
-                text.push_str(&serde_json::to_string(r)?);
-                text.push('\n');
-            }
-            write_atomically(out, text.as_bytes())?;
-        }
-        (format, out) => emit(
-            format,
-            &run_config(a, &cases, runs.len()),
-            &summarize_mapf(&records),
-            out.as_deref(),
-        )?,
-    }
+    write_output(a, &cases, runs.len(), &records)?;
     if let Some(p) = &journal {
         let _ = std::fs::remove_file(p);
     }
@@ -308,6 +299,35 @@ pub fn run(a: &MapfBatchArgs) -> anyhow::Result<u8> {
     })
 }
 
+/// The batch's result: the plots, then the records (jsonl to `--out`; on standard output they
+/// were streamed already) or the statistics.
+fn write_output(
+    a: &MapfBatchArgs,
+    cases: &[Case],
+    runs: usize,
+    records: &[MapfRecord],
+) -> anyhow::Result<()> {
+    write_plots(a, &summarize_mapf(records), records)?;
+    match (a.format, &a.out) {
+        (BatchFormat::Jsonl, None) => {}
+        (BatchFormat::Jsonl, Some(out)) => {
+            let mut text = String::new();
+            for r in records {
+                text.push_str(&serde_json::to_string(r)?);
+                text.push('\n');
+            }
+            write_atomically(out, text.as_bytes())?;
+        }
+        (format, out) => emit(
+            format,
+            &run_config(a, cases, runs),
+            &summarize_mapf(records),
+            out.as_deref(),
+        )?,
+    }
+    Ok(())
+}
+
 /// What decides the batch's runs and their results, recorded in its journal: `--resume`
 /// refuses a journal of other arguments (`--jobs`, `--out`, `--resume`, the format and the
 /// plots are left out).
@@ -317,7 +337,12 @@ fn journal_args(a: &MapfBatchArgs, cases: &[Case], runs: usize) -> serde_json::V
         o.remove("jobs");
         o.insert(
             "cases".into(),
-            json!(cases.iter().map(|c| format!("{} on {}", c.scen_name, c.map_name)).collect::<Vec<_>>()),
+            json!(
+                cases
+                    .iter()
+                    .map(|c| format!("{} on {}", c.scen_name, c.map_name))
+                    .collect::<Vec<_>>()
+            ),
         );
     }
     args

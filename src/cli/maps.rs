@@ -92,7 +92,9 @@ pub fn load(
         });
     }
     if blank.is_some() {
-        bail!("--blank is for puzzle files: on a map, every passable cell without an agent is blank");
+        bail!(
+            "--blank is for puzzle files: on a map, every passable cell without an agent is blank"
+        );
     }
     let Some(scen) = scen else {
         bail!(

@@ -3,6 +3,7 @@
 mod animate;
 mod batch;
 mod graph;
+mod journal;
 mod mapf;
 mod mapf_batch;
 mod maps;

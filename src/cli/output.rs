@@ -48,19 +48,13 @@ fn resolve_links(path: &Path) -> anyhow::Result<PathBuf> {
                 current = if link.is_absolute() {
                     link
                 } else {
-                    current
-                        .parent()
-                        .unwrap_or(Path::new(""))
-                        .join(link)
+                    current.parent().unwrap_or(Path::new("")).join(link)
                 };
             }
             _ => return Ok(current),
         }
     }
-    bail!(
-        "{}: too many levels of symbolic links",
-        path.display()
-    )
+    bail!("{}: too many levels of symbolic links", path.display())
 }
 
 /// A temporary name beside `dest`, unique within this process.
@@ -135,7 +129,9 @@ impl Output {
         let mut writer = self.writer.take().expect("open until committed");
         let what = || format!("cannot write {}", self.path.display());
         writer.flush().with_context(what)?;
-        let file = writer.into_inner().map_err(std::io::IntoInnerError::into_error);
+        let file = writer
+            .into_inner()
+            .map_err(std::io::IntoInnerError::into_error);
         let file = file.with_context(what)?;
         match &self.target {
             Target::Direct => Ok(()),

@@ -243,7 +243,12 @@ fn wants_plan(args: &SolveArgs) -> bool {
 }
 
 pub fn run_solve(args: &SolveArgs) -> anyhow::Result<u8> {
-    let loaded = super::maps::load(&args.file, args.scen.as_deref(), args.agents, args.blank.as_deref())?;
+    let loaded = super::maps::load(
+        &args.file,
+        args.scen.as_deref(),
+        args.agents,
+        args.blank.as_deref(),
+    )?;
     let puzzle = loaded.puzzle;
     let opts = options(args)?;
     if args.field.is_some() {
@@ -413,10 +418,7 @@ impl<'a> SolutionDoc<'a> {
                 Some(v)
             }),
             plan: scheduled.map(|s| super::maps::PlanJson::new(puzzle, s)),
-            moves_file: args
-                .out_moves
-                .as_ref()
-                .map(|p| p.display().to_string()),
+            moves_file: args.out_moves.as_ref().map(|p| p.display().to_string()),
         }
     }
 }
@@ -591,7 +593,13 @@ pub struct CheckArgs {
 }
 
 pub fn run_check(args: &CheckArgs) -> anyhow::Result<u8> {
-    let p = super::maps::load(&args.file, args.scen.as_deref(), args.agents, args.blank.as_deref())?.puzzle;
+    let p = super::maps::load(
+        &args.file,
+        args.scen.as_deref(),
+        args.agents,
+        args.blank.as_deref(),
+    )?
+    .puzzle;
     let v = solvability(&p);
     let mut out = std::io::stdout().lock();
     match args.format {

@@ -692,7 +692,9 @@ pub fn read_plan_file(text: &str, file: &str) -> Result<PlanFile, ParseError> {
                             file,
                             n,
                             column,
-                            format!("`agents={v}`: the number of agents must be a positive integer"),
+                            format!(
+                                "`agents={v}`: the number of agents must be a positive integer"
+                            ),
                         ));
                     }
                     out.located.agents = Some((n, column));
@@ -725,8 +727,16 @@ fn check_counts(f: &PlanFile, file: &str) -> Result<(), ParseError> {
         None => "`starts=`".to_string(),
     };
     let lists = [
-        ("`starts=`", f.starts.as_ref(), f.located.starts.as_ref().map(|s| s.0)),
-        ("`goals=`", f.goals.as_ref(), f.located.goals.as_ref().map(|s| s.0)),
+        (
+            "`starts=`",
+            f.starts.as_ref(),
+            f.located.starts.as_ref().map(|s| s.0),
+        ),
+        (
+            "`goals=`",
+            f.goals.as_ref(),
+            f.located.goals.as_ref().map(|s| s.0),
+        ),
     ];
     for (what, list, line) in lists {
         if let (Some(list), Some(line)) = (list, line)
@@ -756,14 +766,12 @@ fn check_counts(f: &PlanFile, file: &str) -> Result<(), ParseError> {
     Ok(())
 }
 
+/// Tuples `(x, y)` as read, and the column of each.
+type Tuples = (Vec<(usize, usize)>, Vec<usize>);
+
 /// Parses `(x,y),(x,y),...` with an optional trailing comma; `column` is where `text` starts.
 /// Returns the tuples and the column of each.
-fn tuples(
-    text: &str,
-    file: &str,
-    line: usize,
-    column: usize,
-) -> Result<(Vec<(usize, usize)>, Vec<usize>), ParseError> {
+fn tuples(text: &str, file: &str, line: usize, column: usize) -> Result<Tuples, ParseError> {
     let mut out = Vec::new();
     let mut columns = Vec::new();
     let chars: Vec<char> = text.chars().collect();

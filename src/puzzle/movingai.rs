@@ -238,8 +238,7 @@ pub fn read_scen(text: &str, file: &str) -> Result<Scenario, ParseError> {
         let common = counts
             .iter()
             .max_by_key(|&(size, &c)| (c, *size == first.size))
-            .map(|(&size, _)| size)
-            .expect("at least one agent");
+            .map_or(first.size, |(&size, _)| size);
         if let Some(odd) = scen.agents.iter().find(|a| a.size != common) {
             return Err(err(
                 odd.line,
@@ -412,7 +411,9 @@ pub enum ScenarioError {
         why: &'static str,
     },
     /// Two agents share a start or a goal.
-    #[error("{file}:{line}:{column}: agents {first} and {second} have the same {what} x={x}, y={y}")]
+    #[error(
+        "{file}:{line}:{column}: agents {first} and {second} have the same {what} x={x}, y={y}"
+    )]
     Shared {
         /// The scenario file.
         file: String,
