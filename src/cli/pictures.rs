@@ -38,20 +38,25 @@ pub struct PlotArgs {
     pub plot_moves: Option<PathBuf>,
 }
 
-/// Refuses a picture path whose extension is not `.svg` (`--plot x.png`): every picture is
-/// SVG, and SVG bytes in a `.png` file open nowhere. A path without an extension (a FIFO,
-/// `/dev/stdout`) is taken as it is.
+/// Refuses a picture path named for another image format (`--plot x.png`, `.jpg`, `.pdf`,
+/// ...): every picture is SVG, and SVG bytes in a `.png` file open nowhere. Any other name (a
+/// FIFO, `/dev/stdout`) is taken as it is.
 ///
 /// # Errors
 /// The path and the way out.
 pub fn check_svg_path(flag: &str, path: &Path) -> anyhow::Result<()> {
+    const OTHER_FORMATS: &[&str] = &[
+        "png", "jpg", "jpeg", "gif", "bmp", "webp", "tif", "tiff", "pdf", "eps", "ps", "avif",
+    ];
     match path.extension() {
-        Some(ext) if !ext.eq_ignore_ascii_case("svg") => bail!(
-            "{flag} {}: sbp draws SVG only; name the file `.svg` (and convert it if needed, e.g. `rsvg-convert -o {} {}`)",
-            path.display(),
-            path.display(),
-            path.with_extension("svg").display()
-        ),
+        Some(ext) if OTHER_FORMATS.iter().any(|f| ext.eq_ignore_ascii_case(f)) => {
+            bail!(
+                "{flag} {}: sbp draws SVG only; name the file `.svg` (and convert it if needed, e.g. `rsvg-convert -o {} {}`)",
+                path.display(),
+                path.display(),
+                path.with_extension("svg").display()
+            )
+        }
         _ => Ok(()),
     }
 }

@@ -158,9 +158,11 @@ pub fn comment_like_rows(text: &str) -> Vec<(usize, &str)> {
 /// as `0`. Comment lines are left alone. `O(length)`.
 pub fn with_blank_label(text: &str, label: &str) -> String {
     let mut out = String::with_capacity(text.len());
-    for line in text.split_inclusive('\n') {
+    for full in text.split_inclusive('\n') {
+        let line = full.strip_suffix('\n').unwrap_or(full);
+        let newline = &full[line.len()..];
         if line.trim_start().starts_with(';') {
-            out.push_str(line);
+            out.push_str(full);
             continue;
         }
         let mut rest = line;
@@ -181,6 +183,7 @@ pub fn with_blank_label(text: &str, label: &str) -> String {
         }
         rest = &rest[pos..];
         out.push_str(rest);
+        out.push_str(newline);
     }
     out
 }
