@@ -14,6 +14,9 @@
 //! - [`optimal`]: shortest and bounded-suboptimal solutions (pattern databases, IDA*,
 //!   weighted A*, exhaustive bidirectional search).
 //! - [`pebble`]: pebble motion on any board: exact verdicts and the complete planner.
+//! - [`improve`]: shortening any sequential solution (inverse pairs, cycles, windowed
+//!   re-planning).
+//! - [`auto`]: the default planner: the shortest solution a time budget allows.
 //! - [`agents`]: the multi-agent planners (field stepper, complete serialization) and [`agents::solve`].
 //! - [`text`]: located parse errors shared by the readers.
 //! - [`tui`]: terminal animation of solutions (pure renderer, playback, crossterm loop) and
@@ -23,10 +26,12 @@
 #![warn(missing_docs)]
 
 pub mod agents;
+pub mod auto;
 pub mod draw;
 pub mod experiment;
 pub mod field;
 pub mod graph;
+pub mod improve;
 pub mod mapf;
 pub mod optimal;
 pub mod pebble;

@@ -4,6 +4,7 @@
 mod common;
 mod mapf_check;
 
+mod auto_improve;
 mod cli_animate;
 mod cli_animate_pty;
 mod cli_batch;

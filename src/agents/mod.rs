@@ -43,10 +43,14 @@ pub const STRIP_WINDOW: usize = 1 << 12;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Planner {
+    /// The default of the command line: the shortest solution the time budget allows — the
+    /// hybrid planner, the improver, and optimal or bounded search where it fits
+    /// ([`crate::auto`]).
+    #[default]
+    Auto,
     /// The complete serialization on open rectangles (opened by the field stepper only with
     /// [`SolveOptions::stepper_first`]), exact search on small walled boards, the complete
     /// pebble-motion planner ([`crate::pebble::plan::complete`]) on other walled boards.
-    #[default]
     Hybrid,
     /// The field stepper alone (best effort).
     Field,
@@ -61,6 +65,7 @@ impl Planner {
     /// The planner's name as used on the command line and in JSON.
     pub fn name(self) -> &'static str {
         match self {
+            Planner::Auto => "auto",
             Planner::Hybrid => "hybrid",
             Planner::Field => "field",
             Planner::Optimal => "optimal",
@@ -113,7 +118,8 @@ pub enum Status {
     Unsolvable,
 }
 
-/// Options for [`solve`].
+/// Options for [`solve`]. The default planner here is [`Planner::Hybrid`] (fast, complete);
+/// the command line's default is [`Planner::Auto`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolveOptions {
     /// The planner.
@@ -258,8 +264,16 @@ pub fn solve_into(puzzle: &Puzzle, options: &SolveOptions, sink: &mut dyn MoveSi
         sol.stats.time_ms = started.elapsed().as_secs_f64() * 1e3;
         return sol;
     }
-    if matches!(options.planner, Planner::Optimal | Planner::Bounded) {
-        let mut sol = crate::optimal::solve(puzzle, options, verdict, searched, started);
+    if matches!(
+        options.planner,
+        Planner::Optimal | Planner::Bounded | Planner::Auto
+    ) {
+        let mut sol = if options.planner == Planner::Auto {
+            let silent = crate::optimal::Silent;
+            crate::auto::solve_checked(puzzle, options, verdict, searched, started, &silent)
+        } else {
+            crate::optimal::solve(puzzle, options, verdict, searched, started)
+        };
         for (&mv, &phase) in sol.moves.iter().zip(&sol.phases) {
             sink.push(mv, phase);
         }
@@ -326,8 +340,8 @@ fn plan(
     };
     let failure = match (options.planner, open_rectangle(&puzzle.start), searched) {
         (Planner::Field, _, _) => field_run(emit, ""),
-        (Planner::Optimal | Planner::Bounded, _, _) => {
-            unreachable!("solve_into dispatches these to crate::optimal")
+        (Planner::Optimal | Planner::Bounded | Planner::Auto, _, _) => {
+            unreachable!("solve_into dispatches these to crate::optimal and crate::auto")
         }
         (Planner::Hybrid, Some(rect), _) => {
             let mut board = puzzle.start.clone();

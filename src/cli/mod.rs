@@ -7,7 +7,9 @@ mod mapf;
 mod mapf_batch;
 mod maps;
 mod moves_file;
+mod pdb;
 mod pictures;
+mod progress;
 mod puzzle;
 mod route;
 mod shell;
@@ -52,6 +54,9 @@ enum Command {
     Man(shell::ManArgs),
     /// Multi-agent path finding on a MovingAI map (all agents move at once), or check a plan.
     Mapf(Box<mapf::MapfArgs>),
+    /// Pattern databases: build them ahead of time (`sbp pdb build FILE`).
+    #[command(subcommand)]
+    Pdb(pdb::PdbCommand),
 }
 
 /// Output format of the single-result commands.
@@ -76,6 +81,7 @@ pub fn run(cli: Cli) -> anyhow::Result<u8> {
         Command::Completions(args) => shell::completions(&args),
         Command::Man(args) => shell::man(&args),
         Command::Mapf(args) => mapf::run(&args),
+        Command::Pdb(cmd) => pdb::run(&cmd),
     }
 }
 

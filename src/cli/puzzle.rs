@@ -18,6 +18,10 @@ use sbp::text::source_name;
 /// Planner choice on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum PlannerArg {
+    /// The default: the shortest solution the time budget allows (--time-limit, default 5 s):
+    /// proven optima on small boards, anytime search on mid-sized ones, the hybrid planner
+    /// and the improver on large ones; never longer than `hybrid`.
+    Auto,
     /// Complete: field-guided serialization with exhaustive search of small blocks.
     Hybrid,
     /// The field stepper alone (best effort).
@@ -31,6 +35,7 @@ pub enum PlannerArg {
 impl From<PlannerArg> for Planner {
     fn from(p: PlannerArg) -> Planner {
         match p {
+            PlannerArg::Auto => Planner::Auto,
             PlannerArg::Hybrid => Planner::Hybrid,
             PlannerArg::Field => Planner::Field,
             PlannerArg::Optimal => Planner::Optimal,
@@ -63,7 +68,7 @@ pub struct SearchArgs {
 }
 
 fn parse_partition(s: &str) -> Result<PartitionSpec, String> {
-    PartitionSpec::parse(s)
+    PartitionSpec::parse(s).map_err(|e| e.to_string())
 }
 
 impl SearchArgs {
@@ -120,7 +125,7 @@ pub struct SolveArgs {
     #[arg(long, value_name = "FILE")]
     pub out_plan: Option<PathBuf>,
     /// Planner.
-    #[arg(long, value_enum, default_value_t = PlannerArg::Hybrid)]
+    #[arg(long, value_enum, default_value_t = PlannerArg::Auto)]
     pub planner: PlannerArg,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
@@ -212,6 +217,23 @@ pub fn options(args: &SolveArgs) -> anyhow::Result<SolveOptions> {
     })
 }
 
+/// Refuses (bad usage, exit 2) an explicit `--partition` whose sizes do not add up to the
+/// puzzle's tiles, for the planners that use pattern tables.
+pub fn check_partition(puzzle: &Puzzle, opts: &SolveOptions) -> anyhow::Result<()> {
+    let uses_tables = matches!(
+        opts.planner,
+        Planner::Optimal | Planner::Bounded | Planner::Auto
+    );
+    if uses_tables && matches!(opts.optimal.partition, PartitionSpec::Sizes { .. }) {
+        let open = puzzle.rows() * puzzle.cols() - puzzle.wall_count();
+        opts.optimal
+            .partition
+            .partition(puzzle, open)
+            .context("--partition")?;
+    }
+    Ok(())
+}
+
 /// Exit code of a solve.
 pub fn exit_code(status: Status) -> u8 {
     match status {
@@ -230,6 +252,7 @@ pub fn run_solve(args: &SolveArgs) -> anyhow::Result<u8> {
     let loaded = super::maps::load(&args.file, args.scen.as_deref(), args.agents)?;
     let puzzle = loaded.puzzle;
     let opts = options(args)?;
+    check_partition(&puzzle, &opts)?;
     if args.field.is_some() {
         return super::pictures::write_tile_field(&puzzle, args);
     }
@@ -240,12 +263,26 @@ pub fn run_solve(args: &SolveArgs) -> anyhow::Result<u8> {
     }
     if let Some(path) = &args.out_moves {
         let mut file = super::moves_file::MovesFile::create(path, &puzzle.labels)?;
-        let sol = solve_into(&puzzle, &opts, &mut file);
+        let sol = if opts.planner == Planner::Auto {
+            let mut sol = sbp::auto::solve(&puzzle, &opts, &super::progress::TableBar::new());
+            for (&m, &p) in sol.moves.iter().zip(&sol.phases) {
+                sbp::agents::MoveSink::push(&mut file, m, p);
+            }
+            sol.moves.clear();
+            sol.phases.clear();
+            sol
+        } else {
+            solve_into(&puzzle, &opts, &mut file)
+        };
         file.commit()?;
         write_result(&mut std::io::stdout().lock(), args, &puzzle, &sol)?;
         return Ok(exit_code(sol.status));
     }
-    let sol = solve(&puzzle, &opts);
+    let sol = if opts.planner == Planner::Auto {
+        sbp::auto::solve(&puzzle, &opts, &super::progress::TableBar::new())
+    } else {
+        solve(&puzzle, &opts)
+    };
     super::pictures::write_solve_pictures(&puzzle, &sol, args)?;
     if let Some(path) = &args.out_plan {
         let scheduled = match sol.status {
@@ -386,6 +423,9 @@ fn bound_line(sol: &Solution) -> String {
 /// the completion's by phase, or the search that found it.
 fn move_breakdown(sol: &Solution) -> Vec<String> {
     let s = &sol.stats;
+    if let (Planner::Auto, Some(r)) = (sol.planner, &sol.search) {
+        return vec![format!("engine {}", r.engine)];
+    }
     if sol.search.is_some() {
         return vec![format!("{} search", sol.planner.name())];
     }
@@ -464,7 +504,10 @@ fn write_text(
             )?;
         }
         Status::Failed => {
-            let complete = matches!(sol.planner, Planner::Optimal | Planner::Bounded)
+            let complete = matches!(
+                sol.planner,
+                Planner::Optimal | Planner::Bounded | Planner::Auto
+            )
                 && !sol.moves.is_empty()
                 && p.verify(&sol.moves).is_ok();
             if complete {

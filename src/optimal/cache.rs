@@ -11,7 +11,7 @@
 use std::collections::HashMap;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, LazyLock, Mutex, OnceLock};
+use std::sync::{Arc, LazyLock, Mutex};
 use std::time::Instant;
 
 use super::geometry::Geometry;
@@ -199,6 +199,7 @@ pub fn write(path: &Path, geometry: &Geometry, db: &PatternDb) -> std::io::Resul
     result
 }
 
+#[cfg(test)]
 /// Loads the table of the pattern with goal cells `goal` from `dir` (verified), or builds it
 /// and writes it there. Without a directory the table is built in memory only.
 /// `progress(k)` reports placements settled while building.
@@ -209,6 +210,19 @@ pub fn load_or_build_in(
     abstraction: Abstraction,
     progress: &(dyn Fn(u64) + Sync),
 ) -> (PatternDb, TableReport) {
+    load_or_build_until(dir, geometry, goal, abstraction, progress, None).expect("no deadline")
+}
+
+/// [`load_or_build_in`], `None` when a build was needed and `deadline` passed before it
+/// finished: nothing is written then (a table cut short is never cached).
+pub fn load_or_build_until(
+    dir: Option<&Path>,
+    geometry: &Geometry,
+    goal: &[u8],
+    abstraction: Abstraction,
+    progress: &(dyn Fn(u64) + Sync),
+    deadline: Option<Instant>,
+) -> Option<(PatternDb, TableReport)> {
     let started = Instant::now();
     let head = header(geometry, goal, abstraction);
     let path = dir.map(|d| d.join(file_name(geometry, goal, &head)));
@@ -229,34 +243,57 @@ pub fn load_or_build_in(
             Ok(db) => {
                 report.source = "disk";
                 report.seconds = started.elapsed().as_secs_f64();
-                return (db, report);
+                return Some((db, report));
             }
             Err(why) => report.rejected = Some(why),
         }
     }
-    let db = PatternDb::build_as(abstraction, geometry, goal, progress);
+    let db = PatternDb::build_as(abstraction, geometry, goal, progress, deadline)?;
     if let Some(p) = &path
         && let Err(e) = write(p, geometry, &db)
     {
         report.write_error = Some(format!("cannot write {}: {e}", p.display()));
     }
     report.seconds = started.elapsed().as_secs_f64();
-    (db, report)
+    Some((db, report))
 }
 
-type Slot = Arc<OnceLock<Arc<PatternDb>>>;
+/// True when the table of this pattern is loaded in this process or a file for it exists in
+/// `dir` (not verified: [`read`] checks it when it is used).
+pub fn available(
+    dir: Option<&Path>,
+    geometry: &Geometry,
+    goal: &[u8],
+    abstraction: Abstraction,
+) -> bool {
+    let head = header(geometry, goal, abstraction);
+    let loaded = LOADED
+        .lock()
+        .expect("registry lock")
+        .get(&head)
+        // A slot being built is locked: not available yet (and never waited for here).
+        .is_some_and(|slot| slot.try_lock().is_ok_and(|db| db.is_some()));
+    loaded || dir.is_some_and(|d| d.join(file_name(geometry, goal, &head)).is_file())
+}
+
+type Slot = Arc<Mutex<Option<Arc<PatternDb>>>>;
 
 static LOADED: LazyLock<Mutex<HashMap<String, Slot>>> = LazyLock::new(Default::default);
 
-/// [`load_or_build_in`] through the process-wide table registry: a table already loaded (for
-/// the same geometry and goal cells) is shared, and concurrent callers wait for one build.
+/// [`load_or_build_until`] through the process-wide table registry: a table already loaded
+/// (for the same geometry and goal cells) is shared, and concurrent callers wait for one
+/// build. `None` when the build was cut short by `deadline` (the next caller builds again).
+///
+/// # Panics
+/// When another thread panicked while holding the registry lock.
 pub fn shared(
     dir: Option<&Path>,
     geometry: &Geometry,
     goal: &[u8],
     abstraction: Abstraction,
     progress: &(dyn Fn(u64) + Sync),
-) -> (Arc<PatternDb>, TableReport) {
+    deadline: Option<Instant>,
+) -> Option<(Arc<PatternDb>, TableReport)> {
     let head = header(geometry, goal, abstraction);
     let slot = LOADED
         .lock()
@@ -264,14 +301,20 @@ pub fn shared(
         .entry(head)
         .or_default()
         .clone();
+    let mut held = slot.lock().expect("slot lock");
     let mut report = None;
-    let db = slot
-        .get_or_init(|| {
-            let (db, r) = load_or_build_in(dir, geometry, goal, abstraction, progress);
+    let db = match held.as_ref() {
+        Some(db) => db.clone(),
+        None => {
+            let (db, r) =
+                load_or_build_until(dir, geometry, goal, abstraction, progress, deadline)?;
             report = Some(r);
-            Arc::new(db)
-        })
-        .clone();
+            let db = Arc::new(db);
+            *held = Some(db.clone());
+            db
+        }
+    };
+    drop(held);
     let report = report.unwrap_or_else(|| TableReport {
         file: None,
         tiles: goal.len(),
@@ -282,7 +325,7 @@ pub fn shared(
         write_error: None,
         seconds: 0.0,
     });
-    (db, report)
+    Some((db, report))
 }
 
 #[cfg(test)]

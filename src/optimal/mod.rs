@@ -12,6 +12,7 @@
 //!   [`agents::Solution`](crate::agents::Solution), falling back on the complete planner for
 //!   the best solution when a limit stops the search.
 
+pub(crate) mod anytime;
 pub(crate) mod bibfs;
 pub(crate) mod cache;
 pub mod geometry;
@@ -24,7 +25,7 @@ pub(crate) mod wastar;
 use std::collections::HashSet;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::{LazyLock, Mutex, OnceLock};
+use std::sync::{LazyLock, Mutex};
 use std::time::{Duration, Instant};
 
 use crate::agents::{Planner, Solution, SolveOptions, Stats, Status};
@@ -114,32 +115,36 @@ impl Default for PartitionSpec {
 }
 
 impl PartitionSpec {
-    /// Parses `auto` or group sizes such as `7-8` or `6-6-3`.
+    /// Parses `auto` or group sizes such as `7-8` or `6-6-3`: exactly that text, decimal sizes
+    /// joined by single dashes, nothing around them (no spaces, signs or commas).
     ///
     /// # Errors
-    /// A message naming what is wrong.
-    pub fn parse(text: &str) -> Result<PartitionSpec, String> {
-        let text = text.trim();
+    /// A [`PartitionError`] naming what is wrong.
+    pub fn parse(text: &str) -> Result<PartitionSpec, PartitionError> {
         if text == "auto" {
             return Ok(PartitionSpec::default());
         }
+        if text.is_empty() {
+            return Err(PartitionError::Empty);
+        }
         let sizes: Vec<usize> = text
-            .split(['-', ','])
+            .split('-')
             .map(|s| {
-                s.trim()
-                    .parse::<usize>()
-                    .ok()
+                let digits = !s.is_empty() && s.len() <= 3 && s.bytes().all(|b| b.is_ascii_digit());
+                digits
+                    .then(|| s.parse::<usize>().ok())
+                    .flatten()
                     .filter(|&k| (1..=heuristic::MAX_PATTERN).contains(&k))
-                    .ok_or_else(|| {
-                        format!(
-                            "`{s}` is not a pattern size in 1..={} (e.g. 7-8 or 6-6-3)",
-                            heuristic::MAX_PATTERN
-                        )
+                    .ok_or_else(|| PartitionError::Size {
+                        part: s.to_string(),
+                        max: heuristic::MAX_PATTERN,
                     })
             })
             .collect::<Result<_, _>>()?;
         if sizes.len() > MAX_GROUPS {
-            return Err(format!("at most {MAX_GROUPS} patterns"));
+            return Err(PartitionError::TooMany {
+                count: sizes.len(),
+            });
         }
         let mut out = [0u8; MAX_GROUPS];
         for (o, &s) in out.iter_mut().zip(&sizes) {
@@ -164,16 +169,48 @@ impl PartitionSpec {
             }
         };
         Partition::by_goal_order(&puzzle.goal, tiles, &sizes).ok_or_else(|| {
-            OptimalError::Partition(format!(
-                "pattern sizes {} do not add up to the {tiles} tiles",
-                sizes
+            OptimalError::Partition(PartitionError::Sum {
+                sizes: sizes
                     .iter()
                     .map(std::string::ToString::to_string)
                     .collect::<Vec<_>>()
-                    .join("-")
-            ))
+                    .join("-"),
+                tiles,
+            })
         })
     }
+}
+
+/// Why a `--partition` text is not a partition.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PartitionError {
+    /// Nothing was given.
+    #[error("the partition is empty (give `auto` or sizes such as 7-8 or 6-6-3)")]
+    Empty,
+    /// A part is not a size (digits only, 1 to the largest pattern).
+    #[error(
+        "`{part}` is not a pattern size in 1..={max} (sizes are digits joined by `-`, e.g. 7-8 or 6-6-3)"
+    )]
+    Size {
+        /// The offending part.
+        part: String,
+        /// The largest pattern.
+        max: usize,
+    },
+    /// More groups than a partition holds.
+    #[error("{count} patterns; at most {MAX_GROUPS}")]
+    TooMany {
+        /// Groups given.
+        count: usize,
+    },
+    /// The sizes do not add up to the puzzle's tiles.
+    #[error("pattern sizes {sizes} do not add up to the {tiles} tiles")]
+    Sum {
+        /// The sizes, `7-6`.
+        sizes: String,
+        /// The puzzle's tiles.
+        tiles: usize,
+    },
 }
 
 /// Options of the optimal and bounded planners.
@@ -233,8 +270,11 @@ pub enum OptimalError {
         tiles: usize,
     },
     /// The partition does not fit the puzzle.
-    #[error("{0}")]
-    Partition(String),
+    #[error(transparent)]
+    Partition(#[from] PartitionError),
+    /// The time limit passed while the tables were being built (nothing half-built is kept).
+    #[error("the time limit was reached while building the pattern databases")]
+    TimeLimit,
     /// The tables would not fit the memory limit.
     #[error(
         "the pattern databases would take {bytes} bytes, more than the {MEMORY_LIMIT}-byte limit; choose smaller patterns"
@@ -265,26 +305,178 @@ impl Tables {
     }
 }
 
-fn progress_bar(label: String, total: u64) -> indicatif::ProgressBar {
-    let bar = indicatif::ProgressBar::new(total);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{msg} {bar:30} {percent}%  {elapsed} elapsed")
+/// Receives the progress of pattern-database builds; the library prints nothing itself, the
+/// caller (the command line) draws what it likes.
+pub trait BuildProgress: Sync {
+    /// The build of table `index` (from 0) of `count` starts: `tiles` tiles, `entries`
+    /// placements to settle.
+    fn start(&self, index: usize, count: usize, tiles: usize, entries: u64) {
+        let _ = (index, count, tiles, entries);
+    }
+    /// `settled` more placements have their value.
+    fn advance(&self, settled: u64) {
+        let _ = settled;
+    }
+    /// The build that started last ended (finished or cut short).
+    fn finish(&self) {}
+}
+
+/// A [`BuildProgress`] that ignores everything.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Silent;
+
+impl BuildProgress for Silent {}
+
+/// The progress bar the optimal and bounded planners have always drawn on a terminal's
+/// standard error (kept for them until the command line draws it).
+struct TerminalBar {
+    bar: Mutex<Option<indicatif::ProgressBar>>,
+}
+
+impl BuildProgress for TerminalBar {
+    fn start(&self, index: usize, count: usize, tiles: usize, entries: u64) {
+        let bar = indicatif::ProgressBar::new(entries);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{msg} {bar:30} {percent}%  {elapsed} elapsed",
+            )
             .expect("valid template"),
-    );
-    bar.set_message(label);
-    bar
+        );
+        bar.set_message(format!(
+            "pattern database {}/{count} ({tiles} tiles, {entries} entries)",
+            index + 1
+        ));
+        *self.bar.lock().expect("bar lock") = Some(bar);
+    }
+    fn advance(&self, settled: u64) {
+        if let Some(b) = self.bar.lock().expect("bar lock").as_ref() {
+            b.inc(settled);
+        }
+    }
+    fn finish(&self) {
+        if let Some(b) = self.bar.lock().expect("bar lock").take() {
+            b.finish_and_clear();
+        }
+    }
+}
+
+/// The goal cells (open-cell indices) of each pattern of `partition`.
+fn pattern_goals(puzzle: &Puzzle, geometry: &Geometry, partition: &Partition) -> Vec<Vec<u8>> {
+    partition
+        .0
+        .iter()
+        .map(|group| {
+            group
+                .iter()
+                .map(|&t| {
+                    let c = puzzle.goal.position(t).expect("goal tile");
+                    geometry.open_index(c).expect("open") as u8
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// What the tables of a puzzle under `options` would be: the partition, the placements of
+/// each table, and which of them are already loaded or on disk.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TablePlan {
+    /// The partition, `6-6-3`.
+    pub partition: String,
+    /// Placements of each table.
+    pub entries: Vec<u64>,
+    /// Whether each table is loaded in this process or has a cache file.
+    pub cached: Vec<bool>,
+}
+
+impl TablePlan {
+    /// Placements still to build (those of the tables not cached).
+    pub fn to_build(&self) -> u64 {
+        self.entries
+            .iter()
+            .zip(&self.cached)
+            .filter(|(_, c)| !**c)
+            .map(|(e, _)| *e)
+            .sum()
+    }
+}
+
+/// The tables [`tables`] would load or build for `puzzle`, without building anything.
+/// `O(tiles + tables)` plus a file-existence check per table.
+///
+/// # Errors
+/// As [`tables`], except the memory limit.
+pub fn table_plan(puzzle: &Puzzle, options: &OptimalOptions) -> Result<TablePlan, OptimalError> {
+    let geometry = geometry_of(puzzle)?;
+    let partition = options.partition.partition(puzzle, geometry.len())?;
+    let dir = options.pdb_dir.resolve();
+    let blanks = puzzle.start.blanks().len();
+    let goals = pattern_goals(puzzle, &geometry, &partition);
+    Ok(TablePlan {
+        partition: partition.describe(),
+        entries: goals
+            .iter()
+            .map(|g| pdb::placements(geometry.len(), g.len()).unwrap_or(u64::MAX))
+            .collect(),
+        cached: goals
+            .iter()
+            .map(|g| {
+                let abstraction = Abstraction::choose(geometry.len(), g.len(), blanks);
+                cache::available(dir.as_deref(), &geometry, g, abstraction)
+            })
+            .collect(),
+    })
 }
 
 /// Loads (or builds and caches) the pattern databases for `puzzle`'s goal and walls: each
 /// pattern's table in the strongest abstraction admissible for the puzzle's blanks
-/// (`pdb::Abstraction::choose`).
+/// (`pdb::Abstraction::choose`). Draws a progress bar on a terminal when
+/// [`OptimalOptions::progress`] asks for it; builds until [`OptimalOptions::time_limit`] from
+/// now.
 ///
 /// # Errors
-/// Boards too large, partitions that do not fit, tables over the memory limit.
+/// As [`tables_with`].
+pub fn tables(puzzle: &Puzzle, options: &OptimalOptions) -> Result<Tables, OptimalError> {
+    let deadline = options.time_limit.map(|t| Instant::now() + t);
+    tables_until(puzzle, options, deadline)
+}
+
+/// [`tables`] with the deadline given.
+fn tables_until(
+    puzzle: &Puzzle,
+    options: &OptimalOptions,
+    deadline: Option<Instant>,
+) -> Result<Tables, OptimalError> {
+    if options.progress && std::io::stderr().is_terminal() {
+        let bar = TerminalBar {
+            bar: Mutex::new(None),
+        };
+        tables_with(puzzle, options, deadline, &bar)
+    } else {
+        tables_with(puzzle, options, deadline, &Silent)
+    }
+}
+
+/// Loads (or builds and caches) the pattern databases for `puzzle`'s goal and walls, each in
+/// the strongest abstraction admissible for the puzzle's blanks (`pdb::Abstraction::choose`),
+/// telling `progress` how builds advance. A build still running at `deadline` is abandoned
+/// (and not cached).
+///
+/// # Complexity
+/// Loading: `O(entries)`. Building: as the builds (`O(P · k · (k + 4))` per table of `P`
+/// placements of `k` tiles), in parallel.
+///
+/// # Errors
+/// Boards too large, partitions that do not fit, tables over the memory limit, the deadline.
 ///
 /// # Panics
 /// When a tile of the start board is missing from the goal board (a `Puzzle` never has that).
-pub fn tables(puzzle: &Puzzle, options: &OptimalOptions) -> Result<Tables, OptimalError> {
+pub fn tables_with(
+    puzzle: &Puzzle,
+    options: &OptimalOptions,
+    deadline: Option<Instant>,
+    progress: &dyn BuildProgress,
+) -> Result<Tables, OptimalError> {
     let started = Instant::now();
     let geometry = geometry_of(puzzle)?;
     let partition = options.partition.partition(puzzle, geometry.len())?;
@@ -297,41 +489,35 @@ pub fn tables(puzzle: &Puzzle, options: &OptimalOptions) -> Result<Tables, Optim
         return Err(OptimalError::Memory { bytes });
     }
     let dir = options.pdb_dir.resolve();
-    let show = options.progress && std::io::stderr().is_terminal();
     let count = partition.0.len();
     let blanks = puzzle.start.blanks().len();
     let mut dbs = Vec::with_capacity(count);
     let mut reports = Vec::with_capacity(count);
-    for (p, group) in partition.0.iter().enumerate() {
-        let goal: Vec<u8> = group
-            .iter()
-            .map(|&t| {
-                let c = puzzle.goal.position(t).expect("goal tile");
-                geometry.open_index(c).expect("open") as u8
-            })
-            .collect();
+    for (p, goal) in pattern_goals(puzzle, &geometry, &partition)
+        .into_iter()
+        .enumerate()
+    {
         let total = pdb::placements(geometry.len(), goal.len()).unwrap_or(0);
-        let bar: OnceLock<indicatif::ProgressBar> = OnceLock::new();
-        let progress = |k: u64| {
-            if show {
-                bar.get_or_init(|| {
-                    progress_bar(
-                        format!(
-                            "pattern database {}/{count} ({} tiles, {total} entries)",
-                            p + 1,
-                            goal.len()
-                        ),
-                        total,
-                    )
-                })
-                .inc(k);
+        let begun = std::sync::atomic::AtomicBool::new(false);
+        let advance = |k: u64| {
+            if !begun.swap(true, std::sync::atomic::Ordering::Relaxed) {
+                progress.start(p, count, goal.len(), total);
             }
+            progress.advance(k);
         };
         let abstraction = Abstraction::choose(geometry.len(), goal.len(), blanks);
-        let (db, report) = cache::shared(dir.as_deref(), &geometry, &goal, abstraction, &progress);
-        if let Some(b) = bar.get() {
-            b.finish_and_clear();
+        let loaded = cache::shared(
+            dir.as_deref(),
+            &geometry,
+            &goal,
+            abstraction,
+            &advance,
+            deadline,
+        );
+        if begun.load(std::sync::atomic::Ordering::Relaxed) {
+            progress.finish();
         }
+        let (db, report) = loaded.ok_or(OptimalError::TimeLimit)?;
         dbs.push(db);
         reports.push(report);
     }
@@ -368,7 +554,7 @@ pub enum Goal {
 /// What a search did, for the output.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct SearchReport {
-    /// `bidirectional bfs`, `ida*`, `weighted a*`, `anytime weighted a*` or `exhaustive
+    /// `bidirectional bfs`, `ida*`, `weighted a*`, `restarting weighted a*` or `exhaustive
     /// search` (the solvability check's own search of a small walled board).
     pub engine: &'static str,
     /// Nodes generated (IDA*), expanded (A*) or states visited (BFS).
@@ -428,12 +614,41 @@ pub fn search(
     goal: Goal,
     options: &OptimalOptions,
 ) -> Result<Outcome, OptimalError> {
+    let deadline = options.time_limit.map(|t| Instant::now() + t);
+    if options.progress && std::io::stderr().is_terminal() {
+        let bar = TerminalBar {
+            bar: Mutex::new(None),
+        };
+        search_with(puzzle, goal, options, deadline, &bar)
+    } else {
+        search_with(puzzle, goal, options, deadline, &Silent)
+    }
+}
+
+/// [`search`] until `deadline` (tables and search together; [`OptimalOptions::time_limit`]
+/// is not read), telling `progress` how table builds advance.
+///
+/// # Complexity
+/// As the engine chosen: bidirectional BFS `O(states)`, IDA* or weighted A* exponential in
+/// the solution length (see [`tables_with`] for the tables).
+///
+/// # Errors
+/// As [`tables_with`].
+///
+/// # Panics
+/// As [`search`].
+pub fn search_with(
+    puzzle: &Puzzle,
+    goal: Goal,
+    options: &OptimalOptions,
+    deadline: Option<Instant>,
+    progress: &dyn BuildProgress,
+) -> Result<Outcome, OptimalError> {
     let started = Instant::now();
     let geometry = geometry_of(puzzle)?;
     let tiles = puzzle.tile_count();
     let start = Position::of(&geometry, &puzzle.start, tiles).expect("checked sizes");
     let target = Position::of(&geometry, &puzzle.goal, tiles).expect("checked sizes");
-    let deadline = options.time_limit.map(|t| started + t);
     let limits = Limits {
         deadline,
         max_nodes: options.max_nodes,
@@ -462,17 +677,13 @@ pub fn search(
             return Ok(done);
         } // else the node limit or the packing: IDA* below
     }
-    let tables = tables(puzzle, options)?;
+    let tables = tables_with(puzzle, options, deadline, progress)?;
     report.partition = Some(tables.partition.describe());
     report.reflected = tables.bound.reflected();
     report.pdb_bytes = tables.bytes();
     report.pdb_seconds = tables.seconds;
     report.tables.clone_from(&tables.reports);
     let searching = Instant::now();
-    let limits = Limits {
-        deadline: options.time_limit.map(|t| Instant::now() + t),
-        ..limits
-    };
     let ends = (&start, &target);
     let mut outcome = match goal {
         Goal::Optimal => ida_outcome(&geometry, &tables, ends, limits, options, report),
@@ -570,7 +781,7 @@ fn bounded_outcome(
 ) -> Outcome {
     use heuristic::Bound;
     report.engine = if options.anytime {
-        "anytime weighted a*"
+        "restarting weighted a*"
     } else {
         "weighted a*"
     };
@@ -578,18 +789,31 @@ fn bounded_outcome(
     let per_state = geometry.len() as u64 + 64;
     let max_states = ((MEMORY_LIMIT * 3 / 4).saturating_sub(tables.bytes()) / per_state)
         .min(u64::from(u32::MAX) - 1) as usize;
-    let out = weighted_astar(
-        geometry,
-        bound,
-        start,
-        target,
-        WeightedOptions {
-            weight: options.weight,
-            anytime: options.anytime,
+    let out = if options.anytime {
+        anytime::restarting(
+            geometry,
+            bound,
+            start,
+            target,
+            options.weight,
             limits,
             max_states,
-        },
-    );
+        )
+    } else {
+        weighted_astar(
+            geometry,
+            bound,
+            start,
+            target,
+            WeightedOptions {
+                weight: options.weight,
+                anytime: false,
+                limits,
+                max_states,
+                incumbent: None,
+            },
+        )
+    };
     let (_, h0) = bound.init(&start.pos);
     report.nodes = out.expanded;
     report.initial_bound = h0 as usize;

@@ -18,7 +18,8 @@
 //! `cᵢ = posᵢ − #{j < i : posⱼ < posᵢ}` and `multᵢ = Π_{j>i} (n − j)`, a bijection onto
 //! `0..n!/(n−k)!`.
 
-use std::sync::atomic::{AtomicU8, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU8, AtomicU64, Ordering};
+use std::time::Instant;
 
 use rayon::prelude::*;
 
@@ -150,6 +151,18 @@ fn settle(entry: &AtomicU8, depth: u8) -> bool {
     entry
         .compare_exchange(UNREACHABLE, depth, Ordering::Relaxed, Ordering::Relaxed)
         .is_ok()
+}
+
+/// True once `deadline` has passed (remembered in `stop`, so every worker gives up).
+fn out_of_time(stop: &AtomicBool, deadline: Option<Instant>) -> bool {
+    if stop.load(Ordering::Relaxed) {
+        return true;
+    }
+    if deadline.is_some_and(|d| Instant::now() >= d) {
+        stop.store(true, Ordering::Relaxed);
+        return true;
+    }
+    false
 }
 
 fn multipliers(n: usize, k: usize) -> Vec<u64> {
@@ -291,6 +304,23 @@ impl PatternDb {
     /// # Panics
     /// If the goal cells are not distinct open cells or the table would not fit in memory.
     pub fn build(geometry: &Geometry, goal: &[u8], progress: &(dyn Fn(u64) + Sync)) -> PatternDb {
+        PatternDb::build_until(geometry, goal, progress, None).expect("no deadline")
+    }
+
+    /// [`build`](PatternDb::build), giving up (`None`, the partial table dropped) once
+    /// `deadline` has passed; the clock is read once per chunk of 2¹⁴ placements.
+    ///
+    /// # Complexity
+    /// As [`build`](PatternDb::build).
+    ///
+    /// # Panics
+    /// As [`build`](PatternDb::build).
+    pub fn build_until(
+        geometry: &Geometry,
+        goal: &[u8],
+        progress: &(dyn Fn(u64) + Sync),
+        deadline: Option<Instant>,
+    ) -> Option<PatternDb> {
         let n = geometry.len();
         assert!(
             valid_goal(n, goal),
@@ -310,9 +340,13 @@ impl PatternDb {
         table[db.rank(goal) as usize].store(0, Ordering::Relaxed);
         progress(1);
         let chunk = 1 << 14;
+        let stop = AtomicBool::new(false);
         for depth in 0..UNREACHABLE - 1 {
             let settled = AtomicU64::new(0);
             table.par_chunks(chunk).enumerate().for_each(|(c, part)| {
+                if out_of_time(&stop, deadline) {
+                    return;
+                }
                 let mut pos = vec![0u8; k];
                 let mut count = 0u64;
                 for (off, v) in part.iter().enumerate() {
@@ -337,6 +371,9 @@ impl PatternDb {
                 }
                 settled.fetch_add(count, Ordering::Relaxed);
             });
+            if stop.load(Ordering::Relaxed) {
+                return None;
+            }
             let settled = settled.into_inner();
             progress(settled);
             if settled == 0 {
@@ -344,22 +381,29 @@ impl PatternDb {
             }
         }
         db.table = table.into_iter().map(AtomicU8::into_inner).collect();
-        db
+        Some(db)
     }
 }
 
 impl PatternDb {
     /// Builds the table of `abstraction` ([`build`](PatternDb::build) or
-    /// [`build_one_blank`](PatternDb::build_one_blank)).
+    /// [`build_one_blank`](PatternDb::build_one_blank)), or `None` when `deadline` passed
+    /// first (nothing of the partial table is kept).
+    ///
+    /// # Complexity
+    /// As the build of that abstraction.
     pub fn build_as(
         abstraction: Abstraction,
         geometry: &Geometry,
         goal: &[u8],
         progress: &(dyn Fn(u64) + Sync),
-    ) -> PatternDb {
+        deadline: Option<Instant>,
+    ) -> Option<PatternDb> {
         match abstraction {
-            Abstraction::FreeCells => PatternDb::build(geometry, goal, progress),
-            Abstraction::OneBlank => PatternDb::build_one_blank(geometry, goal, progress),
+            Abstraction::FreeCells => PatternDb::build_until(geometry, goal, progress, deadline),
+            Abstraction::OneBlank => {
+                PatternDb::build_one_blank_until(geometry, goal, progress, deadline)
+            }
         }
     }
 
@@ -381,6 +425,23 @@ impl PatternDb {
         goal: &[u8],
         progress: &(dyn Fn(u64) + Sync),
     ) -> PatternDb {
+        PatternDb::build_one_blank_until(geometry, goal, progress, None).expect("no deadline")
+    }
+
+    /// [`build_one_blank`](PatternDb::build_one_blank), giving up (`None`) once `deadline`
+    /// has passed; the clock is read once per chunk of 2¹² states.
+    ///
+    /// # Complexity
+    /// As [`build_one_blank`](PatternDb::build_one_blank).
+    ///
+    /// # Panics
+    /// As [`build_one_blank`](PatternDb::build_one_blank).
+    pub fn build_one_blank_until(
+        geometry: &Geometry,
+        goal: &[u8],
+        progress: &(dyn Fn(u64) + Sync),
+        deadline: Option<Instant>,
+    ) -> Option<PatternDb> {
         let n = geometry.len();
         assert!(n <= 64, "one-blank tables need at most 64 open cells");
         assert!(
@@ -416,18 +477,28 @@ impl PatternDb {
         let mut level = search.goal_level();
         progress(1);
         let mut depth = 0u8;
+        let stop = AtomicBool::new(false);
         while !level.is_empty() && depth < UNREACHABLE - 1 {
             let settled = AtomicU64::new(0);
             level = level
                 .par_chunks(1 << 12)
-                .flat_map_iter(|part| search.expand(part, depth, &settled))
+                .flat_map_iter(|part| {
+                    if out_of_time(&stop, deadline) {
+                        Vec::new()
+                    } else {
+                        search.expand(part, depth, &settled)
+                    }
+                })
                 .collect();
+            if stop.load(Ordering::Relaxed) {
+                return None;
+            }
             progress(settled.into_inner());
             depth += 1;
         }
         drop(search);
         db.table = table.into_iter().map(AtomicU8::into_inner).collect();
-        db
+        Some(db)
     }
 }
 

@@ -31,6 +31,9 @@ pub struct WeightedOptions {
     pub limits: Limits,
     /// Most positions to store (the memory limit).
     pub max_states: usize,
+    /// The length of a solution known already: positions with `g + h` at least this are
+    /// pruned, so only a shorter solution is returned.
+    pub incumbent: Option<u32>,
 }
 
 /// Result of [`weighted_astar`].
@@ -140,6 +143,7 @@ pub fn weighted_astar<B: Bound>(
         solutions: 0,
     };
     let mut best: Option<(u32, u32)> = None; // (cost, node)
+    let cap = options.incumbent.unwrap_or(u32::MAX);
     // The best lower bound seen: with a consistent bound it only rises, and keeping the
     // largest keeps `C ≤ W · bound` from the first solution on.
     let mut seen_bound = h0;
@@ -163,7 +167,7 @@ pub fn weighted_astar<B: Bound>(
             }
             continue;
         }
-        if best.is_some_and(|(c, _)| g + h >= c) {
+        if best.is_some_and(|(c, _)| g + h >= c) || g + h >= cap {
             continue; // cannot improve on the incumbent
         }
         out.expanded += 1;
@@ -188,7 +192,7 @@ pub fn weighted_astar<B: Bound>(
                 }
                 let (hc, _) = bound.child(&state, &at.pos, code as usize - 1, to);
                 let gc = g + 1;
-                if best.is_some_and(|(c, _)| gc + hc >= c) {
+                if best.is_some_and(|(c, _)| gc + hc >= c) || gc + hc >= cap {
                     continue;
                 }
                 at.slide(from, to);

@@ -1,0 +1,398 @@
+//! The default planner: the shortest solution a time budget allows, on every board.
+//!
+//! [`solve`] always runs the complete hybrid planner first (so the answer is never longer than
+//! its), shortens that with the [`improve`](crate::improve) steps, and then, by board:
+//! - small state spaces (walled boards the solvability check searched, boards with at most
+//!   [`OptimalOptions::exhaustive_limit`] arrangements) and boards of at most
+//!   [`OPTIMAL_CELLS`] open cells (the 15-puzzle with any number of blanks): a proven
+//!   optimum, by exhaustive search or IDA* on the pattern databases; if the budget runs out
+//!   first, restarting weighted A* on the same tables for what is left;
+//! - boards of at most [`BOUNDED_CELLS`] open cells (the 24-, 35-, 48-puzzles, walled boards
+//!   that small): restarting weighted A* with falling weights on the strongest tables that
+//!   are cached or can be built in the budget;
+//! - larger boards: the improver on the hybrid solution until the budget is spent.
+//!
+//! The shortest replayed solution wins; its engine and the proven lower bound are reported,
+//! and "optimal" is claimed only when the length equals a proven bound.
+
+use std::time::{Duration, Instant};
+
+use crate::agents::{Phase, Planner, Solution, SolveOptions, Stats, Status};
+use crate::improve::{ImproveOptions, improve};
+use crate::optimal::{
+    BuildProgress, Goal, OptimalOptions, PartitionSpec, SearchReport, heuristic, search_with,
+    table_plan, tables_with,
+};
+use crate::puzzle::search::arrangement_count;
+use crate::puzzle::{Move, Puzzle, Solvability, Verdict, solvability_and_search};
+
+/// The budget of `sbp solve` without `--time-limit`: 5 s of search and improvement (the
+/// hybrid solution itself is never cut short without an explicit limit).
+pub const DEFAULT_BUDGET: Duration = Duration::from_secs(5);
+
+/// Without an explicit time limit, pattern tables estimated to build within this long are
+/// built (once; they are cached) even beyond [`DEFAULT_BUDGET`]; the build is stopped at this
+/// much past the start whatever the estimate said.
+pub const DEFAULT_BUILD_ALLOWANCE: Duration = Duration::from_secs(12);
+
+/// Boards with at most this many open cells get the optimal search (IDA*).
+pub const OPTIMAL_CELLS: usize = 16;
+
+/// Boards with at most this many open cells get the bounded (anytime) search.
+pub const BOUNDED_CELLS: usize = 64;
+
+/// Estimated build time of a table entry, in nanoseconds on two cores (measured: the 6-6-3
+/// free-cell tables of the 15-puzzle, 11.4 M entries, take about 5 s).
+const BUILD_NS_PER_ENTRY: f64 = 450.0;
+
+/// Which way the auto planner goes on a board.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Tier {
+    /// A proven optimum: exhaustive search or IDA*.
+    Optimal,
+    /// Anytime bounded search (restarting weighted A*).
+    Bounded,
+    /// The hybrid planner and the improver.
+    Improve,
+}
+
+/// The tier of `puzzle` under `options` (see the module documentation). `O(1)`.
+pub fn tier(puzzle: &Puzzle, options: &OptimalOptions) -> Tier {
+    let open = puzzle.rows() * puzzle.cols() - puzzle.wall_count();
+    if open > crate::optimal::geometry::MAX_OPEN
+        || puzzle.tile_count() > crate::optimal::position::MAX_TILES
+    {
+        return Tier::Improve;
+    }
+    if open <= OPTIMAL_CELLS
+        || arrangement_count(open, puzzle.blank_count()) <= options.exhaustive_limit
+    {
+        Tier::Optimal
+    } else if open <= BOUNDED_CELLS {
+        Tier::Bounded
+    } else {
+        Tier::Improve
+    }
+}
+
+/// The best solution found so far and where it came from.
+#[derive(Debug, Clone)]
+struct Best {
+    moves: Vec<Move>,
+    phases: Vec<Phase>,
+    engine: &'static str,
+}
+
+impl Best {
+    fn offer(&mut self, moves: Vec<Move>, engine: &'static str) {
+        if moves.len() < self.moves.len() {
+            self.phases = vec![Phase::Search; moves.len()];
+            self.moves = moves;
+            self.engine = engine;
+        }
+    }
+}
+
+/// Solves `puzzle` with the auto planner (see the module documentation), telling `progress`
+/// how table builds advance. The budget is `options.time_limit`, else [`DEFAULT_BUDGET`].
+///
+/// # Complexity
+/// The hybrid planner's (`O(moves)` on open rectangles), then bounded by the budget.
+pub fn solve(puzzle: &Puzzle, options: &SolveOptions, progress: &dyn BuildProgress) -> Solution {
+    let started = Instant::now();
+    let (verdict, searched) = solvability_and_search(puzzle);
+    if verdict.verdict == Verdict::Unsolvable {
+        let mut sol = crate::agents::solve(
+            puzzle,
+            &SolveOptions {
+                planner: Planner::Hybrid,
+                ..*options
+            },
+        );
+        sol.planner = Planner::Auto;
+        return sol;
+    }
+    solve_checked(puzzle, options, verdict, searched, started, progress)
+}
+
+/// [`solve`] after the solvability check (`verdict` not unsolvable; `shortest`: the check's
+/// own exhaustive search of a small walled board, a shortest solution when it ran).
+pub fn solve_checked(
+    puzzle: &Puzzle,
+    options: &SolveOptions,
+    verdict: Solvability,
+    shortest: Option<Vec<Move>>,
+    started: Instant,
+    progress: &dyn BuildProgress,
+) -> Solution {
+    let budget = options.time_limit.unwrap_or(DEFAULT_BUDGET);
+    let deadline = started + budget;
+    let mut lower_bound = heuristic::manhattan_conflicts(puzzle);
+    let mut report = empty_report();
+    if let Some(moves) = shortest {
+        report.engine = "exhaustive search";
+        let len = moves.len();
+        let best = Best {
+            phases: vec![Phase::Search; len],
+            moves,
+            engine: "exhaustive search",
+        };
+        return finish(puzzle, verdict, best, len, report, started, None);
+    }
+    // The complete planner first: never worse than it. Without an explicit limit it runs to
+    // the end, as `--planner hybrid` would.
+    let hybrid = crate::agents::solve(
+        puzzle,
+        &SolveOptions {
+            planner: Planner::Hybrid,
+            time_limit: options.time_limit.map(|_| remaining(deadline)),
+            ..*options
+        },
+    );
+    if hybrid.status != Status::Solved {
+        let mut sol = hybrid;
+        sol.planner = Planner::Auto;
+        return sol;
+    }
+    let hybrid_len = hybrid.moves.len();
+    let mut best = Best {
+        moves: hybrid.moves,
+        phases: hybrid.phases,
+        engine: "hybrid",
+    };
+    let tier = tier(puzzle, &options.optimal);
+    // The improver: a short first pass where a search follows, the whole budget otherwise.
+    let improve_until = match tier {
+        Tier::Improve => deadline,
+        _ => (Instant::now() + budget / 20).min(deadline),
+    };
+    let (improved, _) = improve(
+        &puzzle.start,
+        &best.moves,
+        &ImproveOptions {
+            deadline: Some(improve_until),
+            ..ImproveOptions::default()
+        },
+    );
+    best.offer(improved, "hybrid + improver");
+    let mut reason = None;
+    if tier != Tier::Improve {
+        match search_tier(puzzle, options, tier, deadline, best.moves.len(), progress) {
+            Ok((outcome, how)) => {
+                lower_bound = lower_bound.max(outcome.lower_bound);
+                if let Some(moves) = outcome.moves {
+                    best.offer(moves, how);
+                }
+                report = outcome.report;
+                reason = outcome.stopped;
+            }
+            Err(why) => reason = Some(why),
+        }
+    }
+    report.engine = best.engine;
+    debug_assert!(best.moves.len() <= hybrid_len);
+    finish(puzzle, verdict, best, lower_bound, report, started, reason)
+}
+
+/// Without an explicit limit, the search after a table build gets at least a fifth of the
+/// budget even when the build took the rest.
+fn budget_floor(options: &SolveOptions) -> Duration {
+    options.time_limit.unwrap_or(DEFAULT_BUDGET) / 5
+}
+
+/// Time left until `deadline` (at least a millisecond, so limits stay positive).
+fn remaining(deadline: Instant) -> Duration {
+    deadline
+        .saturating_duration_since(Instant::now())
+        .max(Duration::from_millis(1))
+}
+
+/// The optimal or bounded search of `tier` on the strongest tables that are cached or can be
+/// built in time; the outcome and the engine's name, or why no search ran.
+fn search_tier(
+    puzzle: &Puzzle,
+    options: &SolveOptions,
+    tier: Tier,
+    deadline: Instant,
+    incumbent: usize,
+    progress: &dyn BuildProgress,
+) -> Result<(crate::optimal::Outcome, &'static str), String> {
+    let explicit = options.time_limit.is_some();
+    let build_deadline = if explicit {
+        deadline
+    } else {
+        deadline.max(Instant::now() + DEFAULT_BUILD_ALLOWANCE)
+    };
+    let mut opt = choose_tables(puzzle, &options.optimal, build_deadline)
+        .ok_or_else(|| "no pattern tables fit the budget".to_string())?;
+    opt.progress = false;
+    // Tables first, until the build deadline (they then stay loaded for the searches below).
+    let small = arrangement_count(
+        puzzle.rows() * puzzle.cols() - puzzle.wall_count(),
+        puzzle.blank_count(),
+    ) <= opt.exhaustive_limit;
+    if !(small && tier == Tier::Optimal) {
+        tables_with(puzzle, &opt, Some(build_deadline), progress).map_err(|e| e.to_string())?;
+    }
+    opt.time_limit = Some(remaining(deadline));
+    let goal = if tier == Tier::Optimal {
+        Goal::Optimal
+    } else {
+        opt.anytime = true;
+        opt.weight = 2.0;
+        Goal::Bounded
+    };
+    // The tables may be built past the search budget (default mode only); the search then
+    // still gets a share of the budget.
+    let floor = if explicit {
+        Duration::from_millis(1)
+    } else {
+        budget_floor(options)
+    };
+    let search_deadline = |now: Instant| deadline.max(now + floor);
+    let first = match goal {
+        Goal::Optimal => {
+            // IDA* gets most of the budget; if it stops, restarting weighted A* the rest.
+            let now = Instant::now();
+            let end = search_deadline(now);
+            let share = now + end.saturating_duration_since(now).mul_f64(0.7);
+            let out = search_with(puzzle, goal, &opt, Some(share.max(now)), progress)
+                .map_err(|e| e.to_string())?;
+            if out.moves.is_some() || out.unreachable {
+                return Ok((out, "ida*"));
+            }
+            out
+        }
+        Goal::Bounded => {
+            let out = search_with(
+                puzzle,
+                goal,
+                &opt,
+                Some(search_deadline(Instant::now())),
+                progress,
+            )
+            .map_err(|e| e.to_string())?;
+            return Ok((out, "restarting weighted a*"));
+        }
+    };
+    // IDA* ran out of time: bounded search for what is left, keeping IDA*'s proven bound.
+    let mut rest = opt;
+    rest.anytime = true;
+    rest.weight = 1.5;
+    let ida_bound = first.lower_bound;
+    let mut out = search_with(
+        puzzle,
+        Goal::Bounded,
+        &rest,
+        Some(search_deadline(Instant::now())),
+        progress,
+    )
+    .map_err(|e| e.to_string())?;
+    out.lower_bound = out.lower_bound.max(ida_bound);
+    if out.moves.as_ref().is_some_and(|m| m.len() >= incumbent) {
+        out.moves = None;
+    }
+    out.stopped = first.stopped.or(out.stopped);
+    Ok((out, "restarting weighted a*"))
+}
+
+/// The search options with the strongest partition whose tables are cached or estimated to
+/// build before `deadline`: the asked-for partition if it is explicit, else automatic
+/// partitions of 2²³, 2²⁰, 2¹⁷, 2¹⁴ entries per table, the first that fits. `None` when none
+/// does (or the board has no tables).
+fn choose_tables(
+    puzzle: &Puzzle,
+    options: &OptimalOptions,
+    deadline: Instant,
+) -> Option<OptimalOptions> {
+    let left = deadline.saturating_duration_since(Instant::now()).as_secs_f64();
+    let fits = |spec: PartitionSpec| {
+        let plan = table_plan(puzzle, &OptimalOptions { partition: spec, ..*options }).ok()?;
+        let seconds = plan.to_build() as f64 * BUILD_NS_PER_ENTRY * 1e-9;
+        (seconds <= left).then_some(OptimalOptions {
+            partition: spec,
+            ..*options
+        })
+    };
+    if matches!(options.partition, PartitionSpec::Sizes { .. }) {
+        return fits(options.partition);
+    }
+    [23u32, 20, 17, 14]
+        .into_iter()
+        .find_map(|bits| fits(PartitionSpec::Auto {
+            max_entries: 1 << bits,
+        }))
+}
+
+fn empty_report() -> SearchReport {
+    SearchReport {
+        engine: "hybrid",
+        nodes: 0,
+        iterations: 0,
+        initial_bound: 0,
+        weight: None,
+        partition: None,
+        reflected: false,
+        pdb_bytes: 0,
+        pdb_seconds: 0.0,
+        tables: Vec::new(),
+        search_seconds: 0.0,
+    }
+}
+
+/// The solution of `best`, replayed; `lower_bound` proven; `optimal` only when the length
+/// equals it.
+fn finish(
+    puzzle: &Puzzle,
+    solvability: Solvability,
+    best: Best,
+    lower_bound: usize,
+    report: SearchReport,
+    started: Instant,
+    reason: Option<String>,
+) -> Solution {
+    let moves = best.moves.len();
+    let replays = puzzle.verify(&best.moves).is_ok();
+    let status = if replays {
+        Status::Solved
+    } else {
+        Status::Failed
+    };
+    let lb = if replays {
+        lower_bound.min(moves)
+    } else {
+        lower_bound
+    };
+    let by = |p: Phase| best.phases.iter().filter(|&&q| q == p).count();
+    let stats = Stats {
+        moves,
+        stepper_moves: by(Phase::Stepper),
+        completion_moves: moves - by(Phase::Stepper),
+        serial_moves: by(Phase::Serial),
+        search_moves: by(Phase::Search),
+        transport_moves: by(Phase::Transport),
+        exchange_moves: by(Phase::Exchange),
+        raw_moves: moves,
+        fields: 0,
+        fields_recalled: 0,
+        time_ms: started.elapsed().as_secs_f64() * 1e3,
+        lower_bound: lb,
+        optimal: replays && moves == lb,
+    };
+    // A search that stopped early says why only when the answer is not proven optimal.
+    let reason = if replays {
+        (!stats.optimal).then_some(reason).flatten()
+    } else {
+        Some("internal error: the auto planner's moves do not replay to the goal".into())
+    };
+    Solution {
+        status,
+        planner: Planner::Auto,
+        moves: best.moves,
+        phases: best.phases,
+        solvability,
+        reason,
+        stats,
+        search: Some(report),
+    }
+}

@@ -1,0 +1,176 @@
+//! The auto planner and the improver: the improver never lengthens a solution and its output
+//! always replays (random boards with walls, sliding rules); the auto planner is never longer
+//! than the hybrid planner; every length it calls optimal equals breadth-first search.
+
+use std::time::{Duration, Instant};
+
+use proptest::prelude::*;
+use sbp::agents::{Planner, SolveOptions, Status, solve};
+use sbp::improve::{ImproveOptions, cancel_pairs, cut_cycles, improve};
+use sbp::optimal::{OptimalOptions, PdbDir};
+use sbp::puzzle::generate::{instance_rng, random_walls, solved, uniform};
+use sbp::puzzle::search::{SearchOutcome, bfs};
+use sbp::puzzle::{Move, Puzzle, Verdict, solvability};
+
+/// A random board with `walls` random walls (kept connected) and `blanks` blanks, or `None`
+/// when it is unsolvable.
+fn walled(rows: usize, cols: usize, walls: usize, blanks: usize, seed: u64) -> Option<Puzzle> {
+    let mut rng = instance_rng(seed, &[rows as u64, cols as u64, walls as u64]);
+    let walls = random_walls(rows, cols, walls, &mut rng);
+    let open = rows * cols - walls.len();
+    if blanks >= open {
+        return None;
+    }
+    let p = uniform(&solved(rows, cols, blanks, &walls), &mut rng);
+    (solvability(&p).verdict == Verdict::Solvable).then_some(p)
+}
+
+fn hybrid() -> SolveOptions {
+    SolveOptions {
+        planner: Planner::Hybrid,
+        ..SolveOptions::default()
+    }
+}
+
+/// Auto with a short budget and tables in memory only (nothing written to the user's cache).
+fn auto(budget_ms: u64) -> SolveOptions {
+    SolveOptions {
+        planner: Planner::Auto,
+        time_limit: Some(Duration::from_millis(budget_ms)),
+        optimal: OptimalOptions {
+            pdb_dir: PdbDir::Memory,
+            ..OptimalOptions::default()
+        },
+        ..SolveOptions::default()
+    }
+}
+
+/// Some random legal moves from the start (a wasteful "solution" to a scrambled goal).
+fn random_walk(p: &Puzzle, steps: usize, seed: u64) -> Vec<Move> {
+    let mut board = p.start.clone();
+    let mut moves = Vec::new();
+    let mut x = seed | 1;
+    for _ in 0..steps {
+        let legal = board.legal_moves();
+        if legal.is_empty() {
+            break;
+        }
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        let m = legal[(x % legal.len() as u64) as usize];
+        board.apply(m).unwrap();
+        moves.push(m);
+    }
+    moves
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn the_improver_never_lengthens_and_always_replays(
+        rows in 3usize..=7, cols in 3usize..=7, walls in 0usize..=6, blanks in 1usize..=4,
+        seed in any::<u64>(),
+    ) {
+        let Some(p) = walled(rows, cols, walls, blanks, seed) else { return Ok(()) };
+        let sol = solve(&p, &hybrid());
+        prop_assume!(sol.status == Status::Solved);
+        let (out, report) = improve(&p.start, &sol.moves, &ImproveOptions::default());
+        prop_assert!(out.len() <= sol.moves.len());
+        prop_assert_eq!(report.after, out.len());
+        prop_assert!(p.verify(&out).is_ok(), "improved moves do not replay");
+    }
+
+    #[test]
+    fn the_improver_keeps_the_end_of_any_legal_walk(
+        rows in 3usize..=6, cols in 3usize..=6, walls in 0usize..=5, blanks in 1usize..=5,
+        steps in 0usize..300, seed in any::<u64>(),
+    ) {
+        let Some(p) = walled(rows, cols, walls, blanks, seed) else { return Ok(()) };
+        let walk = random_walk(&p, steps, seed);
+        let end = p.start.replay(&walk).unwrap();
+        let (out, _) = improve(&p.start, &walk, &ImproveOptions::default());
+        prop_assert!(out.len() <= walk.len());
+        prop_assert_eq!(p.start.replay(&out).unwrap(), end.clone());
+        let cancelled = cancel_pairs(&walk);
+        prop_assert_eq!(p.start.replay(&cancelled).unwrap(), end.clone());
+        let cut = cut_cycles(&p.start, &walk).unwrap();
+        prop_assert_eq!(p.start.replay(&cut).unwrap(), end);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    #[test]
+    fn auto_is_never_longer_than_hybrid(
+        rows in 2usize..=6, cols in 2usize..=6, walls in 0usize..=4, blanks in 1usize..=3,
+        seed in any::<u64>(),
+    ) {
+        let Some(p) = walled(rows, cols, walls, blanks, seed) else { return Ok(()) };
+        let h = solve(&p, &hybrid());
+        let a = solve(&p, &auto(300));
+        prop_assert_eq!(h.status, Status::Solved);
+        prop_assert_eq!(a.status, Status::Solved, "{:?}", a.reason);
+        prop_assert!(a.moves.len() <= h.moves.len(), "auto {} > hybrid {}", a.moves.len(), h.moves.len());
+        prop_assert!(p.verify(&a.moves).is_ok());
+        prop_assert!(a.stats.lower_bound <= a.moves.len());
+    }
+}
+
+#[test]
+fn every_length_auto_calls_optimal_is_the_bfs_optimum() {
+    let mut claimed = 0;
+    for seed in 0..40u64 {
+        let (rows, cols, walls, blanks) = match seed % 4 {
+            0 => (3, 3, 0, 1),
+            1 => (2, 4, 0, 2),
+            2 => (3, 4, 2, 2),
+            _ => (3, 3, 1, 2),
+        };
+        let Some(p) = walled(rows, cols, walls, blanks, seed) else {
+            continue;
+        };
+        let a = solve(&p, &auto(2000));
+        assert_eq!(a.status, Status::Solved, "{:?}", a.reason);
+        let SearchOutcome::Found(shortest) = bfs(&p.start, &p.goal, 5_000_000) else {
+            panic!("bfs must decide these boards");
+        };
+        assert!(a.moves.len() >= shortest.len());
+        assert!(a.stats.lower_bound <= shortest.len(), "bound above the optimum");
+        if a.stats.optimal {
+            claimed += 1;
+            assert_eq!(a.moves.len(), shortest.len(), "{}", p.to_text(false));
+        }
+    }
+    assert!(claimed >= 20, "only {claimed} boards proven optimal");
+}
+
+#[test]
+fn auto_finds_the_15_puzzle_optimum_with_two_blanks() {
+    let p = Puzzle::read_file(std::path::Path::new("puzzles/15-2blank.txt")).unwrap();
+    let a = solve(&p, &auto(60_000));
+    assert_eq!(a.status, Status::Solved);
+    assert!(p.verify(&a.moves).is_ok());
+    assert!(a.stats.optimal, "{:?}", a.search);
+    assert_eq!(a.moves.len(), 42);
+}
+
+#[test]
+fn the_improver_respects_its_deadline_on_a_long_solution() {
+    let mut rng = instance_rng(5, &[30, 30, 2]);
+    let p = uniform(&solved(30, 30, 2, &[]), &mut rng);
+    let sol = solve(&p, &hybrid());
+    let started = Instant::now();
+    let (out, _) = improve(
+        &p.start,
+        &sol.moves,
+        &ImproveOptions {
+            deadline: Some(started + Duration::from_millis(200)),
+            ..ImproveOptions::default()
+        },
+    );
+    assert!(out.len() <= sol.moves.len());
+    assert!(p.verify(&out).is_ok());
+}
