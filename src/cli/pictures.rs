@@ -36,6 +36,10 @@ pub struct PlotArgs {
     /// an n³ reference line.
     #[arg(long, value_name = "FILE.svg")]
     pub plot_moves: Option<PathBuf>,
+    /// Draw the mean solution length over the proven lower bound against the board side as
+    /// SVG, one line per planner (and blank count), the bound (1) dashed.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot_ratio: Option<PathBuf>,
 }
 
 /// Writes the charts `args` asks for from a batch's statistics and records.
@@ -51,6 +55,11 @@ pub fn write_batch_plots(
     }
     if let Some(path) = &args.plot_moves {
         let svg = chart::moves_svg(&batch::moves_chart(stats, records))
+            .with_context(|| format!("cannot draw {} (no instance was solved?)", path.display()))?;
+        write_atomically(path, svg.as_bytes())?;
+    }
+    if let Some(path) = &args.plot_ratio {
+        let svg = chart::moves_svg(&batch::ratio_chart(stats))
             .with_context(|| format!("cannot draw {} (no instance was solved?)", path.display()))?;
         write_atomically(path, svg.as_bytes())?;
     }

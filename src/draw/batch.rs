@@ -164,6 +164,46 @@ pub fn moves_chart(stats: &[GroupStats], records: &[Record]) -> MovesChart {
     }
 }
 
+/// Mean solution length over the solve's proven lower bound against board side, one series
+/// per (planner, blanks, weight), with the bound itself (ratio 1) dashed: how far each planner
+/// is from what is proven.
+pub fn ratio_chart(stats: &[GroupStats]) -> MovesChart {
+    let naming = Naming::of(stats);
+    let series: Vec<MovesSeries> = by_series(stats)
+        .into_iter()
+        .map(|(k, groups)| MovesSeries {
+            name: naming.name(k),
+            points: groups
+                .iter()
+                .filter_map(|s| {
+                    Some(MovesPoint {
+                        x: side(s.rows, s.cols),
+                        moves: s.moves_over_lower_bound?,
+                    })
+                })
+                .collect(),
+        })
+        .filter(|s| !s.points.is_empty())
+        .collect();
+    let mut sides: Vec<f64> = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.x))
+        .collect();
+    sides.sort_by(f64::total_cmp);
+    sides.dedup();
+    MovesChart {
+        title: naming.title("solution length over the proven lower bound"),
+        x_label: x_label(stats),
+        y_label: "mean moves / lower bound".into(),
+        series,
+        bounds: vec![MovesSeries {
+            name: "lower bound".into(),
+            points: sides.into_iter().map(|x| MovesPoint { x, moves: 1.0 }).collect(),
+        }],
+        reference: None,
+    }
+}
+
 /// Per blank count, the mean of `value` over the distinct instances of each size.
 fn bound_series(
     records: &[Record],

@@ -36,8 +36,8 @@ impl Default for ImproveOptions {
     fn default() -> Self {
         ImproveOptions {
             deadline: None,
-            window_nodes: 20_000,
-            max_region: 40,
+            window_nodes: 50_000,
+            max_region: 48,
         }
     }
 }
@@ -148,7 +148,7 @@ pub fn improve(
         best = cut;
     }
     let out_of_time = || options.deadline.is_some_and(|d| Instant::now() >= d);
-    let lengths = [4usize, 8, 12, 16, 24, 32];
+    let lengths = [4usize, 8, 12, 16, 24, 32, 48, 64];
     let mut idle = 0;
     let mut li = 0;
     // Windows per round: grown while rounds end well before the deadline, so that a short
