@@ -20,8 +20,12 @@
 //!   cost), shared by the engines.
 //! - [`solution`]: what a solve produces — planners, phases, statistics, typed failures, the
 //!   one replay check.
-//! - [`solve`](mod@solve): the one dispatcher over the engines; [`solve()`] is the entry point.
+//! - [`solve`](mod@solve): the one dispatcher over the engines; [`solve()`] is the entry point,
+//!   [`solve::auto`] the default planner of the command line (the shortest solution a time
+//!   budget allows).
 //! - [`generate`]: seeded puzzle generators.
+//! - [`improve`]: shortening any sequential solution (inverse pairs, cycles, windowed
+//!   re-planning).
 //! - [`text`]: located parse errors shared by the readers.
 //! - [`tui`]: terminal animation of solutions (pure renderer, playback, crossterm loop) and
 //!   its asciicast recording.
@@ -36,6 +40,7 @@ pub mod experiment;
 pub mod field;
 pub mod generate;
 pub mod graph;
+pub mod improve;
 pub mod mapf;
 pub mod optimal;
 pub mod pebble;
@@ -48,4 +53,4 @@ pub mod tui;
 
 pub use puzzle::{Board, Move, Puzzle};
 pub use solution::{Failure, Phase, Planner, Solution, Stats, Status};
-pub use solve::{SolveOptions, solve, solve_into};
+pub use solve::{SolveOptions, solve, solve_into, solve_into_with, solve_with};

@@ -12,6 +12,7 @@
 //!   ([`crate::solve`]) turns that into a solution, falling back on the complete planner for
 //!   the best solution when a limit stops the search.
 
+pub(crate) mod anytime;
 pub(crate) mod bibfs;
 pub(crate) mod cache;
 pub mod geometry;
@@ -24,13 +25,15 @@ pub(crate) mod wastar;
 use std::collections::HashSet;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::{LazyLock, Mutex, OnceLock};
+use std::sync::{LazyLock, Mutex};
 use std::time::{Duration, Instant};
 
 use crate::puzzle::search::arrangement_count;
 use crate::puzzle::{Move, Puzzle};
 use crate::solution::failure::MEMORY_LIMIT;
-pub use crate::solution::{Abstraction, Failure, OptimalError, SearchReport, TableReport};
+pub use crate::solution::{
+    Abstraction, Failure, OptimalError, PartitionError, SearchReport, TableReport,
+};
 
 use bibfs::{BfsOutcome, bidirectional_bfs};
 use geometry::Geometry;
@@ -42,10 +45,11 @@ use wastar::{WeightedOptions, weighted_astar};
 /// Where pattern databases are cached.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum PdbDir {
-    /// `$XDG_CACHE_HOME/sbp`, else `~/.cache/sbp`.
+    /// `$XDG_CACHE_HOME/sbp`, else `~/.cache/sbp` (what the command line uses; the library
+    /// writes no file unless asked).
+    UserCache,
+    /// Nowhere: tables are built in memory for this process only (the default).
     #[default]
-    Default,
-    /// Nowhere: tables are built in memory for this process only.
     Memory,
     /// This directory.
     Path(&'static Path),
@@ -72,7 +76,7 @@ impl PdbDir {
     /// The directory to use, if any.
     pub fn resolve(self) -> Option<PathBuf> {
         match self {
-            PdbDir::Default => cache::default_dir(),
+            PdbDir::UserCache => cache::default_dir(),
             PdbDir::Memory => None,
             PdbDir::Path(p) => Some(p.to_path_buf()),
         }
@@ -113,32 +117,37 @@ impl Default for PartitionSpec {
 }
 
 impl PartitionSpec {
-    /// Parses `auto` or group sizes such as `7-8` or `6-6-3`.
+    /// Parses `auto` or group sizes such as `7-8` or `6-6-3`: exactly that text, decimal sizes
+    /// joined by single dashes, nothing around them (no spaces, signs or commas).
     ///
     /// # Errors
-    /// A message naming what is wrong.
-    pub fn parse(text: &str) -> Result<PartitionSpec, String> {
-        let text = text.trim();
+    /// A [`PartitionError`] naming what is wrong.
+    pub fn parse(text: &str) -> Result<PartitionSpec, PartitionError> {
         if text == "auto" {
             return Ok(PartitionSpec::default());
         }
+        if text.is_empty() {
+            return Err(PartitionError::Empty);
+        }
         let sizes: Vec<usize> = text
-            .split(['-', ','])
+            .split('-')
             .map(|s| {
-                s.trim()
-                    .parse::<usize>()
-                    .ok()
+                let digits = !s.is_empty() && s.len() <= 3 && s.bytes().all(|b| b.is_ascii_digit());
+                digits
+                    .then(|| s.parse::<usize>().ok())
+                    .flatten()
                     .filter(|&k| (1..=heuristic::MAX_PATTERN).contains(&k))
-                    .ok_or_else(|| {
-                        format!(
-                            "`{s}` is not a pattern size in 1..={} (e.g. 7-8 or 6-6-3)",
-                            heuristic::MAX_PATTERN
-                        )
+                    .ok_or_else(|| PartitionError::Size {
+                        part: s.to_string(),
+                        max: heuristic::MAX_PATTERN,
                     })
             })
             .collect::<Result<_, _>>()?;
         if sizes.len() > MAX_GROUPS {
-            return Err(format!("at most {MAX_GROUPS} patterns"));
+            return Err(PartitionError::TooMany {
+                count: sizes.len(),
+                max: MAX_GROUPS,
+            });
         }
         let mut out = [0u8; MAX_GROUPS];
         for (o, &s) in out.iter_mut().zip(&sizes) {
@@ -163,17 +172,18 @@ impl PartitionSpec {
             }
         };
         Partition::by_goal_order(&puzzle.goal, tiles, &sizes).ok_or_else(|| {
-            OptimalError::Partition(format!(
-                "pattern sizes {} do not add up to the {tiles} tiles",
-                sizes
+            OptimalError::Partition(PartitionError::Sum {
+                sizes: sizes
                     .iter()
                     .map(std::string::ToString::to_string)
                     .collect::<Vec<_>>()
-                    .join("-")
-            ))
+                    .join("-"),
+                tiles,
+            })
         })
     }
 }
+
 
 /// Options of the optimal and bounded planners.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -191,8 +201,6 @@ pub struct OptimalOptions {
     pub pdb_dir: PdbDir,
     /// How tiles are split into patterns.
     pub partition: PartitionSpec,
-    /// Show a progress bar on standard error (when it is a terminal) while building tables.
-    pub progress: bool,
     /// Boards with at most this many arrangements are searched exhaustively (bidirectional
     /// breadth-first search) instead of by IDA*; 0 turns that off.
     pub exhaustive_limit: u64,
@@ -205,9 +213,8 @@ impl Default for OptimalOptions {
             anytime: false,
             time_limit: None,
             max_nodes: None,
-            pdb_dir: PdbDir::Default,
+            pdb_dir: PdbDir::Memory,
             partition: PartitionSpec::default(),
-            progress: false,
             exhaustive_limit: 4_000_000,
         }
     }
@@ -235,26 +242,138 @@ impl Tables {
     }
 }
 
-fn progress_bar(label: String, total: u64) -> indicatif::ProgressBar {
-    let bar = indicatif::ProgressBar::new(total);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{msg} {bar:30} {percent}%  {elapsed} elapsed")
-            .expect("valid template"),
-    );
-    bar.set_message(label);
-    bar
+/// Receives the progress of pattern-database builds; the library prints nothing itself, the
+/// caller (the command line) draws what it likes.
+pub trait BuildProgress: Sync {
+    /// The build of table `index` (from 0) of `count` starts: `tiles` tiles, `entries`
+    /// placements to settle.
+    fn start(&self, index: usize, count: usize, tiles: usize, entries: u64) {
+        let _ = (index, count, tiles, entries);
+    }
+    /// `settled` more placements have their value.
+    fn advance(&self, settled: u64) {
+        let _ = settled;
+    }
+    /// The build that started last ended (finished or cut short).
+    fn finish(&self) {}
+}
+
+/// A [`BuildProgress`] that ignores everything.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Silent;
+
+impl BuildProgress for Silent {}
+
+/// The goal cells (open-cell indices) of each pattern of `partition`.
+fn pattern_goals(puzzle: &Puzzle, geometry: &Geometry, partition: &Partition) -> Vec<Vec<u8>> {
+    partition
+        .0
+        .iter()
+        .map(|group| {
+            group
+                .iter()
+                .map(|&t| {
+                    let c = puzzle.goal.position(t).expect("goal tile");
+                    geometry.open_index(c).expect("open") as u8
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// What the tables of a puzzle under `options` would be: the partition, the placements of
+/// each table, and which of them are already loaded or on disk.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TablePlan {
+    /// The partition, `6-6-3`.
+    pub partition: String,
+    /// Placements of each table.
+    pub entries: Vec<u64>,
+    /// Whether each table is loaded in this process or has a cache file.
+    pub cached: Vec<bool>,
+}
+
+impl TablePlan {
+    /// Placements still to build (those of the tables not cached).
+    pub fn to_build(&self) -> u64 {
+        self.entries
+            .iter()
+            .zip(&self.cached)
+            .filter(|(_, c)| !**c)
+            .map(|(e, _)| *e)
+            .sum()
+    }
+}
+
+/// The tables [`tables`] would load or build for `puzzle`, without building anything.
+/// `O(tiles + tables)` plus a file-existence check per table.
+///
+/// # Errors
+/// As [`tables`], except the memory limit.
+pub fn table_plan(puzzle: &Puzzle, options: &OptimalOptions) -> Result<TablePlan, OptimalError> {
+    let geometry = geometry_of(puzzle)?;
+    let partition = options.partition.partition(puzzle, geometry.len())?;
+    let dir = options.pdb_dir.resolve();
+    let blanks = puzzle.start.blanks().len();
+    let goals = pattern_goals(puzzle, &geometry, &partition);
+    Ok(TablePlan {
+        partition: partition.describe(),
+        entries: goals
+            .iter()
+            .map(|g| pdb::placements(geometry.len(), g.len()).unwrap_or(u64::MAX))
+            .collect(),
+        cached: goals
+            .iter()
+            .map(|g| {
+                let abstraction = Abstraction::choose(geometry.len(), g.len(), blanks);
+                cache::available(dir.as_deref(), &geometry, g, abstraction)
+            })
+            .collect(),
+    })
 }
 
 /// Loads (or builds and caches) the pattern databases for `puzzle`'s goal and walls: each
 /// pattern's table in the strongest abstraction admissible for the puzzle's blanks
-/// (`pdb::Abstraction::choose`).
+/// (`pdb::Abstraction::choose`), silently (see [`tables_with`] for progress); builds until
+/// [`OptimalOptions::time_limit`] from
+/// now.
 ///
 /// # Errors
-/// Boards too large, partitions that do not fit, tables over the memory limit.
+/// As [`tables_with`].
+pub fn tables(puzzle: &Puzzle, options: &OptimalOptions) -> Result<Tables, OptimalError> {
+    let deadline = options.time_limit.map(|t| Instant::now() + t);
+    tables_until(puzzle, options, deadline)
+}
+
+/// [`tables`] with the deadline given.
+fn tables_until(
+    puzzle: &Puzzle,
+    options: &OptimalOptions,
+    deadline: Option<Instant>,
+) -> Result<Tables, OptimalError> {
+    tables_with(puzzle, options, deadline, &Silent)
+}
+
+/// Loads (or builds and caches) the pattern databases for `puzzle`'s goal and walls, each in
+/// the strongest abstraction admissible for the puzzle's blanks (`pdb::Abstraction::choose`),
+/// telling `progress` how builds advance. A build still running at `deadline` is abandoned
+/// (and not cached).
+///
+/// # Complexity
+/// Loading: `O(entries)`. Building: as the builds (`O(P · k · (k + 4))` per table of `P`
+/// placements of `k` tiles), in parallel.
+///
+/// # Errors
+/// Boards too large, partitions that do not fit, tables over the memory limit, the deadline.
 ///
 /// # Panics
 /// When a tile of the start board is missing from the goal board (a `Puzzle` never has that).
-pub fn tables(puzzle: &Puzzle, options: &OptimalOptions) -> Result<Tables, OptimalError> {
+pub fn tables_with(
+    puzzle: &Puzzle,
+    options: &OptimalOptions,
+    deadline: Option<Instant>,
+    progress: &dyn BuildProgress,
+) -> Result<Tables, OptimalError> {
     let started = Instant::now();
     let geometry = geometry_of(puzzle)?;
     let partition = options.partition.partition(puzzle, geometry.len())?;
@@ -267,41 +386,35 @@ pub fn tables(puzzle: &Puzzle, options: &OptimalOptions) -> Result<Tables, Optim
         return Err(OptimalError::Memory { bytes });
     }
     let dir = options.pdb_dir.resolve();
-    let show = options.progress && std::io::stderr().is_terminal();
     let count = partition.0.len();
     let blanks = puzzle.start.blanks().len();
     let mut dbs = Vec::with_capacity(count);
     let mut reports = Vec::with_capacity(count);
-    for (p, group) in partition.0.iter().enumerate() {
-        let goal: Vec<u8> = group
-            .iter()
-            .map(|&t| {
-                let c = puzzle.goal.position(t).expect("goal tile");
-                geometry.open_index(c).expect("open") as u8
-            })
-            .collect();
+    for (p, goal) in pattern_goals(puzzle, &geometry, &partition)
+        .into_iter()
+        .enumerate()
+    {
         let total = pdb::placements(geometry.len(), goal.len()).unwrap_or(0);
-        let bar: OnceLock<indicatif::ProgressBar> = OnceLock::new();
-        let progress = |k: u64| {
-            if show {
-                bar.get_or_init(|| {
-                    progress_bar(
-                        format!(
-                            "pattern database {}/{count} ({} tiles, {total} entries)",
-                            p + 1,
-                            goal.len()
-                        ),
-                        total,
-                    )
-                })
-                .inc(k);
+        let begun = std::sync::atomic::AtomicBool::new(false);
+        let advance = |k: u64| {
+            if !begun.swap(true, std::sync::atomic::Ordering::Relaxed) {
+                progress.start(p, count, goal.len(), total);
             }
+            progress.advance(k);
         };
         let abstraction = Abstraction::choose(geometry.len(), goal.len(), blanks);
-        let (db, report) = cache::shared(dir.as_deref(), &geometry, &goal, abstraction, &progress);
-        if let Some(b) = bar.get() {
-            b.finish_and_clear();
+        let loaded = cache::shared(
+            dir.as_deref(),
+            &geometry,
+            &goal,
+            abstraction,
+            &advance,
+            deadline,
+        );
+        if begun.load(std::sync::atomic::Ordering::Relaxed) {
+            progress.finish();
         }
+        let (db, report) = loaded.ok_or(OptimalError::TimeLimit)?;
         dbs.push(db);
         reports.push(report);
     }
@@ -373,12 +486,34 @@ pub fn search(
     goal: Goal,
     options: &OptimalOptions,
 ) -> Result<Outcome, OptimalError> {
+    let deadline = options.time_limit.map(|t| Instant::now() + t);
+    search_with(puzzle, goal, options, deadline, &Silent)
+}
+
+/// [`search`] until `deadline` (tables and search together; [`OptimalOptions::time_limit`]
+/// is not read), telling `progress` how table builds advance.
+///
+/// # Complexity
+/// As the engine chosen: bidirectional BFS `O(states)`, IDA* or weighted A* exponential in
+/// the solution length (see [`tables_with`] for the tables).
+///
+/// # Errors
+/// As [`tables_with`].
+///
+/// # Panics
+/// As [`search`].
+pub fn search_with(
+    puzzle: &Puzzle,
+    goal: Goal,
+    options: &OptimalOptions,
+    deadline: Option<Instant>,
+    progress: &dyn BuildProgress,
+) -> Result<Outcome, OptimalError> {
     let started = Instant::now();
     let geometry = geometry_of(puzzle)?;
     let tiles = puzzle.tile_count();
     let start = Position::of(&geometry, &puzzle.start, tiles).expect("checked sizes");
     let target = Position::of(&geometry, &puzzle.goal, tiles).expect("checked sizes");
-    let deadline = options.time_limit.map(|t| started + t);
     let limits = Limits {
         deadline,
         max_nodes: options.max_nodes,
@@ -407,17 +542,13 @@ pub fn search(
             return Ok(done);
         } // else the node limit or the packing: IDA* below
     }
-    let tables = tables(puzzle, options)?;
+    let tables = tables_with(puzzle, options, deadline, progress)?;
     report.partition = Some(tables.partition.describe());
     report.reflected = tables.bound.reflected();
     report.pdb_bytes = tables.bytes();
     report.pdb_seconds = tables.seconds;
     report.tables.clone_from(&tables.reports);
     let searching = Instant::now();
-    let limits = Limits {
-        deadline: options.time_limit.map(|t| Instant::now() + t),
-        ..limits
-    };
     let ends = (&start, &target);
     let mut outcome = match goal {
         Goal::Optimal => ida_outcome(&geometry, &tables, ends, limits, options, report),
@@ -515,7 +646,7 @@ fn bounded_outcome(
 ) -> Outcome {
     use heuristic::Bound;
     report.engine = if options.anytime {
-        "anytime weighted a*"
+        "restarting weighted a*"
     } else {
         "weighted a*"
     };
@@ -523,18 +654,31 @@ fn bounded_outcome(
     let per_state = geometry.len() as u64 + 64;
     let max_states = ((MEMORY_LIMIT * 3 / 4).saturating_sub(tables.bytes()) / per_state)
         .min(u64::from(u32::MAX) - 1) as usize;
-    let out = weighted_astar(
-        geometry,
-        bound,
-        start,
-        target,
-        WeightedOptions {
-            weight: options.weight,
-            anytime: options.anytime,
+    let out = if options.anytime {
+        anytime::restarting(
+            geometry,
+            bound,
+            start,
+            target,
+            options.weight,
             limits,
             max_states,
-        },
-    );
+        )
+    } else {
+        weighted_astar(
+            geometry,
+            bound,
+            start,
+            target,
+            WeightedOptions {
+                weight: options.weight,
+                anytime: false,
+                limits,
+                max_states,
+                incumbent: None,
+            },
+        )
+    };
     let (_, h0) = bound.init(&start.pos);
     report.nodes = out.expanded;
     report.initial_bound = h0 as usize;

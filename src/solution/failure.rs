@@ -69,6 +69,40 @@ impl StepperEnd {
 /// Memory allowed for tables and search: 2 GB.
 pub const MEMORY_LIMIT: u64 = 2_000_000_000;
 
+/// Why a `--partition` text is not a partition.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PartitionError {
+    /// Nothing was given.
+    #[error("the partition is empty (give `auto` or sizes such as 7-8 or 6-6-3)")]
+    Empty,
+    /// A part is not a size (digits only, 1 to the largest pattern).
+    #[error(
+        "`{part}` is not a pattern size in 1..={max} (sizes are digits joined by `-`, e.g. 7-8 or 6-6-3)"
+    )]
+    Size {
+        /// The offending part.
+        part: String,
+        /// The largest pattern.
+        max: usize,
+    },
+    /// More groups than a partition holds.
+    #[error("{count} patterns; at most {max}")]
+    TooMany {
+        /// Groups given.
+        count: usize,
+        /// Most groups a partition holds.
+        max: usize,
+    },
+    /// The sizes do not add up to the puzzle's tiles.
+    #[error("pattern sizes {sizes} do not add up to the {tiles} tiles")]
+    Sum {
+        /// The sizes, `7-6`.
+        sizes: String,
+        /// The puzzle's tiles.
+        tiles: usize,
+    },
+}
+
 /// Why the search could not run.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum OptimalError {
@@ -89,8 +123,11 @@ pub enum OptimalError {
         max_tiles: usize,
     },
     /// The partition does not fit the puzzle.
-    #[error("{0}")]
-    Partition(String),
+    #[error(transparent)]
+    Partition(#[from] PartitionError),
+    /// The time limit passed while the tables were being built (nothing half-built is kept).
+    #[error("the time limit was reached while building the pattern databases")]
+    TimeLimit,
     /// The tables would not fit the memory limit.
     #[error(
         "the pattern databases would take {bytes} bytes, more than the {}-byte limit; choose smaller patterns",

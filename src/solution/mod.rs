@@ -8,7 +8,7 @@ pub mod report;
 pub mod strip;
 
 
-pub use failure::{Failure, OptimalError, SerialError, StepperEnd, Stuck};
+pub use failure::{Failure, OptimalError, PartitionError, SerialError, StepperEnd, Stuck};
 pub use replay::{KeptMoves, MoveSink, Replayed};
 pub use report::{Abstraction, SearchReport, TableReport};
 
@@ -18,10 +18,14 @@ use crate::puzzle::{Move, Solvability};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Planner {
+    /// The default of the command line: the shortest solution the time budget allows — the
+    /// hybrid planner, the improver, and optimal or bounded search where it fits
+    /// ([`crate::solve::auto`]).
+    #[default]
+    Auto,
     /// The complete serialization on open rectangles (opened by the field stepper only when
     /// asked), exact search on small walled boards, the complete pebble-motion planner
     /// ([`crate::pebble::plan::complete`]) on other walled boards.
-    #[default]
     Hybrid,
     /// The field stepper alone (best effort).
     Field,
@@ -36,6 +40,7 @@ impl Planner {
     /// The planner's name as used on the command line and in JSON.
     pub fn name(self) -> &'static str {
         match self {
+            Planner::Auto => "auto",
             Planner::Hybrid => "hybrid",
             Planner::Field => "field",
             Planner::Optimal => "optimal",

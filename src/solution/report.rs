@@ -33,7 +33,7 @@ impl Abstraction {
 /// What a search did, for the output.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct SearchReport {
-    /// `bidirectional bfs`, `ida*`, `weighted a*`, `anytime weighted a*` or `exhaustive
+    /// `bidirectional bfs`, `ida*`, `weighted a*`, `restarting weighted a*` or `exhaustive
     /// search` (the solvability check's own search of a small walled board).
     pub engine: &'static str,
     /// Nodes generated (IDA*), expanded (A*) or states visited (BFS).
@@ -56,6 +56,25 @@ pub struct SearchReport {
     pub tables: Vec<TableReport>,
     /// Seconds of search (after the tables).
     pub search_seconds: f64,
+}
+
+impl SearchReport {
+    /// The report of `engine` before it ran: no nodes, no tables.
+    pub fn named(engine: &'static str) -> SearchReport {
+        SearchReport {
+            engine,
+            nodes: 0,
+            iterations: 0,
+            initial_bound: 0,
+            weight: None,
+            partition: None,
+            reflected: false,
+            pdb_bytes: 0,
+            pdb_seconds: 0.0,
+            tables: Vec::new(),
+            search_seconds: 0.0,
+        }
+    }
 }
 
 /// What loading one table did.
