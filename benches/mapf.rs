@@ -7,12 +7,17 @@
 //! next to the floors (under 1 s and 5 s; SOC/LB at most 2.6 and 2.7) with the verdict; the
 //! run fails if a plan is not found.
 //!
-//! `cargo bench --bench mapf`
+//! The `mapf_lns` group then runs the default `sbp mapf` configuration (distance guide, LNS
+//! refinement on both cores) with time limits of 1 s and 10 s on the same two instances, once
+//! each, and prints the first-solution time and SOC/LB and the SOC/LB reached (reported, not
+//! sampled).
+//!
+//! `cargo bench --bench mapf` (about 3 minutes on a quiet 2-core machine)
 
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use sbp::mapf::{GuideKind, MapfOptions, MapfStatus, solve};
+use sbp::mapf::{GuideKind, MapfOptions, MapfStatus, Refine, solve};
 use sbp::puzzle::Board;
 use sbp::puzzle::movingai::{Agents, read_map_file, read_scen_file};
 
@@ -96,5 +101,41 @@ fn first_solution(c: &mut Criterion) {
     group.finish();
 }
 
+/// SOC/LB after 1 s and 10 s of LNS refinement (the time limit covers guides, first solution
+/// and refinement), with the first solution's time and SOC/LB: one run each, reported, not
+/// sampled (a 10 s anytime run sampled ten times would take minutes per case).
+fn refined(_: &mut Criterion) {
+    let cases = [
+        case("random-32-32-10", 461, 1.0, 2.6),
+        case("warehouse-10-20-10-2-1", 800, 5.0, 2.7),
+    ];
+    for case in &cases {
+        for limit in [1u64, 10] {
+            let options = MapfOptions {
+                refine: Refine::Lns,
+                time_limit: Some(Duration::from_secs(limit)),
+                ..MapfOptions::default()
+            };
+            let r = solve(&case.map, &case.agents, &options).expect("solve");
+            assert_eq!(r.status, MapfStatus::Solved);
+            let (first, best) = (r.first.expect("first"), r.best.expect("best"));
+            let lb = r.soc_lb as f64;
+            println!(
+                "mapf_lns {} {} agents, --time-limit {limit}: first solution {:.0} ms SOC/LB {:.3}; after {:.2} s SOC/LB {:.3} ({} rounds, {} gains, {} threads)",
+                case.name,
+                case.agents.starts.len(),
+                first.elapsed.as_secs_f64() * 1000.0,
+                first.costs.soc as f64 / lb,
+                r.elapsed.as_secs_f64(),
+                best.costs.soc as f64 / lb,
+                r.lns.as_ref().map_or(0, |l| l.rounds),
+                r.lns.as_ref().map_or(0, |l| l.improved),
+                rayon::current_num_threads(),
+            );
+        }
+    }
+}
+
+criterion_group!(lns, refined);
 criterion_group!(benches, first_solution);
-criterion_main!(benches);
+criterion_main!(benches, lns);

@@ -21,6 +21,7 @@ mod field_paper;
 mod field_props;
 mod fuzz;
 mod mapf_complete;
+mod mapf_lns;
 mod mapf_props;
 mod optimal;
 mod pebble_planner;

@@ -12,8 +12,10 @@ use super::{EXIT_NOT_SOLVED, EXIT_OK, EXIT_UNSOLVABLE, Format, write_atomically}
 use sbp::mapf::guide::Ties;
 use sbp::mapf::plan::{PlanHeader, read_plan_file, write_plan_file};
 use sbp::mapf::{
-    FoundPlan, GuideKind, MapfOptions, MapfReport, MapfStatus, Objective, Rules, solve, validate,
+    FoundPlan, GuideKind, MapfOptions, MapfReport, MapfStatus, Objective, Refine, Rules, solve,
+    validate,
 };
+use sbp::mapf::lns::Destroy;
 use sbp::puzzle::Board;
 use sbp::puzzle::movingai::{Agents, read_map_file, read_scen_file, xy};
 use sbp::text::source_name;
@@ -81,6 +83,51 @@ impl From<ObjectiveArg> for Objective {
     }
 }
 
+/// Refiner choice on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RefineArg {
+    /// Large neighbourhood search: replan groups of agents against the others.
+    Lns,
+    /// LaCAM*: the search goes on, rewiring its graph.
+    LacamStar,
+    /// Stop at the first solution.
+    None,
+}
+
+impl From<RefineArg> for Refine {
+    fn from(r: RefineArg) -> Refine {
+        match r {
+            RefineArg::Lns => Refine::Lns,
+            RefineArg::LacamStar => Refine::LacamStar,
+            RefineArg::None => Refine::None,
+        }
+    }
+}
+
+/// LNS group choice on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DestroyArg {
+    /// Random agents.
+    Random,
+    /// Agents around the most-used cells.
+    Congestion,
+    /// A late agent and the agents in its way.
+    Delay,
+    /// One of the three by their recent success (ALNS).
+    Adaptive,
+}
+
+impl From<DestroyArg> for Destroy {
+    fn from(d: DestroyArg) -> Destroy {
+        match d {
+            DestroyArg::Random => Destroy::Random,
+            DestroyArg::Congestion => Destroy::Congestion,
+            DestroyArg::Delay => Destroy::Delay,
+            DestroyArg::Adaptive => Destroy::Adaptive,
+        }
+    }
+}
+
 /// Arguments of `sbp mapf`.
 #[derive(Debug, Args)]
 pub struct MapfArgs {
@@ -108,10 +155,17 @@ pub struct MapfArgs {
     /// What --refine minimises.
     #[arg(long, value_enum, default_value_t = ObjectiveArg::Soc)]
     pub objective: ObjectiveArg,
-    /// Keep improving the solution until the time limit (LaCAM*); without it the planner
-    /// stops at its first solution.
-    #[arg(long)]
-    pub refine: bool,
+    /// What improves the first solution until the time limit: large neighbourhood search
+    /// (`lns`, the default), LaCAM*'s rewiring (`lacam-star`), or nothing (`none`: stop at the
+    /// first solution). LNS also stops at the lower bound or after 2000 rounds without a gain.
+    #[arg(long, value_enum, num_args = 0..=1, default_value_t = RefineArg::Lns, default_missing_value = "lns")]
+    pub refine: RefineArg,
+    /// How LNS chooses the agents it replans.
+    #[arg(long, value_enum, default_value_t = DestroyArg::Adaptive)]
+    pub destroy: DestroyArg,
+    /// Agents per LNS group.
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u64).range(1..=1024))]
+    pub group_size: u64,
     /// Forbid rotations (cycles of three or more agents each moving into the next one's cell).
     #[arg(long)]
     pub no_rotations: bool,
@@ -168,9 +222,12 @@ pub fn run(args: &MapfArgs) -> anyhow::Result<u8> {
         },
         time_limit: Some(limit),
         seed: args.seed,
-        refine: args.refine,
+        refine: args.refine.into(),
+        destroy: args.destroy.into(),
+        group_size: args.group_size as usize,
         swap: !args.no_swap,
         samples: args.samples as usize,
+        ..MapfOptions::default()
     };
     let report =
         run_with_big_stack(move || solve(&board, &agents, &options).map(|r| (r, board, agents)))?;
@@ -254,8 +311,15 @@ fn write_text(w: &mut impl Write, args: &MapfArgs, r: &MapfReport) -> anyhow::Re
     if let Some(first) = &r.first {
         line(w, "first solution", first)?;
     }
-    if let (Some(best), true) = (&r.best, args.refine) {
+    if let (Some(best), true) = (&r.best, args.refine != RefineArg::None) {
         line(w, "best solution", best)?;
+    }
+    if let Some(l) = &r.lns {
+        writeln!(
+            w,
+            "refine: lns  rounds: {}  groups: {} (replanned {}, accepted {}, improved {})",
+            l.rounds, l.proposed, l.replanned, l.accepted, l.improved
+        )?;
     }
     writeln!(
         w,
@@ -322,6 +386,8 @@ fn report_json(args: &MapfArgs, board: &Board, r: &MapfReport) -> serde_json::Va
             "exhausted": r.exhausted,
             "flat_share": r.flat_share,
             "improvements": r.improvements.iter().map(|&(t, c)| json!([ms(t), c])).collect::<Vec<_>>(),
+            "refine": Refine::from(args.refine).name(),
+            "lns": r.lns,
         },
         "plan": plan,
     })

@@ -12,7 +12,7 @@ use rayon::prelude::*;
 use serde_json::json;
 
 use super::batch::{BatchFormat, opt};
-use super::mapf::{GuideArg, ObjectiveArg, TiesArg};
+use super::mapf::{GuideArg, ObjectiveArg, RefineArg, TiesArg};
 use super::{EXIT_NOT_SOLVED, EXIT_OK, write_atomically};
 use sbp::mapf::experiment::{MapfGroup, MapfRecord, RunKey, summarize_mapf};
 use sbp::mapf::guide::Ties;
@@ -52,9 +52,10 @@ pub struct MapfBatchArgs {
     /// Seed of the planner.
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// Keep improving each solution until the time limit (LaCAM*).
-    #[arg(long)]
-    refine: bool,
+    /// What improves each first solution until the time limit (`lns`, `lacam-star`; default
+    /// `none`: first solutions; `--refine` alone: `lns`).
+    #[arg(long, value_enum, num_args = 0..=1, default_value_t = RefineArg::None, default_missing_value = "lns")]
+    refine: RefineArg,
     /// What --refine minimises.
     #[arg(long, value_enum, default_value_t = ObjectiveArg::Soc)]
     objective: ObjectiveArg,
@@ -88,6 +89,42 @@ pub struct MapfBatchArgs {
     /// log–log axes, one line per (map, guide), each map's mean lower bound dashed.
     #[arg(long, value_name = "FILE.svg")]
     plot_cost: Option<PathBuf>,
+    /// With --plot-cost: draw the mean SOC / lower bound instead, one line for the first
+    /// solutions and one for the refined plans of each guide.
+    #[arg(long)]
+    cost_ratio: bool,
+    /// With --plot-cost: add other solvers' runs from a CSV file with the columns `series`,
+    /// `agents`, `soc`, `soc_lb` (one line per run; a series is the mean of its runs).
+    /// Implies --cost-ratio.
+    #[arg(long, value_name = "FILE.csv", requires = "plot_cost")]
+    external: Option<PathBuf>,
+}
+
+/// The runs of `--external`.
+fn read_external(path: &Path) -> anyhow::Result<Vec<sbp::draw::mapf::ExternalRun>> {
+    #[derive(serde::Deserialize)]
+    struct Row {
+        series: String,
+        agents: usize,
+        soc: Option<usize>,
+        soc_lb: usize,
+    }
+    let mut reader =
+        csv::Reader::from_path(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut runs = Vec::new();
+    for (k, row) in reader.deserialize::<Row>().enumerate() {
+        let row = row.with_context(|| format!("{}: record {}", path.display(), k + 1))?;
+        // A run without a plan (an empty `soc`) has no ratio.
+        if let Some(soc) = row.soc {
+            runs.push(sbp::draw::mapf::ExternalRun {
+                series: row.series,
+                agents: row.agents,
+                soc,
+                soc_lb: row.soc_lb,
+            });
+        }
+    }
+    Ok(runs)
 }
 
 /// One scenario file and the map it runs on.
@@ -208,7 +245,16 @@ fn write_plots(
         write_atomically(path, svg.as_bytes())?;
     }
     if let Some(path) = &a.plot_cost {
-        let svg = sbp::draw::chart::moves_svg(&sbp::draw::mapf::cost_chart(records))
+        let chart = if a.cost_ratio || a.external.is_some() {
+            let external = match &a.external {
+                Some(p) => read_external(p)?,
+                None => Vec::new(),
+            };
+            sbp::draw::mapf::ratio_chart(records, &external)
+        } else {
+            sbp::draw::mapf::cost_chart(records)
+        };
+        let svg = sbp::draw::chart::moves_svg(&chart)
             .with_context(|| format!("cannot draw {} (no run was solved?)", path.display()))?;
         write_atomically(path, svg.as_bytes())?;
     }
@@ -348,6 +394,7 @@ fn run_case(a: &MapfBatchArgs, cases: &[Case], (c, n, guide): Run, index: usize)
         objective,
         rotations: rules.rotations,
         seed: a.seed,
+        refine: a.refine.into(),
     };
     let agents = case.scen.agents(&case.map, n).expect("checked above");
     let options = MapfOptions {
@@ -357,9 +404,10 @@ fn run_case(a: &MapfBatchArgs, cases: &[Case], (c, n, guide): Run, index: usize)
         rules,
         time_limit: Some(Duration::from_secs_f64(a.time_limit)),
         seed: a.seed,
-        refine: a.refine,
+        refine: a.refine.into(),
         swap: !a.no_swap,
         samples: a.samples as usize,
+        ..MapfOptions::default()
     };
     let started = Instant::now();
     match solve(&case.map, &agents, &options) {
@@ -398,7 +446,7 @@ fn run_config(a: &MapfBatchArgs, cases: &[Case], runs: usize) -> serde_json::Val
         "guides": a.guide.iter().map(|&g| GuideKind::from(g).name()).collect::<Vec<_>>(),
         "time_limit_s": a.time_limit,
         "seed": a.seed,
-        "refine": a.refine,
+        "refine": sbp::mapf::Refine::from(a.refine).name(),
         "objective": objective.name(),
         "rotations": !a.no_rotations,
         "swap": !a.no_swap,

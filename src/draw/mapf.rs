@@ -137,6 +137,86 @@ pub fn cost_chart(records: &[MapfRecord]) -> MovesChart {
     }
 }
 
+/// One run of another solver (read from a CSV file) for [`ratio_chart`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExternalRun {
+    /// The legend entry the run belongs to (e.g. `lacam3 first`).
+    pub series: String,
+    /// Number of agents.
+    pub agents: usize,
+    /// Its sum of costs.
+    pub soc: usize,
+    /// The instance's lower bound.
+    pub soc_lb: usize,
+}
+
+/// Mean SOC/LB of the solved runs against the number of agents on log–log axes: per guide
+/// `sbp GUIDE first` (first solutions) and, over the refined records, `sbp GUIDE REFINER`
+/// (best plans), then one series per name of `external`; the lower bound (1) dashed.
+/// `O(R log R)`.
+pub fn ratio_chart(records: &[MapfRecord], external: &[ExternalRun]) -> MovesChart {
+    let (_, where_) = namer(records.iter().map(|r| r.map.as_str()));
+    let mut ratios: BTreeMap<String, BTreeMap<usize, Vec<f64>>> = BTreeMap::new();
+    let mut add = |name: String, agents: usize, soc: usize, lb: usize| {
+        if lb > 0 {
+            ratios
+                .entry(name)
+                .or_default()
+                .entry(agents)
+                .or_default()
+                .push(soc as f64 / lb as f64);
+        }
+    };
+    for r in records.iter().filter(|r| r.status == MapfStatus::Solved) {
+        if let Some(first) = r.first_soc {
+            add(format!("sbp {} first", r.guide.name()), r.agents, first, r.soc_lb);
+        }
+        if let (Some(best), true) = (r.soc, r.refine != crate::mapf::Refine::None) {
+            let name = format!("sbp {} {}", r.guide.name(), r.refine.name());
+            add(name, r.agents, best, r.soc_lb);
+        }
+    }
+    for e in external {
+        add(e.series.clone(), e.agents, e.soc, e.soc_lb);
+    }
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let series: Vec<MovesSeries> = ratios
+        .into_iter()
+        .map(|(name, by_agents)| MovesSeries {
+            name,
+            points: by_agents
+                .iter()
+                .map(|(&agents, v)| MovesPoint {
+                    x: agents as f64,
+                    moves: mean(v),
+                })
+                .collect(),
+        })
+        .collect();
+    let xs: std::collections::BTreeSet<usize> = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.x as usize))
+        .collect();
+    let bound = MovesSeries {
+        name: "lower bound".into(),
+        points: xs
+            .into_iter()
+            .map(|x| MovesPoint {
+                x: x as f64,
+                moves: 1.0,
+            })
+            .collect(),
+    };
+    MovesChart {
+        title: format!("MAPF sum of costs / lower bound{where_}"),
+        x_label: "agents".into(),
+        y_label: "SOC / lower bound".into(),
+        series,
+        bounds: vec![bound],
+        reference: None,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -159,6 +239,7 @@ mod tests {
             objective: Objective::Soc,
             rotations: true,
             seed: 0,
+            refine: crate::mapf::Refine::None,
         };
         let mut r = MapfRecord::failed(key, "time limit".into(), 1.0);
         r.soc_lb = 10 * agents;
@@ -224,6 +305,31 @@ mod tests {
         assert_eq!(chart.bounds[0].points[1].moves, 200.0);
         let svg = super::super::chart::moves_svg(&chart).unwrap();
         assert!(svg.contains("lower bound"));
+    }
+
+    #[test]
+    fn ratios_have_first_refined_and_external_series() {
+        let mut v = records();
+        v[0].refine = crate::mapf::Refine::Lns;
+        v[0].soc = Some(120);
+        let external = [ExternalRun {
+            series: "lacam3 first".into(),
+            agents: 10,
+            soc: 110,
+            soc_lb: 100,
+        }];
+        let chart = ratio_chart(&v, &external);
+        let names: Vec<&str> = chart.series.iter().map(|s| s.name.as_str()).collect();
+        assert_eq!(
+            names,
+            ["lacam3 first", "sbp distance first", "sbp distance lns", "sbp field-all first"]
+        );
+        assert_eq!(chart.series[0].points[0].moves, 1.1);
+        assert_eq!(chart.series[2].points[0].moves, 1.2);
+        assert_eq!(chart.series[1].points[0].moves, (1.5 + 1.51) / 2.0);
+        assert!(chart.bounds[0].points.iter().all(|p| p.moves == 1.0));
+        let svg = super::super::chart::moves_svg(&chart).unwrap();
+        assert!(svg.contains("lacam3 first"));
     }
 
     #[test]

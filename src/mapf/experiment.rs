@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::guide::GuideKind;
 use super::lacam::Objective;
-use super::solve::{MapfReport, MapfStatus};
+use super::solve::{MapfReport, MapfStatus, Refine};
 use crate::experiment::stats::{mean, median, sorted};
 use crate::experiment::wilson95;
 
@@ -58,6 +58,9 @@ pub struct MapfRecord {
     /// The planner's plan failed the independent checker (a bug, never counted as solved).
     #[serde(default)]
     pub invalid_plan: bool,
+    /// What refined the first solution (records written before refiners existed: none).
+    #[serde(default)]
+    pub refine: Refine,
 }
 
 /// What identifies a run apart from its outcome.
@@ -79,6 +82,8 @@ pub struct RunKey {
     pub rotations: bool,
     /// Seed.
     pub seed: u64,
+    /// What refined the first solution.
+    pub refine: Refine,
 }
 
 fn ms(d: std::time::Duration) -> f64 {
@@ -111,6 +116,7 @@ impl MapfRecord {
             nodes: r.nodes,
             iterations: r.iterations,
             invalid_plan: false,
+            refine: key.refine,
         }
     }
 
@@ -139,6 +145,7 @@ impl MapfRecord {
             nodes: 0,
             iterations: 0,
             invalid_plan: false,
+            refine: key.refine,
         }
     }
 
@@ -270,6 +277,7 @@ mod tests {
             objective: Objective::Soc,
             rotations: true,
             seed: 0,
+            refine: crate::mapf::Refine::None,
         };
         let mut r = MapfRecord::failed(key, String::new(), 1.0);
         r.status = status;

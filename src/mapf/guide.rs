@@ -131,6 +131,9 @@ pub enum GuideError {
     /// A field could not be computed.
     #[error("field computation failed: {0}")]
     Field(#[from] FieldError),
+    /// The deadline passed while the guides were being computed.
+    #[error("time limit reached while computing the guides")]
+    TimedOut,
 }
 
 /// Every agent's guide over every vertex: breadth-first distances to the goal (always; they
@@ -165,6 +168,21 @@ impl Guides {
     /// # Errors
     /// As [`new`](Self::new).
     pub fn with_ties(inst: &Instance, kind: GuideKind, ties: Ties) -> Result<Guides, GuideError> {
+        Guides::until(inst, kind, ties, None)
+    }
+
+    /// As [`with_ties`](Self::with_ties), giving up when `deadline` passes (checked inside
+    /// every breadth-first search and between the harmonic solves).
+    ///
+    /// # Errors
+    /// As [`new`](Self::new), and [`GuideError::TimedOut`].
+    pub fn until(
+        inst: &Instance,
+        kind: GuideKind,
+        ties: Ties,
+        deadline: Option<std::time::Instant>,
+    ) -> Result<Guides, GuideError> {
+        let expired = || deadline.is_some_and(|d| std::time::Instant::now() >= d);
         let (n, v) = (inst.agents(), inst.vertex_count());
         let per_cell = if kind == GuideKind::Distance { 4 } else { 12 };
         let bytes = n.saturating_mul(v).saturating_mul(per_cell);
@@ -176,11 +194,14 @@ impl Guides {
                 limit: MAX_GUIDE_BYTES,
             });
         }
-        let rows: Vec<Vec<u32>> = (0..n)
-            .into_par_iter()
-            .map(|i| inst.distances_from(inst.goals[i]))
-            .collect();
-        let dist: Vec<u32> = rows.concat();
+        let mut dist = vec![0u32; n * v];
+        let complete = dist
+            .par_chunks_mut(v.max(1))
+            .enumerate()
+            .all(|(i, row)| inst.fill_distances(inst.goals[i], row, expired));
+        if !complete || expired() {
+            return Err(GuideError::TimedOut);
+        }
         let mut value = match kind {
             GuideKind::Distance => Vec::new(),
             GuideKind::Field | GuideKind::FieldAll | GuideKind::Ceq => {
@@ -232,6 +253,12 @@ impl Guides {
     #[inline]
     pub fn distance(&self, i: usize, v: u32) -> u32 {
         self.dist[i * self.vertices + v as usize]
+    }
+
+    /// Breadth-first distances of every vertex to agent `i`'s goal (`u32::MAX` if unreachable).
+    #[inline]
+    pub fn distances(&self, i: usize) -> &[u32] {
+        &self.dist[i * self.vertices..(i + 1) * self.vertices]
     }
 
     /// Agent `i`'s guide value at `v` (with [`Ties::Additive`], the distance term included;

@@ -170,10 +170,27 @@ impl Instance {
     /// `O(V)`.
     pub fn distances_from(&self, source: u32) -> Vec<u32> {
         let mut dist = vec![u32::MAX; self.vertex_count()];
+        self.fill_distances(source, &mut dist, || false);
+        dist
+    }
+
+    /// Writes into `dist` (one slot per vertex) the breadth-first distances from `source`
+    /// (`u32::MAX` where unreachable), giving up (`false`) when `stop()` returns true; it is
+    /// asked every 65 536 vertices. `O(V)`.
+    ///
+    /// # Panics
+    /// If `dist` has fewer slots than vertices.
+    pub fn fill_distances(&self, source: u32, dist: &mut [u32], stop: impl Fn() -> bool) -> bool {
+        dist.fill(u32::MAX);
         let mut queue = VecDeque::with_capacity(64);
         dist[source as usize] = 0;
         queue.push_back(source);
+        let mut popped = 0u32;
         while let Some(v) = queue.pop_front() {
+            popped = popped.wrapping_add(1);
+            if popped % 65_536 == 0 && stop() {
+                return false;
+            }
             let d = dist[v as usize] + 1;
             for &u in self.neighbors(v) {
                 if dist[u as usize] == u32::MAX {
@@ -182,7 +199,7 @@ impl Instance {
                 }
             }
         }
-        dist
+        true
     }
 
     /// The first agent whose goal lies in another connected component than its start.

@@ -5,6 +5,8 @@
 //! - [`guide`]: per-agent guides (harmonic field, equivalent cost, breadth-first distance).
 //! - [`pibt`]: one step of all agents by priority inheritance with backtracking.
 //! - [`lacam`]: the complete search over configurations (LaCAM, LaCAM*).
+//! - [`lns`]: the anytime refiner (large neighbourhood search over groups of agents).
+//! - [`stastar`]: one agent's space-time A* among the others' reservations.
 //! - [`solve`](mod@solve): the planner end to end, every plan validated.
 //! - [`experiment`]: records and statistics of `sbp batch mapf`.
 //! - [`schedule`]: sequential solutions (one move at a time) as parallel plans.
@@ -13,13 +15,15 @@ pub mod experiment;
 pub mod guide;
 pub mod instance;
 pub mod lacam;
+pub mod lns;
 pub mod pibt;
 pub mod plan;
 pub mod schedule;
 pub mod solve;
+pub mod stastar;
 
 pub use guide::{GuideKind, Guides};
 pub use instance::Instance;
 pub use lacam::{Objective, SearchOptions, SearchStatus};
 pub use plan::{Plan, PlanCosts, PlanError, Rules, sequentialize, validate};
-pub use solve::{FoundPlan, MapfError, MapfOptions, MapfReport, MapfStatus, solve};
+pub use solve::{FoundPlan, MapfError, MapfOptions, MapfReport, MapfStatus, Refine, solve};

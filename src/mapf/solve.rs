@@ -6,6 +6,7 @@ use std::time::{Duration, Instant};
 use super::guide::{GuideError, GuideKind, Guides, Ties};
 use super::instance::Instance;
 use super::lacam::{Objective, SearchOptions, SearchStatus, Solution, search};
+use super::lns::{Destroy, LnsOptions, LnsStats, refine};
 use super::plan::{Plan, PlanCosts, PlanError, Rules, validate};
 use crate::puzzle::Board;
 use crate::puzzle::movingai::Agents;
@@ -25,8 +26,14 @@ pub struct MapfOptions {
     pub time_limit: Option<Duration>,
     /// Seed of the planner's randomness.
     pub seed: u64,
-    /// Keep improving after the first solution until the time limit (LaCAM*).
-    pub refine: bool,
+    /// What improves the first solution until the time limit.
+    pub refine: Refine,
+    /// How the LNS refiner chooses its groups.
+    pub destroy: Destroy,
+    /// Agents per LNS group.
+    pub group_size: usize,
+    /// The LNS refiner stops after this many rounds in a row without a gain (`0`: never).
+    pub stall_rounds: u64,
     /// Use PIBT's swap operation.
     pub swap: bool,
     /// PIBT draws per successor (the best by edge cost plus heuristic is kept).
@@ -42,9 +49,36 @@ impl Default for MapfOptions {
             rules: Rules::default(),
             time_limit: Some(Duration::from_secs(10)),
             seed: 0,
-            refine: false,
+            refine: Refine::None,
+            destroy: Destroy::Adaptive,
+            group_size: 8,
+            stall_rounds: 2000,
             swap: true,
             samples: 1,
+        }
+    }
+}
+
+/// What runs after the first solution, until the time limit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Refine {
+    /// Stop at the first solution.
+    #[default]
+    None,
+    /// LaCAM*: the search goes on, rewiring and pruning ([`SearchOptions::refine`]).
+    LacamStar,
+    /// Large neighbourhood search over groups of agents ([`refine`](super::lns::refine)).
+    Lns,
+}
+
+impl Refine {
+    /// The name used on the command line and in records.
+    pub fn name(self) -> &'static str {
+        match self {
+            Refine::None => "none",
+            Refine::LacamStar => "lacam-star",
+            Refine::Lns => "lns",
         }
     }
 }
@@ -100,8 +134,11 @@ pub struct MapfReport {
     /// Share of neighbouring cell pairs on which the guide was flat (see
     /// [`Guides::flat_share`]).
     pub flat_share: f64,
-    /// `(time, cost)` in the search's cost model each time the best solution improved.
+    /// `(time, cost)` each time the best solution improved: in the search's cost model for
+    /// LaCAM*, the plan's sum of costs (makespan with [`Objective::Makespan`]) for LNS.
     pub improvements: Vec<(Duration, u64)>,
+    /// The LNS refiner's counters (when it ran).
+    pub lns: Option<LnsStats>,
 }
 
 /// Why [`solve`] could not run or produced an invalid plan.
@@ -135,7 +172,15 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
         report.elapsed = started.elapsed();
         return Ok(report);
     }
-    let guides = Guides::with_ties(&inst, options.guide, options.ties)?;
+    let guides = match Guides::until(&inst, options.guide, options.ties, deadline) {
+        Err(GuideError::TimedOut) => {
+            report.reason = Some(GuideError::TimedOut.to_string());
+            report.setup = started.elapsed();
+            report.elapsed = started.elapsed();
+            return Ok(report);
+        }
+        g => g?,
+    };
     report.setup = started.elapsed();
     let distances = (0..inst.agents()).map(|i| guides.distance(i, inst.starts[i]) as usize);
     report.soc_lb = distances.clone().sum();
@@ -163,6 +208,27 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
     };
     report.first = result.first.as_ref().map(check).transpose()?;
     report.best = result.best.as_ref().map(check).transpose()?;
+    if options.refine == Refine::Lns
+        && let Some(first) = &result.first
+    {
+        let from = started.elapsed();
+        let lns = refine(&inst, &guides, &first.configs, &lns_options(options, deadline));
+        report.improvements.extend(lns.improvements.iter().map(|&(t, soc, makespan)| {
+            let c = match options.objective {
+                Objective::Soc => soc,
+                Objective::Makespan => makespan,
+            };
+            (t + from, c as u64)
+        }));
+        let elapsed = lns.improvements.last().map_or(first.elapsed + offset, |i| i.0 + from);
+        let refined = Solution {
+            configs: lns.configs,
+            elapsed: elapsed.saturating_sub(offset),
+            cost: 0,
+        };
+        report.best = Some(check(&refined)?);
+        report.lns = Some(lns.stats);
+    }
     let (status, reason) = outcome(result.status);
     report.status = status;
     report.reason = reason;
@@ -187,6 +253,7 @@ impl MapfReport {
             nodes: 0,
             flat_share: 0.0,
             improvements: Vec::new(),
+            lns: None,
         }
     }
 }
@@ -198,10 +265,24 @@ fn search_options(options: &MapfOptions, deadline: Option<Instant>) -> SearchOpt
         seed: options.seed,
         rules: options.rules,
         objective: options.objective,
-        refine: options.refine,
+        refine: options.refine == Refine::LacamStar,
         swap: options.swap,
         samples: options.samples.max(1),
         ..SearchOptions::default()
+    }
+}
+
+/// The refiner's options from the planner's.
+fn lns_options(options: &MapfOptions, deadline: Option<Instant>) -> LnsOptions {
+    LnsOptions {
+        deadline,
+        seed: options.seed,
+        objective: options.objective,
+        rules: options.rules,
+        group_size: options.group_size.max(1),
+        destroy: options.destroy,
+        stall_rounds: options.stall_rounds,
+        ..LnsOptions::default()
     }
 }
 

@@ -1,0 +1,274 @@
+//! Space-time A\*: one agent's shortest path through cells reserved by the other agents at
+//! each time step (the low level of prioritized planning and of the [`lns`](super::lns)
+//! refiner).
+//!
+//! The other agents are seen through [`Occupancy`]: who is on a vertex at a time, and the
+//! last time anyone is on a vertex (so the agent may rest on its goal only after that). A move
+//! `v → u` from `t` to `t + 1` is legal when nobody is on `u` at `t + 1` (vertex conflict),
+//! and not against an agent moving `u → v` at the same time (swap). Moving into the cell its
+//! holder leaves in the same step (following) is allowed unless [`Query::follow`] is off, which
+//! keeps the agent out of every rotation (a rotation is a cycle of followers).
+//!
+//! After [`Occupancy::horizon`] every other agent rests, so states `(v, t ≥ T)` with
+//! `T = max(horizon, earliest arrival)` are merged into `(v, T)`: the search is finite. The
+//! heuristic is the breadth-first distance to the goal (consistent), so the first goal state
+//! popped is a shortest admissible path; [`Query::max_cost`] prunes states that cannot arrive
+//! in time.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use std::time::Instant;
+
+use ahash::AHashSet;
+
+use super::instance::{Instance, NONE};
+
+/// The other agents' positions over time, as the planned agent sees them.
+pub trait Occupancy {
+    /// The agent (other than the planned one) on `v` at time `t`, or [`NONE`].
+    fn occupant(&self, v: u32, t: u32) -> u32;
+    /// The last time any other agent is on `v` (`None`: never).
+    fn last_visit(&self, v: u32) -> Option<u32>;
+    /// From this time on every other agent rests where it is.
+    fn horizon(&self) -> u32;
+}
+
+/// One agent's planning problem.
+#[derive(Debug, Clone, Copy)]
+pub struct Query<'a> {
+    /// Start vertex (at time 0).
+    pub start: u32,
+    /// Goal vertex, where the agent rests from its arrival on.
+    pub goal: u32,
+    /// Breadth-first distance of every vertex to `goal` (the heuristic).
+    pub dist: &'a [u32],
+    /// Longest acceptable arrival time (states with `t + h > max_cost` are pruned).
+    pub max_cost: u32,
+    /// Whether the agent may move into a cell whose holder leaves it in the same step.
+    pub follow: bool,
+    /// Give up when this instant passes (checked every 256 expansions).
+    pub deadline: Option<Instant>,
+    /// Give up after this many expansions.
+    pub node_limit: usize,
+}
+
+/// Whether the move `v → u` from time `t` to `t + 1` (`u == v`: a wait) is legal among the
+/// others of `occ`. `O(1)` lookups.
+#[inline]
+pub fn move_ok(occ: &impl Occupancy, v: u32, t: u32, u: u32, follow: bool) -> bool {
+    if occ.occupant(u, t + 1) != NONE {
+        return false;
+    }
+    if u != v {
+        let c = occ.occupant(u, t);
+        if c != NONE && (!follow || occ.occupant(v, t + 1) == c) {
+            return false;
+        }
+    }
+    true
+}
+
+/// The earliest time from which the agent may rest on `goal` (after everyone else's last visit).
+pub fn earliest_rest(occ: &impl Occupancy, goal: u32) -> u32 {
+    occ.last_visit(goal).map_or(0, |l| l + 1)
+}
+
+/// A shortest path (`path[t]` the vertex at time `t`, the last one the goal, reached no earlier
+/// than [`earliest_rest`]) for `q` among the others of `occ`, or `None` when none arrives by
+/// `q.max_cost` or the deadline or node limit is hit first.
+///
+/// # Complexity
+/// `O(E log E)` for `E` expanded states, at most `V · (T + 1)` with `T` the merged horizon;
+/// memory `O(E)`.
+pub fn plan(inst: &Instance, occ: &impl Occupancy, q: &Query) -> Option<Vec<u32>> {
+    let earliest = earliest_rest(occ, q.goal);
+    let horizon = occ.horizon().max(earliest);
+    let h = |v: u32| q.dist[v as usize];
+    if h(q.start) == u32::MAX || h(q.start).max(earliest) > q.max_cost {
+        return None;
+    }
+    // Arena of (vertex, time, parent); the heap orders by (f, later time first, index).
+    let mut nodes: Vec<(u32, u32, u32)> = vec![(q.start, 0, NONE)];
+    let mut closed: AHashSet<u64> = AHashSet::new();
+    let mut open = BinaryHeap::new();
+    open.push(Reverse((h(q.start), Reverse(0u32), 0u32)));
+    let key = |v: u32, t: u32| (u64::from(t.min(horizon)) << 32) | u64::from(v);
+    let mut expanded = 0usize;
+    while let Some(Reverse((_, Reverse(t), idx))) = open.pop() {
+        let (v, _, _) = nodes[idx as usize];
+        if !closed.insert(key(v, t)) {
+            continue;
+        }
+        if v == q.goal && t >= earliest {
+            return Some(path_to(&nodes, idx));
+        }
+        expanded += 1;
+        if expanded > q.node_limit
+            || (expanded % 256 == 0 && q.deadline.is_some_and(|d| Instant::now() >= d))
+        {
+            return None;
+        }
+        let nt = t + 1;
+        let wait = std::iter::once(v);
+        for u in wait.chain(inst.neighbors(v).iter().copied()) {
+            let f = nt.saturating_add(h(u));
+            if f > q.max_cost || closed.contains(&key(u, nt)) {
+                continue;
+            }
+            if !move_ok(occ, v, t, u, q.follow) {
+                continue;
+            }
+            let i = nodes.len() as u32;
+            nodes.push((u, nt, idx));
+            open.push(Reverse((f, Reverse(nt), i)));
+        }
+    }
+    None
+}
+
+fn path_to(nodes: &[(u32, u32, u32)], mut idx: u32) -> Vec<u32> {
+    let mut path = Vec::with_capacity(nodes[idx as usize].1 as usize + 1);
+    while idx != NONE {
+        let (v, _, p) = nodes[idx as usize];
+        path.push(v);
+        idx = p;
+    }
+    path.reverse();
+    path
+}
+
+/// Whether `path` (from its first vertex, resting on its last from its end on) is legal among
+/// the others of `occ`: every step a wait or a move to a neighbour, no vertex or swap conflict
+/// (no following when `follow` is off), and no one on the last vertex after the arrival.
+/// `O(len · Δ)`.
+pub fn path_fits(inst: &Instance, occ: &impl Occupancy, path: &[u32], follow: bool) -> bool {
+    let Some(&last) = path.last() else {
+        return false;
+    };
+    if occ.occupant(path[0], 0) != NONE {
+        return false;
+    }
+    for (t, w) in path.windows(2).enumerate() {
+        let (v, u) = (w[0], w[1]);
+        if u != v && !inst.neighbors(v).contains(&u) {
+            return false;
+        }
+        if !move_ok(occ, v, t as u32, u, follow) {
+            return false;
+        }
+    }
+    earliest_rest(occ, last) <= (path.len() - 1) as u32
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::puzzle::movingai::{Agents, read_map};
+
+    /// Others given as full paths (each resting on its last vertex).
+    struct Paths(Vec<Vec<u32>>);
+
+    impl Occupancy for Paths {
+        fn occupant(&self, v: u32, t: u32) -> u32 {
+            for (i, p) in self.0.iter().enumerate() {
+                if p[(t as usize).min(p.len() - 1)] == v {
+                    return i as u32;
+                }
+            }
+            NONE
+        }
+        fn last_visit(&self, v: u32) -> Option<u32> {
+            let h = self.horizon();
+            (0..=h).rev().find(|&t| self.occupant(v, t) != NONE)
+        }
+        fn horizon(&self) -> u32 {
+            self.0.iter().map(|p| p.len() as u32).max().unwrap_or(0)
+        }
+    }
+
+    fn corridor() -> Instance {
+        // A 1x5 corridor with a side pocket above cell 2.
+        let map = read_map("type octile\nheight 2\nwidth 5\nmap\n@@.@@\n.....\n", "m").unwrap();
+        let agents = Agents {
+            starts: vec![5],
+            goals: vec![9],
+        };
+        Instance::new(&map, &agents)
+    }
+
+    fn query<'a>(inst: &Instance, dist: &'a [u32], follow: bool) -> Query<'a> {
+        Query {
+            start: inst.starts[0],
+            goal: inst.goals[0],
+            dist,
+            max_cost: 100,
+            follow,
+            deadline: None,
+            node_limit: 1 << 20,
+        }
+    }
+
+    #[test]
+    fn alone_the_path_is_shortest() {
+        let inst = corridor();
+        let dist = inst.distances_from(inst.goals[0]);
+        let p = plan(&inst, &Paths(vec![]), &query(&inst, &dist, true)).unwrap();
+        assert_eq!(p.len(), 5);
+        assert_eq!(*p.last().unwrap(), inst.goals[0]);
+    }
+
+    #[test]
+    fn an_oncoming_agent_is_avoided_through_the_pocket() {
+        let inst = corridor();
+        let v = |c: usize| inst.vertex(c).unwrap();
+        // The other agent walks from the right end to the left end.
+        let other: Vec<u32> = [9, 8, 7, 6, 5].iter().map(|&c| v(c)).collect();
+        let occ = Paths(vec![other.clone()]);
+        let dist = inst.distances_from(inst.goals[0]);
+        let p = plan(&inst, &occ, &query(&inst, &dist, true)).unwrap();
+        assert!(path_fits(&inst, &occ, &p, true));
+        assert!(p.contains(&v(2)), "must dodge into the pocket: {p:?}");
+        // Without the pocket's help a head-on swap would be needed.
+        let cap = Query {
+            max_cost: 4,
+            ..query(&inst, &dist, true)
+        };
+        assert_eq!(plan(&inst, &occ, &cap), None);
+    }
+
+    #[test]
+    fn no_rest_on_a_goal_someone_crosses_later() {
+        let inst = corridor();
+        let v = |c: usize| inst.vertex(c).unwrap();
+        // The other agent crosses cell 7 at time 2 and parks in the pocket (cell 2).
+        let occ = Paths(vec![[9, 8, 7, 2].iter().map(|&c| v(c)).collect()]);
+        let goal = v(7);
+        let dist = inst.distances_from(goal);
+        let q = Query {
+            goal,
+            ..query(&inst, &dist, true)
+        };
+        let p = plan(&inst, &occ, &q).unwrap();
+        assert_eq!(earliest_rest(&occ, goal), 3);
+        assert_eq!(p.len(), 4, "{p:?}");
+        assert!(path_fits(&inst, &occ, &p, true));
+        // Parked in the pocket for good, it blocks nothing; parked on cell 7 it would.
+        let occ = Paths(vec![[9, 8, 7].iter().map(|&c| v(c)).collect()]);
+        assert_eq!(plan(&inst, &occ, &query(&inst, &inst.distances_from(inst.goals[0]), true)), None);
+    }
+
+    #[test]
+    fn following_is_refused_without_follow() {
+        let inst = corridor();
+        let v = |c: usize| inst.vertex(c).unwrap();
+        // The other agent leaves cell 6 for 7 at time 0 -> 1; we are at 5.
+        let occ = Paths(vec![vec![v(6), v(7), v(8), v(9), v(2)]]);
+        let moves_into_6 = |p: &[u32]| p.get(1) == Some(&v(6));
+        let dist = inst.distances_from(inst.goals[0]);
+        let p = plan(&inst, &occ, &query(&inst, &dist, true)).unwrap();
+        assert!(moves_into_6(&p));
+        let p = plan(&inst, &occ, &query(&inst, &dist, false)).unwrap();
+        assert!(!moves_into_6(&p));
+        assert!(path_fits(&inst, &occ, &p, false));
+    }
+}
