@@ -112,7 +112,7 @@ impl Default for LnsOptions {
             destroy: Destroy::Adaptive,
             max_rounds: u64::MAX,
             stall_rounds: 0,
-            node_limit: 1 << 20,
+            node_limit: 1 << 17,
         }
     }
 }
@@ -511,8 +511,8 @@ impl Refiner<'_> {
         group
     }
 
-    /// A late agent (best of a tournament by delay) and the agents on its shortest route at
-    /// the times it would pass there.
+    /// A late agent (best of a tournament by delay), the last agents to cross its goal, and
+    /// the agents on its shortest route at the times it would pass there.
     fn delay_group(&self, rng: &mut ChaCha8Rng, size: usize) -> Vec<u32> {
         let n = self.paths.len();
         let mut late = rng.random_range(0..n);
@@ -526,6 +526,17 @@ impl Refiner<'_> {
         let mut group = vec![late as u32];
         if delay(late) == 0 {
             return group;
+        }
+        // The last agents to cross its goal before it may rest there (they hold it back).
+        let goal = self.inst.goals[late];
+        for t in (0..self.table.horizon as u32).rev() {
+            let b = self.table.at(goal, t);
+            if b != NONE && b as usize != late && !group.contains(&b) {
+                group.push(b);
+                if group.len() * 2 >= size {
+                    break;
+                }
+            }
         }
         // Walk a shortest route of `late` from its start, ties at random.
         let dist = self.guides.distances(late);

@@ -11,8 +11,8 @@
 //!
 //! After [`Occupancy::horizon`] every other agent rests, so states `(v, t ≥ T)` with
 //! `T = max(horizon, earliest arrival)` are merged into `(v, T)`: the search is finite. The
-//! heuristic is the breadth-first distance to the goal (consistent), so the first goal state
-//! popped is a shortest admissible path; [`Query::max_cost`] prunes states that cannot arrive
+//! heuristic is the breadth-first distance to the goal, raised to the earliest time the agent
+//! may rest there (consistent), so the first goal state popped is a shortest admissible path; [`Query::max_cost`] prunes states that cannot arrive
 //! in time.
 
 use std::cmp::Reverse;
@@ -81,26 +81,96 @@ pub fn earliest_rest(occ: &impl Occupancy, goal: u32) -> u32 {
 /// `O(E log E)` for `E` expanded states, at most `V · (T + 1)` with `T` the merged horizon;
 /// memory `O(E)`.
 pub fn plan(inst: &Instance, occ: &impl Occupancy, q: &Query) -> Option<Vec<u32>> {
+    SCRATCH.with(|s| plan_with(&mut s.borrow_mut(), inst, occ, q))
+}
+
+/// Reusable buffers of one thread's searches: a closed set stamped per search (no clearing),
+/// the node arena and the heap.
+#[derive(Default)]
+struct Scratch {
+    stamp: u32,
+    closed: Vec<u32>,
+    /// The closed set when the dense one would pass [`DENSE_CLOSED`] slots.
+    sparse: Option<AHashSet<usize>>,
+    nodes: Vec<(u32, u32, u32)>,
+    open: BinaryHeap<Reverse<(u32, Reverse<u32>, u32)>>,
+}
+
+/// Largest dense closed set (slots of 4 bytes) a thread keeps.
+const DENSE_CLOSED: usize = 1 << 23;
+
+impl Scratch {
+    #[inline]
+    fn is_closed(&self, k: usize) -> bool {
+        match &self.sparse {
+            Some(set) => set.contains(&k),
+            None => self.closed[k] == self.stamp,
+        }
+    }
+
+    /// Closes `k`; false if it already was.
+    #[inline]
+    fn close(&mut self, k: usize) -> bool {
+        match &mut self.sparse {
+            Some(set) => set.insert(k),
+            None => {
+                let fresh = self.closed[k] != self.stamp;
+                self.closed[k] = self.stamp;
+                fresh
+            }
+        }
+    }
+
+    /// Prepares an empty closed set for `slots` keys.
+    fn reset(&mut self, slots: usize) {
+        if slots > DENSE_CLOSED {
+            self.sparse.get_or_insert_with(AHashSet::new).clear();
+            return;
+        }
+        self.sparse = None;
+        if self.closed.len() < slots {
+            self.closed.resize(slots, 0);
+        }
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.closed.fill(0);
+            self.stamp = 1;
+        }
+    }
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::default();
+}
+
+fn plan_with(s: &mut Scratch, inst: &Instance, occ: &impl Occupancy, q: &Query) -> Option<Vec<u32>> {
     let earliest = earliest_rest(occ, q.goal);
     let horizon = occ.horizon().max(earliest);
     let h = |v: u32| q.dist[v as usize];
     if h(q.start) == u32::MAX || h(q.start).max(earliest) > q.max_cost {
         return None;
     }
-    // Arena of (vertex, time, parent); the heap orders by (f, later time first, index).
-    let mut nodes: Vec<(u32, u32, u32)> = vec![(q.start, 0, NONE)];
-    let mut closed: AHashSet<u64> = AHashSet::new();
-    let mut open = BinaryHeap::new();
-    open.push(Reverse((h(q.start), Reverse(0u32), 0u32)));
-    let key = |v: u32, t: u32| (u64::from(t.min(horizon)) << 32) | u64::from(v);
+    // The agent cannot finish before `earliest`: f = max(t + h, earliest) stays consistent,
+    // and its ties (deepest first) send the search straight on instead of through every
+    // waiting state below `earliest`.
+    let f_of = |t: u32, v: u32| t.saturating_add(h(v)).max(earliest);
+    let nv = inst.vertex_count();
+    // Times past `max_cost` are never reached, so the merged horizon is at most that.
+    let layers = horizon.min(q.max_cost) as usize + 1;
+    s.reset(layers * nv);
+    let key = |v: u32, t: u32| t.min(horizon) as usize * nv + v as usize;
+    s.nodes.clear();
+    s.open.clear();
+    s.nodes.push((q.start, 0, NONE));
+    s.open.push(Reverse((f_of(0, q.start), Reverse(0u32), 0u32)));
     let mut expanded = 0usize;
-    while let Some(Reverse((_, Reverse(t), idx))) = open.pop() {
-        let (v, _, _) = nodes[idx as usize];
-        if !closed.insert(key(v, t)) {
+    while let Some(Reverse((_, Reverse(t), idx))) = s.open.pop() {
+        let (v, _, _) = s.nodes[idx as usize];
+        if !s.close(key(v, t)) {
             continue;
         }
         if v == q.goal && t >= earliest {
-            return Some(path_to(&nodes, idx));
+            return Some(path_to(&s.nodes, idx));
         }
         expanded += 1;
         if expanded > q.node_limit
@@ -109,18 +179,17 @@ pub fn plan(inst: &Instance, occ: &impl Occupancy, q: &Query) -> Option<Vec<u32>
             return None;
         }
         let nt = t + 1;
-        let wait = std::iter::once(v);
-        for u in wait.chain(inst.neighbors(v).iter().copied()) {
-            let f = nt.saturating_add(h(u));
-            if f > q.max_cost || closed.contains(&key(u, nt)) {
+        for u in std::iter::once(v).chain(inst.neighbors(v).iter().copied()) {
+            let f = f_of(nt, u);
+            if f > q.max_cost || s.is_closed(key(u, nt)) {
                 continue;
             }
             if !move_ok(occ, v, t, u, q.follow) {
                 continue;
             }
-            let i = nodes.len() as u32;
-            nodes.push((u, nt, idx));
-            open.push(Reverse((f, Reverse(nt), i)));
+            let i = s.nodes.len() as u32;
+            s.nodes.push((u, nt, idx));
+            s.open.push(Reverse((f, Reverse(nt), i)));
         }
     }
     None
