@@ -19,6 +19,7 @@
 //! - [`tui`]: terminal animation of solutions (pure renderer, playback, crossterm loop) and
 //!   its asciicast recording.
 //! - [`draw`]: pictures as SVG: experiment charts, field images, animated solutions.
+//! - [`view`]: the browser player: one self-contained HTML page per solution or plan.
 
 #![warn(missing_docs)]
 
@@ -34,3 +35,4 @@ pub mod plan;
 pub mod puzzle;
 pub mod text;
 pub mod tui;
+pub mod view;

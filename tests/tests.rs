@@ -32,3 +32,4 @@ mod regressions;
 mod scale;
 mod solvability_exhaustive;
 mod solve_props;
+mod view;

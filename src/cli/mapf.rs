@@ -128,6 +128,9 @@ pub struct MapfArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
+    /// Write the plan as a self-contained HTML player (see `sbp view`).
+    #[arg(long, value_name = "FILE.html", conflicts_with = "check")]
+    pub view: Option<PathBuf>,
     /// Do not plan: validate this plan file against the instance (exit 0 valid, 1 invalid).
     #[arg(long, conflicts_with_all = ["out", "refine"])]
     pub check: Option<PathBuf>,
@@ -178,6 +181,9 @@ pub fn run(args: &MapfArgs) -> anyhow::Result<u8> {
     if let Some(out) = &args.out {
         let text = plan_file(args, &board, &agents, &report);
         write_atomically(out, text.as_bytes())?;
+    }
+    if let Some(path) = &args.view {
+        super::view::after_mapf(path, args, &board, &agents, &report)?;
     }
     let mut stdout = std::io::stdout().lock();
     match args.format {

@@ -11,6 +11,7 @@ mod pictures;
 mod puzzle;
 mod route;
 mod shell;
+mod view;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
@@ -52,6 +53,8 @@ enum Command {
     Man(shell::ManArgs),
     /// Multi-agent path finding on a MovingAI map (all agents move at once), or check a plan.
     Mapf(Box<mapf::MapfArgs>),
+    /// Write a self-contained HTML page that plays a puzzle solution or a MAPF plan.
+    View(view::ViewArgs),
 }
 
 /// Output format of the single-result commands.
@@ -76,6 +79,7 @@ pub fn run(cli: Cli) -> anyhow::Result<u8> {
         Command::Completions(args) => shell::completions(&args),
         Command::Man(args) => shell::man(&args),
         Command::Mapf(args) => mapf::run(&args),
+        Command::View(args) => view::run(&args),
     }
 }
 

@@ -42,7 +42,8 @@ impl AtomicFile {
         })
     }
 
-    fn writer(&mut self) -> &mut BufWriter<File> {
+    /// The open file.
+    pub fn writer(&mut self) -> &mut BufWriter<File> {
         self.writer.as_mut().expect("open until committed")
     }
 

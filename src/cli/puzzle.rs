@@ -188,6 +188,9 @@ pub struct SolveArgs {
     /// omits the move list.
     #[arg(long, value_name = "FILE", conflicts_with_all = ["animate", "plan", "out_plan", "svg", "svg_frames"])]
     pub out_moves: Option<PathBuf>,
+    /// Write the solution as a self-contained HTML player (see `sbp view`).
+    #[arg(long, value_name = "FILE.html")]
+    pub view: Option<PathBuf>,
     #[command(flatten)]
     pub search: SearchArgs,
 }
@@ -242,11 +245,13 @@ pub fn run_solve(args: &SolveArgs) -> anyhow::Result<u8> {
         let mut file = super::moves_file::MovesFile::create(path, &puzzle.labels)?;
         let sol = solve_into(&puzzle, &opts, &mut file);
         file.commit()?;
+        super::view::after_solve(args, &puzzle, &sol, Some(path))?;
         write_result(&mut std::io::stdout().lock(), args, &puzzle, &sol)?;
         return Ok(exit_code(sol.status));
     }
     let sol = solve(&puzzle, &opts);
     super::pictures::write_solve_pictures(&puzzle, &sol, args)?;
+    super::view::after_solve(args, &puzzle, &sol, None)?;
     if let Some(path) = &args.out_plan {
         let scheduled = match sol.status {
             Status::Solved => Some(super::maps::schedule(&puzzle, &sol)?),
