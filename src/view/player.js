@@ -266,6 +266,7 @@
   let self = null; // play-yourself state (puzzles)
   let handover = null; // queued moves of a hand-over
   let msgTimer = 0;
+  let readyMs = 0; // navigation start to the first frame drawn (performance.now())
 
   // One pixel per cell: the map, and (when the cells are small) the tiles.
   const baseCanvas = document.createElement("canvas");
@@ -448,9 +449,9 @@
     slider.disabled = !!self;
     $("hint").textContent = follow >= 0 ? T.name(follow) + (PUZZLE ? " (" + T.moved[follow] + " moves)" : "") + " · Esc unfollows" :
       "space play · ←→ step · +− speed · f layer · 0 fit · click to follow" + (PUZZLE ? " · p play yourself" : "");
-    const st = { kind: meta.kind, step: T.cur, steps: T.len, atGoal: T.atGoal(), agents: T.n, solved: T.solved, errors: errors.length };
+    const st = { kind: meta.kind, step: T.cur, steps: T.len, atGoal: T.atGoal(), agents: T.n, solved: T.solved, errors: errors.length, readyMs };
     $("sbp-state").textContent = JSON.stringify(st);
-    if (errors.length === 0) document.title = "sbp-ok " + meta.kind + " step=" + T.cur + "/" + T.len + " at_goal=" + st.atGoal + "/" + T.n + (self ? " self=" + self.moves.length : "");
+    if (errors.length === 0) document.title = "sbp-ok " + meta.kind + " step=" + T.cur + "/" + T.len + " at_goal=" + st.atGoal + "/" + T.n + (self ? " self=" + self.moves.length : "") + " ready_ms=" + Math.round(readyMs);
   }
   function say(text, ms) {
     const m = $("msg"); m.textContent = text; m.style.display = "block";
@@ -712,4 +713,6 @@
   if (!T.solved) say("This " + (PUZZLE ? "solution" : "plan") + " does not end on the goal.", 6000);
   applyHash(opts);
   draw();
+  readyMs = performance.now();
+  updateText();
 })();
