@@ -30,6 +30,7 @@
 //! - [`tui`]: terminal animation of solutions (pure renderer, playback, crossterm loop) and
 //!   its asciicast recording.
 //! - [`draw`]: pictures as SVG: experiment charts, field images, animated solutions.
+//! - [`view`]: the browser player: one self-contained HTML page per solution or plan.
 
 #![warn(missing_docs)]
 
@@ -50,6 +51,7 @@ pub mod solution;
 pub mod solve;
 pub mod text;
 pub mod tui;
+pub mod view;
 
 pub use puzzle::{Board, Move, Puzzle};
 pub use solution::{Failure, Phase, Planner, Solution, Stats, Status};

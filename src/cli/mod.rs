@@ -15,6 +15,7 @@ mod progress;
 mod puzzle;
 mod route;
 mod shell;
+mod view;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
@@ -59,6 +60,8 @@ enum Command {
     /// Pattern databases: build them ahead of time (`sbp pdb build FILE`).
     #[command(subcommand)]
     Pdb(pdb::PdbCommand),
+    /// Write a self-contained HTML page that plays a puzzle solution or a MAPF plan.
+    View(view::ViewArgs),
 }
 
 /// Output format of the single-result commands.
@@ -84,6 +87,7 @@ pub fn run(cli: Cli) -> anyhow::Result<u8> {
         Command::Man(args) => shell::man(&args),
         Command::Mapf(args) => mapf::run(&args),
         Command::Pdb(cmd) => pdb::run(&cmd),
+        Command::View(args) => view::run(&args),
     }
 }
 
