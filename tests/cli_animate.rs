@@ -2,9 +2,12 @@
 //! resizes redraw, `q`/Esc/Ctrl-C and a panic all leave the terminal on the main screen with
 //! echo on), and `--plain` / no-terminal behaviour through pipes.
 //!
-//! These tests need tmux and script(1); where one is missing they say so on stderr and skip.
+//! These tests need tmux and script(1); where one is missing they say so on stderr and skip,
+//! except under CI (`CI` set), where a missing tool fails them (`.ci/run` installs both).
 //! `cli_animate_pty.rs` makes its own pseudo-terminal and covers frames, `q`, Ctrl-C and the
 //! restored terminal without any outside program, so nothing essential depends on them.
+
+use crate::common;
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -13,23 +16,13 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 const SBP: &str = env!("CARGO_BIN_EXE_sbp");
-const TIMEOUT: Duration = Duration::from_secs(15);
+/// Hang guard for a frame to appear: generous, so that a loaded machine cannot trip it.
+const TIMEOUT: Duration = Duration::from_secs(60);
 
-/// True when `program` runs (`program --version` or `-V` succeeds); otherwise says which test
-/// is skipped and why.
+/// True when `program` is installed; under CI a missing one fails the test (see
+/// [`common::tool`]), elsewhere the test says so and skips.
 fn installed(program: &str, test: &str) -> bool {
-    let ok = ["-V", "--version"].iter().any(|flag| {
-        Command::new(program)
-            .arg(flag)
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .status()
-            .is_ok_and(|s| s.success())
-    });
-    if !ok {
-        eprintln!("skipping {test}: `{program}` is not installed");
-    }
-    ok
+    common::tool(program, test)
 }
 
 fn sbp(args: &[&str]) -> Output {
@@ -374,16 +367,17 @@ fn animate_without_a_terminal_says_so_and_exits_2() {
 #[test]
 fn plain_frames_when_piped_one_per_move_without_delay() {
     let started = Instant::now();
-    // At 1 fps the 38 moves would take 38 s on a terminal; piped there is no delay.
+    // At 0.1 fps the 38 moves would take 380 s on a terminal; piped there is no delay. The
+    // bound is a generous hang guard, far below the paced time and far above any load.
     let out = sbp(&[
         "solve",
         "puzzles/8-1blank.txt",
         "--animate",
         "--plain",
         "--fps",
-        "1",
+        "0.1",
     ]);
-    assert!(started.elapsed() < Duration::from_secs(10));
+    assert!(started.elapsed() < Duration::from_secs(120));
     assert_eq!(out.status.code(), Some(0));
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(!text.contains('\x1b'), "escape codes in plain output");

@@ -10,7 +10,8 @@ use std::time::{Duration, Instant};
 use nix::pty::{OpenptyResult, Winsize, openpty};
 use nix::sys::termios::{LocalFlags, tcgetattr};
 
-const TIMEOUT: Duration = Duration::from_secs(20);
+/// Hang guard for a frame to appear: generous, so that a loaded machine cannot trip it.
+const TIMEOUT: Duration = Duration::from_secs(60);
 
 /// A child running in a fresh pseudo-terminal, with everything it writes collected.
 struct Pty {

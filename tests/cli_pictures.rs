@@ -678,15 +678,10 @@ fn cast_is_an_asciicast_v2_recording_of_every_frame() {
     let height = header["height"].as_u64().unwrap();
     // The boxed 3×3 board and the status line fit: 13 columns, 1 + 7 + 1 lines.
     assert!(width >= 24 && height == 9, "{width}×{height}");
-    // Where asciinema is installed, `asciinema cat` must read the file too (it wants a
-    // terminal: script(1) provides one).
-    let installed = |tool: &str| {
-        std::process::Command::new("sh")
-            .args(["-c", &format!("command -v {tool}")])
-            .output()
-            .is_ok_and(|o| o.status.success())
-    };
-    if installed("asciinema") && installed("script") {
+    // Where asciinema is installed (always under CI), `asciinema cat` must read the file too
+    // (it wants a terminal: script(1) provides one).
+    let test = "cast_is_an_asciicast_v2_recording_of_every_frame";
+    if common::tool("asciinema", test) && common::tool("script", test) {
         let o = std::process::Command::new("script")
             .args([
                 "-qec",
@@ -701,8 +696,6 @@ fn cast_is_an_asciicast_v2_recording_of_every_frame() {
             printed.contains(&format!("move {moves}/{moves}")),
             "{printed}"
         );
-    } else {
-        eprintln!("asciinema or script(1) not installed: skipping `asciinema cat`");
     }
     // --cast without --animate, with --plain, and a bad speed are usage errors.
     assert_eq!(
@@ -772,14 +765,16 @@ fn completions_for_bash_zsh_and_fish() {
             assert!(script.contains(sub), "{shell}: {sub}");
         }
         assert!(script.contains("plot-moves"), "{shell}: a nested option");
-        // Where the shell itself is installed, it must accept the script's syntax.
+        // Where the shell itself is installed (always under CI), it must accept the script's
+        // syntax.
         let path = temp_path(&format!("sbp.{shell}"));
         std::fs::write(&path, &script).unwrap();
-        if let Ok(o) = std::process::Command::new(shell)
-            .arg("-n")
-            .arg(&path)
-            .output()
-        {
+        if common::tool(shell, "completions_for_bash_zsh_and_fish") {
+            let o = std::process::Command::new(shell)
+                .arg("-n")
+                .arg(&path)
+                .output()
+                .unwrap();
             assert!(
                 o.status.success(),
                 "{shell}: {}",
@@ -799,6 +794,15 @@ fn man_pages_for_the_command_and_each_subcommand() {
     assert!(page.contains(".SH NAME"));
     assert!(page.contains("sbp\\-solve(1)"), "see-also entries");
     assert!(page.contains(env!("CARGO_PKG_VERSION")));
+    // What clap cannot generate: the format, the exit codes, the cache, examples; and no
+    // reference to a `sbp-help(1)` page, which is never written.
+    for section in [".SH FORMAT", ".SH \"EXIT STATUS\"", ".SH FILES", ".SH EXAMPLES"] {
+        assert!(page.contains(section), "{section}");
+    }
+    assert!(page.contains("XDG_CACHE_HOME"), "the cache directory");
+    assert!(page.contains("\\-\\-pdb\\-dir"), "its override");
+    assert!(!page.contains("help("), "a page that is never written");
+    assert!(page.find(".SH EXAMPLES") < page.find(".SH VERSION"));
     let dir = fresh("man");
     ok(&sbp(&["man", "--dir", s(&dir)]));
     for name in [
@@ -812,6 +816,21 @@ fn man_pages_for_the_command_and_each_subcommand() {
         assert!(text.contains(".SH SYNOPSIS"), "{name}");
     }
     assert!(read(&dir.join("sbp-solve.1")).contains("svg\\-frames"));
+    assert!(read(&dir.join("sbp-solve.1")).contains(".SH \"EXIT STATUS\""));
+    assert!(read(&dir.join("sbp.1")).contains(".SH FILES"));
+    // Every page a page points at is written.
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let text = read(&entry.unwrap().path());
+        for (at, _) in text.match_indices("(1)") {
+            let name = text[..at]
+                .rsplit(|c: char| c.is_whitespace() || c == '"')
+                .next()
+                .unwrap()
+                .replace("\\-", "-");
+            assert!(dir.join(format!("{name}.1")).exists(), "{name}(1) is not written");
+        }
+    }
+    assert!(!dir.join("sbp-help.1").exists());
 }
 
 #[test]

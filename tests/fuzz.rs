@@ -9,13 +9,16 @@
 //!   costing at least Dijkstra's; puzzle solutions replay;
 //! - no case runs past its time limit (a hang).
 //!
-//! `cargo test --test fuzz` runs a quick size. The long size is an ignored test:
+//! `cargo test --release` runs a quick size (smoke: 64 + 64 + 32 cases; `SBP_FULL_TESTS=1`: 256
+//! + 256 + 128). The long size is an ignored test:
 //!
 //! ```text
-//! SBP_FUZZ_CASES=1000000 cargo test --test fuzz -- --ignored --nocapture
+//! SBP_FUZZ_CASES=1000000 cargo test --release --test tests fuzz::long_fuzz -- --ignored --nocapture
 //! ```
 //!
 //! which splits that many cases over all targets and prints the count per target.
+
+use crate::common;
 
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
@@ -37,8 +40,9 @@ static REFUSED: AtomicUsize = AtomicUsize::new(0);
 static ASTARS: AtomicUsize = AtomicUsize::new(0);
 static SOLVED: AtomicUsize = AtomicUsize::new(0);
 
-/// The longest a single case may take before it counts as a hang.
-const HANG: Duration = Duration::from_secs(20);
+/// The longest a single case may take before it counts as a hang: generous, so that only a
+/// hang (not a loaded machine) trips it.
+const HANG: Duration = Duration::from_secs(60);
 
 const SAMPLES: &[(&str, &str)] = &[
     (
@@ -457,22 +461,22 @@ fn run_target<S: Strategy<Value = String>>(name: &str, strategy: S, cases: u32) 
 
 #[test]
 fn arbitrary_bytes_to_every_parser() {
-    run_target("bytes", bytes(), 256);
+    run_target("bytes", bytes(), common::cases(64, 256));
 }
 
 #[test]
 fn mutated_samples_to_every_parser_and_command() {
-    run_target("mutated", mutated(), 256);
+    run_target("mutated", mutated(), common::cases(64, 256));
 }
 
 #[test]
 fn extreme_costs_to_every_graph_command() {
-    run_target("extreme", extreme_graph(), 128);
+    run_target("extreme", extreme_graph(), common::cases(32, 128));
 }
 
 /// The long run: `SBP_FUZZ_CASES` cases (default 10^6) split over the three targets.
 #[test]
-#[ignore = "long: SBP_FUZZ_CASES=1000000 cargo test --test fuzz -- --ignored --nocapture"]
+#[ignore = "long: SBP_FUZZ_CASES=1000000 cargo test --release --test tests fuzz::long_fuzz -- --ignored --nocapture"]
 fn long_fuzz() {
     let total: u32 = std::env::var("SBP_FUZZ_CASES")
         .ok()

@@ -339,9 +339,9 @@ fn a_node_limit_reports_the_complete_planners_solution_and_a_true_bound() {
 
 /// All of Korf's 100 with the published lengths. Needs the one-blank 7-7-1 tables (115 MB,
 /// built once into the cache directory, a few minutes):
-/// `cargo test --release --test optimal -- --ignored`.
+/// `cargo test --release --test tests optimal::korf -- --ignored`.
 #[test]
-#[ignore = "needs the 7-8 pattern databases (576 MB, minutes to build): run with --release -- --ignored"]
+#[ignore = "full tier: needs the one-blank 7-7-1 pattern databases (115 MB, built once into the cache in a few minutes): cargo test --release --test tests optimal::korf -- --ignored"]
 fn korf_100_have_the_published_lengths() {
     let text =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/data/korf100.txt")).unwrap();

@@ -15,6 +15,7 @@ mod cli_maps;
 mod cli_optimal;
 mod cli_pictures;
 mod cli_solve;
+mod docs_examples;
 mod draw_props;
 mod field_conditioning;
 mod field_paper;

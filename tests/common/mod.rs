@@ -92,3 +92,64 @@ pub fn graph_with_pair(max_n: usize) -> impl Strategy<Value = (Graph, usize, usi
         })
         .prop_filter("distinct", |(_, s, t)| s != t)
 }
+
+/// True for the full-count tier: `SBP_FULL_TESTS=1 cargo test --release` (any value but empty
+/// or `0`). By default the suite runs smoke-sized counts (see docs/testing.md); every assertion
+/// is the same in both tiers, only how many cases, boards or seeds it sees changes.
+pub fn full() -> bool {
+    std::env::var("SBP_FULL_TESTS").is_ok_and(|v| !v.is_empty() && v != "0")
+}
+
+/// `smoke` by default, `full` with `SBP_FULL_TESTS=1`.
+pub fn count(smoke: usize, full: usize) -> usize {
+    if self::full() { full } else { smoke }
+}
+
+/// Proptest case count: `smoke` by default, `full` with `SBP_FULL_TESTS=1`.
+pub fn cases(smoke: u32, full: u32) -> u32 {
+    if self::full() { full } else { smoke }
+}
+
+/// True when the environment says this is CI (`CI` set, and not empty, `0` or `false`): then
+/// the tools the tests drive (tmux, script, zsh, fish, asciinema) must be installed.
+pub fn in_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && v != "false")
+}
+
+/// True when `program` can be run (`command -v` finds it). When it cannot: under CI the test
+/// fails (`.ci/run` installs every tool the tests use), elsewhere it says on stderr which test
+/// skips what and returns false.
+///
+/// # Panics
+/// Under CI, when `program` is missing.
+pub fn tool(program: &str, test: &str) -> bool {
+    let found = Command::new("sh")
+        .args(["-c", &format!("command -v {program}")])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !found {
+        assert!(
+            !in_ci(),
+            "{test}: `{program}` is not installed, and CI must run this test (.ci/run installs it)"
+        );
+        eprintln!("skipping {test}: `{program}` is not installed (under CI=true this fails)");
+    }
+    found
+}
+
+/// The moves of a solve's JSON output (`[{"tile": "3", "dir": "U"}, ...]`) on `puzzle`.
+///
+/// # Panics
+/// When a move names no tile of the puzzle or no direction.
+pub fn json_moves(puzzle: &sbp::puzzle::Puzzle, moves: &serde_json::Value) -> Vec<sbp::puzzle::Move> {
+    moves
+        .as_array()
+        .expect("a list of moves")
+        .iter()
+        .map(|m| sbp::puzzle::Move {
+            tile: puzzle.tile(m["tile"].as_str().unwrap()).unwrap(),
+            dir: sbp::puzzle::Dir::from_letter(m["dir"].as_str().unwrap().chars().next().unwrap())
+                .unwrap(),
+        })
+        .collect()
+}
