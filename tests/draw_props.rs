@@ -58,7 +58,7 @@ fn final_positions(svg: &str) -> BTreeMap<String, String> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(ProptestConfig::with_cases(common::cases(16, 64)))]
 
     /// On a random walled grid with random costs: one shaded square per vertex and a wall for
     /// every other cell; every arrow points from the higher to the lower potential and carries

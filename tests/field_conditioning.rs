@@ -19,7 +19,7 @@ fn root(parent: &mut [usize], mut x: usize) -> usize {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
+    #![proptest_config(ProptestConfig::with_cases(common::cases(50, 200)))]
 
     /// Costs times 10^k, for k anywhere in ±250: the equivalent cost is times 10^k too, and
     /// the flow field passes its check.

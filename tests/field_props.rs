@@ -12,7 +12,7 @@ use sbp::field::{
 use sbp::plan::distances;
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
+    #![proptest_config(ProptestConfig::with_cases(common::cases(50, 200)))]
 
     /// Kirchhoff's current law holds at every free vertex, to ~1e-10.
     #[test]

@@ -2,6 +2,8 @@
 //! breadth-first search over joint configurations written here, and every plan checked by an
 //! independent checker written here (not `sbp::mapf::plan::validate`).
 
+use crate::common;
+
 use crate::mapf_check;
 
 use std::collections::{HashMap, VecDeque};
@@ -233,7 +235,7 @@ fn small_instance() -> impl Strategy<Value = (Board, Agents)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(ProptestConfig::with_cases(common::cases(12, 48)))]
 
     /// Solved exactly when the exhaustive search says solvable, and every plan is legal.
     #[test]
@@ -344,7 +346,7 @@ fn reachable_instance() -> impl Strategy<Value = (Board, Agents)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(40))]
+    #![proptest_config(ProptestConfig::with_cases(common::cases(10, 40)))]
 
     /// Solvable instances are solved; plans without rotations become one-at-a-time slides
     /// that replay on the sliding puzzle of the same agents.

@@ -1,6 +1,8 @@
 //! Property tests of the MAPF building blocks on random maps: PIBT steps are legal and honour
 //! their constraints, the guides are what their definitions say.
 
+use crate::common;
+
 use crate::mapf_check;
 
 use mapf_check::{legal_step, random_map, xorshift};
@@ -47,7 +49,7 @@ fn kind(k: usize) -> GuideKind {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(150))]
+    #![proptest_config(ProptestConfig::with_cases(common::cases(40, 150)))]
 
     /// A PIBT step that succeeds is a legal joint move (no vertex or swap conflict, no rotation
     /// when forbidden) and keeps every constraint.

@@ -221,7 +221,7 @@ fn two_blank_4x4_boards_are_solved_optimally() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(ProptestConfig::with_cases(common::cases(16, 64)))]
 
     /// Every bound is admissible: Manhattan with conflicts and the pattern databases never
     /// exceed the true distance, with one or two blanks, with and without walls.

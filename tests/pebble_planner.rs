@@ -2,6 +2,8 @@
 //! structure, every solvable arrangement is solved (its moves replayed on the start board);
 //! on random walled boards of all sizes, every board the verdict calls solvable is solved.
 
+use crate::common;
+
 use proptest::prelude::*;
 use rand::SeedableRng;
 use sbp::agents::{SolveOptions, Status, solve};
@@ -190,7 +192,7 @@ fn generated_walled_boards_are_all_solved() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(ProptestConfig::with_cases(common::cases(12, 48)))]
 
     /// Random walls (several regions allowed) and a uniformly random arrangement: whenever the
     /// verdict says solvable, the planner solves it.

@@ -41,7 +41,7 @@ fn cheapest_downhill(dag: &FlowDag, x: usize, t: usize) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
+    #![proptest_config(ProptestConfig::with_cases(common::cases(50, 200)))]
 
     /// A* with either equivalent-cost bound returns Dijkstra's cost, on a valid path; and a
     /// consistent bound (ceq) never re-opens a vertex.

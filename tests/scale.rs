@@ -19,7 +19,7 @@ fn board(rows: usize, cols: usize, blanks: usize, seed: u64) -> Puzzle {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(ProptestConfig::with_cases(common::cases(16, 64)))]
 
     /// A streamed solve hands out exactly the moves a kept solve returns.
     #[test]

@@ -3,6 +3,8 @@
 //! boards of every structure the pebble-motion rules distinguish (trees, corridors, cut
 //! vertices, several regions, cycles, 2-connected blocks), with one to three blanks.
 
+use crate::common;
+
 use std::collections::{HashSet, VecDeque};
 
 use proptest::prelude::*;
@@ -265,7 +267,7 @@ fn walled_board(rows: usize, cols: usize, mask: u32, blanks: usize) -> Option<Pu
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(ProptestConfig::with_cases(common::cases(16, 64)))]
 
     /// On random walled boards up to 3×4 (any walls, so several regions and trees too), the
     /// verdict for a random arrangement against the goal agrees with exhaustive search.

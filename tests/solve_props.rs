@@ -1,6 +1,8 @@
 //! The planners against the replay check: hybrid must solve every two-blank board and every
 //! solvable one-blank rectangle; field may fail but never claims a solve the replay denies.
 
+use crate::common;
+
 use proptest::prelude::*;
 use sbp::agents::{Planner, SolveOptions, Status, solve};
 use sbp::puzzle::generate::{instance_rng, solved, uniform};
@@ -26,7 +28,7 @@ fn assert_solved(p: &Puzzle, options: &SolveOptions) -> Result<(), TestCaseError
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(150))]
+    #![proptest_config(ProptestConfig::with_cases(common::cases(40, 150)))]
 
     #[test]
     fn hybrid_solves_every_two_blank_board(rows in 2usize..=10, cols in 2usize..=10, seed in any::<u64>()) {
