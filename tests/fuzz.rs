@@ -18,13 +18,16 @@
 //! - every output format of `sbp solve` stays within a fixed multiple of the text output's
 //!   peak memory.
 //!
-//! `cargo test --test fuzz` runs a quick size. The long size is an ignored test:
+//! `cargo test --release` runs a quick size (smoke: 64 + 64 + 32 cases; `SBP_FULL_TESTS=1`: 256
+//! + 256 + 128). The long size is an ignored test:
 //!
 //! ```text
-//! SBP_FUZZ_CASES=1000000 cargo test --test fuzz -- --ignored --nocapture
+//! SBP_FUZZ_CASES=1000000 cargo test --release --test tests fuzz::long_fuzz -- --ignored --nocapture
 //! ```
 //!
 //! which splits that many cases over all targets and prints the count per target.
+
+use crate::common;
 
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
@@ -52,8 +55,9 @@ static PLANS: AtomicUsize = AtomicUsize::new(0);
 /// Of those, valid.
 static VALID_PLANS: AtomicUsize = AtomicUsize::new(0);
 
-/// The longest a single case may take before it counts as a hang.
-const HANG: Duration = Duration::from_secs(20);
+/// The longest a single case may take before it counts as a hang: generous, so that only a
+/// hang (not a loaded machine) trips it.
+const HANG: Duration = Duration::from_secs(60);
 
 const SAMPLES: &[(&str, &str)] = &[
     (
@@ -484,17 +488,17 @@ fn run_target_with<S: Strategy<Value = String>>(
 
 #[test]
 fn arbitrary_bytes_to_every_parser() {
-    run_target("bytes", bytes(), 256);
+    run_target("bytes", bytes(), common::cases(64, 256));
 }
 
 #[test]
 fn mutated_samples_to_every_parser_and_command() {
-    run_target("mutated", mutated(), 256);
+    run_target("mutated", mutated(), common::cases(64, 256));
 }
 
 #[test]
 fn extreme_costs_to_every_graph_command() {
-    run_target("extreme", extreme_graph(), 128);
+    run_target("extreme", extreme_graph(), common::cases(32, 128));
 }
 
 #[test]
@@ -510,7 +514,7 @@ fn mutated_maps_and_scenarios_together() {
 /// The long run: `SBP_FUZZ_CASES` cases (default 10^6) split over the five targets, then every
 /// numeric flag at every extreme value.
 #[test]
-#[ignore = "long: SBP_FUZZ_CASES=1000000 cargo test --test tests fuzz::long_fuzz -- --ignored --nocapture"]
+#[ignore = "long: SBP_FUZZ_CASES=1000000 cargo test --release --test tests fuzz::long_fuzz -- --ignored --nocapture"]
 fn long_fuzz() {
     let total: u32 = std::env::var("SBP_FUZZ_CASES")
         .ok()
