@@ -5,12 +5,12 @@
 //! development machine.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use sbp::experiment::parallel_costs;
+use sbp::generate::{instance_rng, random_walls, solved, uniform};
+use sbp::puzzle::Puzzle;
+use sbp::puzzle::movingai::{read_map_file, read_scen_file};
 use sbp::solution::Status;
 use sbp::solve::{SolveOptions, solve};
-use sbp::experiment::parallel_costs;
-use sbp::puzzle::Puzzle;
-use sbp::generate::{instance_rng, random_walls, solved, uniform};
-use sbp::puzzle::movingai::{read_map_file, read_scen_file};
 use std::hint::black_box;
 use std::path::Path;
 use std::time::Duration;

@@ -8,10 +8,10 @@
 
 use std::time::Instant;
 
+use sbp::generate::{instance_rng, solved, uniform};
+use sbp::puzzle::Puzzle;
 use sbp::solution::Status;
 use sbp::solve::{SolveOptions, solve};
-use sbp::puzzle::Puzzle;
-use sbp::generate::{instance_rng, solved, uniform};
 
 /// Parberry's expected moves per n³ for his real-time algorithm.
 const PARBERRY: f64 = 8.0 / 3.0;

@@ -3,10 +3,10 @@
 //! before timing.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use sbp::generate::{instance_rng, solved, uniform};
+use sbp::puzzle::Puzzle;
 use sbp::solution::Planner;
 use sbp::solve::{SolveOptions, solve};
-use sbp::puzzle::Puzzle;
-use sbp::generate::{instance_rng, solved, uniform};
 use std::hint::black_box;
 use std::time::Duration;
 

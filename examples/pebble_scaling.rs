@@ -3,9 +3,9 @@
 //! log(moves) against log(open cells). Run with
 //! `cargo run --release --example pebble_scaling`.
 
+use sbp::generate::{instance_rng, random_walls, solved, uniform};
 use sbp::solution::Status;
 use sbp::solve::{SolveOptions, solve};
-use sbp::generate::{instance_rng, random_walls, solved, uniform};
 
 fn main() {
     let sides = [6usize, 8, 10, 12, 16, 20, 24, 32];

@@ -1,7 +1,7 @@
 //! Solves one puzzle file many times (for profilers): `cargo run --release --example
 //! profile_solve -- FILE [REPEATS]`.
-use sbp::solve::{SolveOptions, solve};
 use sbp::puzzle::Puzzle;
+use sbp::solve::{SolveOptions, solve};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -10,10 +10,7 @@ fn main() {
     let t = std::time::Instant::now();
     let mut moves = 0;
     for seed in 0..n {
-        let sol = solve(
-            &p,
-            &SolveOptions::default().seed(seed as u64),
-        );
+        let sol = solve(&p, &SolveOptions::default().seed(seed as u64));
         moves += sol.moves.len();
     }
     let dt = t.elapsed().as_secs_f64();

@@ -5,8 +5,8 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::pebble::solvability;
-pub use crate::puzzle::walk::random_walk;
 use crate::puzzle::geometry::{Rect, flood_fill, open_rectangle};
+pub use crate::puzzle::walk::random_walk;
 use crate::puzzle::{Board, Cell, Puzzle, TileId, Verdict};
 
 /// The solved board for `rows`×`cols` with the given wall cells and `blanks` blanks: tiles

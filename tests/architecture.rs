@@ -77,9 +77,7 @@ fn strip(src: &str) -> String {
             }
             i += 1;
             out.push_str("\"\"");
-        } else if b[i] == '\''
-            && (b.get(i + 2) == Some(&'\'') || (b.get(i + 1) == Some(&'\\')))
-        {
+        } else if b[i] == '\'' && (b.get(i + 2) == Some(&'\'') || (b.get(i + 1) == Some(&'\\'))) {
             // a char literal ('a', '\n', '\''); lifetimes ('a) are left alone
             let mut j = i + 1;
             if b.get(j) == Some(&'\\') {
@@ -170,9 +168,13 @@ fn reexports(code: &str) -> BTreeMap<String, Vec<String>> {
         else {
             continue;
         };
-        expand_use(&[], &body.replace(char::is_whitespace, ""), &mut |path, name| {
-            map.insert(name, path);
-        });
+        expand_use(
+            &[],
+            &body.replace(char::is_whitespace, ""),
+            &mut |path, name| {
+                map.insert(name, path);
+            },
+        );
     }
     map
 }
@@ -211,7 +213,11 @@ fn expand_use(prefix: &[String], tree: &str, f: &mut dyn FnMut(Vec<String>, Stri
         _ => (tree, None),
     };
     let mut segs: Vec<String> = prefix.to_vec();
-    segs.extend(path.split("::").filter(|s| !s.is_empty()).map(str::to_string));
+    segs.extend(
+        path.split("::")
+            .filter(|s| !s.is_empty())
+            .map(str::to_string),
+    );
     let name = alias
         .map(str::to_string)
         .or_else(|| segs.last().cloned())
@@ -317,7 +323,11 @@ fn absolute(at: &[String], path: &[String]) -> Vec<String> {
     let bin = at.first().is_some_and(|s| s == "<bin>");
     match path.first().map(String::as_str) {
         Some("crate") => {
-            let mut v = if bin { vec!["<bin>".to_string()] } else { vec![] };
+            let mut v = if bin {
+                vec!["<bin>".to_string()]
+            } else {
+                vec![]
+            };
             v.extend(path[1..].iter().cloned());
             v
         }
@@ -351,7 +361,8 @@ fn paths(code: &str, children: &BTreeSet<String>) -> Vec<Vec<String>> {
     let mut out = Vec::new();
     let mut i = 0;
     while i < chars.len() {
-        let starts = (i == 0 || !(chars[i - 1].is_alphanumeric() || chars[i - 1] == '_' || chars[i - 1] == ':'))
+        let starts = (i == 0
+            || !(chars[i - 1].is_alphanumeric() || chars[i - 1] == '_' || chars[i - 1] == ':'))
             && (chars[i].is_alphabetic() || chars[i] == '_');
         if !starts {
             i += 1;
@@ -385,7 +396,10 @@ fn paths(code: &str, children: &BTreeSet<String>) -> Vec<Vec<String>> {
                             _ => {}
                         }
                     }
-                    let tree: String = chars[j..end].iter().filter(|c| !c.is_whitespace()).collect();
+                    let tree: String = chars[j..end]
+                        .iter()
+                        .filter(|c| !c.is_whitespace())
+                        .collect();
                     expand_use(&segs, &tree, &mut |p, _| out.push(p));
                     j = end;
                     segs.clear();
@@ -433,7 +447,8 @@ fn graph(modules: &BTreeMap<ModPath, Module>) -> BTreeMap<ModPath, BTreeSet<ModP
             .join(";");
         for p in paths(&own, &m.children) {
             let abs = absolute(at, &p);
-            if abs.first().is_some_and(|s| s == "<bin>") && at.first().is_none_or(|s| s != "<bin>") {
+            if abs.first().is_some_and(|s| s == "<bin>") && at.first().is_none_or(|s| s != "<bin>")
+            {
                 continue;
             }
             if let Some(target) = resolve(modules, &abs, 0)
@@ -507,7 +522,11 @@ fn sibling_graph(
         if !p.starts_with(parent) {
             return None;
         }
-        Some(p.get(parent.len()).cloned().unwrap_or_else(|| "self".into()))
+        Some(
+            p.get(parent.len())
+                .cloned()
+                .unwrap_or_else(|| "self".into()),
+        )
     };
     let mut s: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
     for (a, targets) in g {
@@ -533,7 +552,14 @@ fn the_module_graph_has_no_circle() {
     if let Some(c) = circle(&g) {
         let files: Vec<String> = c
             .iter()
-            .map(|p| modules[p].file.strip_prefix(&root).unwrap_or(&modules[p].file).display().to_string())
+            .map(|p| {
+                modules[p]
+                    .file
+                    .strip_prefix(&root)
+                    .unwrap_or(&modules[p].file)
+                    .display()
+                    .to_string()
+            })
             .collect();
         problems.push(format!("circle among files: {}", files.join(" → ")));
     }
@@ -545,7 +571,11 @@ fn the_module_graph_has_no_circle() {
     for parent in &parents {
         let s = sibling_graph(parent, &g);
         if let Some(c) = circle(&s) {
-            problems.push(format!("circle among the children of {}: {}", name(parent), c.join(" → ")));
+            problems.push(format!(
+                "circle among the children of {}: {}",
+                name(parent),
+                c.join(" → ")
+            ));
         }
     }
     // The layers of the library's top-level modules, bottom first.
@@ -557,7 +587,11 @@ fn the_module_graph_has_no_circle() {
         changed = false;
         rounds += 1;
         for (a, deps) in &top {
-            let l = deps.iter().map(|d| layer.get(d).copied().unwrap_or(0) + 1).max().unwrap_or(0);
+            let l = deps
+                .iter()
+                .map(|d| layer.get(d).copied().unwrap_or(0) + 1)
+                .max()
+                .unwrap_or(0);
             if layer.get(a).copied() != Some(l) {
                 layer.insert(a.clone(), l);
                 changed = true;
@@ -572,7 +606,11 @@ fn the_module_graph_has_no_circle() {
     for (l, ms) in &by_layer {
         println!("  {l}: {}", ms.join(", "));
     }
-    println!("{} modules, {} import edges", modules.len(), g.values().map(BTreeSet::len).sum::<usize>());
+    println!(
+        "{} modules, {} import edges",
+        modules.len(),
+        g.values().map(BTreeSet::len).sum::<usize>()
+    );
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
 
@@ -591,5 +629,8 @@ fn the_checker_finds_a_planted_circle() {
     assert!(circle(&s).is_some());
     let code = strip("use crate::x::{y::Z, w};\n#[cfg(test)]\nmod tests { use crate::q::R; }\n");
     let p = paths(&code, &BTreeSet::new());
-    assert_eq!(p, vec![vec!["crate", "x", "y", "Z"], vec!["crate", "x", "w"]]);
+    assert_eq!(
+        p,
+        vec![vec!["crate", "x", "y", "Z"], vec!["crate", "x", "w"]]
+    );
 }

@@ -5,13 +5,13 @@
 use std::time::{Duration, Instant};
 
 use proptest::prelude::*;
-use sbp::{Planner, SolveOptions, Status, solve};
+use sbp::generate::{instance_rng, random_walls, solved, uniform};
 use sbp::improve::{ImproveOptions, cancel_pairs, cut_cycles, improve};
 use sbp::optimal::{OptimalOptions, PdbDir};
-use sbp::generate::{instance_rng, random_walls, solved, uniform};
-use sbp::puzzle::search::{SearchOutcome, bfs};
 use sbp::pebble::solvability;
+use sbp::puzzle::search::{SearchOutcome, bfs};
 use sbp::puzzle::{Move, Puzzle, Verdict};
+use sbp::{Planner, SolveOptions, Status, solve};
 
 /// A random board with `walls` random walls (kept connected) and `blanks` blanks, or `None`
 /// when it is unsolvable.
@@ -134,7 +134,10 @@ fn every_length_auto_calls_optimal_is_the_bfs_optimum() {
             panic!("bfs must decide these boards");
         };
         assert!(a.moves.len() >= shortest.len());
-        assert!(a.stats.lower_bound <= shortest.len(), "bound above the optimum");
+        assert!(
+            a.stats.lower_bound <= shortest.len(),
+            "bound above the optimum"
+        );
         if a.stats.optimal {
             claimed += 1;
             assert_eq!(a.moves.len(), shortest.len(), "{}", p.to_text(false));

@@ -796,7 +796,12 @@ fn man_pages_for_the_command_and_each_subcommand() {
     assert!(page.contains(env!("CARGO_PKG_VERSION")));
     // What clap cannot generate: the format, the exit codes, the cache, examples; and no
     // reference to a `sbp-help(1)` page, which is never written.
-    for section in [".SH FORMAT", ".SH \"EXIT STATUS\"", ".SH FILES", ".SH EXAMPLES"] {
+    for section in [
+        ".SH FORMAT",
+        ".SH \"EXIT STATUS\"",
+        ".SH FILES",
+        ".SH EXAMPLES",
+    ] {
         assert!(page.contains(section), "{section}");
     }
     assert!(page.contains("XDG_CACHE_HOME"), "the cache directory");
@@ -827,7 +832,10 @@ fn man_pages_for_the_command_and_each_subcommand() {
                 .next()
                 .unwrap()
                 .replace("\\-", "-");
-            assert!(dir.join(format!("{name}.1")).exists(), "{name}(1) is not written");
+            assert!(
+                dir.join(format!("{name}.1")).exists(),
+                "{name}(1) is not written"
+            );
         }
     }
     assert!(!dir.join("sbp-help.1").exists());

@@ -24,8 +24,8 @@ use crate::common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use sbp::agents::{SolveOptions, Status, solve};
 use sbp::puzzle::Puzzle;
+use sbp::{SolveOptions, Status, solve};
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
@@ -55,7 +55,11 @@ impl Block {
 /// The fenced blocks of a markdown file.
 fn blocks(path: &Path) -> Vec<Block> {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let name = path.strip_prefix(ROOT).unwrap_or(path).display().to_string();
+    let name = path
+        .strip_prefix(ROOT)
+        .unwrap_or(path)
+        .display()
+        .to_string();
     let mut out = Vec::new();
     let mut open: Option<Block> = None;
     for (i, line) in text.lines().enumerate() {
@@ -104,10 +108,15 @@ fn examples(block: &Block) -> Vec<Example> {
             e.command.push(' ');
             e.command.push_str(line.trim_end_matches('\\').trim());
             continued = line.ends_with('\\');
-        } else if let Some(code) = line.strip_prefix("[exit ").and_then(|c| c.strip_suffix(']')) {
+        } else if let Some(code) = line
+            .strip_prefix("[exit ")
+            .and_then(|c| c.strip_suffix(']'))
+        {
             out.last_mut().expect("output before a command").exit = code.parse().unwrap();
         } else {
-            let e = out.last_mut().unwrap_or_else(|| panic!("{}: output before a command", block.at));
+            let e = out
+                .last_mut()
+                .unwrap_or_else(|| panic!("{}: output before a command", block.at));
             e.expected.push(line.trim_end().to_string());
         }
     }
@@ -136,11 +145,20 @@ fn sandbox(name: &str) -> PathBuf {
 /// Runs a shell script with the binary under test first on `PATH`: (exit code, stdout + stderr).
 fn run(script: &str, dir: &Path) -> (i32, String) {
     let bin = Path::new(env!("CARGO_BIN_EXE_sbp")).parent().unwrap();
-    let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap_or_default());
+    let path = format!(
+        "{}:{}",
+        bin.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
     let cache = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("docs-cache");
     // `timeout` is a hang guard only: no documented example comes near it.
     let out = Command::new("timeout")
-        .args(["1800", "bash", "-c", &format!("set -euo pipefail\n{script}")])
+        .args([
+            "1800",
+            "bash",
+            "-c",
+            &format!("set -euo pipefail\n{script}"),
+        ])
         .current_dir(dir)
         .env("PATH", path)
         .env("XDG_CACHE_HOME", cache)
@@ -163,7 +181,9 @@ fn tokens(line: &str) -> Vec<Token<'_>> {
     let mut out = Vec::new();
     let mut rest = line;
     while !rest.is_empty() {
-        let digits = rest.find(|c: char| !(c.is_ascii_digit() || c == '.')).unwrap_or(rest.len());
+        let digits = rest
+            .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+            .unwrap_or(rest.len());
         let number = rest.as_bytes()[0].is_ascii_digit();
         if number {
             // A number: digits with at most a decimal point in them (not a trailing '.').
@@ -174,7 +194,9 @@ fn tokens(line: &str) -> Vec<Token<'_>> {
             out.push(Token::Number(&rest[..end]));
             rest = &rest[end..];
         } else {
-            let end = rest.find(|c: char| c.is_ascii_digit()).unwrap_or(rest.len());
+            let end = rest
+                .find(|c: char| c.is_ascii_digit())
+                .unwrap_or(rest.len());
             out.push(Token::Text(&rest[..end]));
             rest = &rest[end..];
         }
@@ -194,8 +216,13 @@ fn time_unit(text: &str) -> bool {
 /// True when `text` (what precedes a number) ends with the key of a time: a JSON key such as
 /// `"time_ms": ` or a plan file's `comp_time=`.
 fn time_key(text: &str) -> bool {
-    let t = text.trim_end().trim_end_matches([':', '=']).trim_end_matches('"');
-    ["_ms", "time", "_s", "seconds"].iter().any(|k| t.ends_with(k))
+    let t = text
+        .trim_end()
+        .trim_end_matches([':', '='])
+        .trim_end_matches('"');
+    ["_ms", "time", "_s", "seconds"]
+        .iter()
+        .any(|k| t.ends_with(k))
 }
 
 /// Whether one actual line matches one expected line (see the module doc).
@@ -295,7 +322,10 @@ fn check_files(files: &[&str], name: &str) -> (usize, Vec<String>) {
                     let script = as_sbp(&block.lines.join("\n"));
                     let (code, text) = run(&script, &dir);
                     if code != 0 {
-                        failures.push(format!("{}: exit {code}\n{script}\n--- printed:\n{text}", block.at));
+                        failures.push(format!(
+                            "{}: exit {code}\n{script}\n--- printed:\n{text}",
+                            block.at
+                        ));
                     }
                 }
                 _ => {}
@@ -347,7 +377,12 @@ fn experiments_benchmarks_and_testing_examples_run() {
     // Most of these pages' commands are long experiments (`slow`): by default this runs the
     // cheap ones and checks that the others parse as blocks.
     let (_, failures) = check_files(
-        &["docs/experiments.md", "docs/benchmarks.md", "docs/testing.md", "docs/algorithms.md"],
+        &[
+            "docs/experiments.md",
+            "docs/benchmarks.md",
+            "docs/testing.md",
+            "docs/algorithms.md",
+        ],
         "measured",
     );
     assert!(failures.is_empty(), "{}", failures.join("\n\n"));
@@ -371,7 +406,10 @@ fn quick_start_main_job_solves_and_its_test_command_is_what_ci_runs() {
             .unwrap_or_else(|| panic!("{}: no `{prefix}` line", quick.at))
     };
     let (main_job, test) = (command("cargo run"), command("cargo test"));
-    assert_eq!(main_job, "cargo run --release -- solve puzzles/15-2blank.txt");
+    assert_eq!(
+        main_job,
+        "cargo run --release -- solve puzzles/15-2blank.txt"
+    );
     // CI runs the README's test command, nothing else.
     let ci = std::fs::read_to_string(Path::new(ROOT).join(".ci/run")).unwrap();
     assert!(
@@ -382,7 +420,10 @@ fn quick_start_main_job_solves_and_its_test_command_is_what_ci_runs() {
     let dir = sandbox("quick");
     let (code, text) = run(&as_sbp(&main_job), &dir);
     assert_eq!(code, 0, "{text}");
-    let summary = text.lines().find(|l| l.starts_with("solved: ")).expect(&text);
+    let summary = text
+        .lines()
+        .find(|l| l.starts_with("solved: "))
+        .expect(&text);
     let count: usize = summary["solved: ".len()..]
         .split(' ')
         .next()
@@ -395,14 +436,16 @@ fn quick_start_main_job_solves_and_its_test_command_is_what_ci_runs() {
     let puzzle = Puzzle::read_file(&Path::new(ROOT).join("puzzles/15-2blank.txt")).unwrap();
     let moves = common::json_moves(&puzzle, &doc["moves"]);
     assert_eq!(moves.len(), count);
-    puzzle.verify(&moves).expect("the main job's moves replay to the goal");
+    puzzle
+        .verify(&moves)
+        .expect("the main job's moves replay to the goal");
 }
 
 /// The README's library example, compiled and run here; the README's `rust` block must be
 /// this function's body.
 fn readme_library_example() {
-    use sbp::agents::{SolveOptions, Status, solve};
     use sbp::puzzle::Puzzle;
+    use sbp::{SolveOptions, Status, solve};
 
     // A 3×3 board: `.` is the blank; without a second block the goal is 1..8 with the blank last.
     let puzzle = Puzzle::parse("1 2 3\n4 . 5\n7 8 6\n", "example.txt").unwrap();
@@ -426,14 +469,20 @@ fn readme_library_example_compiles_runs_and_matches_the_readme() {
         .filter(|l| !l.is_empty())
         .collect();
     let readme = blocks(&Path::new(ROOT).join("README.md"));
-    let example = readme.iter().find(|b| b.lang() == "rust").expect("a rust block");
+    let example = readme
+        .iter()
+        .find(|b| b.lang() == "rust")
+        .expect("a rust block");
     let shown: Vec<&str> = example
         .lines
         .iter()
         .map(|l| l.trim())
         .filter(|l| !l.is_empty())
         .collect();
-    assert_eq!(shown, body, "README.md's library example differs from the tested one");
+    assert_eq!(
+        shown, body,
+        "README.md's library example differs from the tested one"
+    );
     // The same solve through the library types the test imports at the top.
     let p = Puzzle::parse("1 2 3\n4 . 5\n7 8 6\n", "example.txt").unwrap();
     assert_eq!(solve(&p, &SolveOptions::default()).status, Status::Solved);
@@ -447,15 +496,51 @@ fn the_matcher_compares_key_numbers_and_ignores_times() {
     let drift = "solved: 72 moves (completion 72: serialization 60, search 12) in 0.881 ms";
     assert!(line_matches(docs, same, false));
     assert!(!line_matches(docs, drift, false));
-    assert!(line_matches("moves: 3U 1U ...", "moves: 3U 1U 13L 14D", false));
-    assert!(!line_matches("moves: 3U 2U ...", "moves: 3U 1U 13L 14D", false));
-    assert!(line_matches("first solution: 51.9 ms  soc 6949", "first solution: 3.2 ms  soc 6949", false));
-    assert!(line_matches("move 6/668 · 1U · 1.6s · paused", "move 6/668 · 1U · 0.2s · paused", false));
-    assert!(!line_matches("puzzles/x.txt: 4×4, 2 blanks", "puzzles/x.txt: 4×4, 3 blanks", false));
-    assert!(line_matches(r#"  "time_ms": 0.45,"#, r#"  "time_ms": 1.5,"#, false));
-    assert!(!line_matches(r#"  "moves": 72,"#, r#"  "moves": 73,"#, false));
-    assert!(line_matches(r#"    "6": 0.84902..."#, r#"    "6": 0.8490249336222415,"#, false));
-    assert!(!line_matches(r#"    "6": 0.84903..."#, r#"    "6": 0.8490249336222415,"#, false));
+    assert!(line_matches(
+        "moves: 3U 1U ...",
+        "moves: 3U 1U 13L 14D",
+        false
+    ));
+    assert!(!line_matches(
+        "moves: 3U 2U ...",
+        "moves: 3U 1U 13L 14D",
+        false
+    ));
+    assert!(line_matches(
+        "first solution: 51.9 ms  soc 6949",
+        "first solution: 3.2 ms  soc 6949",
+        false
+    ));
+    assert!(line_matches(
+        "move 6/668 · 1U · 1.6s · paused",
+        "move 6/668 · 1U · 0.2s · paused",
+        false
+    ));
+    assert!(!line_matches(
+        "puzzles/x.txt: 4×4, 2 blanks",
+        "puzzles/x.txt: 4×4, 3 blanks",
+        false
+    ));
+    assert!(line_matches(
+        r#"  "time_ms": 0.45,"#,
+        r#"  "time_ms": 1.5,"#,
+        false
+    ));
+    assert!(!line_matches(
+        r#"  "moves": 72,"#,
+        r#"  "moves": 73,"#,
+        false
+    ));
+    assert!(line_matches(
+        r#"    "6": 0.84902..."#,
+        r#"    "6": 0.8490249336222415,"#,
+        false
+    ));
+    assert!(!line_matches(
+        r#"    "6": 0.84903..."#,
+        r#"    "6": 0.8490249336222415,"#,
+        false
+    ));
     let lines = ["a 1", "b 2", "c 3"];
     let exp = |v: &[&str]| v.iter().map(|s| (*s).to_string()).collect::<Vec<_>>();
     assert!(lines_match(&exp(&["a 1", "...", "c 3"]), &lines, false));

@@ -8,13 +8,13 @@ use std::collections::BTreeMap;
 
 use proptest::prelude::*;
 use roxmltree::Document;
-use sbp::solution::Status;
-use sbp::solve::{SolveOptions, solve};
 use sbp::draw::board::{Timing, animation_svg, frame_svg};
 use sbp::draw::chart::{RateChart, RatePoint, RateSeries, rate_svg};
 use sbp::draw::field::FieldPicture;
 use sbp::field::{Method, solve as solve_field};
 use sbp::generate::{instance_rng, solved, uniform};
+use sbp::solution::Status;
+use sbp::solve::{SolveOptions, solve};
 use sbp::tui::Player;
 use sbp::tui::cast::write_cast;
 

@@ -36,11 +36,11 @@ use std::time::{Duration, Instant};
 use crate::mapf_check;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError, TestRunner};
-use sbp::solution::{Planner, Status};
-use sbp::solve::{SolveOptions, solve};
 use sbp::field::{GaussSeidel, PairSolver, gauss_seidel_pair};
 use sbp::graph::{LabeledGraph, read_dimacs, read_edge_list};
 use sbp::plan::{Bound, Realization, astar, mstar, shortest_path};
+use sbp::solution::{Planner, Status};
+use sbp::solve::{SolveOptions, solve};
 use sbp::text::ParseError;
 
 /// What the cases reached, for the report: graphs parsed, fields solved and verified, fields

@@ -193,7 +193,15 @@ fn cli_refines_by_default_and_not_with_none() {
     let scen = format!("{dir}/scen/random-32-32-10-random-1.scen");
     let out = common::temp_path("lns-plan.txt");
     let o = common::sbp(&[
-        "mapf", &map, "--scen", &scen, "--agents", "100", "--time-limit", "1", "--out",
+        "mapf",
+        &map,
+        "--scen",
+        &scen,
+        "--agents",
+        "100",
+        "--time-limit",
+        "1",
+        "--out",
         out.to_str().unwrap(),
     ]);
     let text = String::from_utf8_lossy(&o.stdout);
@@ -201,13 +209,28 @@ fn cli_refines_by_default_and_not_with_none() {
     assert!(text.contains("best solution"), "{text}");
     assert!(text.contains("refine: lns"), "{text}");
     let check = common::sbp(&[
-        "mapf", &map, "--scen", &scen, "--agents", "100", "--check", out.to_str().unwrap(),
+        "mapf",
+        &map,
+        "--scen",
+        &scen,
+        "--agents",
+        "100",
+        "--check",
+        out.to_str().unwrap(),
     ]);
-    assert_eq!(check.status.code(), Some(0), "{}", String::from_utf8_lossy(&check.stdout));
+    assert_eq!(
+        check.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&check.stdout)
+    );
     let o = common::sbp(&[
         "mapf", &map, "--scen", &scen, "--agents", "100", "--refine", "none",
     ]);
     let text = String::from_utf8_lossy(&o.stdout);
-    assert!(!text.contains("best solution") && !text.contains("refine: lns"), "{text}");
+    assert!(
+        !text.contains("best solution") && !text.contains("refine: lns"),
+        "{text}"
+    );
     let _ = std::fs::remove_file(out);
 }

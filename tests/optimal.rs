@@ -10,12 +10,12 @@ use std::sync::{Arc, LazyLock, Mutex};
 use ahash::AHashMap;
 
 use proptest::prelude::*;
-use sbp::solution::{Planner, Status};
-use sbp::solve::{SolveOptions, solve};
+use sbp::generate::{instance_rng, random_walls, scrambled, solved, uniform};
 use sbp::optimal::heuristic::{Bound, manhattan_conflicts, positions};
 use sbp::optimal::{Goal, OptimalOptions, PartitionSpec, PdbDir, search, tables};
-use sbp::generate::{instance_rng, random_walls, scrambled, solved, uniform};
 use sbp::puzzle::{Board, Cell, Puzzle};
+use sbp::solution::{Planner, Status};
+use sbp::solve::{SolveOptions, solve};
 
 /// Packs a board's cells (4 bits each; at most 16 cells and 15 tiles).
 fn pack(b: &Board) -> u64 {
@@ -265,12 +265,13 @@ fn bounded_on_5x5_stays_within_the_weight() {
     for blanks in [1, 2] {
         let goal = solved(5, 5, blanks, &[]);
         for w in [2.0, 3.0] {
-            let options = SolveOptions::default()
-                .planner(Planner::Bounded)
-                .optimal(OptimalOptions {
-                    weight: w,
-                    ..small_patterns("5x5", 400_000)
-                });
+            let options =
+                SolveOptions::default()
+                    .planner(Planner::Bounded)
+                    .optimal(OptimalOptions {
+                        weight: w,
+                        ..small_patterns("5x5", 400_000)
+                    });
             for i in 0..3 {
                 let mut rng = instance_rng(14, &[blanks as u64, i]);
                 let p = uniform(&goal, &mut rng);
@@ -331,7 +332,14 @@ fn a_node_limit_reports_the_complete_planners_solution_and_a_true_bound() {
     // Korf's instance 1 has optimum 57.
     assert!(sol.stats.lower_bound <= 57 && sol.stats.lower_bound >= manhattan_conflicts(&p));
     assert!(sol.moves.len() > 57);
-    assert_eq!(sol.failure, Some(sbp::Failure::NodeLimit { limit: 5000 }).map(|why| sbp::Failure::NotProven { why: Box::new(why), moves: sol.moves.len(), lower_bound: sol.stats.lower_bound }));
+    assert_eq!(
+        sol.failure,
+        Some(sbp::Failure::NodeLimit { limit: 5000 }).map(|why| sbp::Failure::NotProven {
+            why: Box::new(why),
+            moves: sol.moves.len(),
+            lower_bound: sol.stats.lower_bound
+        })
+    );
 }
 
 /// All of Korf's 100 with the published lengths. Needs the one-blank 7-7-1 tables (115 MB,

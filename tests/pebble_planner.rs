@@ -6,12 +6,12 @@ use crate::common;
 
 use proptest::prelude::*;
 use rand::SeedableRng;
-use sbp::solution::Status;
-use sbp::solve::{SolveOptions, solve};
+use sbp::generate::{instance_rng, random_walk, random_walls, solved, uniform};
 use sbp::pebble::plan::complete;
 use sbp::pebble::verdict::decide;
-use sbp::generate::{instance_rng, random_walk, random_walls, solved, uniform};
 use sbp::puzzle::{Board, Cell, Move, Puzzle, Verdict};
+use sbp::solution::Status;
+use sbp::solve::{SolveOptions, solve};
 
 fn key(c: Cell) -> i64 {
     match c {

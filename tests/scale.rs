@@ -8,11 +8,11 @@ use std::collections::VecDeque;
 
 use common::{sbp, temp_file, temp_path};
 use proptest::prelude::*;
-use sbp::solution::{KeptMoves, Status};
-use sbp::solve::{SolveOptions, solve, solve_into};
 use sbp::generate::{instance_rng, random_walls, solved, uniform};
 use sbp::puzzle::geometry::{Rect, flood_fill, open_rectangle};
 use sbp::puzzle::{Board, Cell, Dir, Move, Puzzle};
+use sbp::solution::{KeptMoves, Status};
+use sbp::solve::{SolveOptions, solve, solve_into};
 
 fn board(rows: usize, cols: usize, blanks: usize, seed: u64) -> Puzzle {
     let mut rng = instance_rng(seed, &[rows as u64, cols as u64, blanks as u64]);

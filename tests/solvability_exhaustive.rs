@@ -9,9 +9,9 @@ use std::collections::{HashSet, VecDeque};
 
 use proptest::prelude::*;
 use rand::SeedableRng;
-use sbp::pebble::verdict::decide;
 use sbp::generate::{random_walk, solved};
 use sbp::pebble::solvability;
+use sbp::pebble::verdict::decide;
 use sbp::puzzle::{Board, Cell, Puzzle, Verdict};
 
 /// Every board reachable from `goal`.

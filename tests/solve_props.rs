@@ -4,10 +4,10 @@
 use crate::common;
 
 use proptest::prelude::*;
-use sbp::solution::{Planner, Status};
-use sbp::solve::{SolveOptions, solve};
 use sbp::generate::{instance_rng, solved, uniform};
 use sbp::puzzle::{Board, Cell, Puzzle};
+use sbp::solution::{Planner, Status};
+use sbp::solve::{SolveOptions, solve};
 
 fn board(rows: usize, cols: usize, blanks: usize, seed: u64) -> Puzzle {
     let mut rng = instance_rng(seed, &[rows as u64, cols as u64, blanks as u64]);

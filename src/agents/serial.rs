@@ -25,14 +25,15 @@ use crate::puzzle::geometry::manhattan;
 use crate::puzzle::search::{SearchOutcome, bfs_within};
 use crate::puzzle::{Board, Cell, Move, TileId};
 
+use crate::cell_field::{
+    CostModel, Downhill, FieldCount, MEMO_CELLS, window_descent, window_field,
+};
 use crate::solution::{Phase, SerialError};
-use crate::cell_field::{CostModel, Downhill, FieldCount, MEMO_CELLS, window_descent, window_field};
 
 /// Longest reach of one leg of a leader or a blank: its field lives on the box from where it
 /// is towards where it goes, at most `LEG × LEG` cells (plus a margin of one for blanks), so
 /// that every field of a solve is small enough to be recalled by content.
 pub const LEG: usize = 5;
-
 
 /// One line of the freezing order: its cells from the first to the corner, the offset of the
 /// cell one step inward (`cols` for a row, 1 for a column), and the region it is cut from.

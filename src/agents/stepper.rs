@@ -22,12 +22,11 @@ use crate::puzzle::{Board, Cell, Move, Puzzle, TileId};
 use crate::solution::StepperEnd;
 
 use crate::cell_field::{CellField, crf_cost};
-use crate::solution::strip::{board_hash, tile_key};
 use crate::puzzle::geometry::Rect;
+use crate::solution::strip::{board_hash, tile_key};
 
 /// Weight of the "opens a cell another tile wants" term.
 const PULL: f64 = 0.5;
-
 
 /// Result of a stepper run.
 #[derive(Debug, Clone)]

@@ -20,8 +20,8 @@ use std::io::{IsTerminal, Write};
 use anyhow::{Context, bail};
 
 use super::puzzle::{SolveArgs, write_result};
-use sbp::solution::{Solution, Status};
 use sbp::puzzle::Puzzle;
+use sbp::solution::{Solution, Status};
 use sbp::tui::player::{MAX_FPS, MIN_FPS, check_fps};
 use sbp::tui::{Player, term};
 

@@ -11,11 +11,11 @@ use serde_json::json;
 
 use super::journal;
 use super::puzzle::{PlannerArg, SearchArgs, parse_size};
-use super::{EXIT_BAD_INPUT, EXIT_NOT_SOLVED, EXIT_OK, write_atomically};
-use sbp::solution::Planner;
-use sbp::solve::SolveOptions;
+use super::{EXIT_NOT_SOLVED, EXIT_OK, write_atomically};
 use sbp::experiment::boards::{self, Amount};
 use sbp::experiment::{self, BatchControl, GroupStats, InputFormat, Record, summarize};
+use sbp::solution::Planner;
+use sbp::solve::SolveOptions;
 
 /// Output of a batch.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

@@ -10,12 +10,12 @@ use serde_json::json;
 
 use super::{EXIT_NOT_SOLVED, EXIT_OK, EXIT_UNSOLVABLE, Format, write_atomically};
 use sbp::mapf::guide::Ties;
+use sbp::mapf::lns::Destroy;
 use sbp::mapf::plan::{PlanHeader, read_plan_file, write_plan_file};
 use sbp::mapf::{
     FoundPlan, GuideKind, MapfOptions, MapfReport, MapfStatus, Objective, Refine, Rules, solve,
     validate,
 };
-use sbp::mapf::lns::Destroy;
 use sbp::puzzle::Board;
 use sbp::puzzle::movingai::{Agents, read_map_file, read_scen_file};
 use sbp::text::source_name;

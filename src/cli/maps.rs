@@ -8,13 +8,13 @@ use std::path::Path;
 use anyhow::{Context, bail};
 use rand::RngExt;
 
-use sbp::solution::Solution;
 use sbp::mapf::plan::{PlanHeader, write_plan_file};
 use sbp::mapf::schedule::parallelize;
 use sbp::mapf::{Plan, PlanCosts, Rules, validate};
 use sbp::pebble::structure::CellGraph;
 use sbp::puzzle::movingai::{Scenario, read_map_file, read_scen_file, xy};
 use sbp::puzzle::{Board, Cell, MAX_PUZZLE_BYTES, Puzzle, parse};
+use sbp::solution::Solution;
 use sbp::text::{read_text_limited, source_name};
 
 /// A puzzle as loaded from the command line, and where it came from.
@@ -322,10 +322,8 @@ pub fn gen_on_map(
     for v in 0..g.len() {
         by_region[comp[v]].push(v);
     }
-    let mut rng = sbp::generate::instance_rng(
-        seed,
-        &[map.rows() as u64, map.cols() as u64, agents as u64],
-    );
+    let mut rng =
+        sbp::generate::instance_rng(seed, &[map.rows() as u64, map.cols() as u64, agents as u64]);
     // Starts: a uniform sample of the passable cells.
     let mut cells: Vec<usize> = (0..g.len()).collect();
     for i in 0..agents {

@@ -5,8 +5,8 @@ use std::io::Write;
 use std::path::Path;
 
 use anyhow::Context;
-use sbp::solution::{MoveSink, Phase};
 use sbp::puzzle::Move;
+use sbp::solution::{MoveSink, Phase};
 
 use super::output::Output;
 

@@ -8,8 +8,8 @@ use anyhow::{Context, bail};
 use clap::{Args, Subcommand};
 
 use super::{EXIT_NOT_SOLVED, EXIT_OK};
-use sbp::optimal::{OptimalError, OptimalOptions, PartitionSpec, PdbDir, tables_with};
 use sbp::generate::solved;
+use sbp::optimal::{OptimalError, OptimalOptions, PartitionSpec, PdbDir, tables_with};
 
 /// `sbp pdb` subcommands.
 #[derive(Debug, Subcommand)]
@@ -55,7 +55,7 @@ pub fn run(cmd: &PdbCommand) -> anyhow::Result<u8> {
 
 fn build(args: &BuildArgs) -> anyhow::Result<u8> {
     let puzzle = match (&args.file, args.size) {
-        (Some(path), _) => super::maps::load(path, None, None)?.puzzle,
+        (Some(path), _) => super::maps::load(path, None, None, None)?.puzzle,
         (None, Some((rows, cols))) => {
             if args.blanks == 0 || args.blanks >= rows * cols {
                 bail!("--blanks must be between 1 and {}", rows * cols - 1);

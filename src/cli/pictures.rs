@@ -10,7 +10,6 @@ use clap::Args;
 
 use super::puzzle::{SolveArgs, parse_size};
 use super::write_atomically;
-use sbp::solution::{Solution, Status};
 use sbp::draw::board::{Timing, animation_svg, frame_svg};
 use sbp::draw::field::FieldPicture;
 use sbp::draw::hops::{HopPlot, hops_svg};
@@ -19,6 +18,7 @@ use sbp::experiment::{GroupStats, Record};
 use sbp::graph::{Graph, Grid, LabeledGraph};
 use sbp::puzzle::movingai::read_map;
 use sbp::puzzle::{Board, Cell, Puzzle};
+use sbp::solution::{Solution, Status};
 use sbp::text::{read_text, source_name};
 use sbp::tui::Player;
 use sbp::tui::cast::write_cast;

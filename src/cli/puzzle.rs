@@ -9,12 +9,12 @@ use clap::{Args, ValueEnum};
 use serde_json::json;
 
 use super::{EXIT_NOT_SOLVED, EXIT_OK, EXIT_UNSOLVABLE, Format};
-use sbp::solution::{Planner, Solution, Status};
-use sbp::solve::{SolveOptions, solve, solve_into_with, solve_with};
-use sbp::optimal::{OptimalOptions, PartitionSpec, PdbDir};
 use sbp::generate::{instance_rng, random_walls, scrambled, solved, uniform};
+use sbp::optimal::{OptimalOptions, PartitionSpec, PdbDir};
 use sbp::pebble::solvability;
 use sbp::puzzle::{MoveList, Puzzle, Verdict};
+use sbp::solution::{Planner, Solution, Status};
+use sbp::solve::{SolveOptions, solve_into_with, solve_with};
 use sbp::text::source_name;
 
 /// Planner choice on the command line.
@@ -578,8 +578,7 @@ fn write_text(
             let complete = matches!(
                 sol.planner,
                 Planner::Optimal | Planner::Bounded | Planner::Auto
-            )
-                && !sol.moves.is_empty()
+            ) && !sol.moves.is_empty()
                 && p.verify(&sol.moves).is_ok();
             if complete {
                 writeln!(

@@ -100,7 +100,9 @@ fn section(roff: &mut Roff, name: &str, text: &str) {
     roff.control("SH", [name]);
     for paragraph in text.trim().split("\n\n") {
         if paragraph.starts_with("$ ") || paragraph.starts_with("  ") {
-            roff.control("PP", []).control("RS", ["4"]).control("nf", []);
+            roff.control("PP", [])
+                .control("RS", ["4"])
+                .control("nf", []);
             for line in paragraph.lines() {
                 roff.text([roman(line)]);
             }
@@ -108,7 +110,8 @@ fn section(roff: &mut Roff, name: &str, text: &str) {
         } else if let Some((tag, body)) = paragraph.split_once(" :: ") {
             roff.control("TP", []).text([bold(tag)]).text([roman(body)]);
         } else {
-            roff.control("PP", []).text([roman(paragraph.replace('\n', " "))]);
+            roff.control("PP", [])
+                .text([roman(paragraph.replace('\n', " "))]);
         }
     }
 }

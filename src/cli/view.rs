@@ -124,7 +124,7 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<u8> {
             args.input.display()
         );
     }
-    let loaded = super::maps::load(&args.input, args.scen.as_deref(), args.agents)?;
+    let loaded = super::maps::load(&args.input, args.scen.as_deref(), args.agents, None)?;
     let puzzle = loaded.puzzle;
     let moves = match &args.moves {
         Some(path) => {
@@ -226,7 +226,7 @@ fn view_plan(args: &ViewArgs, map_path: &Path, plan_path: &Path, out: &Path) -> 
 pub fn after_solve(
     args: &super::puzzle::SolveArgs,
     puzzle: &Puzzle,
-    sol: &sbp::agents::Solution,
+    sol: &sbp::solution::Solution,
     moves_file: Option<&Path>,
 ) -> anyhow::Result<()> {
     let Some(path) = &args.view else {
@@ -242,9 +242,9 @@ pub fn after_solve(
         None => &sol.moves,
     };
     let status = match sol.status {
-        sbp::agents::Status::Solved => "solved",
-        sbp::agents::Status::Failed => "not solved",
-        sbp::agents::Status::Unsolvable => "unsolvable",
+        sbp::solution::Status::Solved => "solved",
+        sbp::solution::Status::Failed => "not solved",
+        sbp::solution::Status::Unsolvable => "unsolvable",
     };
     let info = vec![
         (

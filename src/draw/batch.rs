@@ -198,7 +198,10 @@ pub fn ratio_chart(stats: &[GroupStats]) -> MovesChart {
         series,
         bounds: vec![MovesSeries {
             name: "lower bound".into(),
-            points: sides.into_iter().map(|x| MovesPoint { x, moves: 1.0 }).collect(),
+            points: sides
+                .into_iter()
+                .map(|x| MovesPoint { x, moves: 1.0 })
+                .collect(),
         }],
         reference: None,
     }
@@ -254,8 +257,8 @@ fn bound_series(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solution::{Planner, Status};
     use crate::experiment::summarize;
+    use crate::solution::{Planner, Status};
 
     fn record(index: usize, n: usize, blanks: usize, planner: Planner, solved: bool) -> Record {
         Record {

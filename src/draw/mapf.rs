@@ -5,8 +5,8 @@
 use std::collections::BTreeMap;
 
 use super::chart::{MovesChart, MovesPoint, MovesSeries, RateChart, RatePoint, RateSeries};
-use crate::mapf::MapfStatus;
 use crate::experiment::mapf::{MapfGroup, MapfRecord};
+use crate::mapf::MapfStatus;
 
 /// The map's name without its `.map` extension.
 fn stem(map: &str) -> &str {
@@ -169,7 +169,12 @@ pub fn ratio_chart(records: &[MapfRecord], external: &[ExternalRun]) -> MovesCha
     };
     for r in records.iter().filter(|r| r.status == MapfStatus::Solved) {
         if let Some(first) = r.first_soc {
-            add(format!("sbp {} first", r.guide.name()), r.agents, first, r.soc_lb);
+            add(
+                format!("sbp {} first", r.guide.name()),
+                r.agents,
+                first,
+                r.soc_lb,
+            );
         }
         if let (Some(best), true) = (r.soc, r.refine != crate::mapf::Refine::None) {
             let name = format!("sbp {} {}", r.guide.name(), r.refine.name());
@@ -322,7 +327,12 @@ mod tests {
         let names: Vec<&str> = chart.series.iter().map(|s| s.name.as_str()).collect();
         assert_eq!(
             names,
-            ["lacam3 first", "sbp distance first", "sbp distance lns", "sbp field-all first"]
+            [
+                "lacam3 first",
+                "sbp distance first",
+                "sbp distance lns",
+                "sbp field-all first"
+            ]
         );
         assert_eq!(chart.series[0].points[0].moves, 1.1);
         assert_eq!(chart.series[2].points[0].moves, 1.2);

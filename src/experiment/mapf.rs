@@ -4,11 +4,11 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::stats::wilson95;
+use super::stats::{mean, median, sorted};
 use crate::mapf::guide::GuideKind;
 use crate::mapf::lacam::Objective;
 use crate::mapf::solve::{MapfReport, MapfStatus, Refine};
-use super::stats::{mean, median, sorted};
-use super::stats::wilson95;
 
 /// One run of `sbp batch mapf` (one line of its `jsonl` output).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

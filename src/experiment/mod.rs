@@ -12,10 +12,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 
+use crate::generate::{instance_rng, scrambled, solved, uniform};
+use crate::puzzle::Puzzle;
 use crate::solution::{Planner, Status};
 use crate::solve::{SolveOptions, solve};
-use crate::puzzle::Puzzle;
-use crate::generate::{instance_rng, scrambled, solved, uniform};
 use crate::text::{ReadError, read_text};
 use rand::RngExt;
 

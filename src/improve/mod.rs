@@ -18,8 +18,8 @@ use std::time::Instant;
 
 use ahash::AHashMap;
 
-use crate::solution::strip::tile_key;
 use crate::puzzle::{Board, Move};
+use crate::solution::strip::tile_key;
 
 /// Options of [`improve`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -88,7 +88,7 @@ pub fn cancel_pairs(moves: &[Move]) -> Vec<Move> {
 /// `O(cells + moves)` expected time, `O(moves)` memory.
 pub fn cut_cycles(start: &Board, moves: &[Move]) -> Option<Vec<Move>> {
     let mut board = start.clone();
-    let mut hash = crate::agents::strip::board_hash(&board);
+    let mut hash = crate::solution::strip::board_hash(&board);
     let mut kept: Vec<Move> = Vec::with_capacity(moves.len());
     // hashes[i]: the state after i kept moves; index: hash -> i.
     let mut hashes = vec![hash];
@@ -153,7 +153,11 @@ pub fn improve(
     let mut li = 0;
     // Windows per round: grown while rounds end well before the deadline, so that a short
     // budget goes to the most wasteful windows first.
-    let mut max_windows = if options.deadline.is_some() { 256 } else { usize::MAX };
+    let mut max_windows = if options.deadline.is_some() {
+        256
+    } else {
+        usize::MAX
+    };
     while !out_of_time() && idle < lengths.len() && !best.is_empty() {
         let length = lengths[li % lengths.len()];
         li += 1;
@@ -202,10 +206,7 @@ mod tests {
     fn nested_inverse_pairs_cancel() {
         let a = mv(0, Dir::Left);
         let b = mv(1, Dir::Up);
-        assert_eq!(
-            cancel_pairs(&[a, b, b.inverse(), a.inverse(), b]),
-            vec![b]
-        );
+        assert_eq!(cancel_pairs(&[a, b, b.inverse(), a.inverse(), b]), vec![b]);
     }
 
     #[test]

@@ -352,8 +352,7 @@ mod tests {
         }
         let region = vec![4, 5, 7, 8];
         let target: Vec<Cell> = region.iter().map(|&c| board.cell(c)).collect();
-        let best =
-            shortest_in(&p.start, &region, &target, 7, &ImproveOptions::default()).unwrap();
+        let best = shortest_in(&p.start, &region, &target, 7, &ImproveOptions::default()).unwrap();
         assert_eq!(best.len(), 4);
         assert_eq!(p.start.replay(&best).unwrap(), board);
     }

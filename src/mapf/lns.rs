@@ -251,7 +251,9 @@ impl Occupancy for View<'_> {
         if owner != NONE && !self.group.contains(&owner) {
             return Some(u32::MAX - 1);
         }
-        (0..self.horizon()).rev().find(|&t| self.occupant(v, t) != NONE)
+        (0..self.horizon())
+            .rev()
+            .find(|&t| self.occupant(v, t) != NONE)
     }
 
     fn horizon(&self) -> u32 {
@@ -386,7 +388,8 @@ pub fn refine(
 
 /// A random stream's seed from the run's seed, the round and the proposal (SplitMix64 mixing).
 fn stream(seed: u64, round: u64, j: u64) -> u64 {
-    let mut z = seed ^ round.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ j.wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    let mut z =
+        seed ^ round.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ j.wrapping_mul(0xbf58_476d_1ce4_e5b9);
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
     z ^ (z >> 31)
@@ -571,7 +574,10 @@ impl Refiner<'_> {
     /// New paths for `group`, planned in its order against the others; `None` when the budget
     /// (the group's old cost) cannot be met.
     fn replan(&self, group: &[u32]) -> Option<Vec<Vec<u32>>> {
-        let old: Vec<usize> = group.iter().map(|&a| cost(&self.paths[a as usize])).collect();
+        let old: Vec<usize> = group
+            .iter()
+            .map(|&a| cost(&self.paths[a as usize]))
+            .collect();
         let mut view = View {
             table: &self.table,
             group,
@@ -581,7 +587,10 @@ impl Refiner<'_> {
         let mut budget: usize = old.iter().sum();
         for (j, &a) in group.iter().enumerate() {
             let i = a as usize;
-            let rest_lb: usize = group[j + 1..].iter().map(|&b| self.lb[b as usize] as usize).sum();
+            let rest_lb: usize = group[j + 1..]
+                .iter()
+                .map(|&b| self.lb[b as usize] as usize)
+                .sum();
             let max_cost = match self.options.objective {
                 Objective::Soc => budget.checked_sub(rest_lb)?,
                 Objective::Makespan => makespan,

@@ -85,9 +85,9 @@ pub fn parallelize(start: &Board, moves: &[Move]) -> Result<Plan, ReplayError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::generate::{instance_rng, random_walk};
     use crate::mapf::plan::{Rules, validate};
     use crate::puzzle::Puzzle;
-    use crate::generate::{instance_rng, random_walk};
     use proptest::prelude::*;
 
     fn check(p: &Puzzle, moves: &[Move]) -> crate::mapf::PlanCosts {

@@ -212,15 +212,25 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
         && let Some(first) = &result.first
     {
         let from = started.elapsed();
-        let lns = refine(&inst, &guides, &first.configs, &lns_options(options, deadline));
-        report.improvements.extend(lns.improvements.iter().map(|&(t, soc, makespan)| {
-            let c = match options.objective {
-                Objective::Soc => soc,
-                Objective::Makespan => makespan,
-            };
-            (t + from, c as u64)
-        }));
-        let elapsed = lns.improvements.last().map_or(first.elapsed + offset, |i| i.0 + from);
+        let lns = refine(
+            &inst,
+            &guides,
+            &first.configs,
+            &lns_options(options, deadline),
+        );
+        report
+            .improvements
+            .extend(lns.improvements.iter().map(|&(t, soc, makespan)| {
+                let c = match options.objective {
+                    Objective::Soc => soc,
+                    Objective::Makespan => makespan,
+                };
+                (t + from, c as u64)
+            }));
+        let elapsed = lns
+            .improvements
+            .last()
+            .map_or(first.elapsed + offset, |i| i.0 + from);
         let refined = Solution {
             configs: lns.configs,
             elapsed: elapsed.saturating_sub(offset),

@@ -143,7 +143,12 @@ thread_local! {
     static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::default();
 }
 
-fn plan_with(s: &mut Scratch, inst: &Instance, occ: &impl Occupancy, q: &Query) -> Option<Vec<u32>> {
+fn plan_with(
+    s: &mut Scratch,
+    inst: &Instance,
+    occ: &impl Occupancy,
+    q: &Query,
+) -> Option<Vec<u32>> {
     let earliest = earliest_rest(occ, q.goal);
     let horizon = occ.horizon().max(earliest);
     let h = |v: u32| q.dist[v as usize];
@@ -162,7 +167,8 @@ fn plan_with(s: &mut Scratch, inst: &Instance, occ: &impl Occupancy, q: &Query) 
     s.nodes.clear();
     s.open.clear();
     s.nodes.push((q.start, 0, NONE));
-    s.open.push(Reverse((f_of(0, q.start), Reverse(0u32), 0u32)));
+    s.open
+        .push(Reverse((f_of(0, q.start), Reverse(0u32), 0u32)));
     let mut expanded = 0usize;
     while let Some(Reverse((_, Reverse(t), idx))) = s.open.pop() {
         let (v, _, _) = s.nodes[idx as usize];
@@ -323,7 +329,14 @@ mod tests {
         assert!(path_fits(&inst, &occ, &p, true));
         // Parked in the pocket for good, it blocks nothing; parked on cell 7 it would.
         let occ = Paths(vec![[9, 8, 7].iter().map(|&c| v(c)).collect()]);
-        assert_eq!(plan(&inst, &occ, &query(&inst, &inst.distances_from(inst.goals[0]), true)), None);
+        assert_eq!(
+            plan(
+                &inst,
+                &occ,
+                &query(&inst, &inst.distances_from(inst.goals[0]), true)
+            ),
+            None
+        );
     }
 
     #[test]

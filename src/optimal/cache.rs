@@ -33,7 +33,6 @@ pub fn default_dir() -> Option<PathBuf> {
         .or_else(|| nonempty("HOME").map(|h| PathBuf::from(h).join(".cache").join("sbp")))
 }
 
-
 /// The header text of a pattern's table: every fact the table depends on. (The free-cell
 /// header is the one format 2 always had, so existing cache files stay valid.)
 pub fn header(geometry: &Geometry, goal: &[u8], abstraction: Abstraction) -> String {

@@ -23,7 +23,6 @@ pub(crate) mod position;
 pub(crate) mod wastar;
 
 use std::collections::HashSet;
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::{LazyLock, Mutex};
 use std::time::{Duration, Instant};
@@ -184,7 +183,6 @@ impl PartitionSpec {
     }
 }
 
-
 /// Options of the optimal and bounded planners.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OptimalOptions {
@@ -219,8 +217,6 @@ impl Default for OptimalOptions {
         }
     }
 }
-
-
 
 /// The pattern databases of a puzzle's goal, ready for search.
 #[derive(Debug, Clone)]
@@ -449,7 +445,6 @@ pub enum Goal {
     /// A solution at most `weight` times the optimum.
     Bounded,
 }
-
 
 /// The result of [`search`].
 #[derive(Debug, Clone)]

@@ -40,7 +40,6 @@ pub fn placements(n: usize, k: usize) -> Option<u64> {
     })
 }
 
-
 /// Most memory a one-blank build may use for its visited sets (8 bytes per placement): 1 GB,
 /// so 7-tile tables on 16 cells (461 MB) and 5-tile tables on 25 cells qualify, 8-tile tables
 /// on 16 cells (4.2 GB) do not and stay free-cell tables.

@@ -16,9 +16,9 @@
 use super::mover::{move_tile, move_tile_leaving};
 use super::structure::CellGraph;
 use super::work::Work;
-use crate::solution::Stuck;
 use crate::puzzle::search::{SearchOutcome, bfs_within};
 use crate::puzzle::{Cell, TileId};
+use crate::solution::Stuck;
 
 /// How many windows, nearest first, an exchange tries before giving up.
 const WINDOWS_TRIED: usize = 24;
@@ -494,8 +494,8 @@ pub fn cycle3(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solution::Phase;
     use crate::puzzle::Puzzle;
+    use crate::solution::Phase;
 
     #[test]
     fn swaps_leave_everything_else_in_place() {

@@ -27,6 +27,6 @@ pub(crate) mod transport;
 pub mod verdict;
 pub(crate) mod work;
 
+pub use crate::solution::Stuck;
 pub use reach::MAX_KEYS;
 pub use solvability::{solvability, solvability_and_search};
-pub use crate::solution::Stuck;

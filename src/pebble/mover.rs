@@ -8,8 +8,8 @@ use std::collections::VecDeque;
 use super::reach::{Layout, companion_range, step_targets};
 use super::structure::CellGraph;
 use super::work::Work;
-use crate::solution::Stuck;
 use crate::puzzle::{Cell, TileId};
+use crate::solution::Stuck;
 
 /// How the search reached a key.
 #[derive(Debug, Clone, Copy)]
@@ -475,9 +475,9 @@ fn arrange(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solution::Phase;
     use crate::pebble::reach::Reach;
     use crate::puzzle::Puzzle;
+    use crate::solution::Phase;
 
     /// Moves every tile to every vertex its class allows, on boards with corridors and cut
     /// vertices, and checks the mover succeeds exactly where the classes say it can.

@@ -17,11 +17,11 @@
 use super::mover::move_tile;
 use super::structure::CellGraph;
 use super::work::Work;
-use crate::solution::Stuck;
-use crate::solution::Phase;
 use crate::cell_field::{CellField, crf_cost};
 use crate::puzzle::geometry::Rect;
 use crate::puzzle::{Cell, TileId};
+use crate::solution::Phase;
+use crate::solution::Stuck;
 
 /// The serialization pass over one region.
 struct Peel<'a> {

@@ -21,10 +21,10 @@ use super::structure::CellGraph;
 use super::transport::{align_cycle, transport};
 use super::verdict::{OwnedBlock, block_cycle, regions, rooted_blocks};
 use super::work::Work;
-use crate::solution::{Phase, SerialError, Stuck};
 use crate::puzzle::geometry::Rect;
 use crate::puzzle::search::{SearchOutcome, arrangement_count, bfs_within};
 use crate::puzzle::{Board, Cell, Move, Puzzle, TileId};
+use crate::solution::{Phase, SerialError, Stuck};
 
 /// Blocks with at most this many arrangements are solved by exhaustive search.
 const BLOCK_SEARCH: u64 = 100_000;
@@ -97,7 +97,12 @@ fn rectangle(g: &CellGraph) -> Option<Rect> {
     (rect.rows * rect.cols == cells.len()).then_some(rect)
 }
 
-fn solve_region(work: &mut Work, puzzle: &Puzzle, g: &CellGraph, ctx: &Ctx<'_>) -> Result<(), Stuck> {
+fn solve_region(
+    work: &mut Work,
+    puzzle: &Puzzle,
+    g: &CellGraph,
+    ctx: &Ctx<'_>,
+) -> Result<(), Stuck> {
     let goal = goal_of(puzzle, g);
     if is_done(work, g, &goal) {
         return Ok(());

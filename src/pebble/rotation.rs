@@ -318,8 +318,8 @@ fn theta_rotations(g: &CellGraph, base: usize) -> Option<(Vec<usize>, Vec<usize>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solution::Phase;
     use crate::puzzle::{Cell, Puzzle};
+    use crate::solution::Phase;
 
     #[test]
     fn three_cycles_on_a_thin_theta() {

@@ -3,8 +3,8 @@
 
 use super::structure::CellGraph;
 use super::work::Work;
-use crate::solution::Stuck;
 use crate::puzzle::Cell;
+use crate::solution::Stuck;
 
 fn is_blank(work: &Work, g: &CellGraph, v: usize) -> bool {
     work.board.cell(g.cell(v)) == Cell::Blank
@@ -109,8 +109,8 @@ pub fn align_cycle(work: &mut Work, g: &CellGraph, goal: &[Cell]) -> Result<(), 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solution::Phase;
     use crate::puzzle::Puzzle;
+    use crate::solution::Phase;
 
     #[test]
     fn blanks_go_where_asked() {

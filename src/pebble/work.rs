@@ -2,9 +2,8 @@
 //! planner shares: sliding, undoing, conjugating (inverting a stretch of moves by position) and
 //! transporting a blank along a path.
 
-use crate::solution::{Phase, Stuck};
 use crate::puzzle::{Board, Cell, Move};
-
+use crate::solution::{Phase, Stuck};
 
 /// The current board, the moves made so far (each with the planner part that made it) and the
 /// cells of every move, so that any stretch can be undone or replayed backwards by position.

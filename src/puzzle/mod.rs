@@ -5,7 +5,7 @@ pub mod board;
 pub mod geometry;
 pub mod movingai;
 pub mod parse;
-pub(crate) mod search;
+pub mod search;
 pub mod verdict;
 pub mod walk;
 

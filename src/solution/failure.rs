@@ -197,7 +197,9 @@ pub enum Failure {
     },
     /// The search stopped, and the complete planner's solution does not meet the promise
     /// (optimal, or within the weight of the bound).
-    #[error("{why}; the best solution found (by the complete planner) has {moves} moves, and every solution has at least {lower_bound}")]
+    #[error(
+        "{why}; the best solution found (by the complete planner) has {moves} moves, and every solution has at least {lower_bound}"
+    )]
     NotProven {
         /// Why the search stopped.
         why: Box<Failure>,

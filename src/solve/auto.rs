@@ -211,8 +211,8 @@ fn search_tier(
     } else {
         deadline.max(Instant::now() + DEFAULT_BUILD_ALLOWANCE)
     };
-    let mut opt = choose_tables(puzzle, &options.optimal, build_deadline)
-        .ok_or(OptimalError::TimeLimit)?;
+    let mut opt =
+        choose_tables(puzzle, &options.optimal, build_deadline).ok_or(OptimalError::TimeLimit)?;
     // Tables first, until the build deadline (they then stay loaded for the searches below).
     let small = arrangement_count(
         puzzle.rows() * puzzle.cols() - puzzle.wall_count(),
@@ -243,8 +243,7 @@ fn search_tier(
             let now = Instant::now();
             let end = search_deadline(now);
             let share = now + end.saturating_duration_since(now).mul_f64(0.7);
-            let out = search_with(puzzle, goal, &opt, Some(share.max(now)), progress)
-                ?;
+            let out = search_with(puzzle, goal, &opt, Some(share.max(now)), progress)?;
             if out.moves.is_some() || out.unreachable {
                 return Ok((out, "ida*"));
             }
@@ -257,8 +256,7 @@ fn search_tier(
                 &opt,
                 Some(search_deadline(Instant::now())),
                 progress,
-            )
-            ?;
+            )?;
             return Ok((out, "restarting weighted a*"));
         }
     };
@@ -273,8 +271,7 @@ fn search_tier(
         &rest,
         Some(search_deadline(Instant::now())),
         progress,
-    )
-    ?;
+    )?;
     out.lower_bound = out.lower_bound.max(ida_bound);
     if out.moves.as_ref().is_some_and(|m| m.len() >= incumbent) {
         out.moves = None;
@@ -292,9 +289,18 @@ fn choose_tables(
     options: &OptimalOptions,
     deadline: Instant,
 ) -> Option<OptimalOptions> {
-    let left = deadline.saturating_duration_since(Instant::now()).as_secs_f64();
+    let left = deadline
+        .saturating_duration_since(Instant::now())
+        .as_secs_f64();
     let fits = |spec: PartitionSpec| {
-        let plan = table_plan(puzzle, &OptimalOptions { partition: spec, ..*options }).ok()?;
+        let plan = table_plan(
+            puzzle,
+            &OptimalOptions {
+                partition: spec,
+                ..*options
+            },
+        )
+        .ok()?;
         let seconds = plan.to_build() as f64 * BUILD_NS_PER_ENTRY * 1e-9;
         (seconds <= left).then_some(OptimalOptions {
             partition: spec,
@@ -304,11 +310,11 @@ fn choose_tables(
     if matches!(options.partition, PartitionSpec::Sizes { .. }) {
         return fits(options.partition);
     }
-    [23u32, 20, 17, 14]
-        .into_iter()
-        .find_map(|bits| fits(PartitionSpec::Auto {
+    [23u32, 20, 17, 14].into_iter().find_map(|bits| {
+        fits(PartitionSpec::Auto {
             max_entries: 1 << bits,
-        }))
+        })
+    })
 }
 
 /// The solution of `best`, replayed; `lower_bound` proven; `optimal` only when the length

@@ -206,4 +206,3 @@ fn finalize(
     sol.stats.lower_bound = heuristic::manhattan_conflicts(puzzle);
     sol.stats.optimal = sol.status == Status::Solved && sol.stats.moves == sol.stats.lower_bound;
 }
-

@@ -100,4 +100,3 @@ pub fn solve_into_with(
     sol.phases.clear();
     sol
 }
-

@@ -103,4 +103,3 @@ impl SolveOptions {
 pub fn default_budget(puzzle: &Puzzle) -> usize {
     200 * puzzle.rows() * puzzle.cols()
 }
-

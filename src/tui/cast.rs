@@ -130,8 +130,8 @@ pub fn write_cast(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solve::{SolveOptions, solve};
     use crate::puzzle::Puzzle;
+    use crate::solve::{SolveOptions, solve};
 
     #[test]
     fn every_event_is_the_live_drawing_of_its_frame() {

@@ -5,8 +5,8 @@ use std::time::Duration;
 
 use super::TuiError;
 use super::render::{Frame, View};
-use crate::solution::{Phase, Planner, Solution, Status};
 use crate::puzzle::{Board, Move, Puzzle};
+use crate::solution::{Phase, Planner, Solution, Status};
 
 /// The slowest playback, in moves per second.
 pub const MIN_FPS: f64 = 0.1;

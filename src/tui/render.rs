@@ -22,8 +22,8 @@ use std::time::Duration;
 
 use super::style::{Color, HEAT_LEVELS, Line, Screen, Style, heat_level};
 use crate::cell_field::heat_map;
-use crate::solution::{Phase, Planner, Status};
 use crate::puzzle::{Board, Cell, Move, Puzzle, TileId};
+use crate::solution::{Phase, Planner, Status};
 
 /// The narrowest screen the renderer draws a board on (the status line needs some room).
 pub const MIN_WIDTH: usize = 24;

@@ -316,8 +316,8 @@ pub fn write_plain(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solve::{SolveOptions, solve};
     use crate::puzzle::Puzzle;
+    use crate::solve::{SolveOptions, solve};
     use crate::tui::style::Line;
 
     fn press(code: KeyCode, modifiers: KeyModifiers) -> Option<Key> {

@@ -141,7 +141,10 @@ pub fn tool(program: &str, test: &str) -> bool {
 ///
 /// # Panics
 /// When a move names no tile of the puzzle or no direction.
-pub fn json_moves(puzzle: &sbp::puzzle::Puzzle, moves: &serde_json::Value) -> Vec<sbp::puzzle::Move> {
+pub fn json_moves(
+    puzzle: &sbp::puzzle::Puzzle,
+    moves: &serde_json::Value,
+) -> Vec<sbp::puzzle::Move> {
     moves
         .as_array()
         .expect("a list of moves")
