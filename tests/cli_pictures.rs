@@ -645,10 +645,6 @@ fn check_asciicast(text: &str) -> (Value, Vec<(f64, String)>) {
 }
 
 #[test]
-#[expect(
-    clippy::too_many_lines,
-    reason = "one scenario: the recording, then its header and every frame checked"
-)]
 fn cast_is_an_asciicast_v2_recording_of_every_frame() {
     let cast = fresh("solve.cast");
     let out = sbp(&[

@@ -402,10 +402,12 @@ fn quick_start_main_job_solves_and_its_test_command_is_what_ci_runs() {
             .lines
             .iter()
             .find(|l| l.starts_with(prefix))
-            .map(|l| l.split('#').next().unwrap().trim().to_string())
-            .unwrap_or_else(|| panic!("{}: no `{prefix}` line", quick.at))
+            .map_or_else(
+                || panic!("{}: no `{prefix}` line", quick.at),
+                |l| l.split('#').next().unwrap().trim().to_string(),
+            )
     };
-    let (main_job, test) = (command("cargo run"), command("cargo test"));
+    let (main_job, test_command) = (command("cargo run"), command("cargo test"));
     assert_eq!(
         main_job,
         "cargo run --release -- solve puzzles/15-2blank.txt"
@@ -413,8 +415,8 @@ fn quick_start_main_job_solves_and_its_test_command_is_what_ci_runs() {
     // CI runs the README's test command, nothing else.
     let ci = std::fs::read_to_string(Path::new(ROOT).join(".ci/run")).unwrap();
     assert!(
-        ci.lines().any(|l| l.trim() == test),
-        ".ci/run does not run the README's test command `{test}`"
+        ci.lines().any(|l| l.trim() == test_command),
+        ".ci/run does not run the README's test command `{test_command}`"
     );
     // The main job: solved, a move count on the summary line, and moves that replay.
     let dir = sandbox("quick");

@@ -24,7 +24,7 @@ pub struct BuildArgs {
     /// A puzzle file whose goal (and walls and blanks) the tables are for.
     #[arg(required_unless_present = "size", conflicts_with = "size")]
     pub file: Option<PathBuf>,
-    /// Instead of a file: an open RxC board with the standard goal.
+    /// Instead of a file: an open `RxC` board with the standard goal.
     #[arg(long, value_parser = super::puzzle::parse_size)]
     pub size: Option<(usize, usize)>,
     /// With --size: the number of blanks (one-blank boards get the stronger one-blank tables).

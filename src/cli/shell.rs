@@ -50,7 +50,7 @@ pub fn man(args: &ManArgs) -> anyhow::Result<u8> {
         write_pages(cmd, dir, true)
             .with_context(|| format!("cannot write the pages into {}", dir.display()))?;
     } else {
-        let page = page(clap_mangen::Man::new(cmd), true)?;
+        let page = page(&clap_mangen::Man::new(cmd), true)?;
         let mut out = std::io::stdout().lock();
         out.write_all(page.as_bytes())?;
         out.flush()?;
@@ -66,13 +66,13 @@ fn write_pages(cmd: clap::Command, dir: &Path, top: bool) -> std::io::Result<()>
     }
     let man = clap_mangen::Man::new(cmd);
     let path = dir.join(man.get_filename());
-    std::fs::write(path, page(man, top)?)
+    std::fs::write(path, page(&man, top)?)
 }
 
-/// One page: what clap_mangen generates from the argument definitions, with the sections it
+/// One page: what `clap_mangen` generates from the argument definitions, with the sections it
 /// cannot know inserted before VERSION: the puzzle FORMAT, EXIT STATUS, FILES and EXAMPLES on
 /// the top-level page; EXIT STATUS and SEE ALSO on each command's page.
-fn page(man: clap_mangen::Man, top: bool) -> std::io::Result<String> {
+fn page(man: &clap_mangen::Man, top: bool) -> std::io::Result<String> {
     let mut buf = Vec::new();
     man.render(&mut buf)?;
     let generated = String::from_utf8_lossy(&buf).into_owned();

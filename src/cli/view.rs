@@ -145,7 +145,7 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<u8> {
         ),
     ];
     if moves.is_empty() {
-        info.push(("".into(), "no solution given: play it yourself".into()));
+        info.push((String::new(), "no solution given: play it yourself".into()));
     }
     println!(
         "{}",

@@ -336,7 +336,7 @@ mod tests {
         );
         assert_eq!(chart.series[0].points[0].moves, 1.1);
         assert_eq!(chart.series[2].points[0].moves, 1.2);
-        assert_eq!(chart.series[1].points[0].moves, (1.5 + 1.51) / 2.0);
+        assert_eq!(chart.series[1].points[0].moves, f64::midpoint(1.5, 1.51));
         assert!(chart.bounds[0].points.iter().all(|p| p.moves == 1.0));
         let svg = super::super::chart::moves_svg(&chart).unwrap();
         assert!(svg.contains("lacam3 first"));

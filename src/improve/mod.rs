@@ -86,6 +86,9 @@ pub fn cancel_pairs(moves: &[Move]) -> Vec<Move> {
 ///
 /// # Complexity
 /// `O(cells + moves)` expected time, `O(moves)` memory.
+///
+/// # Panics
+/// Never for moves that replay; an illegal move ends the cut (`None`).
 pub fn cut_cycles(start: &Board, moves: &[Move]) -> Option<Vec<Move>> {
     let mut board = start.clone();
     let mut hash = crate::solution::strip::board_hash(&board);

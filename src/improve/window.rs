@@ -181,6 +181,10 @@ fn widen(board: &Board, cells: &[usize], max: usize) -> Vec<usize> {
 ///
 /// # Complexity
 /// At most `options.window_nodes` stored positions of `region.len()` bytes each.
+#[expect(
+    clippy::too_many_lines,
+    reason = "one A* over the window: setup, the search loop and the path read back share their state"
+)]
 pub fn shortest_in(
     board: &Board,
     region: &[usize],

@@ -293,6 +293,10 @@ struct Refiner<'a> {
 ///
 /// # Panics
 /// If `configs` is empty or does not list every agent of `inst` at each step.
+#[expect(
+    clippy::too_many_lines,
+    reason = "the LNS loop: destroy, repair, accept, with its deadline and statistics in one place"
+)]
 pub fn refine(
     inst: &Instance,
     guides: &Guides,
@@ -665,7 +669,7 @@ impl Refiner<'_> {
             }
         }
         let h = paths.iter().map(Vec::len).max().unwrap_or(0);
-        self.table.grow(h, &group, &self.inst.goals);
+        self.table.grow(h, group, &self.inst.goals);
         for (&a, q) in group.iter().zip(paths) {
             self.table.write(q, a);
             for &v in &q[..q.len() - 1] {

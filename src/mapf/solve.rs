@@ -158,6 +158,10 @@ pub enum MapfError {
 /// # Errors
 /// [`MapfError::Guide`] when guides do not fit in memory or a field fails;
 /// [`MapfError::InvalidPlan`] if a plan fails validation.
+#[expect(
+    clippy::too_many_lines,
+    reason = "guides, first solution, refinement and the report in the order they run"
+)]
 pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<MapfReport, MapfError> {
     let started = Instant::now();
     let deadline = options.time_limit.map(|t| started + t);

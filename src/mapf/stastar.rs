@@ -111,13 +111,12 @@ impl Scratch {
     /// Closes `k`; false if it already was.
     #[inline]
     fn close(&mut self, k: usize) -> bool {
-        match &mut self.sparse {
-            Some(set) => set.insert(k),
-            None => {
-                let fresh = self.closed[k] != self.stamp;
-                self.closed[k] = self.stamp;
-                fresh
-            }
+        if let Some(set) = &mut self.sparse {
+            set.insert(k)
+        } else {
+            let fresh = self.closed[k] != self.stamp;
+            self.closed[k] = self.stamp;
+            fresh
         }
     }
 

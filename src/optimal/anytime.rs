@@ -75,10 +75,9 @@ pub fn restarting<B: Bound>(
         // A run's bound is min(C_run, open) over what it did not prune; pruned positions
         // cannot beat the incumbent, so min(that, incumbent) is a proven bound.
         let lb = match (run.path.as_ref(), incumbent) {
-            (Some(_), _) => run.lower_bound,
             (None, Some(c)) if run.complete => c, // drained: nothing shorter exists
             (None, Some(c)) => run.lower_bound.min(c),
-            (None, None) => run.lower_bound,
+            (Some(_), _) | (None, None) => run.lower_bound,
         };
         total.lower_bound = total.lower_bound.max(lb);
         if let Some(p) = run.path {

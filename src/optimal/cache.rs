@@ -281,20 +281,19 @@ pub fn shared(
         .entry(head)
         .or_default()
         .clone();
-    let mut held = slot.lock().expect("slot lock");
+    let mut guard = slot.lock().expect("slot lock");
     let mut report = None;
-    let db = match held.as_ref() {
-        Some(db) => db.clone(),
-        None => {
-            let (db, r) =
-                load_or_build_until(dir, geometry, goal, abstraction, progress, deadline)?;
-            report = Some(r);
-            let db = Arc::new(db);
-            *held = Some(db.clone());
-            db
-        }
+    let db = if let Some(db) = guard.as_ref() {
+        db.clone()
+    } else {
+        let (built, built_report) =
+            load_or_build_until(dir, geometry, goal, abstraction, progress, deadline)?;
+        report = Some(built_report);
+        let built = Arc::new(built);
+        *guard = Some(built.clone());
+        built
     };
-    drop(held);
+    drop(guard);
     let report = report.unwrap_or_else(|| TableReport {
         file: None,
         tiles: goal.len(),

@@ -38,6 +38,9 @@ pub fn board_hash(board: &Board) -> u64 {
 ///
 /// # Complexity
 /// `O(moves)` expected time and memory.
+///
+/// # Panics
+/// When a move names a tile that is not on the board.
 #[cfg(test)]
 pub fn strip_waste<T: Copy>(start: &Board, moves: &[Move], tags: &[T]) -> (Vec<Move>, Vec<T>) {
     let mut board = start.clone();
@@ -175,6 +178,9 @@ impl<T: Copy, F: FnMut(Move, T)> Stripper<T, F> {
 
     /// Takes the next move. An illegal move switches stripping off: it and everything after
     /// are handed on unchanged, for the caller's replay to report.
+    ///
+    /// # Panics
+    /// When a legal move's tile is not on the board afterwards (never: a slide keeps it).
     pub fn push(&mut self, mv: Move, tag: T) {
         if self.broken {
             (self.out)(mv, tag);

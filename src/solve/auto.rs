@@ -329,20 +329,20 @@ fn finish(
     reason: Option<Failure>,
 ) -> Solution {
     let moves = best.moves.len();
-    let replay = puzzle.verify(&best.moves);
-    let replays = replay.is_ok();
+    let checked = puzzle.verify(&best.moves);
+    let replays = checked.is_ok();
     let status = if replays {
         Status::Solved
     } else {
         Status::Failed
     };
-    let lb = if replays {
+    let proven = if replays {
         lower_bound.min(moves)
     } else {
         lower_bound
     };
     let by = |p: Phase| best.phases.iter().filter(|&&q| q == p).count();
-    let stats = Stats {
+    let counts = Stats {
         moves,
         stepper_moves: by(Phase::Stepper),
         completion_moves: moves - by(Phase::Stepper),
@@ -354,12 +354,12 @@ fn finish(
         fields: 0,
         fields_recalled: 0,
         time_ms: started.elapsed().as_secs_f64() * 1e3,
-        lower_bound: lb,
-        optimal: replays && moves == lb,
+        lower_bound: proven,
+        optimal: replays && moves == proven,
     };
     // A search that stopped early says why only when the answer is not proven optimal.
-    let failure = match replay {
-        Ok(()) => (!stats.optimal).then_some(reason).flatten(),
+    let failure = match checked {
+        Ok(()) => (!counts.optimal).then_some(reason).flatten(),
         Err(e) => Some(Failure::Replay(e)),
     };
     Solution {
@@ -369,7 +369,7 @@ fn finish(
         phases: best.phases,
         solvability,
         failure,
-        stats,
+        stats: counts,
         search: Some(report),
     }
 }

@@ -296,6 +296,10 @@ fn pack_moves(
 /// [`ViewError::BadInstance`] when starts and goals differ in number or lie off the map,
 /// [`ViewError::BadStep`] for a step with the wrong number of agents or a cell off the map,
 /// I/O errors.
+#[expect(
+    clippy::too_many_lines,
+    reason = "the page is written in document order: header, packed steps, player"
+)]
 pub fn write_plan_page(
     out: &mut impl Write,
     page: &PlanPage<'_>,
