@@ -36,6 +36,7 @@
 
 pub mod agents;
 pub mod cell_field;
+#[cfg(feature = "draw")]
 pub mod draw;
 pub mod experiment;
 pub mod field;
@@ -50,6 +51,7 @@ pub mod puzzle;
 pub mod solution;
 pub mod solve;
 pub mod text;
+#[cfg(feature = "tui")]
 pub mod tui;
 pub mod view;
 

@@ -19,7 +19,8 @@ use std::io::{IsTerminal, Write};
 
 use anyhow::{Context, bail};
 
-use super::puzzle::{SolveArgs, write_result};
+use super::solve_args::SolveArgs;
+use super::solve_output::write_result;
 use sbp::puzzle::Puzzle;
 use sbp::solution::{Solution, Status};
 use sbp::tui::player::{MAX_FPS, MIN_FPS, check_fps};

@@ -1,6 +1,6 @@
 //! `sbp batch` and `sbp batch merge`.
 
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
@@ -10,25 +10,13 @@ use clap::{Args, Subcommand, ValueEnum};
 use serde_json::json;
 
 use super::journal;
-use super::puzzle::{PlannerArg, SearchArgs, parse_size};
+use super::solve_args::{PlannerArg, SearchArgs, parse_size};
+use super::table::{BatchFormat, aligned, opt, progress_bar};
 use super::{EXIT_NOT_SOLVED, EXIT_OK, write_atomically};
 use sbp::experiment::boards::{self, Amount};
 use sbp::experiment::{self, BatchControl, GroupStats, InputFormat, Record, summarize};
 use sbp::solution::Planner;
 use sbp::solve::SolveOptions;
-
-/// Output of a batch.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum BatchFormat {
-    /// An aligned plain-text table of the statistics.
-    Table,
-    /// `{"config": ..., "results": [...]}`.
-    Json,
-    /// One row of statistics per group.
-    Csv,
-    /// One JSON record per finished instance, streamed.
-    Jsonl,
-}
 
 #[derive(Debug, Args)]
 #[command(args_conflicts_with_subcommands = true)]
@@ -420,22 +408,6 @@ fn write_output(
     Ok(())
 }
 
-/// A progress bar on standard error counting `unit` (hidden when it is not a terminal).
-pub(super) fn progress_bar(total: u64, done: u64, unit: &str) -> indicatif::ProgressBar {
-    if !std::io::stderr().is_terminal() {
-        return indicatif::ProgressBar::hidden();
-    }
-    let bar = indicatif::ProgressBar::new(total);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(&format!(
-            "{{bar:40}} {{pos}}/{{len}} {unit}  {{elapsed}} elapsed, {{eta}} left"
-        ))
-        .expect("valid template"),
-    );
-    bar.set_position(done);
-    bar
-}
-
 /// What decides a batch's runs and their results, recorded in its journal: `--resume`
 /// refuses a journal of other arguments. (`--jobs`, `--out` and `--resume` are left out: they
 /// change neither which runs there are nor what they compute.)
@@ -542,11 +514,6 @@ fn emit(
         Some(path) => write_atomically(path, text.as_bytes()),
         None => Ok(std::io::stdout().lock().write_all(text.as_bytes())?),
     }
-}
-
-/// `x` with `digits` decimals, or `-` when absent.
-pub(super) fn opt(x: Option<f64>, digits: usize) -> String {
-    x.map_or_else(|| "-".to_string(), |v| format!("{v:.digits$}"))
 }
 
 fn csv_text(stats: &[GroupStats]) -> anyhow::Result<String> {
@@ -667,30 +634,4 @@ fn table(stats: &[GroupStats]) -> String {
         ]);
     }
     aligned(&rows, &[0, 3])
-}
-
-/// Rows of cells as a plain table: columns two spaces apart, the columns in `left`
-/// left-aligned and the rest right-aligned.
-pub(super) fn aligned(rows: &[Vec<String>], left: &[usize]) -> String {
-    let columns = rows.first().map_or(0, Vec::len);
-    let widths: Vec<usize> = (0..columns)
-        .map(|k| rows.iter().map(|r| r[k].chars().count()).max().unwrap_or(0))
-        .collect();
-    let mut out = String::new();
-    for row in rows {
-        let cells: Vec<String> = row
-            .iter()
-            .enumerate()
-            .map(|(k, c)| {
-                if left.contains(&k) {
-                    format!("{c:<w$}", w = widths[k])
-                } else {
-                    format!("{c:>w$}", w = widths[k])
-                }
-            })
-            .collect();
-        out.push_str(cells.join("  ").trim_end());
-        out.push('\n');
-    }
-    out
 }

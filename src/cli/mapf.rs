@@ -234,7 +234,12 @@ pub fn run(args: &MapfArgs) -> anyhow::Result<u8> {
         write_atomically(out, text.as_bytes())?;
     }
     if let Some(path) = &args.view {
-        super::view::after_mapf(path, args, &board, &agents, &report)?;
+        let title = format!(
+            "{} · {}",
+            sbp::text::source_name(&args.map),
+            sbp::text::source_name(&args.scen)
+        );
+        super::view::after_mapf(path, title, &board, &agents, &report)?;
     }
     let mut stdout = std::io::stdout().lock();
     match args.format {

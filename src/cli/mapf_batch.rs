@@ -11,9 +11,9 @@ use clap::Args;
 use rayon::prelude::*;
 use serde_json::json;
 
-use super::batch::{BatchFormat, opt};
 use super::journal;
 use super::mapf::{GuideArg, ObjectiveArg, RefineArg, TiesArg};
+use super::table::{BatchFormat, aligned, opt, progress_bar};
 use super::{EXIT_NOT_SOLVED, EXIT_OK, write_atomically};
 use sbp::experiment::mapf::{MapfGroup, MapfRecord, RunKey, summarize_mapf};
 use sbp::mapf::guide::Ties;
@@ -303,7 +303,7 @@ pub fn run(a: &MapfBatchArgs) -> anyhow::Result<u8> {
         .filter(|&i| a.shard.is_none_or(|(s, n)| i % n == s - 1))
         .filter(|i| !done.contains(i))
         .collect();
-    let bar = super::batch::progress_bar(
+    let bar = progress_bar(
         (todo.len() + earlier.len()) as u64,
         earlier.len() as u64,
         "runs",
@@ -630,5 +630,5 @@ fn table(groups: &[MapfGroup]) -> String {
             opt(g.makespan_over_lb, 3),
         ]);
     }
-    super::batch::aligned(&rows, &[0, 2])
+    aligned(&rows, &[0, 2])
 }

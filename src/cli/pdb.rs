@@ -25,7 +25,7 @@ pub struct BuildArgs {
     #[arg(required_unless_present = "size", conflicts_with = "size")]
     pub file: Option<PathBuf>,
     /// Instead of a file: an open `RxC` board with the standard goal.
-    #[arg(long, value_parser = super::puzzle::parse_size)]
+    #[arg(long, value_parser = super::solve_args::parse_size)]
     pub size: Option<(usize, usize)>,
     /// With --size: the number of blanks (one-blank boards get the stronger one-blank tables).
     #[arg(long, default_value_t = 1, requires = "size")]

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, bail};
 use clap::Args;
 
-use super::puzzle::{SolveArgs, parse_size};
+use super::solve_args::{SolveArgs, parse_size};
 use super::write_atomically;
 use sbp::draw::board::{Timing, animation_svg, frame_svg};
 use sbp::draw::field::FieldPicture;

@@ -4,11 +4,11 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use clap::{Args, CommandFactory};
+use clap::Args;
 use clap_complete::Shell;
 use clap_mangen::roff::{Roff, bold, roman};
 
-use super::{Cli, EXIT_OK};
+use super::EXIT_OK;
 
 /// Arguments of `sbp completions`.
 #[derive(Debug, Args)]
@@ -27,9 +27,8 @@ pub struct ManArgs {
     dir: Option<PathBuf>,
 }
 
-/// Prints the completion script for a shell.
-pub fn completions(args: &CompletionsArgs) -> anyhow::Result<u8> {
-    let mut cmd = Cli::command();
+/// Prints the completion script for a shell, for the command-line definition `cmd`.
+pub fn completions(args: &CompletionsArgs, mut cmd: clap::Command) -> anyhow::Result<u8> {
     // Generated into memory first: clap_complete panics on a failed write, and a closed pipe
     // (`sbp completions zsh | head -1`) is a normal end.
     let mut buf = Vec::new();
@@ -40,10 +39,11 @@ pub fn completions(args: &CompletionsArgs) -> anyhow::Result<u8> {
     Ok(EXIT_OK)
 }
 
-/// Prints the top-level manual page, or writes every command's page into a directory.
-pub fn man(args: &ManArgs) -> anyhow::Result<u8> {
+/// Prints the top-level manual page of the command-line definition `cmd`, or writes every
+/// command's page into a directory.
+pub fn man(args: &ManArgs, cmd: clap::Command) -> anyhow::Result<u8> {
     // No `help` subcommand in the pages: it has no page of its own (`sbp-help(1)`).
-    let mut cmd = Cli::command().disable_help_subcommand(true);
+    let mut cmd = cmd.disable_help_subcommand(true);
     cmd.build();
     if let Some(dir) = &args.dir {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;

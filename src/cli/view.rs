@@ -224,7 +224,7 @@ fn view_plan(args: &ViewArgs, map_path: &Path, plan_path: &Path, out: &Path) -> 
 /// `sbp solve --view FILE.html`: the page of the solution just found (read back from the
 /// moves file when the moves were streamed there).
 pub fn after_solve(
-    args: &super::puzzle::SolveArgs,
+    args: &super::solve_args::SolveArgs,
     puzzle: &Puzzle,
     sol: &sbp::solution::Solution,
     moves_file: Option<&Path>,
@@ -265,7 +265,7 @@ pub fn after_solve(
 /// `sbp mapf --view FILE.html`: the page of the best plan found.
 pub fn after_mapf(
     path: &Path,
-    args: &super::mapf::MapfArgs,
+    title: String,
     map: &Board,
     agents: &sbp::puzzle::movingai::Agents,
     report: &sbp::mapf::MapfReport,
@@ -291,7 +291,7 @@ pub fn after_mapf(
         starts: &agents.starts,
         goals: &agents.goals,
         plan: &best.plan,
-        title: format!("{} · {}", source_name(&args.map), source_name(&args.scen)),
+        title,
         info,
     };
     eprintln!("sbp: {}", plan_page(path, &page)?);

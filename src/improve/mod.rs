@@ -12,6 +12,7 @@
 //!
 //! [`improve`] runs them in rounds until a deadline passes or a round gains nothing.
 
+mod options;
 pub mod window;
 
 use std::time::Instant;
@@ -19,28 +20,9 @@ use std::time::Instant;
 use ahash::AHashMap;
 
 use crate::puzzle::{Board, Move};
+
 use crate::solution::strip::tile_key;
-
-/// Options of [`improve`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ImproveOptions {
-    /// Stop re-planning windows at this instant (the cheap steps always run).
-    pub deadline: Option<Instant>,
-    /// Positions one window's search may store before it gives up on that window.
-    pub window_nodes: usize,
-    /// Most cells a window's search region may have.
-    pub max_region: usize,
-}
-
-impl Default for ImproveOptions {
-    fn default() -> Self {
-        ImproveOptions {
-            deadline: None,
-            window_nodes: 50_000,
-            max_region: 48,
-        }
-    }
-}
+pub use options::ImproveOptions;
 
 /// What [`improve`] did.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]

@@ -9,8 +9,7 @@ use super::geometry::Geometry;
 use super::pdb::PatternDb;
 use crate::puzzle::{Board, Cell, Puzzle, TileId};
 
-/// Most tiles in one pattern.
-pub const MAX_PATTERN: usize = 12;
+pub use super::pdb::MAX_PATTERN;
 
 /// A lower bound that search can update move by move.
 ///

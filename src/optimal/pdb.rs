@@ -24,6 +24,9 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use super::geometry::Geometry;
+
+/// Most tiles in one pattern.
+pub const MAX_PATTERN: usize = 12;
 pub use crate::solution::Abstraction;
 
 /// Table value of a placement from which the goal cannot be reached (walls separate them).
@@ -534,7 +537,7 @@ impl OneBlankSearch<'_> {
     fn expand(&self, part: &[u64], depth: u8, settled: &AtomicU64) -> Vec<u64> {
         let k = self.db.goal.len();
         let mut out = Vec::new();
-        let mut buf = [0u8; super::heuristic::MAX_PATTERN];
+        let mut buf = [0u8; MAX_PATTERN];
         let pos = &mut buf[..k];
         let mut count = 0u64;
         for &state in part {

@@ -9,12 +9,8 @@ pub mod search;
 pub mod verdict;
 pub mod walk;
 
-use std::path::Path;
-
 pub use board::{Board, Cell, Dir, Move, MoveError, MoveList, ReplayError, TileId};
 pub use verdict::{SEARCH_LIMIT, Solvability, Verdict};
-
-use crate::text::{ParseError, ReadError, read_text_limited, source_name};
 
 /// A puzzle: tile labels, a start board and a goal board of the same shape, walls and labels.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -45,35 +41,8 @@ pub enum VerifyError {
 /// seven-character labels take 16 MiB.
 pub const MAX_PUZZLE_BYTES: u64 = 64 << 20;
 
+/// Shape, tiles and checks (reading and writing are in [`parse`]).
 impl Puzzle {
-    /// Parses puzzle text (see [`parse::parse`]).
-    ///
-    /// # Errors
-    /// Located parse errors.
-    pub fn parse(text: &str, file: &str) -> Result<Puzzle, ParseError> {
-        parse::parse(text, file)
-    }
-
-    /// Reads and parses a puzzle file (`-` for standard input), at most
-    /// [`MAX_PUZZLE_BYTES`] long.
-    ///
-    /// # Errors
-    /// I/O errors, a file above the limit, and located parse errors.
-    pub fn read_file(path: &Path) -> Result<Puzzle, ReadError> {
-        let text = read_text_limited(path, MAX_PUZZLE_BYTES)?;
-        Ok(parse::parse(&text, &source_name(path))?)
-    }
-
-    /// A puzzle from a start board with the default goal (labels `1..=n` by tile id).
-    pub fn with_default_goal(start: Board, labels: Vec<String>) -> Puzzle {
-        let goal = parse::default_goal(&start, labels.len());
-        Puzzle {
-            labels,
-            start,
-            goal,
-        }
-    }
-
     /// Number of rows.
     pub fn rows(&self) -> usize {
         self.start.rows()
@@ -142,15 +111,5 @@ impl Puzzle {
                 (a / cols).abs_diff(b / cols) + (a % cols).abs_diff(b % cols)
             })
             .sum()
-    }
-
-    /// The puzzle in the file format; the goal block is written when `with_goal` holds.
-    pub fn to_text(&self, with_goal: bool) -> String {
-        let mut out = parse::write_board(&self.start, &self.labels);
-        if with_goal {
-            out.push('\n');
-            out.push_str(&parse::write_board(&self.goal, &self.labels));
-        }
-        out
     }
 }

@@ -4,9 +4,13 @@ use std::cmp::Ordering;
 
 use ahash::AHashMap;
 
-use super::Puzzle;
+use std::path::Path;
+
 use super::board::{Board, Cell, TileId};
-use crate::text::{ParseError, Token, end_column, tokens};
+use super::{MAX_PUZZLE_BYTES, Puzzle};
+use crate::text::{
+    ParseError, ReadError, Token, end_column, read_text_limited, source_name, tokens,
+};
 
 /// A board block as read: its lines and tokens.
 struct Block<'a> {
@@ -428,6 +432,47 @@ pub fn compare_labels(a: &str, b: &str) -> Ordering {
     match (a.parse::<i128>(), b.parse::<i128>()) {
         (Ok(x), Ok(y)) => x.cmp(&y).then_with(|| a.cmp(b)),
         _ => a.cmp(b),
+    }
+}
+
+/// Reading and writing puzzles in the file format.
+impl Puzzle {
+    /// Parses puzzle text (see [`parse()`]).
+    ///
+    /// # Errors
+    /// Located parse errors.
+    pub fn parse(text: &str, file: &str) -> Result<Puzzle, ParseError> {
+        parse(text, file)
+    }
+
+    /// Reads and parses a puzzle file (`-` for standard input), at most
+    /// [`MAX_PUZZLE_BYTES`] long.
+    ///
+    /// # Errors
+    /// I/O errors, a file above the limit, and located parse errors.
+    pub fn read_file(path: &Path) -> Result<Puzzle, ReadError> {
+        let text = read_text_limited(path, MAX_PUZZLE_BYTES)?;
+        Ok(parse(&text, &source_name(path))?)
+    }
+
+    /// A puzzle from a start board with the default goal (labels `1..=n` by tile id).
+    pub fn with_default_goal(start: Board, labels: Vec<String>) -> Puzzle {
+        let goal = default_goal(&start, labels.len());
+        Puzzle {
+            labels,
+            start,
+            goal,
+        }
+    }
+
+    /// The puzzle in the file format; the goal block is written when `with_goal` holds.
+    pub fn to_text(&self, with_goal: bool) -> String {
+        let mut out = write_board(&self.start, &self.labels);
+        if with_goal {
+            out.push('\n');
+            out.push_str(&write_board(&self.goal, &self.labels));
+        }
+        out
     }
 }
 

@@ -21,37 +21,6 @@ pub(crate) mod render;
 pub(crate) mod style;
 pub mod term;
 
-pub use player::{Control, Key, Player};
+pub use player::{Control, Key, Player, TuiError};
 pub use render::{Frame, Geometry, Layout, Rendered, Size, View, render};
 pub use style::{Color, Line, Screen, Span, Style};
-
-use crate::puzzle::ReplayError;
-
-/// What can go wrong when animating.
-#[derive(Debug, thiserror::Error)]
-pub enum TuiError {
-    /// The playback speed is out of range.
-    #[error(
-        "the speed must be between {min} and {max} moves per second, got {0}",
-        min = player::MIN_FPS,
-        max = player::MAX_FPS
-    )]
-    Fps(f64),
-    /// The solution lists a different number of phases than moves.
-    #[error("the solution has {moves} moves but {phases} phases")]
-    Phases {
-        /// Number of moves.
-        moves: usize,
-        /// Number of phases.
-        phases: usize,
-    },
-    /// The solution's moves do not replay on the start board.
-    #[error("the solution does not replay")]
-    Replay(#[from] ReplayError),
-    /// Full-screen animation needs a terminal on standard output.
-    #[error("standard output is not a terminal")]
-    NotATerminal,
-    /// Reading from or writing to the terminal failed.
-    #[error("terminal I/O failed")]
-    Io(#[from] std::io::Error),
-}

@@ -3,8 +3,8 @@
 
 use std::time::Duration;
 
-use super::TuiError;
 use super::render::{Frame, View};
+use crate::puzzle::ReplayError;
 use crate::puzzle::{Board, Move, Puzzle};
 use crate::solution::{Phase, Planner, Solution, Status};
 
@@ -12,6 +12,35 @@ use crate::solution::{Phase, Planner, Solution, Status};
 pub const MIN_FPS: f64 = 0.1;
 /// The fastest playback, in moves per second.
 pub const MAX_FPS: f64 = 1000.0;
+
+/// What can go wrong when animating.
+#[derive(Debug, thiserror::Error)]
+pub enum TuiError {
+    /// The playback speed is out of range.
+    #[error(
+        "the speed must be between {min} and {max} moves per second, got {0}",
+        min = MIN_FPS,
+        max = MAX_FPS
+    )]
+    Fps(f64),
+    /// The solution lists a different number of phases than moves.
+    #[error("the solution has {moves} moves but {phases} phases")]
+    Phases {
+        /// Number of moves.
+        moves: usize,
+        /// Number of phases.
+        phases: usize,
+    },
+    /// The solution's moves do not replay on the start board.
+    #[error("the solution does not replay")]
+    Replay(#[from] ReplayError),
+    /// Full-screen animation needs a terminal on standard output.
+    #[error("standard output is not a terminal")]
+    NotATerminal,
+    /// Reading from or writing to the terminal failed.
+    #[error("terminal I/O failed")]
+    Io(#[from] std::io::Error),
+}
 /// Factor by which `+` and `−` change the speed.
 pub const SPEED_STEP: f64 = 1.5;
 
