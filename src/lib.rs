@@ -6,6 +6,8 @@
 //!
 //! Data flows one way: text → parsed model → fields → planner → moves → validation and output.
 //!
+//! - [`cells`]: the one open-cell index (cells ↔ vertex ids, neighbours, components,
+//!   breadth-first distances) every engine shares.
 //! - [`graph`]: weighted undirected graphs (CSR), grids, edge-list and DIMACS readers.
 //! - [`field`]: DHPF potentials, flows and equivalent costs (sparse Cholesky, Gauss–Seidel).
 //! - [`plan`]: graph planners; Dijkstra as the reference.
@@ -36,6 +38,7 @@
 
 pub mod agents;
 pub mod cell_field;
+pub mod cells;
 #[cfg(feature = "draw")]
 pub mod draw;
 pub mod experiment;

@@ -17,7 +17,7 @@ use sbp::mapf::{
     validate,
 };
 use sbp::puzzle::Board;
-use sbp::puzzle::movingai::{Agents, read_map_file, read_scen_file};
+use sbp::puzzle::movingai::Agents;
 use sbp::text::source_name;
 
 /// Guide choice on the command line.
@@ -190,26 +190,12 @@ pub struct MapfArgs {
     pub check: Option<PathBuf>,
 }
 
-/// Reads a map and the first `n` agents of a scenario (all when `n` is `None`).
-pub fn load_instance(
-    map: &Path,
-    scen: &Path,
-    n: Option<usize>,
-) -> anyhow::Result<(Board, Agents, String)> {
-    let board = read_map_file(map)?;
-    let scenario = read_scen_file(scen)?;
-    super::maps::warn_other_map(map, scen, &scenario);
-    let n = n.unwrap_or(scenario.agents.len());
-    let agents = scenario.agents(&board, n)?;
-    Ok((board, agents, scenario.map_file))
-}
-
 pub fn run(args: &MapfArgs) -> anyhow::Result<u8> {
     if let Some(plan) = &args.check {
         return run_check(args, plan);
     }
     let limit = args.time_limit;
-    let (board, agents, _) = load_instance(&args.map, &args.scen, args.agents)?;
+    let (board, agents, _) = super::maps::load_agents(&args.map, &args.scen, args.agents)?;
     let options = MapfOptions {
         guide: args.guide.into(),
         ties: args.ties.into(),
@@ -451,7 +437,7 @@ fn run_check(args: &MapfArgs, plan_path: &Path) -> anyhow::Result<u8> {
         }
         (asked, planned) => asked.or(planned),
     };
-    let (board, agents, _) = load_instance(&args.map, &args.scen, n)?;
+    let (board, agents, _) = super::maps::load_agents(&args.map, &args.scen, n)?;
     file.check_instance(&name, board.cols(), &agents.starts, &agents.goals)?;
     let rules = Rules {
         rotations: !args.no_rotations,

@@ -8,10 +8,10 @@ use std::path::Path;
 use anyhow::{Context, bail};
 use rand::RngExt;
 
+use sbp::cells::OpenCells;
 use sbp::mapf::plan::{PlanHeader, write_plan_file};
 use sbp::mapf::schedule::parallelize;
 use sbp::mapf::{Plan, PlanCosts, Rules, validate};
-use sbp::pebble::structure::CellGraph;
 use sbp::puzzle::movingai::{Scenario, read_map_file, read_scen_file, xy};
 use sbp::puzzle::{Board, Cell, MAX_PUZZLE_BYTES, Puzzle, parse};
 use sbp::solution::Solution;
@@ -181,7 +181,7 @@ pub fn schedule(puzzle: &Puzzle, sol: &Solution) -> anyhow::Result<Scheduled> {
 /// Sum and maximum over agents of the breadth-first distance from start to goal on the open
 /// cells. `O(agents · cells)`.
 fn distance_bounds(board: &Board, starts: &[usize], goals: &[usize]) -> (usize, usize) {
-    let g = CellGraph::open_cells(board);
+    let g = OpenCells::of_open(board);
     let mut sum = 0;
     let mut max = 0;
     for (&s, &t) in starts.iter().zip(goals) {
@@ -309,7 +309,7 @@ pub fn gen_on_map(
     as_puzzle: bool,
 ) -> anyhow::Result<String> {
     let map = read_map_file(map_path)?;
-    let g = CellGraph::open_cells(&map);
+    let g = OpenCells::of_open(&map);
     if agents == 0 || agents >= g.len() {
         bail!(
             "--agents must be between 1 and {} (the map has {} passable cells and needs a blank)",
@@ -389,4 +389,45 @@ pub fn gen_on_map(
         );
     }
     Ok(out)
+}
+
+/// Reads a map and the first `n` agents of a scenario (all when `n` is `None`).
+pub fn load_agents(
+    map: &Path,
+    scen: &Path,
+    n: Option<usize>,
+) -> anyhow::Result<(Board, sbp::puzzle::movingai::Agents, String)> {
+    let board = read_map_file(map)?;
+    let scenario = read_scen_file(scen)?;
+    warn_other_map(map, scen, &scenario);
+    let n = n.unwrap_or(scenario.agents.len());
+    let agents = scenario.agents(&board, n)?;
+    Ok((board, agents, scenario.map_file))
+}
+
+/// Reads a board from a MovingAI `.map` file or a puzzle file (its start board), with the
+/// file's name.
+///
+/// # Errors
+/// Unreadable files and located parse errors.
+pub fn read_board(path: &Path) -> anyhow::Result<(Board, String)> {
+    let name = source_name(path);
+    let text = sbp::text::read_text(path)?;
+    let first = text
+        .lines()
+        .map(str::trim)
+        .find(|l| !l.is_empty())
+        .unwrap_or("");
+    let is_map = first
+        .split_whitespace()
+        .next()
+        .is_some_and(|w| w.eq_ignore_ascii_case("type"));
+    let board = if is_map {
+        sbp::puzzle::movingai::read_map(&text, &name)?
+    } else {
+        Puzzle::parse(&text, &name)
+            .with_context(|| format!("{name}: not a size RxC, a .map file or a puzzle file"))?
+            .start
+    };
+    Ok((board, name))
 }

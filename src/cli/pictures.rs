@@ -16,10 +16,9 @@ use sbp::draw::hops::{HopPlot, hops_svg};
 use sbp::draw::{batch, chart};
 use sbp::experiment::{GroupStats, Record};
 use sbp::graph::{Graph, Grid, LabeledGraph};
-use sbp::puzzle::movingai::read_map;
 use sbp::puzzle::{Board, Cell, Puzzle};
 use sbp::solution::{Solution, Status};
-use sbp::text::{read_text, source_name};
+use sbp::text::source_name;
 use sbp::tui::Player;
 use sbp::tui::cast::write_cast;
 use sbp::tui::player::{MAX_FPS, MIN_FPS, check_fps};
@@ -167,25 +166,7 @@ fn grid_board(spec: &str) -> anyhow::Result<(Board, String)> {
         let board = Board::new(rows, cols, vec![Cell::Blank; rows * cols]);
         return Ok((board, format!("{rows}×{cols} grid")));
     }
-    let name = source_name(path);
-    let text = read_text(path)?;
-    let first = text
-        .lines()
-        .map(str::trim)
-        .find(|l| !l.is_empty())
-        .unwrap_or("");
-    let is_map = first
-        .split_whitespace()
-        .next()
-        .is_some_and(|w| w.eq_ignore_ascii_case("type"));
-    let board = if is_map {
-        read_map(&text, &name)?
-    } else {
-        Puzzle::parse(&text, &name)
-            .with_context(|| format!("{name}: not a size RxC, a .map file or a puzzle file"))?
-            .start
-    };
-    Ok((board, name))
+    super::maps::read_board(path)
 }
 
 /// Loads the grid of `--grid SPEC` restricted to the open cells connected to `source`.

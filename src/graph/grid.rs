@@ -1,8 +1,7 @@
 //! Four-neighbour grid graphs with walls and per-edge costs.
 
 use super::{Edge, Graph, GraphError};
-
-const NONE: u32 = u32::MAX;
+use crate::cells::{NONE, OpenCells};
 
 /// An R×C four-neighbour grid restricted to its open cells, as a [`Graph`].
 ///
@@ -10,12 +9,9 @@ const NONE: u32 = u32::MAX;
 /// the same order, so vertex order follows cell order. Building is `O(R·C)`.
 #[derive(Debug, Clone)]
 pub struct Grid {
-    rows: usize,
-    cols: usize,
     /// The graph on the open cells.
     pub graph: Graph,
-    vertex_of_cell: Vec<u32>,
-    cell_of_vertex: Vec<u32>,
+    cells: OpenCells,
 }
 
 impl Grid {
@@ -44,29 +40,18 @@ impl Grid {
         if cells >= NONE as usize {
             return Err(GraphError::TooLarge(format!("{rows}×{cols} grid")));
         }
-        let mut vertex_of_cell = vec![NONE; cells];
-        let mut cell_of_vertex = Vec::with_capacity(cells);
-        for (cell, slot) in vertex_of_cell.iter_mut().enumerate() {
-            if open(cell) {
-                *slot = cell_of_vertex.len() as u32;
-                cell_of_vertex.push(cell as u32);
-            }
-        }
-        let mut edges = Vec::with_capacity(2 * cell_of_vertex.len());
+        let open = OpenCells::filtered(rows, cols, open);
+        let mut edges = Vec::with_capacity(2 * open.len());
         // Visiting cells in order and emitting (cell, right) before (cell, below) yields edges
         // sorted by (u, v), because vertex numbers are monotone in cell numbers.
-        for &cell in &cell_of_vertex {
-            let cell = cell as usize;
+        for u in 0..open.len() {
+            let cell = open.cell(u);
             let (r, c) = (cell / cols, cell % cols);
             let mut link = |other: usize| -> Result<(), GraphError> {
-                if vertex_of_cell[other] == NONE {
+                let Some(v) = open.vertex(other) else {
                     return Ok(());
-                }
+                };
                 let w = cost(cell, other);
-                let (u, v) = (
-                    vertex_of_cell[cell] as usize,
-                    vertex_of_cell[other] as usize,
-                );
                 if !super::cost_in_range(w) {
                     return Err(GraphError::BadCost { u, v, cost: w });
                 }
@@ -80,14 +65,8 @@ impl Grid {
                 link(cell + cols)?;
             }
         }
-        let graph = Graph::from_merged(cell_of_vertex.len(), edges)?;
-        Ok(Grid {
-            rows,
-            cols,
-            graph,
-            vertex_of_cell,
-            cell_of_vertex,
-        })
+        let graph = Graph::from_merged(open.len(), edges)?;
+        Ok(Grid { graph, cells: open })
     }
 
     /// The full R×C grid with unit costs.
@@ -100,25 +79,27 @@ impl Grid {
 
     /// Number of rows.
     pub fn rows(&self) -> usize {
-        self.rows
+        self.cells.board_rows()
     }
 
     /// Number of columns.
     pub fn cols(&self) -> usize {
-        self.cols
+        self.cells.board_cols()
     }
 
     /// The vertex of an open cell, `None` for a wall.
     pub fn vertex(&self, cell: usize) -> Option<usize> {
-        match self.vertex_of_cell[cell] {
-            NONE => None,
-            v => Some(v as usize),
-        }
+        self.cells.vertex(cell)
     }
 
     /// The cell of a vertex.
     pub fn cell(&self, vertex: usize) -> usize {
-        self.cell_of_vertex[vertex] as usize
+        self.cells.cell(vertex)
+    }
+
+    /// The open-cell index the graph is built on.
+    pub fn cells(&self) -> &OpenCells {
+        &self.cells
     }
 }
 

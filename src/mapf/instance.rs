@@ -5,23 +5,17 @@
 //! The map itself stays a [`Board`] and the agents [`Agents`]: this is only the compact
 //! vertex view the planners index their arrays by.
 
-use std::collections::VecDeque;
-
+use crate::cells::OpenCells;
+use crate::puzzle::Board;
 use crate::puzzle::movingai::Agents;
-use crate::puzzle::{Board, Cell, Dir};
 
 /// Marks "no vertex" / "no agent" in `u32` arrays.
-pub const NONE: u32 = u32::MAX;
+pub const NONE: u32 = crate::cells::NONE;
 
 /// Agents on the open cells of a map, in vertex numbering.
 #[derive(Debug, Clone)]
 pub struct Instance {
-    rows: usize,
-    cols: usize,
-    vertex_of_cell: Vec<u32>,
-    cell_of_vertex: Vec<u32>,
-    neighbors: Vec<[u32; 4]>,
-    degree: Vec<u8>,
+    cells: OpenCells,
     component: Vec<u32>,
     /// Start vertex of each agent.
     pub starts: Vec<u32>,
@@ -38,91 +32,40 @@ impl Instance {
     /// # Panics
     /// If an agent's cell is off the map or a wall, or the map has `u32::MAX` cells or more.
     pub fn new(map: &Board, agents: &Agents) -> Instance {
-        let cells = map.cells().len();
-        assert!(cells < NONE as usize, "map too large for u32 vertex ids");
-        let mut vertex_of_cell = vec![NONE; cells];
-        let mut cell_of_vertex = Vec::new();
-        for (c, slot) in vertex_of_cell.iter_mut().enumerate() {
-            if map.cell(c) != Cell::Wall {
-                *slot = cell_of_vertex.len() as u32;
-                cell_of_vertex.push(c as u32);
-            }
-        }
-        let mut neighbors = Vec::with_capacity(cell_of_vertex.len());
-        let mut degree = Vec::with_capacity(cell_of_vertex.len());
-        for &c in &cell_of_vertex {
-            let mut nb = [NONE; 4];
-            let mut d = 0;
-            for dir in [Dir::Up, Dir::Left, Dir::Right, Dir::Down] {
-                if let Some(n) = map.neighbor(c as usize, dir)
-                    && vertex_of_cell[n] != NONE
-                {
-                    nb[d] = vertex_of_cell[n];
-                    d += 1;
-                }
-            }
-            neighbors.push(nb);
-            degree.push(d as u8);
-        }
-        let vertex = |c: usize| {
-            let v = vertex_of_cell[c];
-            assert!(v != NONE, "agent cell {c} is a wall");
-            v
+        let cells = OpenCells::of_open(map);
+        let vertex = |c: usize| match cells.vertex(c) {
+            Some(v) => v as u32,
+            None => panic!("agent cell {c} is a wall"),
         };
         let starts = agents.starts.iter().map(|&c| vertex(c)).collect();
         let goals = agents.goals.iter().map(|&c| vertex(c)).collect();
-        let mut inst = Instance {
-            rows: map.rows(),
-            cols: map.cols(),
-            vertex_of_cell,
-            cell_of_vertex,
-            neighbors,
-            degree,
-            component: Vec::new(),
+        let component = cells.components().0.into_iter().map(|c| c as u32).collect();
+        Instance {
+            cells,
+            component,
             starts,
             goals,
-        };
-        inst.component = inst.components();
-        inst
+        }
     }
 
-    fn components(&self) -> Vec<u32> {
-        let n = self.vertex_count();
-        let mut comp = vec![NONE; n];
-        let mut next = 0;
-        let mut queue = VecDeque::new();
-        for s in 0..n {
-            if comp[s] != NONE {
-                continue;
-            }
-            comp[s] = next;
-            queue.push_back(s as u32);
-            while let Some(v) = queue.pop_front() {
-                for &u in self.neighbors(v) {
-                    if comp[u as usize] == NONE {
-                        comp[u as usize] = next;
-                        queue.push_back(u);
-                    }
-                }
-            }
-            next += 1;
-        }
-        comp
+    /// The open-cell index of the map.
+    pub fn cells(&self) -> &OpenCells {
+        &self.cells
     }
 
     /// Map rows.
     pub fn rows(&self) -> usize {
-        self.rows
+        self.cells.board_rows()
     }
 
     /// Map columns.
     pub fn cols(&self) -> usize {
-        self.cols
+        self.cells.board_cols()
     }
 
     /// Number of open cells (vertices).
     pub fn vertex_count(&self) -> usize {
-        self.cell_of_vertex.len()
+        self.cells.len()
     }
 
     /// Number of agents.
@@ -133,27 +76,23 @@ impl Instance {
     /// The open neighbours of vertex `v` (up, left, right, down order).
     #[inline]
     pub fn neighbors(&self, v: u32) -> &[u32] {
-        let v = v as usize;
-        &self.neighbors[v][..self.degree[v] as usize]
+        self.cells.neighbor_ids(v as usize)
     }
 
     /// Number of open neighbours of `v`.
     #[inline]
     pub fn degree(&self, v: u32) -> usize {
-        self.degree[v as usize] as usize
+        self.cells.degree(v as usize)
     }
 
     /// The row-major cell of vertex `v`.
     pub fn cell(&self, v: u32) -> usize {
-        self.cell_of_vertex[v as usize] as usize
+        self.cells.cell(v as usize)
     }
 
     /// The vertex of a cell, `None` for a wall or a cell off the map.
     pub fn vertex(&self, cell: usize) -> Option<u32> {
-        self.vertex_of_cell
-            .get(cell)
-            .copied()
-            .filter(|&v| v != NONE)
+        self.cells.vertex(cell).map(|v| v as u32)
     }
 
     /// The connected component of vertex `v` (components numbered from 0 in vertex order).
@@ -169,37 +108,15 @@ impl Instance {
     /// Breadth-first distances from `source` to every vertex (`u32::MAX` where unreachable).
     /// `O(V)`.
     pub fn distances_from(&self, source: u32) -> Vec<u32> {
-        let mut dist = vec![u32::MAX; self.vertex_count()];
-        self.fill_distances(source, &mut dist, || false);
-        dist
+        self.cells.distances_from(source as usize)
     }
 
-    /// Writes into `dist` (one slot per vertex) the breadth-first distances from `source`
-    /// (`u32::MAX` where unreachable), giving up (`false`) when `stop()` returns true; it is
-    /// asked every 65 536 vertices. `O(V)`.
+    /// [`OpenCells::fill_distances`] from `source`.
     ///
     /// # Panics
     /// If `dist` has fewer slots than vertices.
     pub fn fill_distances(&self, source: u32, dist: &mut [u32], stop: impl Fn() -> bool) -> bool {
-        dist.fill(u32::MAX);
-        let mut queue = VecDeque::with_capacity(64);
-        dist[source as usize] = 0;
-        queue.push_back(source);
-        let mut popped = 0u32;
-        while let Some(v) = queue.pop_front() {
-            popped = popped.wrapping_add(1);
-            if popped % 65_536 == 0 && stop() {
-                return false;
-            }
-            let d = dist[v as usize] + 1;
-            for &u in self.neighbors(v) {
-                if dist[u as usize] == u32::MAX {
-                    dist[u as usize] = d;
-                    queue.push_back(u);
-                }
-            }
-        }
-        true
+        self.cells.fill_distances(source as usize, dist, stop)
     }
 
     /// The first agent whose goal lies in another connected component than its start.

@@ -1,15 +1,11 @@
 //! The open cells of a board as a compact graph: the index space of pattern databases and
 //! the cells of the search states.
 
-use std::collections::VecDeque;
-
-use crate::puzzle::{Board, Cell, Dir};
+use crate::cells::OpenCells;
+use crate::puzzle::{Board, Dir};
 
 /// Most open cells a search board may have (cell indices and tile codes are bytes).
 pub const MAX_OPEN: usize = 255;
-
-/// Marks a board cell that is a wall.
-const WALL: u8 = u8::MAX;
 
 /// The open (non-wall) cells of an R×C board, numbered `0..n` row-major, with their
 /// neighbours and all shortest-path distances between them.
@@ -17,10 +13,8 @@ const WALL: u8 = u8::MAX;
 pub struct Geometry {
     rows: usize,
     cols: usize,
-    /// Board cell of each open cell.
-    cells: Vec<usize>,
-    /// Open index of each board cell, [`WALL`] for walls.
-    index: Vec<u8>,
+    /// The open cells (the one open-cell index; its vertices are the open indices here).
+    open: OpenCells,
     /// Neighbours of each open cell: the neighbouring open cell and the direction a tile
     /// slides to get from this cell to that one.
     neighbors: Vec<Vec<(u8, Dir)>>,
@@ -33,50 +27,33 @@ impl Geometry {
     /// cells. `O(n²)` for the distances.
     pub fn of(board: &Board) -> Option<Geometry> {
         let (rows, cols) = (board.rows(), board.cols());
-        let cells: Vec<usize> = (0..rows * cols)
-            .filter(|&c| board.cell(c) != Cell::Wall)
-            .collect();
-        if cells.len() > MAX_OPEN {
+        let open = OpenCells::of_open(board);
+        if open.len() > MAX_OPEN {
             return None;
         }
-        let mut index = vec![WALL; rows * cols];
-        for (i, &c) in cells.iter().enumerate() {
-            index[c] = i as u8;
-        }
-        let neighbors: Vec<Vec<(u8, Dir)>> = cells
-            .iter()
-            .map(|&c| {
+        // The search's own neighbour lists, in its move order (`Dir::ALL`).
+        let neighbors: Vec<Vec<(u8, Dir)>> = (0..open.len())
+            .map(|i| {
+                let c = open.cell(i);
                 Dir::ALL
                     .iter()
                     .filter_map(|&d| {
                         let m = board.neighbor(c, d)?;
-                        (index[m] != WALL).then_some((index[m], d))
+                        open.vertex(m).map(|k| (k as u8, d))
                     })
                     .collect()
             })
             .collect();
-        let n = cells.len();
-        let mut dist = vec![u16::MAX; n * n];
-        let mut queue = VecDeque::new();
-        for a in 0..n {
-            let row = &mut dist[a * n..(a + 1) * n];
-            row[a] = 0;
-            queue.push_back(a);
-            while let Some(x) = queue.pop_front() {
-                for &(y, _) in &neighbors[x] {
-                    let y = y as usize;
-                    if row[y] == u16::MAX {
-                        row[y] = row[x] + 1;
-                        queue.push_back(y);
-                    }
-                }
-            }
-        }
+        let n = open.len();
+        // At most 255 cells: every distance fits u16, unreachable stays u16::MAX.
+        let dist: Vec<u16> = (0..n)
+            .flat_map(|a| open.distances_from(a))
+            .map(|d| u16::try_from(d).unwrap_or(u16::MAX))
+            .collect();
         Some(Geometry {
             rows,
             cols,
-            cells,
-            index,
+            open,
             neighbors,
             dist,
         })
@@ -94,29 +71,28 @@ impl Geometry {
 
     /// Number of open cells.
     pub fn len(&self) -> usize {
-        self.cells.len()
+        self.open.len()
     }
 
     /// True when there is no open cell.
     pub fn is_empty(&self) -> bool {
-        self.cells.is_empty()
+        self.open.is_empty()
     }
 
     /// The board cell (row-major) of open cell `i`.
     pub fn board_cell(&self, i: usize) -> usize {
-        self.cells[i]
+        self.open.cell(i)
     }
 
     /// The open index of board cell `c`, `None` for a wall.
     pub fn open_index(&self, c: usize) -> Option<usize> {
-        let i = self.index[c];
-        (i != WALL).then_some(i as usize)
+        self.open.vertex(c)
     }
 
     /// The wall cells (row-major board indices).
     pub fn walls(&self) -> Vec<usize> {
         (0..self.rows * self.cols)
-            .filter(|&c| self.index[c] == WALL)
+            .filter(|&c| self.open.vertex(c).is_none())
             .collect()
     }
 
@@ -128,13 +104,13 @@ impl Geometry {
     /// Moves a lone tile needs from open cell `a` to open cell `b`, `None` when walls separate
     /// them.
     pub fn distance(&self, a: usize, b: usize) -> Option<usize> {
-        let d = self.dist[a * self.cells.len() + b];
+        let d = self.dist[a * self.open.len() + b];
         (d != u16::MAX).then_some(d as usize)
     }
 
     /// True when every cell of the bounding rectangle is open (so distances are Manhattan's).
     pub fn is_open_rectangle(&self) -> bool {
-        self.cells.len() == self.rows * self.cols
+        self.open.len() == self.rows * self.cols
     }
 
     /// The reflection about the main diagonal as a map of open cells, when the board is square
@@ -144,12 +120,12 @@ impl Geometry {
             return None;
         }
         let n = self.cols;
-        self.cells
+        self.open
+            .cells()
             .iter()
             .map(|&c| {
                 let t = (c % n) * n + c / n;
-                let i = self.index[t];
-                (i != WALL).then_some(i)
+                self.open.vertex(t).map(|i| i as u8)
             })
             .collect()
     }

@@ -14,8 +14,8 @@
 //! earlier ones held in place.
 
 use super::mover::{move_tile, move_tile_leaving};
-use super::structure::CellGraph;
 use super::work::Work;
+use crate::cells::OpenCells;
 use crate::puzzle::search::{SearchOutcome, bfs_within};
 use crate::puzzle::{Cell, TileId};
 use crate::solution::Stuck;
@@ -33,7 +33,7 @@ struct Window {
 }
 
 /// The open 2×2 squares and stars of `g`.
-fn swap_windows(g: &CellGraph) -> Vec<Window> {
+fn swap_windows(g: &OpenCells) -> Vec<Window> {
     let cols = g.board_cols();
     let mut out = Vec::new();
     for v in 0..g.len() {
@@ -68,7 +68,7 @@ fn swap_windows(g: &CellGraph) -> Vec<Window> {
 }
 
 /// The open 2×3 and 3×2 rectangles of `g`.
-fn cycle_windows(g: &CellGraph) -> Vec<Window> {
+fn cycle_windows(g: &OpenCells) -> Vec<Window> {
     let cols = g.board_cols();
     let mut out = Vec::new();
     for v in 0..g.len() {
@@ -90,7 +90,7 @@ fn cycle_windows(g: &CellGraph) -> Vec<Window> {
     out
 }
 
-fn pos(work: &Work, g: &CellGraph, t: TileId) -> Result<usize, Stuck> {
+fn pos(work: &Work, g: &OpenCells, t: TileId) -> Result<usize, Stuck> {
     work.board
         .position(t)
         .and_then(|c| g.vertex(c))
@@ -98,13 +98,13 @@ fn pos(work: &Work, g: &CellGraph, t: TileId) -> Result<usize, Stuck> {
 }
 
 /// The graph `g` without the vertices in `held`, restricted to the component of `keep`.
-fn without(g: &CellGraph, held: &[usize], keep: usize) -> Option<CellGraph> {
+fn without(g: &OpenCells, held: &[usize], keep: usize) -> Option<OpenCells> {
     let rows = g
         .cells()
         .iter()
         .max()
         .map_or(0, |&m| m / g.board_cols() + 1);
-    let sub = CellGraph::new(
+    let sub = OpenCells::new(
         rows,
         g.board_cols(),
         (0..g.len())
@@ -118,7 +118,7 @@ fn without(g: &CellGraph, held: &[usize], keep: usize) -> Option<CellGraph> {
         .filter(|&v| comp[v] == comp[k])
         .map(|v| sub.cell(v))
         .collect();
-    Some(CellGraph::new(rows, g.board_cols(), cells))
+    Some(OpenCells::new(rows, g.board_cols(), cells))
 }
 
 /// Brings `tiles[k]` to window vertex `slots[k]` in turn, holding the earlier ones, then blanks
@@ -126,7 +126,7 @@ fn without(g: &CellGraph, held: &[usize], keep: usize) -> Option<CellGraph> {
 /// vertex — without moving the held tiles.
 fn gather(
     work: &mut Work,
-    g: &CellGraph,
+    g: &OpenCells,
     tiles: &[TileId],
     slots: &[usize],
     window: &[usize],
@@ -188,7 +188,7 @@ fn gather(
 /// them; then plays `mark..` (the gathering) backwards.
 fn exchange_in_window(
     work: &mut Work,
-    g: &CellGraph,
+    g: &OpenCells,
     window: &[usize],
     after: &[Cell],
     mark: usize,
@@ -211,7 +211,7 @@ fn exchange_in_window(
 ///
 /// # Errors
 /// [`Stuck::Blocked`] when no window near them works.
-pub fn swap(work: &mut Work, g: &CellGraph, x: TileId, y: TileId) -> Result<(), Stuck> {
+pub fn swap(work: &mut Work, g: &OpenCells, x: TileId, y: TileId) -> Result<(), Stuck> {
     let dx = g.distances(pos(work, g, x)?, |_| true);
     let dy = g.distances(pos(work, g, y)?, |_| true);
     let mut windows = swap_windows(g);
@@ -267,7 +267,7 @@ const PAIR_STATES: usize = 3_000_000;
 ///
 /// # Errors
 /// [`Stuck::Blocked`] when no such state is reachable or the limits are exceeded.
-pub fn swap_exact(work: &mut Work, g: &CellGraph, x: TileId, y: TileId) -> Result<(), Stuck> {
+pub fn swap_exact(work: &mut Work, g: &OpenCells, x: TileId, y: TileId) -> Result<(), Stuck> {
     check_pair_search_size(work, g)?;
     let n = g.len();
     let windows = swap_windows(g);
@@ -314,7 +314,7 @@ pub fn swap_exact(work: &mut Work, g: &CellGraph, x: TileId, y: TileId) -> Resul
 type PairState = (u8, u8, u128);
 
 /// The exact swap search's limits: at most 128 cells and [`PAIR_STATES`] states.
-fn check_pair_search_size(work: &Work, g: &CellGraph) -> Result<(), Stuck> {
+fn check_pair_search_size(work: &Work, g: &OpenCells) -> Result<(), Stuck> {
     let n = g.len();
     if n > 128 {
         return Err(Stuck::Blocked(
@@ -376,7 +376,7 @@ type PairParents = ahash::AHashMap<PairState, (PairState, u8, u8)>;
 /// Breadth first from `start` to the first state that `fits`; the state and its fit, with the
 /// parents to walk back.
 fn search_pair_states(
-    g: &CellGraph,
+    g: &OpenCells,
     start: PairState,
     fits: impl Fn(PairState) -> Option<Fit>,
 ) -> Result<(Option<(PairState, Fit)>, PairParents), Stuck> {
@@ -425,7 +425,7 @@ fn search_pair_states(
 /// [`Stuck::Blocked`] when no 2×3 window near them works.
 pub fn cycle3(
     work: &mut Work,
-    g: &CellGraph,
+    g: &OpenCells,
     x: TileId,
     y: TileId,
     z: TileId,
@@ -500,7 +500,7 @@ mod tests {
     #[test]
     fn swaps_leave_everything_else_in_place() {
         let p = Puzzle::parse("1 2 3 # 4\n5 # 6 7 8\n9 10 11 . .\n", "p").unwrap();
-        let g = CellGraph::open_cells(&p.start);
+        let g = OpenCells::of_open(&p.start);
         for (x, y) in [(0, 10), (3, 8), (4, 5), (1, 2)] {
             let mut w = Work::new(p.start.clone(), Phase::Serial);
             swap(&mut w, &g, x, y).unwrap();
@@ -516,7 +516,7 @@ mod tests {
     fn three_cycles_in_a_block_with_one_blank() {
         // The 2-connected block of this board leaves out the pendant cell 8.
         let p = Puzzle::parse("1 2 3 4\n5 6 7 8\n9 # 10 .\n", "p").unwrap();
-        let g = CellGraph::of_board(&p.start, |c| p.start.cell(c) != Cell::Wall && c != 8);
+        let g = OpenCells::of_board(&p.start, |c| p.start.cell(c) != Cell::Wall && c != 8);
         for (x, y, z) in [(0, 9, 4), (7, 1, 6), (2, 3, 7)] {
             let mut w = Work::new(p.start.clone(), Phase::Serial);
             cycle3(&mut w, &g, x, y, z).unwrap();

@@ -6,8 +6,8 @@
 use std::collections::VecDeque;
 
 use super::reach::{Layout, companion_range, step_targets};
-use super::structure::CellGraph;
 use super::work::Work;
+use crate::cells::OpenCells;
 use crate::puzzle::{Cell, TileId};
 use crate::solution::Stuck;
 
@@ -21,12 +21,12 @@ enum Via {
     Bounce(usize),
 }
 
-fn is_blank(work: &Work, g: &CellGraph, v: usize) -> bool {
+fn is_blank(work: &Work, g: &OpenCells, v: usize) -> bool {
     work.board.cell(g.cell(v)) == Cell::Blank
 }
 
 /// Blank counts per component of `g − u` on the current board.
-fn counts_at(work: &Work, g: &CellGraph, layout: &Layout, u: usize, holes: usize) -> Vec<usize> {
+fn counts_at(work: &Work, g: &OpenCells, layout: &Layout, u: usize, holes: usize) -> Vec<usize> {
     let prefix = layout.sep.prefix_counts(|v| is_blank(work, g, v));
     layout.sep.counts(u, &prefix, holes)
 }
@@ -40,7 +40,7 @@ fn counts_at(work: &Work, g: &CellGraph, layout: &Layout, u: usize, holes: usize
 /// # Complexity
 /// One search over the reachability keys (linear in them), then per abstract step a few blank
 /// transports of `O(|g|)` each.
-pub fn move_tile(work: &mut Work, g: &CellGraph, tile: TileId, target: usize) -> Result<(), Stuck> {
+pub fn move_tile(work: &mut Work, g: &OpenCells, tile: TileId, target: usize) -> Result<(), Stuck> {
     move_tile_leaving(work, g, tile, target, &[])
 }
 
@@ -52,7 +52,7 @@ pub fn move_tile(work: &mut Work, g: &CellGraph, tile: TileId, target: usize) ->
 /// [`Stuck::Blocked`] when no such state is reachable inside `g`.
 pub fn move_tile_leaving(
     work: &mut Work,
-    g: &CellGraph,
+    g: &OpenCells,
     tile: TileId,
     target: usize,
     needs: &[usize],
@@ -132,7 +132,7 @@ pub fn move_tile_leaving(
 
 /// Breadth-first search from `key0` to any key on vertex `target`; the transitions in order.
 fn search(
-    g: &CellGraph,
+    g: &OpenCells,
     layout: &Layout,
     key0: usize,
     accept: &impl Fn(usize, usize, usize) -> bool,
@@ -251,7 +251,7 @@ fn next_open(jump: &mut [u32], x: usize) -> usize {
 /// key `to`.
 fn step(
     work: &mut Work,
-    g: &CellGraph,
+    g: &OpenCells,
     layout: &Layout,
     from: usize,
     to: usize,
@@ -296,7 +296,7 @@ fn step(
 /// blanks of the other components are rearranged to land in key `to`.
 fn bounce(
     work: &mut Work,
-    g: &CellGraph,
+    g: &OpenCells,
     layout: &Layout,
     from: usize,
     to: usize,
@@ -315,7 +315,7 @@ fn bounce(
 /// `min`; component `i` keeps its count).
 fn bounce_with(
     work: &mut Work,
-    g: &CellGraph,
+    g: &OpenCells,
     layout: &Layout,
     u: usize,
     i: usize,
@@ -408,7 +408,7 @@ fn fill(desired: &mut [usize], cur: &[usize], cap: &[usize], total: usize) -> Re
 /// shortest paths inside the parts and `must`; nothing else moves.
 fn arrange(
     work: &mut Work,
-    g: &CellGraph,
+    g: &OpenCells,
     part: &[u32],
     desired: &[usize],
     must: Option<usize>,
@@ -483,7 +483,7 @@ mod tests {
     /// vertices, and checks the mover succeeds exactly where the classes say it can.
     fn check(text: &str) {
         let p = Puzzle::parse(text, "p").unwrap();
-        let g = CellGraph::of_board(&p.start, |c| p.start.cell(c) != Cell::Wall);
+        let g = OpenCells::of_board(&p.start, |c| p.start.cell(c) != Cell::Wall);
         let holes = p.blank_count();
         let reach = Reach::new(&g, holes).unwrap();
         for t in 0..p.tile_count() as TileId {

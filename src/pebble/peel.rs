@@ -15,9 +15,9 @@
 //! the cost of exchanges.
 
 use super::mover::move_tile;
-use super::structure::CellGraph;
 use super::work::Work;
 use crate::cell_field::{CellField, crf_cost};
+use crate::cells::OpenCells;
 use crate::puzzle::geometry::Rect;
 use crate::puzzle::{Cell, TileId};
 use crate::solution::Phase;
@@ -25,7 +25,7 @@ use crate::solution::Stuck;
 
 /// The serialization pass over one region.
 struct Peel<'a> {
-    g: &'a CellGraph,
+    g: &'a OpenCells,
     /// Vertices no tile may enter: frozen tiles.
     frozen: Vec<bool>,
     crf: f64,
@@ -167,7 +167,7 @@ impl Peel<'_> {
 
 /// The vertex deepest inside the region: farthest (breadth first) from every vertex with an
 /// open side missing.
-fn root(g: &CellGraph) -> usize {
+fn root(g: &OpenCells) -> usize {
     let n = g.len();
     let mut depth = vec![usize::MAX; n];
     let mut queue = std::collections::VecDeque::new();
@@ -193,7 +193,7 @@ fn root(g: &CellGraph) -> usize {
 /// Runs the serialization pass on region `g` towards `goal` (contents by vertex) and returns
 /// which vertices it froze (each holding its goal tile or blank). Moves are recorded with
 /// [`Phase::Serial`].
-pub fn peel(work: &mut Work, g: &CellGraph, goal: &[Cell], crf: f64) -> Vec<bool> {
+pub fn peel(work: &mut Work, g: &OpenCells, goal: &[Cell], crf: f64) -> Vec<bool> {
     let cols = g.board_cols();
     let cells = g.cells();
     let bounds = Rect {
@@ -245,7 +245,7 @@ pub fn peel(work: &mut Work, g: &CellGraph, goal: &[Cell], crf: f64) -> Vec<bool
             work.undo_since(mark);
             // The field's route was blocked (blanks behind the leader in a corridor, say):
             // the exact mover on the unfrozen cells knows whether and how the tile gets home.
-            let open = CellGraph::new(
+            let open = OpenCells::new(
                 work.board.rows(),
                 work.board.cols(),
                 (0..g.len())

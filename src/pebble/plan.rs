@@ -17,10 +17,10 @@
 use super::gadget::{cycle3, swap, swap_exact};
 use super::peel::peel;
 use super::rotation::Rotations;
-use super::structure::CellGraph;
 use super::transport::{align_cycle, transport};
 use super::verdict::{OwnedBlock, block_cycle, regions, rooted_blocks};
 use super::work::Work;
+use crate::cells::OpenCells;
 use crate::puzzle::geometry::Rect;
 use crate::puzzle::search::{SearchOutcome, arrangement_count, bfs_within};
 use crate::puzzle::{Board, Cell, Move, Puzzle, TileId};
@@ -72,16 +72,16 @@ pub fn complete(
     Ok((work.moves, work.fields))
 }
 
-fn goal_of(puzzle: &Puzzle, g: &CellGraph) -> Vec<Cell> {
+fn goal_of(puzzle: &Puzzle, g: &OpenCells) -> Vec<Cell> {
     g.cells().iter().map(|&c| puzzle.goal.cell(c)).collect()
 }
 
-fn is_done(work: &Work, g: &CellGraph, goal: &[Cell]) -> bool {
+fn is_done(work: &Work, g: &OpenCells, goal: &[Cell]) -> bool {
     (0..g.len()).all(|v| work.board.cell(g.cell(v)) == goal[v])
 }
 
 /// The rectangle the cells fill, if they fill one.
-fn rectangle(g: &CellGraph) -> Option<Rect> {
+fn rectangle(g: &OpenCells) -> Option<Rect> {
     let cols = g.board_cols();
     let cells = g.cells();
     let r0 = cells.iter().map(|c| c / cols).min()?;
@@ -100,7 +100,7 @@ fn rectangle(g: &CellGraph) -> Option<Rect> {
 fn solve_region(
     work: &mut Work,
     puzzle: &Puzzle,
-    g: &CellGraph,
+    g: &OpenCells,
     ctx: &Ctx<'_>,
 ) -> Result<(), Stuck> {
     let goal = goal_of(puzzle, g);
@@ -154,7 +154,7 @@ fn solve_region(
 
 /// Swaps `x` and `y`, directly or as `(x z)(z y)(x z)` through a third tile `z` of the class
 /// that each can be swapped with.
-fn swap_or_chain(work: &mut Work, g: &CellGraph, x: TileId, y: TileId) -> Result<(), Stuck> {
+fn swap_or_chain(work: &mut Work, g: &OpenCells, x: TileId, y: TileId) -> Result<(), Stuck> {
     match swap(work, g, x, y) {
         Err(Stuck::Blocked(_)) => {}
         other => return other,
@@ -194,7 +194,7 @@ fn swap_or_chain(work: &mut Work, g: &CellGraph, x: TileId, y: TileId) -> Result
 
 /// A puzzle whose start is `board` and whose goal is `board` with the region's cells set to
 /// `goal` (a permutation of what they hold now).
-fn with_goal(puzzle: &Puzzle, board: &Board, g: &CellGraph, goal: &[Cell]) -> Puzzle {
+fn with_goal(puzzle: &Puzzle, board: &Board, g: &OpenCells, goal: &[Cell]) -> Puzzle {
     let mut cells = board.cells().to_vec();
     for v in 0..g.len() {
         cells[g.cell(v)] = goal[v];
@@ -224,8 +224,8 @@ fn serialize_rectangle(
 
 /// The unfrozen part of region `g` as a graph of its own (connected: serialization only
 /// freezes cells whose removal keeps it so).
-fn open_part(work: &Work, g: &CellGraph, frozen: &[bool]) -> CellGraph {
-    CellGraph::new(
+fn open_part(work: &Work, g: &OpenCells, frozen: &[bool]) -> OpenCells {
+    OpenCells::new(
         work.board.rows(),
         work.board.cols(),
         (0..g.len())
@@ -238,8 +238,8 @@ fn open_part(work: &Work, g: &CellGraph, frozen: &[bool]) -> CellGraph {
 fn one_blank(
     work: &mut Work,
     puzzle: &Puzzle,
-    g: &CellGraph,
-    open: &CellGraph,
+    g: &OpenCells,
+    open: &OpenCells,
     goal: &[Cell],
     ctx: &Ctx<'_>,
 ) -> Result<(), Stuck> {
@@ -286,13 +286,13 @@ fn one_blank(
 fn solve_block(
     work: &mut Work,
     puzzle: &Puzzle,
-    g: &CellGraph,
+    g: &OpenCells,
     block: &OwnedBlock,
     goal: &[Cell],
     ctx: &Ctx<'_>,
 ) -> Result<(), Stuck> {
     let cells: Vec<usize> = block.vertices.iter().map(|&v| g.cell(v)).collect();
-    let bg = CellGraph::new(work.board.rows(), work.board.cols(), cells.clone());
+    let bg = OpenCells::new(work.board.rows(), work.board.cols(), cells.clone());
     let block_goal: Vec<Cell> = (0..bg.len())
         .map(|u| {
             let v = g.vertex(bg.cell(u)).expect("block cell in region");
@@ -335,7 +335,7 @@ fn solve_block(
 
 /// Puts every tile of a 2-connected block with one blank home by 3-cycles: on 2×3 windows
 /// where one fits, else by words in the blank's closed walks ([`Rotations`]).
-fn sort_by_cycles(work: &mut Work, g: &CellGraph, goal: &[Cell]) -> Result<(), Stuck> {
+fn sort_by_cycles(work: &mut Work, g: &OpenCells, goal: &[Cell]) -> Result<(), Stuck> {
     let base = (0..g.len())
         .find(|&v| work.board.cell(g.cell(v)) == Cell::Blank)
         .ok_or_else(|| Stuck::Internal("a block without its blank".into()))?;

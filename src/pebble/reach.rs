@@ -18,7 +18,8 @@
 //! Keys: one per non-cut vertex, and for a cut vertex `u` one per feasible blank count of every
 //! component of `G − u`, at most `min(blanks, tiles) + 1` each. Building is linear in the keys.
 
-use super::structure::{CellGraph, Separations};
+use super::structure::Separations;
+use crate::cells::OpenCells;
 
 /// The keys are too many for memory: the board has too many cut vertices with too many blanks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
@@ -80,7 +81,7 @@ pub(crate) struct Layout {
 impl Layout {
     /// # Errors
     /// [`TooLarge`] beyond [`MAX_KEYS`].
-    pub fn new(g: &CellGraph, holes: usize) -> Result<Layout, TooLarge> {
+    pub fn new(g: &OpenCells, holes: usize) -> Result<Layout, TooLarge> {
         debug_assert!(holes >= 1);
         let n = g.len();
         let sep = Separations::new(g);
@@ -172,7 +173,7 @@ impl Layout {
 /// The ranges of keys one move leads to: from a key `(u, K, k)` by stepping to the neighbour
 /// `w` in `K`, the keys of `w` (family index and `lo..=hi`) that the resulting states have.
 pub(crate) fn step_targets(
-    g: &CellGraph,
+    g: &OpenCells,
     layout: &Layout,
     u: usize,
     k: usize,
@@ -315,7 +316,7 @@ impl Reach {
     ///
     /// # Panics
     /// If `g` is empty or `holes` is 0 or leaves no tile.
-    pub fn new(g: &CellGraph, holes: usize) -> Result<Reach, TooLarge> {
+    pub fn new(g: &OpenCells, holes: usize) -> Result<Reach, TooLarge> {
         assert!(holes >= 1 && holes < g.len(), "need blanks and a tile");
         let layout = Layout::new(g, holes)?;
         let mut dsu = Dsu::new(layout.total);
@@ -427,7 +428,7 @@ mod tests {
 
     /// Brute force: the component of every (marked vertex, blank set) state under single moves
     /// (any tile into an adjacent blank), the marked tile being one of the tiles.
-    fn brute(g: &CellGraph, holes: usize) -> AHashMap<(usize, u64), usize> {
+    fn brute(g: &OpenCells, holes: usize) -> AHashMap<(usize, u64), usize> {
         let n = g.len();
         let mut comp: AHashMap<(usize, u64), usize> = AHashMap::new();
         let mut count = 0;
@@ -470,7 +471,7 @@ mod tests {
 
     fn check(text: &str) {
         let p = Puzzle::parse(text, "p").unwrap();
-        let g = CellGraph::of_board(&p.start, |c| p.start.cell(c) != Cell::Wall);
+        let g = OpenCells::of_board(&p.start, |c| p.start.cell(c) != Cell::Wall);
         let n = g.len();
         for holes in 1..n {
             let reach = Reach::new(&g, holes).unwrap();

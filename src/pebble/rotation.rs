@@ -17,8 +17,8 @@ use std::collections::VecDeque;
 
 use ahash::AHashMap;
 
-use super::structure::CellGraph;
 use super::work::Work;
+use crate::cells::OpenCells;
 use crate::solution::Stuck;
 
 const BLANK: u32 = u32::MAX;
@@ -80,7 +80,7 @@ fn support(perm: &[u32]) -> Vec<usize> {
 impl Rotations {
     /// The generators of block `g` with the blank resting on `base`, and a 3-cycle. `None` when
     /// the block is a cycle or too small to have one.
-    pub fn new(g: &CellGraph, base: usize) -> Option<Rotations> {
+    pub fn new(g: &OpenCells, base: usize) -> Option<Rotations> {
         let n = g.len();
         // Breadth-first tree from the base.
         let mut parent = vec![usize::MAX; n];
@@ -149,7 +149,7 @@ impl Rotations {
     pub fn cycle3(
         &self,
         work: &mut Work,
-        g: &CellGraph,
+        g: &OpenCells,
         a: usize,
         b: usize,
         c: usize,
@@ -208,7 +208,7 @@ impl Rotations {
 }
 
 /// A closed walk that is a 3-cycle, and its support in cycle order.
-fn three_cycle(g: &CellGraph, base: usize) -> Option<(Vec<usize>, [usize; 3])> {
+fn three_cycle(g: &OpenCells, base: usize) -> Option<(Vec<usize>, [usize; 3])> {
     let n = g.len();
     let (alpha, beta) = theta_rotations(g, base)?;
     let d = concat(&[&alpha, &beta, &reversed(&alpha), &reversed(&beta)]);
@@ -287,7 +287,7 @@ fn three_cycle(g: &CellGraph, base: usize) -> Option<(Vec<usize>, [usize; 3])> {
 
 /// The two rotations of a θ-subgraph (two cycles sharing a path) through a vertex of degree
 /// three, as closed walks of the blank from `base`.
-fn theta_rotations(g: &CellGraph, base: usize) -> Option<(Vec<usize>, Vec<usize>)> {
+fn theta_rotations(g: &OpenCells, base: usize) -> Option<(Vec<usize>, Vec<usize>)> {
     let b = (0..g.len()).find(|&v| g.degree(v) >= 3)?;
     let nb: Vec<usize> = g.neighbors(b).collect();
     let (n1, n2, n3) = (nb[0], nb[1], nb[2]);
@@ -325,7 +325,7 @@ mod tests {
     fn three_cycles_on_a_thin_theta() {
         // Two rings sharing a column: no 2×3 window anywhere.
         let p = Puzzle::parse("1 2 3 4 5\n6 # 7 # 8\n9 10 11 12 .\n", "p").unwrap();
-        let g = CellGraph::open_cells(&p.start);
+        let g = OpenCells::of_open(&p.start);
         let base = g.vertex(14).unwrap();
         let rot = Rotations::new(&g, base).expect("a θ has 3-cycles");
         for (a, b, c) in [(0, 1, 2), (0, 9, 13), (5, 12, 3), (7, 10, 11)] {

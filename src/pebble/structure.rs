@@ -1,228 +1,7 @@
-//! The open cells of a board as a graph, and the structure pebble motion depends on: connected
-//! regions, cut vertices with the components they separate, and 2-connected blocks.
+//! The structure pebble motion depends on, over the open-cell index ([`OpenCells`]): cut
+//! vertices with the components they separate, and 2-connected blocks.
 
-use crate::puzzle::{Board, Cell};
-
-const NONE: u32 = u32::MAX;
-
-/// A set of board cells as a four-neighbour graph: local vertices `0..len()` number the cells
-/// in the order given, with adjacency between cells that share a side.
-#[derive(Debug, Clone)]
-pub struct CellGraph {
-    cols: usize,
-    cells: Vec<usize>,
-    local: Vec<u32>,
-    adj: Vec<[u32; 4]>,
-}
-
-impl CellGraph {
-    /// The graph on `cells` of an `rows × cols` board. `O(rows·cols + cells)`.
-    ///
-    /// # Panics
-    /// If a cell is off the board or repeated.
-    pub fn new(rows: usize, cols: usize, cells: Vec<usize>) -> CellGraph {
-        let mut local = vec![NONE; rows * cols];
-        for (v, &c) in cells.iter().enumerate() {
-            assert_eq!(local[c], NONE, "cell {c} repeated");
-            local[c] = v as u32;
-        }
-        let adj = cells
-            .iter()
-            .map(|&c| {
-                let (r, col) = (c / cols, c % cols);
-                let mut out = [NONE; 4];
-                let mut k = 0;
-                let mut push = |other: usize| {
-                    if local[other] != NONE {
-                        out[k] = local[other];
-                        k += 1;
-                    }
-                };
-                if r > 0 {
-                    push(c - cols);
-                }
-                if col > 0 {
-                    push(c - 1);
-                }
-                if col + 1 < cols {
-                    push(c + 1);
-                }
-                if r + 1 < rows {
-                    push(c + cols);
-                }
-                out
-            })
-            .collect();
-        CellGraph {
-            cols,
-            cells,
-            local,
-            adj,
-        }
-    }
-
-    /// The graph on the cells of `board` for which `keep` holds.
-    pub fn of_board(board: &Board, keep: impl Fn(usize) -> bool) -> CellGraph {
-        let cells = (0..board.cells().len()).filter(|&c| keep(c)).collect();
-        CellGraph::new(board.rows(), board.cols(), cells)
-    }
-
-    /// The graph on the open (non-wall) cells of `board`.
-    pub fn open_cells(board: &Board) -> CellGraph {
-        CellGraph::of_board(board, |c| board.cell(c) != Cell::Wall)
-    }
-
-    /// Number of vertices.
-    pub fn len(&self) -> usize {
-        self.cells.len()
-    }
-
-    /// True when there are no vertices.
-    pub fn is_empty(&self) -> bool {
-        self.cells.is_empty()
-    }
-
-    /// Board columns.
-    pub fn board_cols(&self) -> usize {
-        self.cols
-    }
-
-    /// The board cell of vertex `v`.
-    pub fn cell(&self, v: usize) -> usize {
-        self.cells[v]
-    }
-
-    /// The board cells, by vertex.
-    pub fn cells(&self) -> &[usize] {
-        &self.cells
-    }
-
-    /// The vertex of a board cell, `None` when the cell is not in the graph.
-    pub fn vertex(&self, cell: usize) -> Option<usize> {
-        match self.local.get(cell) {
-            Some(&v) if v != NONE => Some(v as usize),
-            _ => None,
-        }
-    }
-
-    /// The neighbours of `v`.
-    pub fn neighbors(&self, v: usize) -> impl Iterator<Item = usize> + '_ {
-        self.adj[v]
-            .iter()
-            .take_while(|&&w| w != NONE)
-            .map(|&w| w as usize)
-    }
-
-    /// The number of neighbours of `v`.
-    pub fn degree(&self, v: usize) -> usize {
-        self.adj[v].iter().take_while(|&&w| w != NONE).count()
-    }
-
-    /// Connected components: the component of every vertex and their number. `O(V)`.
-    pub fn components(&self) -> (Vec<usize>, usize) {
-        let n = self.len();
-        let mut comp = vec![usize::MAX; n];
-        let mut count = 0;
-        let mut stack = Vec::new();
-        for s in 0..n {
-            if comp[s] != usize::MAX {
-                continue;
-            }
-            comp[s] = count;
-            stack.push(s);
-            while let Some(x) = stack.pop() {
-                for y in self.neighbors(x) {
-                    if comp[y] == usize::MAX {
-                        comp[y] = count;
-                        stack.push(y);
-                    }
-                }
-            }
-            count += 1;
-        }
-        (comp, count)
-    }
-
-    /// True when the graph is connected and every vertex has exactly two neighbours (a cycle;
-    /// on a grid it has at least four vertices).
-    pub fn is_cycle(&self) -> bool {
-        self.len() >= 3 && (0..self.len()).all(|v| self.degree(v) == 2) && self.components().1 == 1
-    }
-
-    /// The vertices of a cycle graph in cyclic order from `start`, `None` if it is no cycle.
-    ///
-    /// # Panics
-    /// Never: the order starts non-empty and only grows.
-    pub fn cycle_order(&self, start: usize) -> Option<Vec<usize>> {
-        if !self.is_cycle() {
-            return None;
-        }
-        let mut order = vec![start];
-        let mut prev = usize::MAX;
-        while order.len() < self.len() {
-            let x = *order.last().expect("non-empty");
-            let next = self.neighbors(x).find(|&y| y != prev)?;
-            prev = x;
-            order.push(next);
-        }
-        Some(order)
-    }
-
-    /// A shortest path from `from` to the first vertex for which `goal` holds, through vertices
-    /// for which `allowed` holds (`from` itself need not be allowed; the goal vertex must be).
-    /// Breadth first, `O(V)`.
-    pub fn path_to(
-        &self,
-        from: usize,
-        allowed: impl Fn(usize) -> bool,
-        goal: impl Fn(usize) -> bool,
-    ) -> Option<Vec<usize>> {
-        if goal(from) {
-            return Some(vec![from]);
-        }
-        let n = self.len();
-        let mut parent = vec![NONE; n];
-        parent[from] = from as u32;
-        let mut queue = std::collections::VecDeque::from([from]);
-        while let Some(x) = queue.pop_front() {
-            for y in self.neighbors(x) {
-                if parent[y] != NONE || !allowed(y) {
-                    continue;
-                }
-                parent[y] = x as u32;
-                if goal(y) {
-                    let mut path = vec![y];
-                    let mut at = y;
-                    while at != from {
-                        at = parent[at] as usize;
-                        path.push(at);
-                    }
-                    path.reverse();
-                    return Some(path);
-                }
-                queue.push_back(y);
-            }
-        }
-        None
-    }
-
-    /// Breadth-first distances from `from` through allowed vertices (`usize::MAX` where
-    /// unreachable). `O(V)`.
-    pub fn distances(&self, from: usize, allowed: impl Fn(usize) -> bool) -> Vec<usize> {
-        let mut dist = vec![usize::MAX; self.len()];
-        dist[from] = 0;
-        let mut queue = std::collections::VecDeque::from([from]);
-        while let Some(x) = queue.pop_front() {
-            for y in self.neighbors(x) {
-                if dist[y] == usize::MAX && allowed(y) {
-                    dist[y] = dist[x] + 1;
-                    queue.push_back(y);
-                }
-            }
-        }
-        dist
-    }
-}
+use crate::cells::{NONE, OpenCells};
 
 /// How a connected graph falls apart when one vertex is removed: for every vertex `u`, the
 /// components of `G − u` (numbered `0..components(u)`) and their sizes, from one depth-first
@@ -246,7 +25,7 @@ impl Separations {
     ///
     /// # Panics
     /// If `g` is empty.
-    pub fn new(g: &CellGraph) -> Separations {
+    pub fn new(g: &OpenCells) -> Separations {
         let n = g.len();
         assert!(n > 0, "an empty graph has no separations");
         let root = 0;
@@ -263,9 +42,9 @@ impl Separations {
         let mut stack = vec![root];
         while let Some(&x) = stack.last() {
             let k = next[x] as usize;
-            if k < 4 && g.adj[x][k] != NONE {
+            if k < g.degree(x) {
                 next[x] += 1;
-                let y = g.adj[x][k] as usize;
+                let y = g.neighbor_ids(x)[k] as usize;
                 if tin[y] == NONE {
                     tin[y] = clock;
                     low[y] = clock;
@@ -415,7 +194,7 @@ impl Separations {
 /// The 2-connected blocks of a connected graph (maximal sets of vertices without a cut vertex
 /// among them; a bridge is a block of two). Every edge lies in exactly one block; cut vertices
 /// lie in several. Tarjan and Hopcroft's edge-stack algorithm, iteratively. `O(V + E)`.
-pub fn blocks(g: &CellGraph) -> Vec<Vec<usize>> {
+pub fn blocks(g: &OpenCells) -> Vec<Vec<usize>> {
     let n = g.len();
     if n == 0 {
         return Vec::new();
@@ -441,9 +220,9 @@ pub fn blocks(g: &CellGraph) -> Vec<Vec<usize>> {
         let mut stack = vec![s];
         while let Some(&x) = stack.last() {
             let k = next[x] as usize;
-            if k < 4 && g.adj[x][k] != NONE {
+            if k < g.degree(x) {
                 next[x] += 1;
-                let y = g.adj[x][k] as usize;
+                let y = g.neighbor_ids(x)[k] as usize;
                 if tin[y] == NONE {
                     tin[y] = clock;
                     low[y] = clock;
@@ -491,9 +270,9 @@ mod tests {
     use super::*;
     use crate::puzzle::Puzzle;
 
-    fn graph(text: &str) -> CellGraph {
+    fn graph(text: &str) -> OpenCells {
         let p = Puzzle::parse(text, "p").unwrap();
-        CellGraph::open_cells(&p.start)
+        OpenCells::of_open(&p.start)
     }
 
     #[test]

@@ -1,12 +1,12 @@
 //! Unlabelled motion: putting the blanks on a chosen set of cells (which tile ends where does
 //! not matter), and turning the tiles of a cycle to their goal.
 
-use super::structure::CellGraph;
 use super::work::Work;
+use crate::cells::OpenCells;
 use crate::puzzle::Cell;
 use crate::solution::Stuck;
 
-fn is_blank(work: &Work, g: &CellGraph, v: usize) -> bool {
+fn is_blank(work: &Work, g: &OpenCells, v: usize) -> bool {
     work.board.cell(g.cell(v)) == Cell::Blank
 }
 
@@ -20,7 +20,7 @@ fn is_blank(work: &Work, g: &CellGraph, v: usize) -> bool {
 ///
 /// # Complexity
 /// `O(blanks · |g|)` time, at most `blanks · |g|` moves.
-pub fn transport(work: &mut Work, g: &CellGraph, target: &[bool]) -> Result<(), Stuck> {
+pub fn transport(work: &mut Work, g: &OpenCells, target: &[bool]) -> Result<(), Stuck> {
     let wanted = target.iter().filter(|&&t| t).count();
     let have = (0..g.len()).filter(|&v| is_blank(work, g, v)).count();
     if wanted != have {
@@ -50,7 +50,7 @@ pub fn transport(work: &mut Work, g: &CellGraph, target: &[bool]) -> Result<(), 
 ///
 /// # Complexity
 /// `O(cells²)` moves at most.
-pub fn align_cycle(work: &mut Work, g: &CellGraph, goal: &[Cell]) -> Result<(), Stuck> {
+pub fn align_cycle(work: &mut Work, g: &OpenCells, goal: &[Cell]) -> Result<(), Stuck> {
     let order = g
         .cycle_order(0)
         .ok_or_else(|| Stuck::Internal("not a cycle".into()))?;
@@ -98,7 +98,7 @@ pub fn align_cycle(work: &mut Work, g: &CellGraph, goal: &[Cell]) -> Result<(), 
     }
     // The rest of the cycle is a path: placing the blanks keeps the tiles' order along it.
     let rest: Vec<usize> = (1..len).map(|s| g.cell(order[(j + s) % len])).collect();
-    let path = CellGraph::new(work.board.rows(), work.board.cols(), rest.clone());
+    let path = OpenCells::new(work.board.rows(), work.board.cols(), rest.clone());
     let target: Vec<bool> = rest
         .iter()
         .map(|&c| goal[g.vertex(c).expect("on the cycle")] == Cell::Blank)
@@ -115,7 +115,7 @@ mod tests {
     #[test]
     fn blanks_go_where_asked() {
         let p = Puzzle::parse("1 . 2\n3 # .\n4 5 6\n", "p").unwrap();
-        let g = CellGraph::open_cells(&p.start);
+        let g = OpenCells::of_open(&p.start);
         let mut w = Work::new(p.start.clone(), Phase::Serial);
         let target: Vec<bool> = (0..g.len()).map(|v| [0, 8].contains(&g.cell(v))).collect();
         transport(&mut w, &g, &target).unwrap();
@@ -128,7 +128,7 @@ mod tests {
     fn cycles_turn_to_the_goal() {
         // A ring around a wall; the goal turns everything two cells clockwise.
         let q = Puzzle::parse("1 2 3\n8 # 4\n7 6 .\n\n7 8 1\n6 # 2\n. 4 3\n", "q").unwrap();
-        let g = CellGraph::open_cells(&q.start);
+        let g = OpenCells::of_open(&q.start);
         let goal: Vec<Cell> = g.cells().iter().map(|&c| q.goal.cell(c)).collect();
         let mut w = Work::new(q.start.clone(), Phase::Serial);
         align_cycle(&mut w, &g, &goal).unwrap();

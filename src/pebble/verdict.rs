@@ -23,19 +23,20 @@
 //! (`tests/solvability_exhaustive.rs`).
 
 use super::reach::{Reach, TooLarge};
-use super::structure::{CellGraph, blocks};
+use super::structure::blocks;
+use crate::cells::OpenCells;
 use crate::puzzle::{Board, Cell, Puzzle, Solvability, TileId, Verdict};
 
 /// One connected region of open cells.
 #[derive(Debug, Clone)]
 pub struct Region {
     /// The region as a graph (vertices number its cells in increasing cell order).
-    pub graph: CellGraph,
+    pub graph: OpenCells,
 }
 
 /// The regions of a board's open cells, largest first. `O(cells)`.
 pub fn regions(board: &Board) -> Vec<Region> {
-    let all = CellGraph::open_cells(board);
+    let all = OpenCells::of_open(board);
     let (comp, count) = all.components();
     let mut cells: Vec<Vec<usize>> = vec![Vec::new(); count];
     for v in 0..all.len() {
@@ -44,7 +45,7 @@ pub fn regions(board: &Board) -> Vec<Region> {
     let mut out: Vec<Region> = cells
         .into_iter()
         .map(|c| Region {
-            graph: CellGraph::new(board.rows(), board.cols(), c),
+            graph: OpenCells::new(board.rows(), board.cols(), c),
         })
         .collect();
     out.sort_by_key(|r| std::cmp::Reverse(r.graph.len()));
@@ -169,7 +170,7 @@ fn summary(regions: &[Region], rules: &[Rule]) -> String {
     format!("{head}; {}", parts.join("; "))
 }
 
-fn full_region(p: &Puzzle, g: &CellGraph, at: &impl Fn(usize) -> String) -> Result<(), String> {
+fn full_region(p: &Puzzle, g: &OpenCells, at: &impl Fn(usize) -> String) -> Result<(), String> {
     for &c in g.cells() {
         if p.start.cell(c) != p.goal.cell(c) {
             return Err(format!(
@@ -183,7 +184,7 @@ fn full_region(p: &Puzzle, g: &CellGraph, at: &impl Fn(usize) -> String) -> Resu
 }
 
 /// The tiles in cyclic order, read along `order`.
-fn tiles_along(board: &Board, g: &CellGraph, order: &[usize]) -> Vec<Cell> {
+fn tiles_along(board: &Board, g: &OpenCells, order: &[usize]) -> Vec<Cell> {
     order
         .iter()
         .map(|&v| board.cell(g.cell(v)))
@@ -196,7 +197,7 @@ fn is_rotation(a: &[Cell], b: &[Cell]) -> bool {
         && (a.is_empty() || (0..a.len()).any(|k| a[k..].iter().chain(&a[..k]).eq(b.iter())))
 }
 
-fn cycle_region(p: &Puzzle, g: &CellGraph, at: &impl Fn(usize) -> String) -> Result<(), String> {
+fn cycle_region(p: &Puzzle, g: &OpenCells, at: &impl Fn(usize) -> String) -> Result<(), String> {
     let order = g.cycle_order(0).expect("a cycle");
     if is_rotation(
         &tiles_along(&p.start, g, &order),
@@ -214,7 +215,7 @@ fn cycle_region(p: &Puzzle, g: &CellGraph, at: &impl Fn(usize) -> String) -> Res
 
 /// The contents of the region's vertices after moving the single blank of `board` to vertex
 /// `to` along a shortest path.
-pub(crate) fn blank_moved(board: &Board, g: &CellGraph, to: usize) -> Vec<Cell> {
+pub(crate) fn blank_moved(board: &Board, g: &OpenCells, to: usize) -> Vec<Cell> {
     let mut contents: Vec<Cell> = g.cells().iter().map(|&c| board.cell(c)).collect();
     let from = (0..g.len())
         .find(|&v| contents[v] == Cell::Blank)
@@ -239,7 +240,7 @@ pub(crate) struct OwnedBlock {
 }
 
 /// The blocks of `g` rooted toward vertex `omega`. `O(V)`.
-pub(crate) fn rooted_blocks(g: &CellGraph, omega: usize) -> Vec<OwnedBlock> {
+pub(crate) fn rooted_blocks(g: &OpenCells, omega: usize) -> Vec<OwnedBlock> {
     let bs = blocks(g);
     let mut of_vertex: Vec<Vec<usize>> = vec![Vec::new(); g.len()];
     for (i, b) in bs.iter().enumerate() {
@@ -279,7 +280,7 @@ pub(crate) fn rooted_blocks(g: &CellGraph, omega: usize) -> Vec<OwnedBlock> {
 }
 
 /// The order of a cycle block's vertices from its root, walking inside the block.
-pub(crate) fn block_cycle(g: &CellGraph, block: &OwnedBlock) -> Option<Vec<usize>> {
+pub(crate) fn block_cycle(g: &OpenCells, block: &OwnedBlock) -> Option<Vec<usize>> {
     let inside = |v: usize| block.vertices.binary_search(&v).is_ok();
     if block.vertices.len() < 4
         || !block
@@ -302,7 +303,7 @@ pub(crate) fn block_cycle(g: &CellGraph, block: &OwnedBlock) -> Option<Vec<usize
 
 fn one_blank_region(
     p: &Puzzle,
-    g: &CellGraph,
+    g: &OpenCells,
     at: &impl Fn(usize) -> String,
 ) -> Result<(), String> {
     let omega = (0..g.len())
@@ -387,7 +388,7 @@ fn one_blank_region(
 
 fn class_region(
     p: &Puzzle,
-    g: &CellGraph,
+    g: &OpenCells,
     holes: usize,
     at: &impl Fn(usize) -> String,
 ) -> Result<Result<(), String>, TooLarge> {

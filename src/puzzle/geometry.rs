@@ -143,38 +143,6 @@ pub fn flood_fill(
     reach
 }
 
-/// The connected regions of a board's open cells: `label[cell]` is the region of an open
-/// cell (`usize::MAX` for walls), regions numbered `0..count` in order of their first cell.
-/// `O(cells)`.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Regions {
-    /// Region of each cell, `usize::MAX` on walls.
-    pub label: Vec<usize>,
-    /// Number of regions.
-    pub count: usize,
-}
-
-impl Regions {
-    /// The regions of `board`'s open cells.
-    pub fn of(board: &Board) -> Regions {
-        let all = Rect::board(board.rows(), board.cols());
-        let cols = board.cols();
-        let mut label = vec![usize::MAX; board.cells().len()];
-        let mut count = 0;
-        for s in 0..label.len() {
-            if board.cell(s) == Cell::Wall || label[s] != usize::MAX {
-                continue;
-            }
-            let reach = flood_fill(all, cols, s, |c| board.cell(c) != Cell::Wall);
-            for (c, _) in reach.iter().enumerate().filter(|(_, r)| **r) {
-                label[c] = count;
-            }
-            count += 1;
-        }
-        Regions { label, count }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -194,16 +162,6 @@ mod tests {
         );
         let holed = Puzzle::parse("1 2 3\n4 # 5\n6 7 .\n", "p").unwrap();
         assert_eq!(open_rectangle(&holed.start), None);
-    }
-
-    #[test]
-    fn regions_split_by_walls() {
-        let p = Puzzle::parse("1 # 2\n3 # .\n", "p").unwrap();
-        let r = Regions::of(&p.start);
-        assert_eq!(r.count, 2);
-        assert_eq!(r.label[0], r.label[3]);
-        assert_ne!(r.label[0], r.label[2]);
-        assert_eq!(r.label[1], usize::MAX);
     }
 
     #[test]
