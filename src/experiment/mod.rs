@@ -223,7 +223,9 @@ pub fn run_one(
             }
             Err(e) => {
                 status = Status::Failed;
-                failure = Some(Failure::InvalidPlan { error: e });
+                failure = Some(Failure::InvalidPlan {
+                    error: e.to_string(),
+                });
             }
         }
     }
@@ -319,11 +321,22 @@ pub fn prepare_tables(
     started.elapsed().as_secs_f64()
 }
 
+/// Why a solution's parallel plan could not be made or did not validate.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ParallelError {
+    /// The moves do not replay, so they cannot be scheduled.
+    #[error("the moves cannot be scheduled: {0}")]
+    Schedule(#[from] crate::puzzle::ReplayError),
+    /// The scheduled plan breaks a rule of parallel motion.
+    #[error("{0}")]
+    Invalid(#[from] crate::mapf::plan::PlanError),
+}
+
 /// The costs of `moves` scheduled as a parallel plan ([`crate::mapf::schedule::parallelize`]),
 /// checked by [`crate::mapf::validate`] with rotations forbidden.
 ///
 /// # Errors
-/// The validator's complaint.
+/// [`ParallelError`]: moves that do not replay, or the validator's complaint.
 ///
 /// # Panics
 /// When a tile id below `p.start.tile_count()` is missing from the start board (a parsed or
@@ -331,8 +344,8 @@ pub fn prepare_tables(
 pub fn parallel_costs(
     p: &Puzzle,
     moves: &[crate::puzzle::Move],
-) -> Result<crate::mapf::PlanCosts, String> {
-    let plan = crate::mapf::schedule::parallelize(&p.start, moves).map_err(|e| e.to_string())?;
+) -> Result<crate::mapf::PlanCosts, ParallelError> {
+    let plan = crate::mapf::schedule::parallelize(&p.start, moves)?;
     let n = p.tile_count() as u32;
     let starts: Vec<usize> = (0..n).map(|t| p.start.position(t).expect("tile")).collect();
     let goals: Vec<usize> = (0..n).map(|t| p.goal.position(t).expect("tile")).collect();
@@ -343,7 +356,7 @@ pub fn parallel_costs(
         &plan,
         crate::mapf::Rules { rotations: false },
     )
-    .map_err(|e| e.to_string())
+    .map_err(ParallelError::from)
 }
 
 /// Runs every instance with every `(planner, crf weight)` configuration (other options from

@@ -18,6 +18,7 @@ use super::work::Work;
 use crate::cells::OpenCells;
 use crate::puzzle::search::{SearchOutcome, bfs_within};
 use crate::puzzle::{Cell, TileId};
+use crate::solution::Blocked;
 use crate::solution::Stuck;
 
 /// How many windows, nearest first, an exchange tries before giving up.
@@ -134,11 +135,10 @@ fn gather(
 ) -> Result<(), Stuck> {
     for k in 0..tiles.len() {
         let at = pos(work, g, tiles[k])?;
-        let sub =
-            without(g, &slots[..k], at).ok_or_else(|| Stuck::Blocked("tile cut off".into()))?;
+        let sub = without(g, &slots[..k], at).ok_or_else(|| Stuck::Blocked(Blocked::TileCutOff))?;
         let target = sub
             .vertex(g.cell(slots[k]))
-            .ok_or_else(|| Stuck::Blocked("slot cut off".into()))?;
+            .ok_or_else(|| Stuck::Blocked(Blocked::SlotCutOff))?;
         if k + 1 == tiles.len() {
             // The last tile must leave blanks where the window needs them.
             let needs: Vec<usize> = window
@@ -173,13 +173,13 @@ fn gather(
                 |v| !slots.contains(&v),
                 |v| blank(work, v) && !free.contains(&v),
             )
-            .ok_or_else(|| Stuck::Blocked("no blank reaches the window".into()))?;
+            .ok_or_else(|| Stuck::Blocked(Blocked::NoBlankReachesWindow))?;
         let cells: Vec<usize> = path.iter().rev().map(|&v| g.cell(v)).collect();
         work.carry_blank(&cells)?;
         placed += 1;
     }
     if placed < blanks_needed {
-        return Err(Stuck::Blocked("too few blanks in the window".into()));
+        return Err(Stuck::Blocked(Blocked::TooFewBlanksInWindow));
     }
     Ok(())
 }
@@ -201,7 +201,7 @@ fn exchange_in_window(
                 work.apply(mv)?;
             }
         }
-        _ => return Err(Stuck::Blocked("the window admits no such exchange".into())),
+        _ => return Err(Stuck::Blocked(Blocked::NoExchangeInWindow)),
     }
     work.replay_backwards(mark, gathered)
 }
@@ -253,7 +253,7 @@ pub fn swap(work: &mut Work, g: &OpenCells, x: TileId, y: TileId) -> Result<(), 
             }
         }
     }
-    Err(Stuck::Blocked(format!("no window swaps tiles {x} and {y}")))
+    Err(Stuck::Blocked(Blocked::NoWindowSwaps { x, y }))
 }
 
 /// States an exact search for a swap may visit.
@@ -286,8 +286,8 @@ pub fn swap_exact(work: &mut Work, g: &OpenCells, x: TileId, y: TileId) -> Resul
     let start: PairState = (pos(work, g, x)? as u8, pos(work, g, y)? as u8, holes0);
     let fits = |st: PairState| window_fit(&windows, &at_vertex, st);
     let (found, parent) = search_pair_states(g, start, fits)?;
-    let (end, (k, a, b)) = found
-        .ok_or_else(|| Stuck::Blocked(format!("tiles {x} and {y} are not directly swappable")))?;
+    let (end, (k, a, b)) =
+        found.ok_or_else(|| Stuck::Blocked(Blocked::NotDirectlySwappable { x, y }))?;
     let mut slides = Vec::new();
     let mut at = end;
     while at != start {
@@ -317,9 +317,7 @@ type PairState = (u8, u8, u128);
 fn check_pair_search_size(work: &Work, g: &OpenCells) -> Result<(), Stuck> {
     let n = g.len();
     if n > 128 {
-        return Err(Stuck::Blocked(
-            "region too large for the exact swap search".into(),
-        ));
+        return Err(Stuck::Blocked(Blocked::SwapRegionTooLarge));
     }
     let blanks = (0..n)
         .filter(|&v| work.board.cell(g.cell(v)) == Cell::Blank)
@@ -329,9 +327,7 @@ fn check_pair_search_size(work: &Work, g: &OpenCells) -> Result<(), Stuck> {
         binom = binom * (n - 2 - k) as u128 / (k + 1) as u128;
     }
     if (n * (n - 1)) as u128 * binom > PAIR_STATES as u128 {
-        return Err(Stuck::Blocked(
-            "too many states for the exact swap search".into(),
-        ));
+        return Err(Stuck::Blocked(Blocked::SwapStatesTooMany));
     }
     Ok(())
 }
@@ -405,7 +401,7 @@ fn search_pair_states(
                         break;
                     }
                     if parent.len() > PAIR_STATES {
-                        return Err(Stuck::Blocked("exact swap search limit".into()));
+                        return Err(Stuck::Blocked(Blocked::SwapSearchLimit));
                     }
                     queue.push_back(next);
                 }
@@ -486,9 +482,7 @@ pub fn cycle3(
             }
         }
     }
-    Err(Stuck::Blocked(format!(
-        "no 2×3 window cycles tiles {x}, {y} and {z}"
-    )))
+    Err(Stuck::Blocked(Blocked::NoWindowCycles { x, y, z }))
 }
 
 #[cfg(test)]

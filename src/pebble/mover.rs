@@ -3,6 +3,7 @@
 //! carried out by moving blanks inside the components the tile separates (the other tiles are
 //! unlabelled and may move anywhere in the graph given) and then sliding the tile.
 
+use crate::solution::Blocked;
 use std::collections::VecDeque;
 
 use super::reach::{Layout, companion_range, step_targets};
@@ -67,16 +68,21 @@ pub fn move_tile_leaving(
     }
     let holes = (0..g.len()).filter(|&v| is_blank(work, g, v)).count();
     if holes == 0 {
-        return Err(Stuck::Blocked("no blank to move with".into()));
+        return Err(Stuck::Blocked(Blocked::NoBlank));
     }
-    let layout = Layout::new(g, holes).map_err(|e| Stuck::Blocked(e.to_string()))?;
+    let layout = Layout::new(g, holes).map_err(|e| {
+        Stuck::Blocked(Blocked::LayoutTooLarge {
+            keys: e.keys,
+            limit: e.limit,
+        })
+    })?;
     let sep = &layout.sep;
     // Blanks needed per component of g − target.
     let m = sep.components(target);
     let mut need = vec![0usize; m.max(1)];
     for &v in needs {
         if v == target {
-            return Err(Stuck::Blocked("the target itself cannot be blank".into()));
+            return Err(Stuck::Blocked(Blocked::TargetMustStayFilled));
         }
         need[if m <= 1 {
             0
@@ -108,8 +114,12 @@ pub fn move_tile_leaving(
     if start == target && satisfied(work) {
         return Ok(());
     }
-    let path = search(g, &layout, key0, &accept)
-        .ok_or_else(|| Stuck::Blocked(format!("tile {tile} cannot reach vertex {target}")))?;
+    let path = search(g, &layout, key0, &accept).ok_or_else(|| {
+        Stuck::Blocked(Blocked::CannotReach {
+            tile,
+            vertex: target,
+        })
+    })?;
     let mut last = key0;
     for (from, to, via) in path {
         match via {

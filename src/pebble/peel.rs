@@ -20,6 +20,7 @@ use crate::cell_field::{CellField, crf_cost};
 use crate::cells::OpenCells;
 use crate::puzzle::geometry::Rect;
 use crate::puzzle::{Cell, TileId};
+use crate::solution::Blocked;
 use crate::solution::Phase;
 use crate::solution::Stuck;
 
@@ -90,7 +91,7 @@ impl Peel<'_> {
         let allowed = |v: usize| self.open(v) && !avoid.contains(&v);
         let bfs = g
             .path_to(w, allowed, |v| is_blank(work, v))
-            .ok_or_else(|| Stuck::Blocked(format!("no blank can reach vertex {w}")))?;
+            .ok_or_else(|| Stuck::Blocked(Blocked::NoBlankReaches { vertex: w }))?;
         let blank = *bfs.last().expect("non-empty");
         let mut path: Vec<usize> = bfs.iter().rev().copied().collect();
         if path.len() > 2 {
@@ -141,7 +142,7 @@ impl Peel<'_> {
         let cost = |a: usize, b: usize| crf_cost(crf, occupied(a), occupied(b));
         let field = self
             .field(|v| self.open(v), cost, at, target)
-            .ok_or_else(|| Stuck::Blocked(format!("tile {tile} has no open path home")))?;
+            .ok_or_else(|| Stuck::Blocked(Blocked::NoPathHome { tile }))?;
         work.fields += 1;
         let path: Vec<usize> = field
             .descent(g.cell(at))
@@ -149,9 +150,7 @@ impl Peel<'_> {
             .filter_map(|c| g.vertex(c))
             .collect();
         if path.last() != Some(&target) {
-            return Err(Stuck::Blocked(format!(
-                "tile {tile}'s field does not lead home"
-            )));
+            return Err(Stuck::Blocked(Blocked::FieldMissesHome { tile }));
         }
         for &next in &path[1..] {
             let mut avoid = reserved.clone();

@@ -24,6 +24,7 @@ use crate::cells::OpenCells;
 use crate::puzzle::geometry::Rect;
 use crate::puzzle::search::{SearchOutcome, arrangement_count, bfs_within};
 use crate::puzzle::{Board, Cell, Move, Puzzle, TileId};
+use crate::solution::Blocked;
 use crate::solution::{Phase, SerialError, Stuck};
 
 /// Blocks with at most this many arrangements are solved by exhaustive search.
@@ -187,9 +188,7 @@ fn swap_or_chain(work: &mut Work, g: &OpenCells, x: TileId, y: TileId) -> Result
             Err(e) => return Err(e),
         }
     }
-    Err(Stuck::Blocked(format!(
-        "tiles {x} and {y} could not be swapped"
-    )))
+    Err(Stuck::Blocked(Blocked::SwapFailed { x, y }))
 }
 
 /// A puzzle whose start is `board` and whose goal is `board` with the region's cells set to

@@ -13,6 +13,7 @@
 //! with crossing corridors, narrow strips). Words are closed walks of the blank, so the moves
 //! they cost are their lengths.
 
+use crate::solution::Blocked;
 use std::collections::VecDeque;
 
 use ahash::AHashMap;
@@ -156,9 +157,7 @@ impl Rotations {
     ) -> Result<(), Stuck> {
         let n = g.len();
         if n.pow(3) > 40_000_000 {
-            return Err(Stuck::Blocked(
-                "block too large for the rotation search".into(),
-            ));
+            return Err(Stuck::Blocked(Blocked::BlockTooLarge));
         }
         let [s1, s2, s3] = self.support;
         let encode = |x: usize, y: usize, z: usize| (x * n + y) * n + z;
@@ -185,7 +184,7 @@ impl Rotations {
                 }
             }
         }
-        let end = found.ok_or_else(|| Stuck::Blocked("no word moves the three tiles".into()))?;
+        let end = found.ok_or_else(|| Stuck::Blocked(Blocked::NoRotationWord))?;
         let mut gens = Vec::new();
         let mut at = end;
         while at != start {

@@ -21,12 +21,123 @@ pub enum SerialError {
     TimeLimit,
 }
 
+/// Why a pebble-motion step is impossible from the current arrangement (the planner then tries
+/// another way; the last of these is reported when none works).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Blocked {
+    /// No blank can reach the vertex.
+    #[error("no blank can reach vertex {vertex}")]
+    NoBlankReaches {
+        /// The vertex.
+        vertex: usize,
+    },
+    /// The tile's purpose field finds no open path to its goal.
+    #[error("tile {tile} has no open path home")]
+    NoPathHome {
+        /// The tile.
+        tile: TileId,
+    },
+    /// The tile's field descent does not end at its goal.
+    #[error("tile {tile}'s field does not lead home")]
+    FieldMissesHome {
+        /// The tile.
+        tile: TileId,
+    },
+    /// Placing the gadget's tiles cut a tile off from its slot.
+    #[error("tile cut off")]
+    TileCutOff,
+    /// Placing the gadget's tiles cut a slot off.
+    #[error("slot cut off")]
+    SlotCutOff,
+    /// No blank reaches the gadget's window.
+    #[error("no blank reaches the window")]
+    NoBlankReachesWindow,
+    /// The window holds too few blanks for the exchange.
+    #[error("too few blanks in the window")]
+    TooFewBlanksInWindow,
+    /// The window's shape admits no exchange of the kind asked.
+    #[error("the window admits no such exchange")]
+    NoExchangeInWindow,
+    /// No window near two tiles swaps them.
+    #[error("no window swaps tiles {x} and {y}")]
+    NoWindowSwaps {
+        /// One tile.
+        x: TileId,
+        /// The other.
+        y: TileId,
+    },
+    /// The exact swap search found no state with the two tiles exchanged.
+    #[error("tiles {x} and {y} are not directly swappable")]
+    NotDirectlySwappable {
+        /// One tile.
+        x: TileId,
+        /// The other.
+        y: TileId,
+    },
+    /// The region is too large for the exact swap search.
+    #[error("region too large for the exact swap search")]
+    SwapRegionTooLarge,
+    /// The exact swap search would have too many states.
+    #[error("too many states for the exact swap search")]
+    SwapStatesTooMany,
+    /// The exact swap search reached its state limit.
+    #[error("exact swap search limit")]
+    SwapSearchLimit,
+    /// No 2×3 window near three tiles cycles them.
+    #[error("no 2×3 window cycles tiles {x}, {y} and {z}")]
+    NoWindowCycles {
+        /// First tile.
+        x: TileId,
+        /// Second tile.
+        y: TileId,
+        /// Third tile.
+        z: TileId,
+    },
+    /// There is no blank to move with.
+    #[error("no blank to move with")]
+    NoBlank,
+    /// The single-tile reachability layout would be too large.
+    #[error("single-tile reachability needs {keys} states, more than the limit of {limit}")]
+    LayoutTooLarge {
+        /// States needed.
+        keys: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// The target cell would have to be blank.
+    #[error("the target itself cannot be blank")]
+    TargetMustStayFilled,
+    /// The tile cannot reach the vertex.
+    #[error("tile {tile} cannot reach vertex {vertex}")]
+    CannotReach {
+        /// The tile.
+        tile: TileId,
+        /// The vertex.
+        vertex: usize,
+    },
+    /// No exchange method swapped the two tiles.
+    #[error("tiles {x} and {y} could not be swapped")]
+    SwapFailed {
+        /// One tile.
+        x: TileId,
+        /// The other.
+        y: TileId,
+    },
+    /// The block is too large for the rotation search.
+    #[error("block too large for the rotation search")]
+    BlockTooLarge,
+    /// No word of rotations moves the three tiles as asked.
+    #[error("no word moves the three tiles")]
+    NoRotationWord,
+}
+
 /// Why a planning step could not be carried out.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum Stuck {
     /// The step is impossible from here (a tile cannot reach a cell, a gadget does not fit).
-    #[error("{0}")]
-    Blocked(String),
+    #[error(transparent)]
+    Blocked(#[from] Blocked),
     /// A planner invariant was broken (an illegal slide): a bug, reported instead of a panic.
     #[error("internal error: {0}")]
     Internal(String),

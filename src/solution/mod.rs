@@ -7,7 +7,7 @@ pub mod replay;
 pub mod report;
 pub mod strip;
 
-pub use failure::{Failure, OptimalError, PartitionError, SerialError, StepperEnd, Stuck};
+pub use failure::{Blocked, Failure, OptimalError, PartitionError, SerialError, StepperEnd, Stuck};
 pub use replay::{KeptMoves, MoveSink, Replayed};
 pub use report::{Abstraction, SearchReport, TableReport};
 
