@@ -135,10 +135,10 @@ fn gather(
 ) -> Result<(), Stuck> {
     for k in 0..tiles.len() {
         let at = pos(work, g, tiles[k])?;
-        let sub = without(g, &slots[..k], at).ok_or_else(|| Stuck::Blocked(Blocked::TileCutOff))?;
+        let sub = without(g, &slots[..k], at).ok_or(Stuck::Blocked(Blocked::TileCutOff))?;
         let target = sub
             .vertex(g.cell(slots[k]))
-            .ok_or_else(|| Stuck::Blocked(Blocked::SlotCutOff))?;
+            .ok_or(Stuck::Blocked(Blocked::SlotCutOff))?;
         if k + 1 == tiles.len() {
             // The last tile must leave blanks where the window needs them.
             let needs: Vec<usize> = window
@@ -173,7 +173,7 @@ fn gather(
                 |v| !slots.contains(&v),
                 |v| blank(work, v) && !free.contains(&v),
             )
-            .ok_or_else(|| Stuck::Blocked(Blocked::NoBlankReachesWindow))?;
+            .ok_or(Stuck::Blocked(Blocked::NoBlankReachesWindow))?;
         let cells: Vec<usize> = path.iter().rev().map(|&v| g.cell(v)).collect();
         work.carry_blank(&cells)?;
         placed += 1;
@@ -286,8 +286,7 @@ pub fn swap_exact(work: &mut Work, g: &OpenCells, x: TileId, y: TileId) -> Resul
     let start: PairState = (pos(work, g, x)? as u8, pos(work, g, y)? as u8, holes0);
     let fits = |st: PairState| window_fit(&windows, &at_vertex, st);
     let (found, parent) = search_pair_states(g, start, fits)?;
-    let (end, (k, a, b)) =
-        found.ok_or_else(|| Stuck::Blocked(Blocked::NotDirectlySwappable { x, y }))?;
+    let (end, (k, a, b)) = found.ok_or(Stuck::Blocked(Blocked::NotDirectlySwappable { x, y }))?;
     let mut slides = Vec::new();
     let mut at = end;
     while at != start {

@@ -114,7 +114,7 @@ pub fn move_tile_leaving(
     if start == target && satisfied(work) {
         return Ok(());
     }
-    let path = search(g, &layout, key0, &accept).ok_or_else(|| {
+    let path = search(g, &layout, key0, &accept).ok_or({
         Stuck::Blocked(Blocked::CannotReach {
             tile,
             vertex: target,

@@ -91,7 +91,7 @@ impl Peel<'_> {
         let allowed = |v: usize| self.open(v) && !avoid.contains(&v);
         let bfs = g
             .path_to(w, allowed, |v| is_blank(work, v))
-            .ok_or_else(|| Stuck::Blocked(Blocked::NoBlankReaches { vertex: w }))?;
+            .ok_or(Stuck::Blocked(Blocked::NoBlankReaches { vertex: w }))?;
         let blank = *bfs.last().expect("non-empty");
         let mut path: Vec<usize> = bfs.iter().rev().copied().collect();
         if path.len() > 2 {
@@ -142,7 +142,7 @@ impl Peel<'_> {
         let cost = |a: usize, b: usize| crf_cost(crf, occupied(a), occupied(b));
         let field = self
             .field(|v| self.open(v), cost, at, target)
-            .ok_or_else(|| Stuck::Blocked(Blocked::NoPathHome { tile }))?;
+            .ok_or(Stuck::Blocked(Blocked::NoPathHome { tile }))?;
         work.fields += 1;
         let path: Vec<usize> = field
             .descent(g.cell(at))

@@ -184,7 +184,7 @@ impl Rotations {
                 }
             }
         }
-        let end = found.ok_or_else(|| Stuck::Blocked(Blocked::NoRotationWord))?;
+        let end = found.ok_or(Stuck::Blocked(Blocked::NoRotationWord))?;
         let mut gens = Vec::new();
         let mut at = end;
         while at != start {
