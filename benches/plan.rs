@@ -7,7 +7,7 @@ use sbp::field::PairSolver;
 use sbp::graph::Graph;
 use sbp::graph::random::{random_connected, random_grid};
 use sbp::plan::mstar::{FlowDag, dag_path, relax};
-use sbp::plan::{Bound, astar, shortest_path};
+use sbp::plan::{AStarBound, astar, shortest_path};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
@@ -100,11 +100,11 @@ fn astar_bounds(c: &mut Criterion) {
     for (name, g) in cases {
         let (s, t) = (0, g.vertex_count() - 1);
         for (bound, label) in [
-            (Bound::Zero, "zero"),
-            (Bound::Ceq, "ceq"),
-            (Bound::CeqPruned, "ceq-pruned"),
+            (AStarBound::Zero, "zero"),
+            (AStarBound::Ceq, "ceq"),
+            (AStarBound::CeqPruned, "ceq-pruned"),
         ] {
-            if bound == Bound::CeqPruned && g.vertex_count() > 1000 {
+            if bound == AStarBound::CeqPruned && g.vertex_count() > 1000 {
                 continue;
             }
             let r = astar(&g, s, t, bound).unwrap();

@@ -38,7 +38,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError, TestRunner};
 use sbp::field::{GaussSeidel, PairSolver, gauss_seidel_pair};
 use sbp::graph::{LabeledGraph, read_dimacs, read_edge_list};
-use sbp::plan::{Bound, Realization, astar, mstar, shortest_path};
+use sbp::plan::{AStarBound, Realization, astar, mstar, shortest_path};
 use sbp::solution::{Planner, Status};
 use sbp::solve::{SolveOptions, solve};
 use sbp::text::ParseError;
@@ -330,10 +330,10 @@ fn graph_pair(g: &LabeledGraph, s: usize, t: usize) -> Result<(), TestCaseError>
             }
         }
     }
-    let bounds: &[Bound] = if n <= 12 {
-        &[Bound::Ceq, Bound::Zero, Bound::CeqPruned]
+    let bounds: &[AStarBound] = if n <= 12 {
+        &[AStarBound::Ceq, AStarBound::Zero, AStarBound::CeqPruned]
     } else {
-        &[Bound::Ceq, Bound::Zero]
+        &[AStarBound::Ceq, AStarBound::Zero]
     };
     for &bound in bounds {
         if let Ok(r) = astar(graph, s, t, bound) {

@@ -7,7 +7,7 @@ use std::path::Path;
 use sbp::field::PairSolver;
 use sbp::graph::read_graph_file;
 use sbp::plan::mstar::{Realization, mstar};
-use sbp::plan::{Bound, astar, shortest_path};
+use sbp::plan::{AStarBound, astar, shortest_path};
 
 #[test]
 fn mstar_costs_more_than_dijkstra() {
@@ -36,7 +36,7 @@ fn mstar_costs_more_than_dijkstra() {
     assert!((va - 0.4551).abs() < 1e-3 && (vb - 0.5389).abs() < 1e-3);
 
     // A* with the equivalent-cost bounds is not fooled.
-    for bound in [Bound::Ceq, Bound::CeqPruned] {
+    for bound in [AStarBound::Ceq, AStarBound::CeqPruned] {
         assert_eq!(astar(&g.graph, s, t, bound).unwrap().route.cost, 30.0);
     }
 }

@@ -8,7 +8,7 @@ use sbp::graph::{Graph, LabeledGraph, read_graph_file};
 use sbp::plan::astar::pruned_bound;
 use sbp::plan::mstar::{FlowDag, MStarError, Realization, RelaxStep, mstar, relax, tree_path};
 use sbp::plan::routing::{Mode, RoutingOptions, route};
-use sbp::plan::{Bound, astar, shortest_path};
+use sbp::plan::{AStarBound, astar, shortest_path};
 
 fn fig5() -> LabeledGraph {
     read_graph_file(Path::new("puzzles/graphs/masoud-fig5.txt")).unwrap()
@@ -49,7 +49,7 @@ fn every_astar_bound_finds_the_papers_path() {
     let g = fig5();
     let (s, t) = ends(&g);
     let mut expanded = Vec::new();
-    for bound in [Bound::Ceq, Bound::CeqPruned, Bound::Zero] {
+    for bound in [AStarBound::Ceq, AStarBound::CeqPruned, AStarBound::Zero] {
         let r = astar(&g.graph, s, t, bound).unwrap();
         assert_eq!(labels(&g, &r.route.path), PAPER_PATH, "{bound:?}");
         assert_eq!(r.route.cost, 8.0, "{bound:?}");

@@ -11,7 +11,7 @@ use sbp::graph::Graph;
 use sbp::plan::astar::pruned_bound;
 use sbp::plan::mstar::{FlowDag, Realization, dag_path, mstar, mstar_on_dag, relax, tree_path};
 use sbp::plan::routing::{RoutingOptions, centralized, route};
-use sbp::plan::{Bound, astar, distances, shortest_path};
+use sbp::plan::{AStarBound, astar, distances, shortest_path};
 
 const TOL: f64 = 1e-9;
 
@@ -48,12 +48,12 @@ proptest! {
     #[test]
     fn astar_is_optimal_with_every_bound((g, s, t) in graph_with_pair(30)) {
         let d = shortest_path(&g, s, t).unwrap();
-        for bound in [Bound::Ceq, Bound::CeqPruned, Bound::Zero] {
+        for bound in [AStarBound::Ceq, AStarBound::CeqPruned, AStarBound::Zero] {
             let r = astar(&g, s, t, bound).unwrap();
             prop_assert!((r.route.cost - d.cost).abs() <= TOL * d.cost,
                 "{:?}: {} vs Dijkstra {}", bound, r.route.cost, d.cost);
             assert_valid_path(&g, &r.route.path, s, t, r.route.cost);
-            if bound != Bound::CeqPruned {
+            if bound != AStarBound::CeqPruned {
                 prop_assert_eq!(r.reopened, 0);
             }
         }

@@ -291,7 +291,7 @@ fn run_batch(a: &RunArgs) -> anyhow::Result<u8> {
 }
 
 /// The instances a batch runs: generated or read, then sharded.
-fn batch_instances(a: &RunArgs) -> anyhow::Result<Vec<experiment::Instance>> {
+fn batch_instances(a: &RunArgs) -> anyhow::Result<Vec<experiment::BatchInstance>> {
     for &w in &a.crf_weight {
         if !(w.is_finite() && w >= 0.0) {
             bail!(

@@ -10,7 +10,7 @@ use serde_json::{Map, Value, json};
 use super::{EXIT_OK, Format};
 use sbp::field;
 use sbp::graph::{LabeledGraph, read_graph_file};
-use sbp::plan::astar::{AStarError, Bound, astar};
+use sbp::plan::astar::{AStarBound, AStarError, astar};
 use sbp::plan::mstar::{MStarError, Realization, mstar};
 use sbp::plan::study::{BoundSummary, Family, StudyOptions, study};
 use sbp::plan::{Route, shortest_path};
@@ -568,9 +568,9 @@ fn astar_command(
     let g = load(path)?;
     let (s, t) = endpoints(&g, source, target, path)?;
     let (bound, name) = match bound {
-        BoundArg::Ceq => (Bound::Ceq, "ceq"),
-        BoundArg::CeqPruned => (Bound::CeqPruned, "ceq-pruned"),
-        BoundArg::Zero => (Bound::Zero, "zero"),
+        BoundArg::Ceq => (AStarBound::Ceq, "ceq"),
+        BoundArg::CeqPruned => (AStarBound::CeqPruned, "ceq-pruned"),
+        BoundArg::Zero => (AStarBound::Zero, "zero"),
     };
     let r = astar(&g.graph, s, t, bound)
         .map_err(|e| match e {

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use rand::RngExt;
 
-use super::Instance;
+use super::BatchInstance;
 use crate::generate::{instance_rng, random_walls, scrambled, solved, uniform};
 use crate::puzzle::movingai::{ScenarioError, read_map_file, read_scen_file};
 use crate::text::ReadError;
@@ -81,7 +81,7 @@ pub fn walled(
     count: usize,
     seed: u64,
     scramble: Option<usize>,
-) -> Vec<Instance> {
+) -> Vec<BatchInstance> {
     let mut out = Vec::new();
     for &(rows, cols) in sizes {
         for w in walls {
@@ -105,7 +105,7 @@ pub fn walled(
                         Some(k) => scrambled(&goal, k, &mut rng),
                         None => uniform(&goal, &mut rng),
                     };
-                    out.push(Instance {
+                    out.push(BatchInstance {
                         index: out.len(),
                         source: format!("gen:{rows}x{cols}:w{}:b{nb}:#{i}", cells.len()),
                         puzzle,
@@ -177,7 +177,7 @@ pub fn from_scenarios(
     agents: &[usize],
     map: Option<&Path>,
     seed: u64,
-) -> Result<Vec<Instance>, ScenInputError> {
+) -> Result<Vec<BatchInstance>, ScenInputError> {
     let files: Vec<PathBuf> = if path.is_dir() {
         let mut f: Vec<PathBuf> = std::fs::read_dir(path)
             .map_err(|source| ReadError::Io {
@@ -215,7 +215,7 @@ pub fn from_scenarios(
         for &n in &counts {
             let puzzle = scen.agents(&board, n)?.puzzle(&board)?;
             let index = out.len();
-            out.push(Instance {
+            out.push(BatchInstance {
                 index,
                 source: format!("{}:{n}", file.display()),
                 puzzle,

@@ -19,7 +19,7 @@ use crate::solve::{SolveOptions, solve};
 use crate::text::{ReadError, read_text};
 use rand::RngExt;
 
-pub use stats::{Failure, GroupStats, Record, RecordKey, deduplicate, summarize, wilson95};
+pub use stats::{GroupStats, Record, RecordFailure, RecordKey, deduplicate, summarize, wilson95};
 
 /// How `--input` is read.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -37,7 +37,7 @@ pub enum InputFormat {
 
 /// One puzzle of a batch.
 #[derive(Debug, Clone)]
-pub struct Instance {
+pub struct BatchInstance {
     /// Position in the batch's instance list.
     pub index: usize,
     /// Where it came from (`gen:4x4:b2:#17`, a path, `korf:12`).
@@ -65,7 +65,7 @@ pub fn generated(
     count: usize,
     seed: u64,
     scramble: Option<usize>,
-) -> Vec<Instance> {
+) -> Vec<BatchInstance> {
     let mut out = Vec::new();
     for &(rows, cols) in sizes {
         for &b in blanks {
@@ -83,7 +83,7 @@ pub fn generated(
                     Some(k) => scrambled(&goal, k, &mut rng),
                     None => uniform(&goal, &mut rng),
                 };
-                out.push(Instance {
+                out.push(BatchInstance {
                     index: out.len(),
                     source: format!("gen:{rows}x{cols}:b{b}:#{i}"),
                     puzzle,
@@ -108,12 +108,12 @@ pub fn from_input(
     format: InputFormat,
     limit: Option<usize>,
     seed: u64,
-) -> Result<Vec<Instance>, ReadError> {
+) -> Result<Vec<BatchInstance>, ReadError> {
     let mut out = Vec::new();
     let mut push = |source: String, puzzle: Puzzle, optimal: Option<usize>| {
         let index = out.len();
         let seed = instance_rng(seed, &[index as u64]).random_range(0..u64::MAX);
-        out.push(Instance {
+        out.push(BatchInstance {
             index,
             source,
             puzzle,
@@ -164,7 +164,7 @@ pub fn from_input(
 }
 
 /// Keeps the instances of shard `i` of `n` (1-based): those whose index is `i − 1` mod `n`.
-pub fn shard(instances: Vec<Instance>, i: usize, n: usize) -> Vec<Instance> {
+pub fn shard(instances: Vec<BatchInstance>, i: usize, n: usize) -> Vec<BatchInstance> {
     instances
         .into_iter()
         .filter(|x| x.index % n == i - 1)
@@ -175,7 +175,7 @@ pub fn shard(instances: Vec<Instance>, i: usize, n: usize) -> Vec<Instance> {
 /// the instance, and replays the result independently; a "solved" whose replay fails is
 /// recorded as failed, with the reason.
 pub fn run_one(
-    instance: &Instance,
+    instance: &BatchInstance,
     planner: Planner,
     crf_weight: f64,
     base: &SolveOptions,
@@ -191,7 +191,7 @@ pub fn run_one(
     let (status, failure) = match (sol.status, p.verify(&sol.moves)) {
         (Status::Solved, Err(e)) => (
             Status::Failed,
-            Some(Failure::ReplayFailed {
+            Some(RecordFailure::ReplayFailed {
                 error: e.to_string(),
             }),
         ),
@@ -201,13 +201,13 @@ pub fn run_one(
         },
         (Status::Unsolvable, _) => (
             Status::Unsolvable,
-            Some(Failure::Unsolvable {
+            Some(RecordFailure::Unsolvable {
                 reason: sol.reason().unwrap_or_default(),
             }),
         ),
         (s, _) => (
             s,
-            Some(Failure::GaveUp {
+            Some(RecordFailure::GaveUp {
                 reason: sol.reason().unwrap_or_default(),
             }),
         ),
@@ -223,7 +223,7 @@ pub fn run_one(
             }
             Err(e) => {
                 status = Status::Failed;
-                failure = Some(Failure::InvalidPlan {
+                failure = Some(RecordFailure::InvalidPlan {
                     error: e.to_string(),
                 });
             }
@@ -266,7 +266,7 @@ pub struct BatchControl<'a> {
 }
 
 /// The key a run of `instance` with `planner` and `crf_weight` will have.
-pub fn run_key(instance: &Instance, planner: Planner, crf_weight: f64) -> RecordKey {
+pub fn run_key(instance: &BatchInstance, planner: Planner, crf_weight: f64) -> RecordKey {
     RecordKey {
         source: instance.source.clone(),
         seed: instance.seed,
@@ -277,15 +277,18 @@ pub fn run_key(instance: &Instance, planner: Planner, crf_weight: f64) -> Record
 
 /// Checks a solve's claims against a known optimum: a proven-optimal length must equal it and
 /// no lower bound may exceed it.
-pub fn optimality_check(stats: &crate::solution::Stats, known: Option<usize>) -> Option<Failure> {
+pub fn optimality_check(
+    stats: &crate::solution::Stats,
+    known: Option<usize>,
+) -> Option<RecordFailure> {
     let known = known?;
     if stats.optimal && stats.moves != known {
-        return Some(Failure::WrongOptimum {
+        return Some(RecordFailure::WrongOptimum {
             claimed: stats.moves,
             known,
         });
     }
-    (stats.lower_bound > known).then_some(Failure::WrongBound {
+    (stats.lower_bound > known).then_some(RecordFailure::WrongBound {
         bound: stats.lower_bound,
         known,
     })
@@ -295,7 +298,7 @@ pub fn optimality_check(stats: &crate::solution::Stats, known: Option<usize>) ->
 /// configuration will search, once, before the batch runs; returns the seconds spent. Goals
 /// whose tables cannot be made are left for the instances to report.
 pub fn prepare_tables(
-    instances: &[Instance],
+    instances: &[BatchInstance],
     configs: &[(Planner, f64)],
     base: &SolveOptions,
 ) -> f64 {
@@ -367,7 +370,7 @@ pub fn parallel_costs(
 /// # Errors
 /// A thread pool that cannot be built.
 pub fn run_batch(
-    instances: &[Instance],
+    instances: &[BatchInstance],
     configs: &[(Planner, f64)],
     base: &SolveOptions,
     control: &BatchControl<'_>,

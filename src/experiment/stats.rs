@@ -8,7 +8,7 @@ use crate::solution::{Planner, Status};
 /// `Display` is the record's `reason` text.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, thiserror::Error)]
 #[serde(tag = "kind", rename_all = "snake_case")]
-pub enum Failure {
+pub enum RecordFailure {
     /// The planner reported solved but its moves do not replay to the goal.
     #[error("REPLAY FAILED: the planner reported solved but {error}")]
     ReplayFailed {
@@ -110,7 +110,7 @@ pub struct Record {
     pub soc: Option<usize>,
     /// Why it failed, typed (absent in records written before it existed).
     #[serde(default)]
-    pub failure: Option<Failure>,
+    pub failure: Option<RecordFailure>,
 }
 
 impl Record {
@@ -131,10 +131,10 @@ impl Record {
         matches!(
             self.failure,
             Some(
-                Failure::ReplayFailed { .. }
-                    | Failure::InvalidPlan { .. }
-                    | Failure::WrongOptimum { .. }
-                    | Failure::WrongBound { .. }
+                RecordFailure::ReplayFailed { .. }
+                    | RecordFailure::InvalidPlan { .. }
+                    | RecordFailure::WrongOptimum { .. }
+                    | RecordFailure::WrongBound { .. }
             )
         )
     }

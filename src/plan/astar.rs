@@ -1,14 +1,14 @@
 //! A* with the equivalent cost as its lower bound (paper §5).
 //!
-//! Three bounds ([`Bound`]) on the cost from a vertex `x` to the target `T`:
+//! Three bounds ([`AStarBound`]) on the cost from a vertex `x` to the target `T`:
 //!
-//! - [`Bound::Ceq`]: `Ceq(x, T)` on the whole graph, the effective resistance. By Rayleigh
+//! - [`AStarBound::Ceq`]: `Ceq(x, T)` on the whole graph, the effective resistance. By Rayleigh
 //!   monotonicity (Prop. 1) it is at most the cost of every `x`–`T` path, and since the
 //!   effective resistance is a metric with `Ceq(x, y) <= C_xy` on every edge,
 //!   `h(x) <= C_xy + h(y)`: the bound is **consistent**, so A* never needs to expand a vertex
 //!   twice. Computed exactly, lazily: one pair of triangular solves on one grounded
 //!   factorization per vertex the search generates.
-//! - [`Bound::CeqPruned`]: the paper's eq. (21). Expanding the path `P = (S, …, p)` towards a
+//! - [`AStarBound::CeqPruned`]: the paper's eq. (21). Expanding the path `P = (S, …, p)` towards a
 //!   neighbour `y`, the paper removes the path's earlier vertices, keeps only the edge `p`–`y`
 //!   at `p`, and reads `Ceq_yT = 1 / I_py − C_py` from the flow `I_py` into `y`; that is exactly
 //!   the equivalent cost between `y` and `T` on the graph with all of `P`'s vertices removed,
@@ -25,7 +25,7 @@
 //!   deepest vertex of `P*` reached at its optimal cost sits on the open list with
 //!   `f <= g + d(x, T) = OPT`, so no costlier path to `T` is taken off before it. If no path
 //!   avoiding `P` connects `y` to `T`, the bound is infinite and the extension is dropped.
-//! - [`Bound::Zero`]: `h = 0`, i.e. Dijkstra's order, the baseline for node expansions.
+//! - [`AStarBound::Zero`]: `h = 0`, i.e. Dijkstra's order, the baseline for node expansions.
 //!
 //! Bounds are multiplied by `1 − 1e-10` before use: on trees (and tree-like remainders) the
 //! equivalent cost *equals* the remaining distance, and a bound rounded up by one ulp could
@@ -43,7 +43,7 @@ const BOUND_SHRINK: f64 = 1e-10;
 
 /// The lower bound A* uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Bound {
+pub enum AStarBound {
     /// `Ceq(x, T)` on the whole graph (consistent).
     #[default]
     Ceq,
@@ -79,10 +79,10 @@ pub struct AStarRoute {
     pub route: Route,
     /// Nodes taken off the open list and expanded, the target's final pop included.
     pub expanded: usize,
-    /// Expansions of a vertex that had been expanded before (only [`Bound::CeqPruned`] can
+    /// Expansions of a vertex that had been expanded before (only [`AStarBound::CeqPruned`] can
     /// cause them).
     pub reopened: usize,
-    /// Bound evaluations (field solves for the Ceq bounds; zero for [`Bound::Zero`]).
+    /// Bound evaluations (field solves for the Ceq bounds; zero for [`AStarBound::Zero`]).
     pub bound_evaluations: usize,
 }
 
@@ -127,24 +127,24 @@ const NO_PARENT: usize = usize::MAX;
 /// Unknown vertices, source and target not connected, or a failed factorization.
 ///
 /// # Complexity
-/// The search is `O(E log V)` plus the bounds: [`Bound::Ceq`] factors the graph once and
-/// solves once per generated vertex (`O(nnz(L))` each); [`Bound::CeqPruned`] builds and factors
-/// the reduced graph once per generated path, so it suits small graphs only; [`Bound::Zero`]
+/// The search is `O(E log V)` plus the bounds: [`AStarBound::Ceq`] factors the graph once and
+/// solves once per generated vertex (`O(nnz(L))` each); [`AStarBound::CeqPruned`] builds and factors
+/// the reduced graph once per generated path, so it suits small graphs only; [`AStarBound::Zero`]
 /// costs nothing.
 ///
 /// # Example
 /// ```
 /// use sbp::graph::Graph;
-/// use sbp::plan::{Bound, astar};
+/// use sbp::plan::{AStarBound, astar};
 /// let g = Graph::from_edges(4, [(0, 1, 1.0), (1, 3, 1.0), (0, 2, 1.0), (2, 3, 3.0)]).unwrap();
-/// let r = astar(&g, 0, 3, Bound::Ceq).unwrap();
+/// let r = astar(&g, 0, 3, AStarBound::Ceq).unwrap();
 /// assert_eq!((r.route.path, r.route.cost), (vec![0, 1, 3], 2.0));
 /// ```
 pub fn astar(
     graph: &Graph,
     source: usize,
     target: usize,
-    bound: Bound,
+    bound: AStarBound,
 ) -> Result<AStarRoute, AStarError> {
     let n = graph.vertex_count();
     for v in [source, target] {
@@ -237,17 +237,17 @@ pub fn astar(
 struct Heuristic<'g> {
     graph: &'g Graph,
     target: usize,
-    bound: Bound,
-    /// For [`Bound::Ceq`]: the grounded factorization and the bounds computed so far.
+    bound: AStarBound,
+    /// For [`AStarBound::Ceq`]: the grounded factorization and the bounds computed so far.
     solver: Option<PairSolver>,
     cache: Vec<f64>,
     evaluations: usize,
 }
 
 impl<'g> Heuristic<'g> {
-    fn new(graph: &'g Graph, target: usize, bound: Bound) -> Result<Self, FieldError> {
+    fn new(graph: &'g Graph, target: usize, bound: AStarBound) -> Result<Self, FieldError> {
         let solver = match bound {
-            Bound::Ceq => Some(PairSolver::new(graph)?),
+            AStarBound::Ceq => Some(PairSolver::new(graph)?),
             _ => None,
         };
         Ok(Heuristic {
@@ -266,16 +266,16 @@ impl<'g> Heuristic<'g> {
             return Ok(0.0);
         }
         match self.bound {
-            Bound::Zero => Ok(0.0),
-            Bound::Ceq => {
+            AStarBound::Zero => Ok(0.0),
+            AStarBound::Ceq => {
                 if self.cache[y].is_nan() {
-                    let solver = self.solver.as_ref().expect("built for Bound::Ceq");
+                    let solver = self.solver.as_ref().expect("built for AStarBound::Ceq");
                     self.evaluations += 1;
                     self.cache[y] = solver.equivalent_cost(y, self.target)? * (1.0 - BOUND_SHRINK);
                 }
                 Ok(self.cache[y])
             }
-            Bound::CeqPruned => {
+            AStarBound::CeqPruned => {
                 let mut removed = vec![false; self.graph.vertex_count()];
                 let mut k = parent;
                 while k != NO_PARENT {

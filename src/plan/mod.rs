@@ -8,6 +8,6 @@ pub mod mstar;
 pub mod routing;
 pub mod study;
 
-pub use astar::{AStarError, AStarRoute, Bound, astar};
+pub use astar::{AStarBound, AStarError, AStarRoute, astar};
 pub use dijkstra::{Route, distances, shortest_path};
 pub use mstar::{FlowDag, MStarError, Realization, mstar};

@@ -9,7 +9,7 @@ use rayon::prelude::*;
 use crate::field::{FieldError, PairSolver};
 use crate::graph::Graph;
 use crate::graph::random::{random_connected, random_geometric, random_grid};
-use crate::plan::astar::{AStarError, Bound, astar};
+use crate::plan::astar::{AStarBound, AStarError, astar};
 use crate::plan::mstar::{FlowDag, MStarError, dag_path, relax};
 use crate::plan::shortest_path;
 
@@ -69,7 +69,7 @@ pub struct StudyOptions {
     pub count: usize,
     /// Master seed.
     pub seed: u64,
-    /// Run A* with [`Bound::CeqPruned`] only on graphs with at most this many vertices (it
+    /// Run A* with [`AStarBound::CeqPruned`] only on graphs with at most this many vertices (it
     /// factors a reduced graph per generated path).
     pub pruned_limit: usize,
 }
@@ -108,8 +108,8 @@ pub struct InstanceResult {
     pub mstar_relax: f64,
     /// Whether `dag` and `relax` returned the same path.
     pub same_path: bool,
-    /// A* cost and expansions with [`Bound::Zero`], [`Bound::Ceq`] and (if run)
-    /// [`Bound::CeqPruned`].
+    /// A* cost and expansions with [`AStarBound::Zero`], [`AStarBound::Ceq`] and (if run)
+    /// [`AStarBound::CeqPruned`].
     pub astar: [Option<(f64, usize)>; 3],
 }
 
@@ -143,7 +143,7 @@ pub struct BoundSummary {
     pub optimal: usize,
     /// Mean node expansions.
     pub mean_expanded: f64,
-    /// Total expansions over total expansions with [`Bound::Zero`] on the same instances.
+    /// Total expansions over total expansions with [`AStarBound::Zero`] on the same instances.
     pub ratio_to_zero: f64,
 }
 
@@ -262,11 +262,11 @@ fn instance(options: &StudyOptions, k: u64) -> Result<InstanceResult, StudyError
     let relax_route = relax(&dag, s, t)?.0;
     let cost = |p: &[usize]| g.path_cost(p).expect("M* paths are graph paths");
     let mut astar_runs = [None; 3];
-    for (slot, bound) in [Bound::Zero, Bound::Ceq, Bound::CeqPruned]
+    for (slot, bound) in [AStarBound::Zero, AStarBound::Ceq, AStarBound::CeqPruned]
         .into_iter()
         .enumerate()
     {
-        if bound == Bound::CeqPruned && n > options.pruned_limit {
+        if bound == AStarBound::CeqPruned && n > options.pruned_limit {
             continue;
         }
         let r = astar(&g, s, t, bound)?;

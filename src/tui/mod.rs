@@ -22,5 +22,5 @@ pub(crate) mod style;
 pub mod term;
 
 pub use player::{Control, Key, Player, TuiError};
-pub use render::{Frame, Geometry, Layout, Rendered, Size, View, render};
+pub use render::{Frame, FrameGeometry, Layout, Rendered, Size, View, render};
 pub use style::{Color, Line, Screen, Span, Style};

@@ -141,7 +141,7 @@ pub enum Layout {
 
 /// Where the board's cells are on the screen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Geometry {
+pub struct FrameGeometry {
     /// Full or compact.
     pub layout: Layout,
     /// Screen row of the board's first line (its top border).
@@ -150,7 +150,7 @@ pub struct Geometry {
     pub label_width: usize,
 }
 
-impl Geometry {
+impl FrameGeometry {
     /// Screen `(row, column)` of the mark character of board cell `(r, c)`; the label follows
     /// it, right-aligned in [`label_width`](Self::label_width) columns.
     pub fn mark(&self, r: usize, c: usize) -> (usize, usize) {
@@ -175,7 +175,7 @@ pub struct Rendered {
     /// How the board was drawn.
     pub layout: Layout,
     /// Where the board's cells are, unless the terminal was too small.
-    pub geometry: Option<Geometry>,
+    pub geometry: Option<FrameGeometry>,
 }
 
 /// The full and compact board sizes (width, height) for labels `label_width` wide.
@@ -221,7 +221,7 @@ pub fn render(frame: &Frame, view: &View, size: Size) -> Rendered {
     } else {
         compact.height
     };
-    let geometry = Geometry {
+    let geometry = FrameGeometry {
         layout,
         top: 1,
         label_width,
