@@ -7,7 +7,7 @@ use crate::common;
 use proptest::prelude::*;
 use rand::SeedableRng;
 use sbp::generate::{instance_rng, random_walk, random_walls, solved, uniform};
-use sbp::pebble::plan::complete;
+use sbp::pebble::planner::complete;
 use sbp::pebble::verdict::decide;
 use sbp::puzzle::{Board, Cell, Move, Puzzle, Verdict};
 use sbp::solution::Status;

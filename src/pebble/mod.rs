@@ -18,7 +18,7 @@
 pub(crate) mod gadget;
 pub(crate) mod mover;
 pub(crate) mod peel;
-pub mod plan;
+pub mod planner;
 pub(crate) mod reach;
 pub(crate) mod rotation;
 pub mod solvability;

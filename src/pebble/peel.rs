@@ -10,7 +10,7 @@
 //! the open cells connected.
 //!
 //! This pass is not complete on its own: a tile whose blanks are all behind it (corridors, dead
-//! ends) is skipped, and what is left is finished by exchanges ([`super::plan`]), which never
+//! ends) is skipped, and what is left is finished by exchanges ([`super::planner`]), which never
 //! disturb a frozen tile for good. On open areas it places nearly every tile at a fraction of
 //! the cost of exchanges.
 

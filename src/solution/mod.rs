@@ -24,7 +24,7 @@ pub enum Planner {
     Auto,
     /// The complete serialization on open rectangles (opened by the field stepper only when
     /// asked), exact search on small walled boards, the complete pebble-motion planner
-    /// ([`crate::pebble::plan::complete`]) on other walled boards.
+    /// ([`crate::pebble::planner::complete`]) on other walled boards.
     Hybrid,
     /// The field stepper alone (best effort).
     Field,

@@ -145,7 +145,7 @@ fn plan(
             None
         }
         (Planner::Hybrid, None, None) => {
-            match crate::pebble::plan::complete(
+            match crate::pebble::planner::complete(
                 puzzle,
                 &puzzle.start,
                 options.crf_weight,

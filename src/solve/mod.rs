@@ -29,7 +29,7 @@ pub use options::{STRIP_WINDOW, SolveOptions, default_budget};
 /// exactly, 2×2 by search, larger ones by serialization (optionally opened by the field
 /// stepper, [`SolveOptions::stepper_first`]); walled boards decided by exhaustive search by
 /// that search's shortest solution; other walled boards by the complete pebble-motion planner
-/// ([`crate::pebble::plan::complete`]). The field stepper alone is [`Planner::Field`].
+/// ([`crate::pebble::planner::complete`]). The field stepper alone is [`Planner::Field`].
 ///
 /// # Complexity
 /// On an open rectangle, `O(moves)` time and `O(cells + moves)` memory (9 bytes a move).
