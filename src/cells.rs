@@ -6,6 +6,19 @@
 //! a board); neighbours are listed in up, left, right, down order, which is ascending cell
 //! order. Ids are `u32`, so a 4000×4000 map costs 4 bytes a cell for the cell → vertex table
 //! and 25 bytes an open cell for the rest.
+//!
+//! # Example
+//!
+//! ```
+//! use sbp::cells::OpenCells;
+//!
+//! // A 2×3 board whose middle top cell is a wall.
+//! let g = OpenCells::filtered(2, 3, |cell| cell != 1);
+//! assert_eq!(g.len(), 5);
+//! assert_eq!(g.vertex(1), None);
+//! let from = g.vertex(0).unwrap();
+//! assert_eq!(g.distances_from(from)[g.vertex(2).unwrap()], 4);
+//! ```
 
 use std::collections::VecDeque;
 

@@ -33,6 +33,25 @@
 //!   its asciicast recording.
 //! - [`draw`]: pictures as SVG: experiment charts, field images, animated solutions.
 //! - [`view`]: the browser player: one self-contained HTML page per solution or plan.
+//!
+//! # Example
+//!
+//! Solve an 8-puzzle (the default planner of the library is the fast complete `hybrid`; the
+//! command line's default, `auto`, searches for the shortest solution a budget allows), and
+//! check the answer independently:
+//!
+//! ```
+//! use sbp::{Planner, Puzzle, SolveOptions, Status, solve};
+//!
+//! let puzzle = Puzzle::parse("1 2 3\n4 . 6\n7 5 8\n", "eight").unwrap();
+//! let quick = solve(&puzzle, &SolveOptions::default());
+//! assert_eq!(quick.status, Status::Solved);
+//! puzzle.verify(&quick.moves).unwrap();
+//!
+//! let best = solve(&puzzle, &SolveOptions::default().planner(Planner::Optimal));
+//! assert!(best.stats.optimal);
+//! assert_eq!(best.moves.len(), 2);
+//! ```
 
 #![warn(missing_docs)]
 

@@ -10,6 +10,20 @@
 //! - [`complete_rectangle`]: lines exactly, 2×2 by search, larger rectangles by serialization.
 //!
 //! Which engine runs, and the replay check behind "solved", are [`crate::solve`]'s.
+//!
+//! # Example
+//!
+//! ```
+//! use sbp::Puzzle;
+//! use sbp::agents::complete_rectangle;
+//! use sbp::puzzle::geometry::open_rectangle;
+//!
+//! let p = Puzzle::parse("4 1 3\n. 2 6\n7 5 8\n", "p").unwrap();
+//! let rect = open_rectangle(&p.start).unwrap();
+//! let (moves, _fields) = complete_rectangle(&p, &p.start, rect, 2.0, None).unwrap();
+//! let moves: Vec<_> = moves.into_iter().map(|(m, _phase)| m).collect();
+//! p.verify(&moves).unwrap();
+//! ```
 
 mod line;
 pub(crate) mod serial;

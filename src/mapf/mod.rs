@@ -9,6 +9,21 @@
 //! - [`stastar`]: one agent's space-time A* among the others' reservations.
 //! - [`solve`](mod@solve): the planner end to end, every plan validated.
 //! - [`schedule`]: sequential solutions (one move at a time) as parallel plans.
+//!
+//! # Example
+//!
+//! ```
+//! use sbp::mapf::{MapfOptions, Rules, solve, validate};
+//! use sbp::puzzle::movingai::{Agents, read_map};
+//!
+//! let map = read_map("type octile\nheight 2\nwidth 3\nmap\n...\n...\n", "m").unwrap();
+//! // Two agents swap the ends of the top row.
+//! let agents = Agents { starts: vec![0, 2], goals: vec![2, 0] };
+//! let report = solve(&map, &agents, &MapfOptions::default()).unwrap();
+//! let best = report.best.unwrap();
+//! let costs = validate(&map, &agents.starts, &agents.goals, &best.plan, Rules::default()).unwrap();
+//! assert_eq!(costs, best.costs);
+//! ```
 
 pub mod guide;
 pub mod instance;

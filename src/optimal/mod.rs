@@ -11,6 +11,20 @@
 //! - [`search`] picks the engine for a puzzle and reports its [`Outcome`]; the dispatcher
 //!   ([`crate::solve`]) turns that into a solution, falling back on the complete planner for
 //!   the best solution when a limit stops the search.
+//!
+//! # Example
+//!
+//! ```
+//! use sbp::Puzzle;
+//! use sbp::optimal::{Goal, OptimalOptions, search};
+//!
+//! let p = Puzzle::parse("1 2 3\n4 5 6\n. 7 8\n", "p").unwrap();
+//! let out = search(&p, Goal::Optimal, &OptimalOptions::default()).unwrap();
+//! let moves = out.moves.unwrap();
+//! assert_eq!(moves.len(), 2);
+//! assert_eq!(out.lower_bound, 2);
+//! p.verify(&moves).unwrap();
+//! ```
 
 pub(crate) mod anytime;
 pub(crate) mod bibfs;

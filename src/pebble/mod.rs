@@ -14,6 +14,19 @@
 //! - `rotation`: 3-cycles from the blank's closed walks in any 2-connected block (fallback).
 //! - `peel`: field-guided serialization on any region (the fast first pass).
 //! - [`plan`]: the complete planner, region by region.
+//!
+//! # Example
+//!
+//! ```
+//! use sbp::Puzzle;
+//! use sbp::pebble::solvability;
+//! use sbp::puzzle::Verdict;
+//!
+//! // Two tiles in a corridor cannot pass each other.
+//! let p = Puzzle::parse("2 1 .\n", "p").unwrap();
+//! let v = solvability(&p);
+//! assert_eq!(v.verdict, Verdict::Unsolvable);
+//! ```
 
 pub(crate) mod gadget;
 pub(crate) mod mover;

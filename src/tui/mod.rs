@@ -14,6 +14,20 @@
 //! non-wall cells with the tile's cell at potential 1 and its goal cell at 0, unit costs (the
 //! tile "as if alone in the workspace"). Hotter shades mean higher potential; the tile follows
 //! the flow from hot to cold.
+//!
+//! # Example
+//!
+//! ```
+//! use sbp::tui::{Player, Size, View, render};
+//! use sbp::{Puzzle, SolveOptions, solve};
+//!
+//! let p = Puzzle::parse("1 2 3\n4 . 6\n7 5 8\n", "p").unwrap();
+//! let sol = solve(&p, &SolveOptions::default());
+//! let player = Player::new(&p, &sol, 8.0).unwrap();
+//! let view = View { color: false, ..View::default() };
+//! let shown = render(&player.frame(), &view, Size { width: 80, height: 24 });
+//! assert!(shown.screen.to_plain_text().starts_with("move 0/2"));
+//! ```
 
 pub mod cast;
 pub mod player;
