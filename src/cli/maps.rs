@@ -12,7 +12,7 @@ use sbp::cells::OpenCells;
 use sbp::mapf::plan::{PlanHeader, write_plan_file};
 use sbp::mapf::schedule::parallelize;
 use sbp::mapf::{Plan, PlanCosts, Rules, validate};
-use sbp::puzzle::movingai::{Scenario, read_map_file, read_scen_file, xy};
+use sbp::puzzle::movingai::{Agents, Scenario, read_map_file, read_scen_file, xy};
 use sbp::puzzle::{Board, Cell, MAX_PUZZLE_BYTES, Puzzle, parse};
 use sbp::solution::Solution;
 use sbp::text::{read_text_limited, source_name};
@@ -153,13 +153,7 @@ pub struct Scheduled {
 pub fn schedule(puzzle: &Puzzle, sol: &Solution) -> anyhow::Result<Scheduled> {
     let plan = parallelize(&puzzle.start, &sol.moves)
         .context("internal error: the solution does not replay")?;
-    let n = puzzle.tile_count() as u32;
-    let starts: Vec<usize> = (0..n)
-        .map(|t| puzzle.start.position(t).expect("tile on start"))
-        .collect();
-    let goals: Vec<usize> = (0..n)
-        .map(|t| puzzle.goal.position(t).expect("tile on goal"))
-        .collect();
+    let Agents { starts, goals } = Agents::of_puzzle(puzzle);
     let costs = validate(
         &puzzle.start,
         &starts,
@@ -268,13 +262,7 @@ pub fn plan_file(
     sol: &Solution,
     scheduled: Option<&Scheduled>,
 ) -> String {
-    let n = puzzle.tile_count() as u32;
-    let starts: Vec<usize> = (0..n)
-        .map(|t| puzzle.start.position(t).expect("tile"))
-        .collect();
-    let goals: Vec<usize> = (0..n)
-        .map(|t| puzzle.goal.position(t).expect("tile"))
-        .collect();
+    let Agents { starts, goals } = Agents::of_puzzle(puzzle);
     let (soc_lb, makespan_lb) = distance_bounds(&puzzle.start, &starts, &goals);
     let empty = Plan::default();
     let header = PlanHeader {

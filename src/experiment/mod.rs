@@ -349,9 +349,8 @@ pub fn parallel_costs(
     moves: &[crate::puzzle::Move],
 ) -> Result<crate::mapf::PlanCosts, ParallelError> {
     let plan = crate::mapf::schedule::parallelize(&p.start, moves)?;
-    let n = p.tile_count() as u32;
-    let starts: Vec<usize> = (0..n).map(|t| p.start.position(t).expect("tile")).collect();
-    let goals: Vec<usize> = (0..n).map(|t| p.goal.position(t).expect("tile")).collect();
+    let crate::puzzle::movingai::Agents { starts, goals } =
+        crate::puzzle::movingai::Agents::of_puzzle(p);
     crate::mapf::validate(
         &p.start,
         &starts,

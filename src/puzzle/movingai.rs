@@ -452,6 +452,26 @@ pub struct Agents {
     pub goals: Vec<usize>,
 }
 
+impl Agents {
+    /// The tiles of `puzzle` as agents: agent `t` is tile `t`, from its start cell to its goal
+    /// cell (the one conversion from a puzzle to starts and goals). `O(cells)`.
+    ///
+    /// # Panics
+    /// When a tile is missing from the start or goal board (a `Puzzle` never has that).
+    pub fn of_puzzle(puzzle: &Puzzle) -> Agents {
+        let n = puzzle.tile_count() as TileId;
+        let at = |board: &Board| -> Vec<usize> {
+            (0..n)
+                .map(|t| board.position(t).expect("every tile is on both boards"))
+                .collect()
+        };
+        Agents {
+            starts: at(&puzzle.start),
+            goals: at(&puzzle.goal),
+        }
+    }
+}
+
 impl Scenario {
     /// The first `n` agents as start and goal cells on `map`, checked: the sizes agree, every
     /// cell is on the map and passable, no two agents share a start or a goal. `O(n + cells)`.
