@@ -280,7 +280,8 @@ fn an_interrupted_batch_keeps_every_finished_record() {
         .spawn()
         .unwrap();
     let started = std::time::Instant::now();
-    while std::fs::read_to_string(&journal).map_or(0, |t| t.lines().count()) < 3 {
+    // The argument line and three records.
+    while std::fs::read_to_string(&journal).map_or(0, |t| t.lines().count()) < 4 {
         assert!(started.elapsed().as_secs() < 60, "no records appeared");
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
@@ -293,11 +294,14 @@ fn an_interrupted_batch_keeps_every_finished_record() {
     assert!(!exit.success(), "interrupted");
     assert!(!journal_out.exists(), "no half-written result file");
     let text = std::fs::read_to_string(&journal).unwrap();
+    // The first line records the batch's arguments (for --resume), not a run.
+    assert!(text.starts_with("{\"sbp_journal\""), "{text}");
     let complete = text
         .lines()
+        .skip(1)
         .filter(|l| serde_json::from_str::<Value>(l).is_ok())
         .count();
-    let lines = text.lines().count();
+    let lines = text.lines().count() - 1;
     assert!(
         complete >= 3 && complete + 1 >= lines,
         "{complete} of {lines} lines complete"

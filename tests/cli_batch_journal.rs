@@ -55,10 +55,12 @@ fn lines(path: &Path) -> usize {
 }
 
 /// Records of a jsonl file by key (source, planner), with their times (which differ between
-/// runs, so an equal time means the record was kept, not recomputed).
+/// runs, so an equal time means the record was kept, not recomputed); a journal's argument
+/// line is not a record.
 fn records(path: &Path) -> BTreeMap<(String, String), f64> {
     let text = std::fs::read_to_string(path).unwrap();
     text.lines()
+        .filter(|l| !l.starts_with("{\"sbp_journal\""))
         .filter_map(|l| serde_json::from_str::<Value>(l).ok())
         .map(|r| {
             (

@@ -640,7 +640,8 @@ fn mapf_check_holds_the_header_to_the_steps_and_the_instance() {
         "{}",
         stderr(&out)
     );
-    // starts= / goals= that contradict the instance: located at the tuple.
+    // starts= / goals= that contradict the instance: the plan is not one for this instance,
+    // so it is invalid (exit 1, the verdict on standard output), located at the tuple.
     for key in ["starts=", "goals="] {
         let i = lines.iter().position(|l| l.starts_with(key)).unwrap();
         let mut bad: Vec<String> = lines.iter().map(|l| (*l).to_string()).collect();
@@ -648,15 +649,16 @@ fn mapf_check_holds_the_header_to_the_steps_and_the_instance() {
         bad[i] = bad[i].replacen(&first, "(31,31)", 1);
         let out = check_plan_text(&dir, "ends.txt", &(bad.join("\n") + "\n"));
         no_panic(&out);
-        assert_eq!(out.status.code(), Some(2), "{key}: {}", stderr(&out));
-        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(1), "{key}: {}", stderr(&out));
+        let verdict = String::from_utf8_lossy(&out.stdout).into_owned();
+        assert!(verdict.starts_with("invalid: "), "{verdict}");
         assert!(
-            err.contains(&format!("ends.txt:{}:{}:", i + 1, key.len() + 1)),
-            "{err}"
+            verdict.contains(&format!("ends.txt:{}:{}:", i + 1, key.len() + 1)),
+            "{verdict}"
         );
-        assert!(err.contains("x=31, y=31"), "{err}");
+        assert!(verdict.contains("x=31, y=31"), "{verdict}");
     }
-    // --agents against the header.
+    // --agents against the header: a plan for 5 agents is not a plan for 4 (invalid, exit 1).
     let path = dir.join("good.txt");
     let out = sbp(&[
         "mapf",
@@ -668,7 +670,14 @@ fn mapf_check_holds_the_header_to_the_steps_and_the_instance() {
         "--check",
         s(&path),
     ]);
-    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(
+        String::from_utf8_lossy(&out.stdout)
+            .contains("invalid: ")
+            && String::from_utf8_lossy(&out.stdout).contains("lists 5 agents, the instance has 4"),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
 }
 
 /// Starts `sbp ARGS` and interrupts it with SIGINT once `journal` holds `lines` lines.
@@ -1031,7 +1040,7 @@ fn scenario_and_map_mistakes_are_named_and_located() {
     let out = sbp(&["mapf", MAP, "--scen", s(&scen)]);
     assert_eq!(out.status.code(), Some(2));
     assert!(
-        stderr(&out).contains("small.scen:2:17:"),
+        stderr(&out).contains("small.scen:2:19:"),
         "{}",
         stderr(&out)
     );
@@ -1060,16 +1069,18 @@ fn scenario_and_map_mistakes_are_named_and_located() {
         stderr(&out)
     );
     // Start on an obstacle, off the map, and shared goals: file:line:column, x= and y= named.
+    // Columns count from 1 and point at the field's first character (tabs count one each):
+    // in `0<TAB>tiny.map<TAB>3<TAB>2<TAB>1...` the start x is at column 16, the goal x at 20.
     let tiny = dir.join("tiny.map");
     std::fs::write(&tiny, "type octile\nheight 2\nwidth 3\nmap\n.@.\n...\n").unwrap();
     for (line, want) in [
         (
             "0\ttiny.map\t3\t2\t1\t0\t0\t1\t1",
-            "bad.scen:2:15: agent 0's start x=1, y=0 is blocked",
+            "bad.scen:2:16: agent 0's start x=1, y=0 is blocked",
         ),
         (
             "0\ttiny.map\t3\t2\t7\t0\t0\t1\t1",
-            "bad.scen:2:15: agent 0's start x=7, y=0 is off the map",
+            "bad.scen:2:16: agent 0's start x=7, y=0 is off the map",
         ),
     ] {
         let scen = dir.join("bad.scen");
@@ -1091,7 +1102,7 @@ fn scenario_and_map_mistakes_are_named_and_located() {
     .unwrap();
     let out = sbp(&["check", s(&tiny), "--scen", s(&scen)]);
     assert!(
-        stderr(&out).contains("shared.scen:3:19: agents 0 and 1 have the same goal x=2, y=1"),
+        stderr(&out).contains("shared.scen:3:20: agents 0 and 1 have the same goal x=2, y=1"),
         "{}",
         stderr(&out)
     );
@@ -1179,9 +1190,17 @@ fn svg_frames_are_capped_and_sort() {
     assert_eq!(names[0], "frame-0000.svg");
     // A solution above the cap is refused with the alternatives named, nothing written.
     let big = dir.join("big");
-    let out = sbp(&["gen", "--size", "14x14", "--blanks", "2", "--seed", "1"]);
-    let board = temp_file("r3-14.txt", &String::from_utf8_lossy(&out.stdout));
-    let out = sbp(&["solve", s(&board), "--svg-frames", s(&big)]);
+    // (20×20, two blanks, seed 1: the hybrid planner's solution has about 18 000 moves.)
+    let out = sbp(&["gen", "--size", "20x20", "--blanks", "2", "--seed", "1"]);
+    let board = temp_file("r3-20.txt", &String::from_utf8_lossy(&out.stdout));
+    let out = sbp(&[
+        "solve",
+        s(&board),
+        "--planner",
+        "hybrid",
+        "--svg-frames",
+        s(&big),
+    ]);
     no_panic(&out);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert!(stderr(&out).contains("--out-moves"), "{}", stderr(&out));

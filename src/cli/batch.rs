@@ -138,7 +138,7 @@ struct RunArgs {
     #[arg(long, requires = "out")]
     resume: bool,
     /// Per-instance time limit in seconds: a solve still running then stops, not solved.
-    #[arg(long, value_parser = super::parse_time_limit)]
+    #[arg(long, allow_negative_numbers = true, value_parser = super::parse_time_limit)]
     time_limit: Option<std::time::Duration>,
     /// Run only shard I of N (`I/N`, 1-based): the instances whose index is I−1 mod N.
     #[arg(long, value_parser = journal::parse_shard)]

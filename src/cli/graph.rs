@@ -45,7 +45,7 @@ pub enum GraphCommand {
         #[arg(long, value_name = "FILE.svg")]
         svg: Option<PathBuf>,
         /// Stop after this many seconds (exit 1, nothing printed but the reason).
-        #[arg(long, value_parser = super::parse_time_limit)]
+        #[arg(long, allow_negative_numbers = true, value_parser = super::parse_time_limit)]
         time_limit: Option<std::time::Duration>,
     },
     /// M*: the cheapest path through the harmonic flow tree (paper §4). Optimal on many graphs,
@@ -66,7 +66,7 @@ pub enum GraphCommand {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
         /// Stop after this many seconds (exit 1, nothing printed but the reason).
-        #[arg(long, value_parser = super::parse_time_limit)]
+        #[arg(long, allow_negative_numbers = true, value_parser = super::parse_time_limit)]
         time_limit: Option<std::time::Duration>,
     },
     /// A* with the equivalent cost as the lower bound (paper §5).
@@ -86,7 +86,7 @@ pub enum GraphCommand {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
         /// Stop after this many seconds (exit 1, nothing printed but the reason).
-        #[arg(long, value_parser = super::parse_time_limit)]
+        #[arg(long, allow_negative_numbers = true, value_parser = super::parse_time_limit)]
         time_limit: Option<std::time::Duration>,
     },
     /// Dijkstra's least-cost path, the reference.
@@ -103,7 +103,7 @@ pub enum GraphCommand {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
         /// Stop after this many seconds (exit 1, nothing printed but the reason).
-        #[arg(long, value_parser = super::parse_time_limit)]
+        #[arg(long, allow_negative_numbers = true, value_parser = super::parse_time_limit)]
         time_limit: Option<std::time::Duration>,
     },
     /// On random graphs: how often M* is optimal, its mean excess cost, and A* node expansions

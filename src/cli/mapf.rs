@@ -4,7 +4,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 use clap::{Args, ValueEnum};
 use serde_json::json;
 
@@ -141,7 +141,7 @@ pub struct MapfArgs {
     #[arg(long)]
     pub agents: Option<usize>,
     /// Time limit in seconds for guides and search together.
-    #[arg(long, default_value = "10", value_parser = super::parse_time_limit)]
+    #[arg(long, default_value = "10", allow_negative_numbers = true, value_parser = super::parse_time_limit)]
     pub time_limit: Duration,
     /// Seed of the planner's tie-breaking.
     #[arg(long, default_value_t = 0)]
@@ -431,20 +431,28 @@ fn run_check(args: &MapfArgs, plan_path: &Path) -> anyhow::Result<u8> {
     let text = sbp::text::read_text(plan_path)?;
     let name = source_name(plan_path);
     let file = read_plan_file(&text, &name)?;
-    let n = match (args.agents, file.agents()) {
-        (Some(asked), Some(planned)) if asked != planned => {
-            bail!("{name}: the plan is for {planned} agents, but --agents asks for {asked}")
-        }
-        (asked, planned) => asked.or(planned),
-    };
+    // A file that cannot be read, or whose header contradicts its steps, is bad input (exit
+    // 2, above). A plan that reads well but is not a solution of the instance asked about —
+    // for another number of agents (`--agents`), other starts or goals, a conflict, a jump —
+    // is invalid: the verdict, exit 1.
+    let n = args.agents.or(file.agents());
     let (board, agents, _) = super::maps::load_agents(&args.map, &args.scen, n)?;
-    file.check_instance(&name, board.cols(), &agents.starts, &agents.goals)?;
     let rules = Rules {
         rotations: !args.no_rotations,
     };
-    let verdict = file
-        .plan(board.cols(), board.rows())
-        .and_then(|plan| validate(&board, &agents.starts, &agents.goals, &plan, rules));
+    let verdict = match (file.agents(), agents.starts.len()) {
+        (Some(planned), instance) if planned != instance => Err(format!(
+            "{name}: the plan lists {planned} agents, the instance has {instance}"
+        )),
+        _ => file
+            .check_instance(&name, board.cols(), &agents.starts, &agents.goals)
+            .map_err(|e| e.to_string())
+            .and_then(|()| {
+                file.plan(board.cols(), board.rows())
+                    .and_then(|plan| validate(&board, &agents.starts, &agents.goals, &plan, rules))
+                    .map_err(|e| e.to_string())
+            }),
+    };
     let mut stdout = std::io::stdout().lock();
     match args.format {
         Format::Text => match &verdict {
@@ -463,7 +471,7 @@ fn run_check(args: &MapfArgs, plan_path: &Path) -> anyhow::Result<u8> {
                 Ok(c) => json!({"valid": true, "agents": agents.starts.len(),
                     "steps": file.steps.len(), "soc": c.soc, "makespan": c.makespan}),
                 Err(e) => json!({"valid": false, "agents": agents.starts.len(),
-                    "steps": file.steps.len(), "error": e.to_string()}),
+                    "steps": file.steps.len(), "error": e}),
             };
             let mut v = v;
             super::strip_nulls(&mut v);

@@ -53,7 +53,7 @@ pub struct MapfBatchArgs {
     )]
     guide: Vec<GuideArg>,
     /// Time limit per run, seconds (guides included).
-    #[arg(long, default_value = "10", value_parser = super::parse_time_limit)]
+    #[arg(long, default_value = "10", allow_negative_numbers = true, value_parser = super::parse_time_limit)]
     time_limit: Duration,
     /// Seed of the planner.
     #[arg(long, default_value_t = 0)]

@@ -38,7 +38,7 @@ pub struct BuildArgs {
     #[arg(long, value_name = "DIR")]
     pub pdb_dir: Option<PathBuf>,
     /// Give up after this many seconds (nothing half-built is written; exit 1).
-    #[arg(long, value_parser = super::parse_time_limit)]
+    #[arg(long, allow_negative_numbers = true, value_parser = super::parse_time_limit)]
     pub time_limit: Option<std::time::Duration>,
 }
 

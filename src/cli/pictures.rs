@@ -36,7 +36,7 @@ pub struct PlotArgs {
     #[arg(long, value_name = "FILE.svg")]
     pub plot_moves: Option<PathBuf>,
     /// Draw the mean solution length over the proven lower bound against the board side as
-    /// SVG, one line per planner (and blank count), the bound (1) dashed.
+    /// SVG, one line per planner (and blank count), the bound (ratio 1) dashed.
     #[arg(long, value_name = "FILE.svg")]
     pub plot_ratio: Option<PathBuf>,
 }

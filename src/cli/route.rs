@@ -50,7 +50,7 @@ pub struct RouteArgs {
     #[arg(long, value_name = "FILE.svg")]
     plot: Option<PathBuf>,
     /// Stop after this many seconds (exit 1, nothing printed but the reason).
-    #[arg(long, value_parser = super::parse_time_limit)]
+    #[arg(long, allow_negative_numbers = true, value_parser = super::parse_time_limit)]
     time_limit: Option<std::time::Duration>,
 }
 

@@ -173,6 +173,7 @@ $ sbp graph field graph.txt --source 1 --target 5
 The bundled puzzles are in puzzles/ of the source tree; its README and docs/guide.md describe \
 every command, format and output.";
 
+// A plain paragraph, not a tagged one: a bold tag would set the reference as `\fBsbp(1)`.
 const SEE_ALSO: &str = "
-sbp(1) :: The puzzle format, exit status, files and examples; sbp man --dir DIR writes every \
+sbp(1): the puzzle format, exit status, files and examples; sbp man --dir DIR writes every \
 command page.";

@@ -159,7 +159,7 @@ pub struct SolveArgs {
     #[arg(long)]
     pub stepper_first: bool,
     /// Stop after this many seconds with the moves made so far (not solved: exit 1).
-    #[arg(long, value_parser = super::parse_time_limit)]
+    #[arg(long, allow_negative_numbers = true, value_parser = super::parse_time_limit)]
     pub time_limit: Option<std::time::Duration>,
     /// Animate the solution full-screen (needs a terminal on standard output; keys: space
     /// pause, ← → step, + − speed, f heat map, q quit). Afterwards the usual result is printed.
@@ -192,8 +192,8 @@ pub struct SolveArgs {
     #[arg(long, value_name = "FILE.svg")]
     pub svg: Option<PathBuf>,
     /// With --svg: draw the purpose field of the tile with this label on the start board —
-    /// cells shaded by potential, positive flows as arrows, the tile's cell (1) and goal cell
-    /// (0) marked — and stop (the board is not solved).
+    /// cells shaded by potential, positive flows as arrows, the tile's cell (at 1) and goal cell
+    /// (at 0) marked — and stop (the board is not solved).
     #[arg(long, value_name = "TILE", requires = "svg", conflicts_with_all = ["animate", "svg_frames"])]
     pub field: Option<String>,
     /// Write one still SVG per frame into DIR: frame-0000.svg (the start) to frame-N.svg.
