@@ -10,8 +10,11 @@ Usage:
       --modes first,anytime --out runs.csv
 
 Modes: `first` = sbp `--refine none` against lacam3 `--no-star`; `anytime` = sbp (LNS,
-the default) against lacam3's default anytime search with `--refiner-num 1` (two threads,
-as sbp's two rayon threads on this machine). LaCAM3 is not part of this repository: build it
+the default) against lacam3's default anytime search. Both solvers get the same cores: sbp's
+rayon pool has one thread per core (`RAYON_NUM_THREADS`), lacam3 runs with its defaults
+(multi-threaded: 10 PIBT threads, 4 refiners); `--single-thread` runs both on one thread
+(`RAYON_NUM_THREADS=1`, lacam3 `--no-multi-thread`). `--scen-kind seeded` reads
+`scen/NAME-seeded-K.scen` (the large maps' scenarios from scripts/gen_scen.py). LaCAM3 is not part of this repository: build it
 from github.com/Kei18/lacam3 beside it. Nothing here is LaCAM3 code.
 """
 
@@ -30,14 +33,17 @@ def scen_agents(path):
         return sum(1 for line in f if line.strip() and not line.startswith("version"))
 
 
+SINGLE = False
+
+
 def run_lacam3(exe, mp, scen, n, limit, mode):
     with tempfile.NamedTemporaryFile(suffix=".txt", delete=False) as tmp:
         out = tmp.name
     cmd = [exe, "-m", mp, "-i", scen, "-N", str(n), "-t", str(int(limit)), "-o", out, "-l"]
     if mode == "first":
         cmd.append("--no-star")
-    else:
-        cmd += ["--refiner-num", "1"]
+    if SINGLE:
+        cmd.append("--no-multi-thread")
     t0 = time.monotonic()
     subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=limit * 3 + 30)
     wall = (time.monotonic() - t0) * 1000
@@ -67,7 +73,10 @@ def run_sbp(exe, mp, scen, n, limit, mode):
     if mode == "first":
         cmd += ["--refine", "none"]
     t0 = time.monotonic()
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=limit * 3 + 30)
+    env = dict(os.environ)
+    if SINGLE:
+        env["RAYON_NUM_THREADS"] = "1"
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=limit * 3 + 30, env=env)
     wall = (time.monotonic() - t0) * 1000
     r = json.loads(p.stdout)
     solved = r["status"] == "solved"
@@ -92,18 +101,24 @@ def main():
     ap.add_argument("--agents", default="50,100,200,400")
     ap.add_argument("--time-limit", type=float, default=10)
     ap.add_argument("--modes", default="first,anytime")
+    ap.add_argument("--scen-kind", default="random", help="random (MovingAI) or seeded")
+    ap.add_argument("--single-thread", action="store_true")
     ap.add_argument("--out", required=True)
+    ap.add_argument("--append", action="store_true", help="add rows to an existing --out")
     a = ap.parse_args()
+    global SINGLE
+    SINGLE = a.single_thread
     names = a.map or sorted(f[:-4] for f in os.listdir(a.maps) if f.endswith(".map"))
     fields = ["series", "solver", "mode", "map", "scen", "agents", "solved", "soc", "soc_lb", "time_ms",
               "wall_ms", "first_time_ms", "first_soc"]
-    with open(a.out, "w", newline="") as f:
+    with open(a.out, "a" if a.append else "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields)
-        w.writeheader()
+        if not a.append:
+            w.writeheader()
         for name in names:
             mp = os.path.join(a.maps, name + ".map")
             for k in a.scens.split(","):
-                scen = os.path.join(a.maps, "scen", f"{name}-random-{k}.scen")
+                scen = os.path.join(a.maps, "scen", f"{name}-{a.scen_kind}-{k}.scen")
                 if not os.path.exists(scen):
                     continue
                 for n in map(int, a.agents.split(",")):

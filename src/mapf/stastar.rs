@@ -295,10 +295,15 @@ mod tests {
     fn an_oncoming_agent_is_avoided_through_the_pocket() {
         let inst = corridor();
         let v = |c: usize| inst.vertex(c).unwrap();
-        // The other agent walks from the right end to the left end.
-        let other: Vec<u32> = [9, 8, 7, 6, 5].iter().map(|&c| v(c)).collect();
-        let occ = Paths(vec![other.clone()]);
         let dist = inst.distances_from(inst.goals[0]);
+        // Leaving at once, the other agent passes cell 7 (below the pocket) at time 2, when we
+        // can be on 6 at best, and then pushes us back to our start, where it rests: no plan.
+        let early: Vec<u32> = [9, 8, 7, 6, 5].iter().map(|&c| v(c)).collect();
+        assert_eq!(plan(&inst, &Paths(vec![early]), &query(&inst, &dist, true)), None);
+        // Waiting one step first, it walks from the right end to the left end and we can wait
+        // in the pocket while it passes.
+        let other: Vec<u32> = [9, 9, 8, 7, 6, 5].iter().map(|&c| v(c)).collect();
+        let occ = Paths(vec![other]);
         let p = plan(&inst, &occ, &query(&inst, &dist, true)).unwrap();
         assert!(path_fits(&inst, &occ, &p, true));
         assert!(p.contains(&v(2)), "must dodge into the pocket: {p:?}");
