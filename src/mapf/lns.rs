@@ -139,7 +139,9 @@ pub struct LnsStats {
 pub struct LnsResult {
     /// `configs[t][i]`: agent `i`'s vertex at step `t` (the refined plan).
     pub configs: Vec<Vec<u32>>,
-    /// `(time since the call, sum of costs, makespan)` after each strict gain.
+    /// `(time since the call, sum of costs, makespan)` after each round that changed them (a
+    /// strict gain, or an equal-cost exchange that moved the other measure); the last entry
+    /// is the returned plan's.
     pub improvements: Vec<(Duration, usize, usize)>,
     /// Counters.
     pub stats: LnsStats,
@@ -334,6 +336,7 @@ pub fn refine(
     };
     let group_size = options.group_size.clamp(1, n.max(1));
     let mut stall = 0u64;
+    let mut logged = (r.soc(), r.makespan());
     let expired = || options.deadline.is_some_and(|d| Instant::now() >= d);
     while n > 0
         && stats.rounds < options.max_rounds
@@ -377,9 +380,15 @@ pub fn refine(
         }
         if gained {
             stall = 0;
-            improvements.push((started.elapsed(), r.soc(), r.makespan()));
         } else {
             stall += 1;
+        }
+        // Equal-cost exchanges are accepted too and may move the other measure (the makespan
+        // under `soc`): log every change, so the last entry is the returned plan's costs.
+        let costs = (r.soc(), r.makespan());
+        if costs != logged {
+            logged = costs;
+            improvements.push((started.elapsed(), costs.0, costs.1));
         }
     }
     stats.weights = r.weights;

@@ -222,15 +222,22 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
             &first.configs,
             &lns_options(options, deadline),
         );
-        report
-            .improvements
-            .extend(lns.improvements.iter().map(|&(t, soc, makespan)| {
-                let c = match options.objective {
-                    Objective::Soc => soc,
-                    Objective::Makespan => makespan,
-                };
-                (t + from, c as u64)
-            }));
+        // The refiner logs every change of (soc, makespan); the report lists the objective's
+        // strict gains.
+        let mut floor = report.first.as_ref().map_or(u64::MAX, |f| match options.objective {
+            Objective::Soc => f.costs.soc,
+            Objective::Makespan => f.costs.makespan,
+        } as u64);
+        for &(t, soc, makespan) in &lns.improvements {
+            let c = match options.objective {
+                Objective::Soc => soc,
+                Objective::Makespan => makespan,
+            } as u64;
+            if c < floor {
+                floor = c;
+                report.improvements.push((t + from, c));
+            }
+        }
         let elapsed = lns
             .improvements
             .last()
