@@ -347,15 +347,21 @@ fn fifteen_puzzle_solution_plays_from_start_to_goal_in_chromium() {
 fn walled_board_from_a_moves_file_plays_in_chromium() {
     let moves = fresh("view-walls.moves");
     let json = fresh("view-walls.json");
+    // Two runs that must give the same solution: the hybrid planner is deterministic, the
+    // default `auto` planner is not (it improves the solution until its time budget is spent).
     ok(&sbp(&[
         "solve",
         "puzzles/walls-5x5.txt",
+        "--planner",
+        "hybrid",
         "--out-moves",
         moves.to_str().unwrap(),
     ]));
     let out = ok(&sbp(&[
         "solve",
         "puzzles/walls-5x5.txt",
+        "--planner",
+        "hybrid",
         "--format",
         "json",
     ]))
