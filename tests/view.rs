@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use common::{sbp, temp_path};
+use common::sbp;
 use sbp::puzzle::movingai::{read_map_file, read_scen_file};
 use sbp::puzzle::{Cell, Puzzle};
 
@@ -26,6 +26,20 @@ fn ok(out: &Output) -> &Output {
         String::from_utf8_lossy(&out.stderr)
     );
     out
+}
+
+/// A scratch path in Cargo's temporary directory, unique to this test process: the directory
+/// is shared by every checkout that builds into the same target directory, and another run of
+/// these tests must not overwrite a page while Chromium opens it.
+fn temp_path(name: &str) -> PathBuf {
+    common::temp_path(&format!("{}-{name}", std::process::id()))
+}
+
+/// [`temp_path`] holding `contents`.
+fn temp_file(name: &str, contents: &str) -> PathBuf {
+    let path = temp_path(name);
+    std::fs::write(&path, contents).unwrap();
+    path
 }
 
 fn fresh(name: &str) -> PathBuf {
@@ -56,8 +70,7 @@ fn chromium() -> Option<PathBuf> {
 /// Runs Chromium headless on `page#hash` with `extra` arguments; kills it after 120 s.
 fn run_chromium(browser: &Path, page: &Path, hash: &str, extra: &[String]) -> Output {
     let profile = temp_path(&format!(
-        "chromium-profile-{}-{}",
-        std::process::id(),
+        "chromium-profile-{}",
         page.file_stem().unwrap().to_string_lossy()
     ));
     let url = format!(
@@ -286,9 +299,15 @@ fn check_plan_shot(
     );
 }
 
-fn assert_ok_title(browser: &Path, page: &Path, hash: &str, steps: usize, n: usize) {
+/// The hash that opens the page and plays it to its end through the animation loop (the
+/// player's own clock, not a seek): the highest speed, within the virtual-time budget.
+const PLAY_TO_END: &str = "shot&play&speed=1000000";
+
+/// Asserts the page's title after `hash`: no error, at step `steps` (`at_end`) or 0, and all
+/// `n` tiles or agents on their goals at the end.
+fn assert_ok_title(browser: &Path, page: &Path, hash: &str, at_end: bool, steps: usize, n: usize) {
     let t = title(browser, page, hash);
-    let at = if hash.contains("step=end") { steps } else { 0 };
+    let at = if at_end { steps } else { 0 };
     let goal = if at == steps {
         format!("{n}/{n}")
     } else {
@@ -299,24 +318,20 @@ fn assert_ok_title(browser: &Path, page: &Path, hash: &str, steps: usize, n: usi
     assert!(t.contains(&format!("at_goal={goal}")), "page title: {t}");
 }
 
+/// The first frame (the page as it opens, and after a seek to 0) shows the start board; the
+/// last frame (played to the end, and after a seek to the end) the goal board.
 fn puzzle_roundtrip(browser: &Path, page: &Path, p: &Puzzle, steps: usize) {
     let (w, h) = (600, 600);
-    check_puzzle_shot(
-        &screenshot(browser, page, "shot&step=0", w, h),
-        p,
-        false,
-        w,
-        h,
-    );
-    check_puzzle_shot(
-        &screenshot(browser, page, "shot&step=end", w, h),
-        p,
-        true,
-        w,
-        h,
-    );
-    assert_ok_title(browser, page, "shot&step=end", steps, p.tile_count());
-    assert_ok_title(browser, page, "shot&step=0", steps, p.tile_count());
+    let n = p.tile_count();
+    for (hash, at_end) in [
+        ("shot", false),
+        ("shot&step=0", false),
+        (PLAY_TO_END, true),
+        ("shot&step=end", true),
+    ] {
+        check_puzzle_shot(&screenshot(browser, page, hash, w, h), p, at_end, w, h);
+        assert_ok_title(browser, page, hash, at_end, steps, n);
+    }
 }
 
 fn moves_in(page: &Path) -> usize {
@@ -402,7 +417,7 @@ fn walled_board_from_a_moves_file_plays_in_chromium() {
 #[test]
 fn playing_it_yourself_reaches_the_goal_with_the_arrow_keys() {
     // 8-puzzle one move from the goal: tile 8 slides left into the blank.
-    let puzzle = common::temp_file("view-self.txt", "1 2 3\n4 5 6\n7 . 8\n");
+    let puzzle = temp_file("view-self.txt", "1 2 3\n4 5 6\n7 . 8\n");
     let page = fresh("view-self.html");
     ok(&sbp(&[
         "view",
@@ -444,25 +459,23 @@ fn map_plan_check(
     let walls: Vec<bool> = board.cells().iter().map(|c| *c == Cell::Wall).collect();
     let (rows, cols) = (board.rows(), board.cols());
     let (w, h) = (640, 640);
-    check_plan_shot(
-        &screenshot(browser, page, "shot&step=0", w, h),
-        &walls,
-        rows,
-        cols,
-        starts,
-        w,
-        h,
-    );
-    check_plan_shot(
-        &screenshot(browser, page, "shot&step=end", w, h),
-        &walls,
-        rows,
-        cols,
-        goals,
-        w,
-        h,
-    );
-    assert_ok_title(browser, page, "shot&step=end", steps, starts.len());
+    for (hash, at_end) in [
+        ("shot", false),
+        (PLAY_TO_END, true),
+        ("shot&step=end", true),
+    ] {
+        let cells = if at_end { goals } else { starts };
+        check_plan_shot(
+            &screenshot(browser, page, hash, w, h),
+            &walls,
+            rows,
+            cols,
+            cells,
+            w,
+            h,
+        );
+        assert_ok_title(browser, page, hash, at_end, steps, starts.len());
+    }
 }
 
 #[test]
@@ -541,7 +554,7 @@ fn a_plan_written_by_lacam3_plays_the_same() {
 
 #[test]
 fn bad_inputs_are_refused_with_their_place() {
-    let moves = common::temp_file("view-bad.moves", "1L 99U\n");
+    let moves = temp_file("view-bad.moves", "1L 99U\n");
     let out = sbp(&[
         "view",
         "puzzles/15-2blank.txt",
@@ -558,7 +571,7 @@ fn bad_inputs_are_refused_with_their_place() {
     );
     assert!(!temp_path("view-bad.html").exists(), "no half-written page");
     // A legal token that is an illegal move: tile 9 cannot slide up off the board.
-    let moves = common::temp_file("view-illegal.moves", "9U\n");
+    let moves = temp_file("view-illegal.moves", "9U\n");
     let out = sbp(&[
         "view",
         "puzzles/15-2blank.txt",

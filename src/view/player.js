@@ -1,7 +1,7 @@
 // sbp view: the player of one self-contained page (a sliding-puzzle solution or a MAPF plan).
 // Data: #sbp-meta (JSON) and base64 blocks #d-moves / #d-map / #d-steps written by src/view.
 // URL hash options: step=N|end, shot (no controls, board at the top left, integer cells),
-// follow=ID, layer=usage|field, self (play-yourself mode), play.
+// follow=ID, layer=usage|field, self (play-yourself mode), speed=STEPS_PER_SECOND, play.
 "use strict";
 (function () {
   const errors = [];
@@ -123,6 +123,7 @@
     let solved = true;
     for (let i = 0; i < CELLS; i++) if (cells[i] !== goal[i]) solved = false;
     const endCells = Int32Array.from(cells), endBlanks = blanks.slice();
+    reset(start); cur = 0; // the page opens on the start board
     function restore(mark, at) { reset(mark.cells); blanks.length = 0; for (const b of mark.blanks) blanks.push(b); cur = at; }
     function seek(k) {
       k = Math.max(0, Math.min(len, k));
@@ -702,6 +703,7 @@
     if (self && typeof o.keys === "string") { // scripted play: L R U D slide, u undoes
       for (const ch of o.keys) { if ("UDLR".includes(ch)) arrowSelf("UDLR".indexOf(ch)); else if (ch === "u") undoSelf(); }
     }
+    if (o.speed !== undefined && Number(o.speed) > 0) speed = Math.max(0.1, Math.min(1e6, Number(o.speed)));
     if (o.play) setPlaying(true);
   }
   window.addEventListener("hashchange", () => { applyHash(parseHash()); draw(); });
