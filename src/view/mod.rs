@@ -11,7 +11,7 @@
 //! So the file grows with the moves, not with frames. The writers stream to any
 //! [`std::io::Write`]: nothing proportional to the solution is held beside the input.
 //! The player itself (`player.html`, `player.js`, embedded with `include_str!`) draws on a
-//! canvas; see `docs/view.md` for its controls.
+//! canvas; its controls are in `docs/guide.md` ("Browser player").
 //!
 //! - [`moves`]: reading a move list (a `--out-moves` file or the JSON of `sbp solve`).
 

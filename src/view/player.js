@@ -420,11 +420,14 @@
       ctx.stroke();
     }
     const at = T.where(follow), g = T.goalCell(follow);
-    ctx.lineWidth = Math.min(4, Math.max(2, s * 0.1));
+    const lw = Math.min(4, Math.max(2, s * 0.1));
+    ctx.lineWidth = lw;
     ctx.strokeStyle = "#d22";
     ctx.strokeRect(ox + (at % C) * s - 1, oy + Math.floor(at / C) * s - 1, s + 2, s + 2);
+    // The goal's dashed square inside its cell, so that it is whole at the board's edge.
     ctx.setLineDash([Math.max(2, s * 0.2), Math.max(2, s * 0.15)]);
-    ctx.strokeRect(ox + (g % C) * s + 1, oy + Math.floor(g / C) * s + 1, s - 2, s - 2);
+    const gi = lw / 2 + 1;
+    ctx.strokeRect(ox + (g % C) * s + gi, oy + Math.floor(g / C) * s + gi, s - 2 * gi, s - 2 * gi);
     ctx.setLineDash([]);
   }
 
