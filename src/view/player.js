@@ -1,7 +1,7 @@
 // sbp view: the player of one self-contained page (a sliding-puzzle solution or a MAPF plan).
 // Data: #sbp-meta (JSON) and base64 blocks #d-moves / #d-map / #d-steps written by src/view.
 // URL hash options: step=N|end, shot (no controls, board at the top left, integer cells),
-// follow=ID, layer=usage|field, self (play-yourself mode), play.
+// follow=ID, layer=usage|field, self (play-yourself mode), speed=STEPS_PER_SECOND, play.
 "use strict";
 (function () {
   const errors = [];
@@ -123,6 +123,7 @@
     let solved = true;
     for (let i = 0; i < CELLS; i++) if (cells[i] !== goal[i]) solved = false;
     const endCells = Int32Array.from(cells), endBlanks = blanks.slice();
+    reset(start); cur = 0; // the page opens on the start board
     function restore(mark, at) { reset(mark.cells); blanks.length = 0; for (const b of mark.blanks) blanks.push(b); cur = at; }
     function seek(k) {
       k = Math.max(0, Math.min(len, k));
@@ -419,11 +420,14 @@
       ctx.stroke();
     }
     const at = T.where(follow), g = T.goalCell(follow);
-    ctx.lineWidth = Math.min(4, Math.max(2, s * 0.1));
+    const lw = Math.min(4, Math.max(2, s * 0.1));
+    ctx.lineWidth = lw;
     ctx.strokeStyle = "#d22";
     ctx.strokeRect(ox + (at % C) * s - 1, oy + Math.floor(at / C) * s - 1, s + 2, s + 2);
+    // The goal's dashed square inside its cell, so that it is whole at the board's edge.
     ctx.setLineDash([Math.max(2, s * 0.2), Math.max(2, s * 0.15)]);
-    ctx.strokeRect(ox + (g % C) * s + 1, oy + Math.floor(g / C) * s + 1, s - 2, s - 2);
+    const gi = lw / 2 + 1;
+    ctx.strokeRect(ox + (g % C) * s + gi, oy + Math.floor(g / C) * s + gi, s - 2 * gi, s - 2 * gi);
     ctx.setLineDash([]);
   }
 
@@ -702,6 +706,7 @@
     if (self && typeof o.keys === "string") { // scripted play: L R U D slide, u undoes
       for (const ch of o.keys) { if ("UDLR".includes(ch)) arrowSelf("UDLR".indexOf(ch)); else if (ch === "u") undoSelf(); }
     }
+    if (o.speed !== undefined && Number(o.speed) > 0) speed = Math.max(0.1, Math.min(1e6, Number(o.speed)));
     if (o.play) setPlaying(true);
   }
   window.addEventListener("hashchange", () => { applyHash(parseHash()); draw(); });
