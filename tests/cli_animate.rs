@@ -232,7 +232,12 @@ fn animation_shows_frames_obeys_keys_and_q_restores_the_terminal() {
         "q",
         80,
         24,
-        &script(&dir, "", "solve puzzles/8-1blank.txt --animate --fps 4"),
+        &script(
+            &dir,
+            "",
+            // The hybrid's 38 moves: long enough at 4 fps for the keys below.
+            "solve puzzles/8-1blank.txt --planner hybrid --animate --fps 4",
+        ),
     );
     let pane = t.wait_for("the first frames", |p| {
         move_index(p).is_some_and(|i| i >= 1) && p.contains("q quit")
@@ -367,8 +372,9 @@ fn animate_without_a_terminal_says_so_and_exits_2() {
 #[test]
 fn plain_frames_when_piped_one_per_move_without_delay() {
     let started = Instant::now();
-    // At 0.1 fps the 38 moves would take 380 s on a terminal; piped there is no delay. The
-    // bound is a generous hang guard, far below the paced time and far above any load.
+    // The default planner proves the optimum, 22 moves. At 0.1 fps they would take 220 s on a
+    // terminal; piped there is no delay. The bound is a generous hang guard, far below the
+    // paced time and far above any load.
     let out = sbp(&[
         "solve",
         "puzzles/8-1blank.txt",
@@ -382,19 +388,20 @@ fn plain_frames_when_piped_one_per_move_without_delay() {
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(!text.contains('\x1b'), "escape codes in plain output");
     let blocks: Vec<&str> = text.split("\n\n").collect();
-    // 39 frames (0..=38 moves) and the usual result.
-    assert_eq!(blocks.len(), 40, "{text}");
-    for (i, frame) in blocks[..39].iter().enumerate() {
+    // 23 frames (0..=22 moves) and the usual result.
+    assert_eq!(blocks.len(), 24, "{text}");
+    for (i, frame) in blocks[..23].iter().enumerate() {
         let lines: Vec<&str> = frame.lines().collect();
-        assert!(lines[0].starts_with(&format!("move {i}/38 · ")), "{frame}");
+        assert!(lines[0].starts_with(&format!("move {i}/22 · ")), "{frame}");
+        assert!(lines[0].contains("planner auto"), "{frame}");
         assert_eq!(lines.len(), 8, "{frame}");
         assert_eq!(lines[1], "┌───┬───┬───┐");
         assert_eq!(lines[7], "└───┴───┴───┘");
     }
     assert!(blocks[0].contains("│ 4 │ 5 │ 7 │"));
-    assert!(blocks[38].contains("· solved · home 8/8"));
-    assert!(blocks[38].contains("│ 1 │ 2 │ 3 │"));
-    assert!(blocks[39].contains("solved: 38 moves"), "{}", blocks[39]);
+    assert!(blocks[22].contains("· solved · home 8/8"));
+    assert!(blocks[22].contains("│ 1 │ 2 │ 3 │"));
+    assert!(blocks[23].contains("solved: 22 moves"), "{}", blocks[23]);
 }
 
 #[test]
@@ -470,7 +477,11 @@ fn plain_frames_on_a_terminal_are_paced_and_escape_free() {
     }
     let dir = scratch("plain-tty");
     let log = dir.join("typescript");
-    let cmd = format!("'{SBP}' solve puzzles/8-1blank.txt --animate --plain --fps 100");
+    // The hybrid planner answers in about a millisecond, so the elapsed time below is the
+    // pacing; auto's search could hide missing pauses.
+    let cmd = format!(
+        "'{SBP}' solve puzzles/8-1blank.txt --planner hybrid --animate --plain --fps 100"
+    );
     let started = Instant::now();
     let out = Command::new("script")
         .args(["-q", "-e", "-c", &cmd])

@@ -133,7 +133,7 @@ impl Drop for Pty {
 fn frames_appear_and_q_restores_the_terminal() {
     let mut t = Pty::spawn(&["solve", "puzzles/8-1blank.txt", "--animate", "--fps", "5"]);
     t.wait_for("move 1/");
-    t.wait_for("planner hybrid");
+    t.wait_for("planner auto");
     let during = tcgetattr(&t.terminal.slave).unwrap();
     assert!(
         !during.local_flags.contains(LocalFlags::ECHO),

@@ -34,10 +34,26 @@ fn optimal_solve_reports_a_proven_optimum() {
         text.contains("lower bound: 22 (the solution is optimal)"),
         "{text}"
     );
-    let hybrid = sbp(&["solve", "puzzles/8-1blank.txt", "--format", "json"]);
+    let hybrid = sbp(&[
+        "solve",
+        "puzzles/8-1blank.txt",
+        "--planner",
+        "hybrid",
+        "--format",
+        "json",
+    ]);
     let h = json(&hybrid);
+    assert_eq!(h["planner"], "hybrid");
     assert!(h["lower_bound"].as_u64().unwrap() <= 22);
     assert_eq!(h["optimal"], false);
+    // The default (auto) planner proves the optimum on a board this small.
+    let auto = sbp(&["solve", "puzzles/8-1blank.txt", "--format", "json"]);
+    assert_eq!(auto.status.code(), Some(0));
+    let a = json(&auto);
+    assert_eq!(a["planner"], "auto");
+    assert_eq!(a["optimal"], true);
+    assert_eq!(a["moves"].as_array().unwrap().len(), 22);
+    assert_eq!(a["lower_bound"], 22);
 }
 
 #[test]
@@ -103,9 +119,11 @@ fn bad_search_options_exit_2() {
         "--pdb-dir",
         temp_path("cli-pdb-bad").to_str().unwrap(),
     ]);
-    let text = String::from_utf8(out.stdout).unwrap();
-    assert_eq!(out.status.code(), Some(1), "{text}");
-    assert!(text.contains("do not add up"), "{text}");
+    // A partition that does not fit the board is bad input (exit 2), named on stderr.
+    let text = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(out.status.code(), Some(2), "{text}");
+    assert!(text.contains("7-6 do not add up to the 14 tiles"), "{text}");
+    assert!(out.stdout.is_empty());
 }
 
 #[test]

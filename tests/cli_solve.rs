@@ -56,7 +56,19 @@ fn json_has_the_contract_fields() {
     assert_eq!(out.status.code(), Some(0));
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(doc["status"], "solved");
-    assert_eq!(doc["planner"], "hybrid");
+    // The default planner is auto; it names the engine that produced the answer.
+    assert_eq!(doc["planner"], "auto");
+    assert!(doc["search"]["engine"].is_string(), "{doc}");
+    replay_json("puzzles/15-2blank.txt", &doc);
+    let (len, bound) = (
+        doc["moves"].as_array().unwrap().len() as u64,
+        doc["lower_bound"].as_u64().unwrap(),
+    );
+    assert!(bound <= len);
+    // "optimal" only when the length equals the proven bound (the optimum is 42).
+    assert_eq!(doc["optimal"], len == bound);
+    assert!(bound <= 42, "a bound above the optimum: {bound}");
+    assert!(len >= 42, "shorter than the optimum: {len}");
     assert_eq!(
         (
             doc["rows"].as_u64(),
@@ -76,7 +88,7 @@ fn text_output_has_moves_and_summary() {
     assert_eq!(out.status.code(), Some(0));
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(
-        text.contains("3×3, 1 blank, 0 walls, planner hybrid"),
+        text.contains("3×3, 1 blank, 0 walls, planner auto"),
         "{text}"
     );
     let moves_line = text.lines().find(|l| l.starts_with("moves: ")).unwrap();
@@ -92,10 +104,14 @@ fn text_output_has_moves_and_summary() {
         })
         .collect();
     p.verify(&moves).unwrap();
+    // The optimum of this board is 22 (breadth-first search; see cli_optimal); auto proves it.
+    assert_eq!(moves.len(), 22);
     assert!(
-        text.lines().last().unwrap().starts_with("solved: "),
+        text.contains("lower bound: 22 (the solution is optimal)"),
         "{text}"
     );
+    let last = text.lines().last().unwrap();
+    assert!(last.starts_with("solved: 22 moves (engine "), "{text}");
 }
 
 #[test]

@@ -108,6 +108,10 @@ fn out_moves_writes_a_file_that_replays_to_the_goal() {
         file.to_str().unwrap(),
         "--out-moves",
         moves_path.to_str().unwrap(),
+        // The library's default planner, to compare with the in-memory solve below (auto's
+        // improver runs on a clock, so its moves depend on the machine's speed).
+        "--planner",
+        "hybrid",
         "--format",
         "json",
     ]);

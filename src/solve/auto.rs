@@ -1,15 +1,17 @@
 //! The default planner: the shortest solution a time budget allows, on every board.
 //!
 //! [`solve`] always runs the complete hybrid planner first (so the answer is never longer than
-//! its), shortens that with the [`improve`](crate::improve) steps, and then, by board:
+//! its), and then, by board:
 //! - small state spaces (walled boards the solvability check searched, boards with at most
 //!   [`OptimalOptions::exhaustive_limit`] arrangements) and boards of at most
 //!   [`OPTIMAL_CELLS`] open cells (the 15-puzzle with any number of blanks): a proven
 //!   optimum, by exhaustive search or IDA* on the pattern databases; if the budget runs out
-//!   first, restarting weighted A* on the same tables for what is left;
+//!   first, restarting weighted A* on the same tables for what is left, and then the
+//!   [`improve`](crate::improve) steps on the best solution found;
 //! - boards of at most [`BOUNDED_CELLS`] open cells (the 24-, 35-, 48-puzzles, walled boards
-//!   that small): restarting weighted A* with falling weights on the strongest tables that
-//!   are cached or can be built in the budget;
+//!   that small): a short improver pass on the hybrid solution, then restarting weighted A*
+//!   with falling weights on the strongest tables that are cached or can be built in the
+//!   budget;
 //! - larger boards: the improver on the hybrid solution until the budget is spent.
 //!
 //! The shortest replayed solution wins; its engine and the proven lower bound are reported,
@@ -149,20 +151,31 @@ pub(super) fn solve_checked(
         engine: "hybrid",
     };
     let tier = tier(puzzle, &options.optimal);
-    // The improver: a short first pass where a search follows, the whole budget otherwise.
-    let improve_until = match tier {
-        Tier::Improve => deadline,
-        _ => (Instant::now() + budget / 20).min(deadline),
+    // The improver: the whole budget where no search follows; before the bounded search a
+    // short pass (its result is the incumbent to beat); after the optimal search only when
+    // that search did not prove its answer (IDA* on cached tables takes about 0.1 s on the
+    // 15-puzzle, less than the pass would).
+    let improve_pass = |best: &mut Best, until: Instant| {
+        let (improved, _) = improve(
+            &puzzle.start,
+            &best.moves,
+            &ImproveOptions {
+                deadline: Some(until),
+                ..ImproveOptions::default()
+            },
+        );
+        let engine = match best.engine {
+            "hybrid" => "hybrid + improver",
+            "restarting weighted a*" => "restarting weighted a* + improver",
+            other => other,
+        };
+        best.offer(improved, engine);
     };
-    let (improved, _) = improve(
-        &puzzle.start,
-        &best.moves,
-        &ImproveOptions {
-            deadline: Some(improve_until),
-            ..ImproveOptions::default()
-        },
-    );
-    best.offer(improved, "hybrid + improver");
+    match tier {
+        Tier::Improve => improve_pass(&mut best, deadline),
+        Tier::Bounded => improve_pass(&mut best, (Instant::now() + budget / 20).min(deadline)),
+        Tier::Optimal => {}
+    }
     let mut reason = None;
     if tier != Tier::Improve {
         match search_tier(puzzle, options, tier, deadline, best.moves.len(), progress) {
@@ -176,6 +189,19 @@ pub(super) fn solve_checked(
             }
             Err(why) => reason = Some(Failure::Search(why)),
         }
+    }
+    if tier == Tier::Optimal && best.moves.len() > lower_bound {
+        // Not proven: whatever is left of the budget (at least a short pass) shortens the
+        // best solution found.
+        let pass = Instant::now() + budget / 20;
+        improve_pass(
+            &mut best,
+            if options.time_limit.is_some() {
+                deadline
+            } else {
+                deadline.max(pass)
+            },
+        );
     }
     report.engine = best.engine;
     debug_assert!(best.moves.len() <= hybrid_len);
