@@ -224,10 +224,13 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
         );
         // The refiner logs every change of (soc, makespan); the report lists the objective's
         // strict gains.
-        let mut floor = report.first.as_ref().map_or(u64::MAX, |f| match options.objective {
-            Objective::Soc => f.costs.soc,
-            Objective::Makespan => f.costs.makespan,
-        } as u64);
+        let mut floor = report
+            .first
+            .as_ref()
+            .map_or(u64::MAX, |f| match options.objective {
+                Objective::Soc => f.costs.soc,
+                Objective::Makespan => f.costs.makespan,
+            } as u64);
         for &(t, soc, makespan) in &lns.improvements {
             let c = match options.objective {
                 Objective::Soc => soc,

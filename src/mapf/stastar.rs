@@ -299,7 +299,10 @@ mod tests {
         // Leaving at once, the other agent passes cell 7 (below the pocket) at time 2, when we
         // can be on 6 at best, and then pushes us back to our start, where it rests: no plan.
         let early: Vec<u32> = [9, 8, 7, 6, 5].iter().map(|&c| v(c)).collect();
-        assert_eq!(plan(&inst, &Paths(vec![early]), &query(&inst, &dist, true)), None);
+        assert_eq!(
+            plan(&inst, &Paths(vec![early]), &query(&inst, &dist, true)),
+            None
+        );
         // Waiting one step first, it walks from the right end to the left end and we can wait
         // in the pocket while it passes.
         let other: Vec<u32> = [9, 9, 8, 7, 6, 5].iter().map(|&c| v(c)).collect();
