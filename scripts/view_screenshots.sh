@@ -8,7 +8,8 @@
 # prints each page's size and its open time: the page's own `ready_ms` (navigation start to the
 # first frame drawn, read from its title with --dump-dom, without a virtual-time budget), the
 # median of 5 openings, and the wall time of the whole Chromium run (startup and the DOM dump
-# included) beside an empty page's. The pages stay in OUT_DIR (default a temporary directory).
+# included) beside an empty page's; then the script time of one frame on the large pages. The
+# pages stay in OUT_DIR (default a temporary directory).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sbp=$(readlink -f "${1:-target/release/sbp}")
@@ -43,6 +44,25 @@ open_time() { # open_time PAGE: median ready_ms and wall seconds of 5 openings
     printf '%s: %s bytes, ready_ms %s, wall %s s\n' "$(basename "$1")" "$(stat -c %s "$1")" \
         "$(printf '%s\n' "${ready[@]}" | median)" "$(printf '%s\n' "${wall[@]}" | median)"
 }
+frame_time() { # frame_time PAGE: median over 3 openings of the script time of one frame
+    # (seek one step and draw, over the first 300 steps; rasterizing the canvas not included),
+    # measured by a copy of the page with a benchmark script after the player's.
+    local copy="${1%.html}-bench.html" t=()
+    grep -v -e '^</body>$' -e '^</html>$' "$1" > "$copy"
+    cat >> "$copy" << 'JS'
+<script>
+(function () { const n = Math.min(300, sbp.state().steps), t0 = performance.now();
+  for (let k = 1; k <= n; k++) sbp.seek(k);
+  document.title = "bench ms_per_frame=" + ((performance.now() - t0) / n).toFixed(2); })();
+</script>
+</body>
+</html>
+JS
+    for _ in 1 2 3; do
+        t+=("$(chrome "$copy" "" --dump-dom | grep -o 'ms_per_frame=[0-9.]*' | cut -d= -f2)")
+    done
+    printf '%s: %s ms a frame\n' "$(basename "$1")" "$(printf '%s\n' "${t[@]}" | median)"
+}
 
 echo "commit $(git rev-parse --short HEAD)$(git diff --quiet HEAD -- src || echo ' (modified)'); $(uptime)"
 "$sbp" solve puzzles/15-2blank.txt --view "$out/15-2blank.html" | tail -1
@@ -62,5 +82,8 @@ shot "$out/den520d-4000.html" "step=200" docs/view-mapf-4000-den520d.png 800 800
 echo '<!doctype html><title>empty</title>' > "$out/empty.html"
 for page in empty 15-2blank random-400 den520d-4000 100x100; do
     open_time "$out/$page.html"
+done
+for page in random-400 den520d-4000 100x100; do
+    frame_time "$out/$page.html"
 done
 uptime
