@@ -118,8 +118,8 @@ fn check_names_the_first_conflict() {
     let v: serde_json::Value = serde_json::from_slice(&j.stdout).unwrap();
     assert_eq!(v["valid"], false);
     assert!(v["error"].as_str().unwrap().contains("step 1"));
-    // A plan for fewer agents than asked for is named as such: bad usage (exit 2), as
-    // `tests/regressions.rs` holds `--agents` to the plan's header.
+    // A plan for fewer agents than asked for is named as such: not a plan for this instance
+    // (invalid, exit 1), as `tests/regressions.rs` holds `--agents` to the plan's header.
     let c = sbp(&[
         "mapf",
         MAP,
@@ -130,11 +130,11 @@ fn check_names_the_first_conflict() {
         "--check",
         out.to_str().unwrap(),
     ]);
-    assert_eq!(c.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&c.stderr);
+    assert_eq!(c.status.code(), Some(1));
     assert!(
-        err.contains("the plan is for 30 agents, but --agents asks for 31"),
-        "{err}"
+        stdout(&c).contains("lists 30 agents, the instance has 31"),
+        "{}",
+        stdout(&c)
     );
 }
 
