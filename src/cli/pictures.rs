@@ -39,6 +39,11 @@ pub struct PlotArgs {
     /// SVG, one line per planner (and blank count), the bound (1) dashed.
     #[arg(long, value_name = "FILE.svg")]
     pub plot_ratio: Option<PathBuf>,
+    /// Draw the mean solution length over the Manhattan lower bound against the board side as
+    /// SVG, one line per planner (and blank count), the bound (1) dashed: every planner against
+    /// the same bound.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot_ratio_manhattan: Option<PathBuf>,
 }
 
 /// Refuses a picture path named for another image format (`--plot x.png`, `.jpg`, `.pdf`,
@@ -64,16 +69,20 @@ pub fn check_svg_path(flag: &str, path: &Path) -> anyhow::Result<()> {
     }
 }
 
-/// [`check_svg_path`] for both charts of `args`, before a batch runs.
+/// [`check_svg_path`] for every chart of `args`, before a batch runs.
 ///
 /// # Errors
 /// A chart path that is not `.svg`.
 pub fn check_plot_paths(args: &PlotArgs) -> anyhow::Result<()> {
-    if let Some(p) = &args.plot {
-        check_svg_path("--plot", p)?;
-    }
-    if let Some(p) = &args.plot_moves {
-        check_svg_path("--plot-moves", p)?;
+    for (flag, path) in [
+        ("--plot", &args.plot),
+        ("--plot-moves", &args.plot_moves),
+        ("--plot-ratio", &args.plot_ratio),
+        ("--plot-ratio-manhattan", &args.plot_ratio_manhattan),
+    ] {
+        if let Some(p) = path {
+            check_svg_path(flag, p)?;
+        }
     }
     Ok(())
 }
@@ -104,6 +113,11 @@ pub fn write_batch_plots(
         let svg = chart::moves_svg(&batch::ratio_chart(stats))
             .with_context(|| format!("cannot draw {} (no instance was solved?)", path.display()))?;
         write_atomically(path, svg.as_bytes())?;
+    }
+    if let Some(path) = &args.plot_ratio_manhattan {
+        let svg = chart::moves_svg(&batch::manhattan_ratio_chart(stats))
+            .with_context(|| format!("cannot draw {} (no instance was solved?)", path.display()))?;
+        write_svg("--plot-ratio-manhattan", path, &svg)?;
     }
     Ok(())
 }

@@ -168,6 +168,36 @@ pub fn moves_chart(stats: &[GroupStats], records: &[Record]) -> MovesChart {
 /// per (planner, blanks, weight), with the bound itself (ratio 1) dashed: how far each planner
 /// is from what is proven.
 pub fn ratio_chart(stats: &[GroupStats]) -> MovesChart {
+    ratio_chart_of(
+        stats,
+        |s| s.moves_over_lower_bound,
+        "solution length over the proven lower bound",
+        "mean moves / lower bound",
+        "lower bound",
+    )
+}
+
+/// Mean solution length over the Manhattan lower bound against board side, one series per
+/// (planner, blanks, weight), the bound (ratio 1) dashed: unlike [`ratio_chart`], every
+/// planner is measured against the same bound of each instance. `O(groups)`.
+pub fn manhattan_ratio_chart(stats: &[GroupStats]) -> MovesChart {
+    ratio_chart_of(
+        stats,
+        |s| s.moves_over_manhattan,
+        "solution length over the Manhattan bound",
+        "mean moves / Manhattan bound",
+        "Manhattan bound",
+    )
+}
+
+/// The ratio chart of `value` per group (see [`ratio_chart`]).
+fn ratio_chart_of(
+    stats: &[GroupStats],
+    value: impl Fn(&GroupStats) -> Option<f64>,
+    title: &str,
+    y_label: &str,
+    bound: &str,
+) -> MovesChart {
     let naming = Naming::of(stats);
     let series: Vec<MovesSeries> = by_series(stats)
         .into_iter()
@@ -178,7 +208,7 @@ pub fn ratio_chart(stats: &[GroupStats]) -> MovesChart {
                 .filter_map(|s| {
                     Some(MovesPoint {
                         x: side(s.rows, s.cols),
-                        moves: s.moves_over_lower_bound?,
+                        moves: value(s)?,
                     })
                 })
                 .collect(),
@@ -192,12 +222,12 @@ pub fn ratio_chart(stats: &[GroupStats]) -> MovesChart {
     sides.sort_by(f64::total_cmp);
     sides.dedup();
     MovesChart {
-        title: naming.title("solution length over the proven lower bound"),
+        title: naming.title(title),
         x_label: x_label(stats),
-        y_label: "mean moves / lower bound".into(),
+        y_label: y_label.into(),
         series,
         bounds: vec![MovesSeries {
-            name: "lower bound".into(),
+            name: bound.into(),
             points: sides
                 .into_iter()
                 .map(|x| MovesPoint { x, moves: 1.0 })
@@ -339,5 +369,33 @@ mod tests {
         assert_eq!(chart.bounds[0].points[0].moves, 10.5);
         assert_eq!(chart.bounds[0].points[1].moves, 17.5);
         assert_eq!(chart.reference.as_ref().unwrap().exponent, 3.0);
+    }
+
+    #[test]
+    fn manhattan_ratios_use_each_instance_s_manhattan_bound() {
+        let mut recs = records();
+        // A planner whose proven bound is twice the Manhattan bound: the two ratio charts
+        // differ exactly by that factor.
+        for r in &mut recs {
+            r.lower_bound = 2 * r.manhattan;
+        }
+        let stats = summarize(&recs);
+        let over_m = manhattan_ratio_chart(&stats);
+        let over_lb = ratio_chart(&stats);
+        assert_eq!(
+            over_m.title,
+            "solution length over the Manhattan bound (crf weight 2)"
+        );
+        assert_eq!(over_m.bounds[0].name, "Manhattan bound");
+        let hybrid = &over_m.series[2];
+        assert_eq!(hybrid.name, "hybrid, 1 blank");
+        // 3×3, one blank: moves 90 + i over Manhattan 9 + i, i = 0..4.
+        let want = (0..4)
+            .map(|i| f64::from(90 + i) / f64::from(9 + i))
+            .sum::<f64>()
+            / 4.0;
+        assert!((hybrid.points[0].moves - want).abs() < 1e-12);
+        let lb = &over_lb.series[2];
+        assert!((lb.points[0].moves * 2.0 - want).abs() < 1e-12);
     }
 }

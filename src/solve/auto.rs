@@ -244,9 +244,23 @@ fn search_tier(
         puzzle.rows() * puzzle.cols() - puzzle.wall_count(),
         puzzle.blank_count(),
     ) <= opt.exhaustive_limit;
-    if !(small && tier == Tier::Optimal) {
-        tables_with(puzzle, &opt, Some(build_deadline), progress)?;
-    }
+    // What loading or building the tables did; the searches below find them in memory, so
+    // their own reports would say "memory, 0 s".
+    let loaded = if small && tier == Tier::Optimal {
+        None
+    } else {
+        let t = tables_with(puzzle, &opt, Some(build_deadline), progress)?;
+        Some((t.reports, t.seconds))
+    };
+    let with_tables = |mut out: Outcome| {
+        if let Some((reports, seconds)) = &loaded {
+            if out.report.tables.len() == reports.len() {
+                out.report.tables.clone_from(reports);
+                out.report.pdb_seconds += seconds;
+            }
+        }
+        out
+    };
     opt.time_limit = Some(remaining(deadline));
     let goal = if tier == Tier::Optimal {
         Goal::Optimal
@@ -271,7 +285,7 @@ fn search_tier(
             let share = now + end.saturating_duration_since(now).mul_f64(0.7);
             let out = search_with(puzzle, goal, &opt, Some(share.max(now)), progress)?;
             if out.moves.is_some() || out.unreachable {
-                return Ok((out, "ida*"));
+                return Ok((with_tables(out), "ida*"));
             }
             out
         }
@@ -283,7 +297,7 @@ fn search_tier(
                 Some(search_deadline(Instant::now())),
                 progress,
             )?;
-            return Ok((out, "restarting weighted a*"));
+            return Ok((with_tables(out), "restarting weighted a*"));
         }
     };
     // IDA* ran out of time: bounded search for what is left, keeping IDA*'s proven bound.
@@ -303,7 +317,7 @@ fn search_tier(
         out.moves = None;
     }
     out.stopped = first.stopped.or(out.stopped);
-    Ok((out, "restarting weighted a*"))
+    Ok((with_tables(out), "restarting weighted a*"))
 }
 
 /// The search options with the strongest partition whose tables are cached or estimated to
