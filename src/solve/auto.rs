@@ -155,22 +155,7 @@ pub(super) fn solve_checked(
     // short pass (its result is the incumbent to beat); after the optimal search only when
     // that search did not prove its answer (IDA* on cached tables takes about 0.1 s on the
     // 15-puzzle, less than the pass would).
-    let improve_pass = |best: &mut Best, until: Instant| {
-        let (improved, _) = improve(
-            &puzzle.start,
-            &best.moves,
-            &ImproveOptions {
-                deadline: Some(until),
-                ..ImproveOptions::default()
-            },
-        );
-        let engine = match best.engine {
-            "hybrid" => "hybrid + improver",
-            "restarting weighted a*" => "restarting weighted a* + improver",
-            other => other,
-        };
-        best.offer(improved, engine);
-    };
+    let improve_pass = |best: &mut Best, until: Instant| improve_best(puzzle, best, until);
     match tier {
         Tier::Improve => improve_pass(&mut best, deadline),
         Tier::Bounded => improve_pass(&mut best, (Instant::now() + budget / 20).min(deadline)),
@@ -206,6 +191,25 @@ pub(super) fn solve_checked(
     report.engine = best.engine;
     debug_assert!(best.moves.len() <= hybrid_len);
     finish(puzzle, verdict, best, lower_bound, report, started, reason)
+}
+
+/// Shortens `best` with the improver until `until`, naming the engine "... + improver" when
+/// it gains. The improver's complexity (see [`improve`]).
+fn improve_best(puzzle: &Puzzle, best: &mut Best, until: Instant) {
+    let (improved, _) = improve(
+        &puzzle.start,
+        &best.moves,
+        &ImproveOptions {
+            deadline: Some(until),
+            ..ImproveOptions::default()
+        },
+    );
+    let engine = match best.engine {
+        "hybrid" => "hybrid + improver",
+        "restarting weighted a*" => "restarting weighted a* + improver",
+        other => other,
+    };
+    best.offer(improved, engine);
 }
 
 /// Without an explicit limit, the search after a table build gets at least a fifth of the
