@@ -479,9 +479,8 @@ fn plain_frames_on_a_terminal_are_paced_and_escape_free() {
     let log = dir.join("typescript");
     // The hybrid planner answers in about a millisecond, so the elapsed time below is the
     // pacing; auto's search could hide missing pauses.
-    let cmd = format!(
-        "'{SBP}' solve puzzles/8-1blank.txt --planner hybrid --animate --plain --fps 100"
-    );
+    let cmd =
+        format!("'{SBP}' solve puzzles/8-1blank.txt --planner hybrid --animate --plain --fps 100");
     let started = Instant::now();
     let out = Command::new("script")
         .args(["-q", "-e", "-c", &cmd])
