@@ -155,22 +155,7 @@ pub(super) fn solve_checked(
     // short pass (its result is the incumbent to beat); after the optimal search only when
     // that search did not prove its answer (IDA* on cached tables takes about 0.1 s on the
     // 15-puzzle, less than the pass would).
-    let improve_pass = |best: &mut Best, until: Instant| {
-        let (improved, _) = improve(
-            &puzzle.start,
-            &best.moves,
-            &ImproveOptions {
-                deadline: Some(until),
-                ..ImproveOptions::default()
-            },
-        );
-        let engine = match best.engine {
-            "hybrid" => "hybrid + improver",
-            "restarting weighted a*" => "restarting weighted a* + improver",
-            other => other,
-        };
-        best.offer(improved, engine);
-    };
+    let improve_pass = |best: &mut Best, until: Instant| improve_best(puzzle, best, until);
     match tier {
         Tier::Improve => improve_pass(&mut best, deadline),
         Tier::Bounded => improve_pass(&mut best, (Instant::now() + budget / 20).min(deadline)),
@@ -206,6 +191,25 @@ pub(super) fn solve_checked(
     report.engine = best.engine;
     debug_assert!(best.moves.len() <= hybrid_len);
     finish(puzzle, verdict, best, lower_bound, report, started, reason)
+}
+
+/// Shortens `best` with the improver until `until`, naming the engine "... + improver" when
+/// it gains. The improver's complexity (see [`improve`]).
+fn improve_best(puzzle: &Puzzle, best: &mut Best, until: Instant) {
+    let (improved, _) = improve(
+        &puzzle.start,
+        &best.moves,
+        &ImproveOptions {
+            deadline: Some(until),
+            ..ImproveOptions::default()
+        },
+    );
+    let engine = match best.engine {
+        "hybrid" => "hybrid + improver",
+        "restarting weighted a*" => "restarting weighted a* + improver",
+        other => other,
+    };
+    best.offer(improved, engine);
 }
 
 /// Without an explicit limit, the search after a table build gets at least a fifth of the
@@ -244,9 +248,23 @@ fn search_tier(
         puzzle.rows() * puzzle.cols() - puzzle.wall_count(),
         puzzle.blank_count(),
     ) <= opt.exhaustive_limit;
-    if !(small && tier == Tier::Optimal) {
-        tables_with(puzzle, &opt, Some(build_deadline), progress)?;
-    }
+    // What loading or building the tables did; the searches below find them in memory, so
+    // their own reports would say "memory, 0 s".
+    let loaded = if small && tier == Tier::Optimal {
+        None
+    } else {
+        let t = tables_with(puzzle, &opt, Some(build_deadline), progress)?;
+        Some((t.reports, t.seconds))
+    };
+    let with_tables = |mut out: Outcome| {
+        if let Some((reports, seconds)) = &loaded {
+            if out.report.tables.len() == reports.len() {
+                out.report.tables.clone_from(reports);
+                out.report.pdb_seconds += seconds;
+            }
+        }
+        out
+    };
     opt.time_limit = Some(remaining(deadline));
     let goal = if tier == Tier::Optimal {
         Goal::Optimal
@@ -271,7 +289,7 @@ fn search_tier(
             let share = now + end.saturating_duration_since(now).mul_f64(0.7);
             let out = search_with(puzzle, goal, &opt, Some(share.max(now)), progress)?;
             if out.moves.is_some() || out.unreachable {
-                return Ok((out, "ida*"));
+                return Ok((with_tables(out), "ida*"));
             }
             out
         }
@@ -283,7 +301,7 @@ fn search_tier(
                 Some(search_deadline(Instant::now())),
                 progress,
             )?;
-            return Ok((out, "restarting weighted a*"));
+            return Ok((with_tables(out), "restarting weighted a*"));
         }
     };
     // IDA* ran out of time: bounded search for what is left, keeping IDA*'s proven bound.
@@ -303,7 +321,7 @@ fn search_tier(
         out.moves = None;
     }
     out.stopped = first.stopped.or(out.stopped);
-    Ok((out, "restarting weighted a*"))
+    Ok((with_tables(out), "restarting weighted a*"))
 }
 
 /// The search options with the strongest partition whose tables are cached or estimated to
