@@ -332,9 +332,48 @@ impl<'a> Serial<'a> {
         }
     }
 
-    /// The free blank nearest `cell` (Manhattan), other than `avoid`.
+    /// The free blank nearest `cell` (Manhattan), other than `avoid`; of several as near, the
+    /// one listed first in `blanks`.
+    ///
+    /// # Complexity
+    /// `O(min(d², blanks))` for a nearest blank at distance `d`: rings of growing radius
+    /// around `cell` are searched while they hold fewer cells than the blank list, then the
+    /// list (a map with a million blanks and a few agents asks this for nearly every cell).
     fn nearest_blank(&self, cell: usize, avoid: Option<usize>) -> Option<usize> {
         let cols = self.cols();
+        let rows = self.board.rows();
+        let eligible = |b: usize| self.blank_slot[b] != NO_SLOT && self.free(b) && Some(b) != avoid;
+        let (r, c) = ((cell / cols) as isize, (cell % cols) as isize);
+        let mut checked = 0usize;
+        for radius in 0..(rows + cols) as isize {
+            if checked >= self.blanks.len() {
+                break;
+            }
+            // The eligible blank of this ring listed first (the list scan's tie-break).
+            let mut first: Option<usize> = None;
+            for dr in -radius..=radius {
+                let dc = radius - dr.abs();
+                let y = r + dr;
+                if y < 0 || y >= rows as isize {
+                    continue;
+                }
+                for x in [c - dc, c + dc].into_iter().take(if dc == 0 { 1 } else { 2 }) {
+                    if x < 0 || x >= cols as isize {
+                        continue;
+                    }
+                    checked += 1;
+                    let b = y as usize * cols + x as usize;
+                    if eligible(b)
+                        && first.is_none_or(|f| self.blank_slot[b] < self.blank_slot[f])
+                    {
+                        first = Some(b);
+                    }
+                }
+            }
+            if first.is_some() {
+                return first;
+            }
+        }
         self.blanks
             .iter()
             .copied()

@@ -179,23 +179,56 @@ pub fn schedule(puzzle: &Puzzle, sol: &Solution) -> anyhow::Result<Scheduled> {
 }
 
 /// Sum and maximum over agents of the breadth-first distance from start to goal on the open
-/// cells. `O(agents · cells)`.
+/// cells: the Manhattan distance on a board without walls (where it is exact), else a
+/// breadth-first search per agent that stops at the goal.
+///
+/// # Complexity
+/// `O(agents + cells)` without walls; `O(agents · cells)` at worst with them (each search
+/// visits the cells nearer its start than its goal is).
 fn distance_bounds(board: &Board, starts: &[usize], goals: &[usize]) -> (usize, usize) {
-    let g = OpenCells::of_open(board);
+    let cols = board.cols();
     let mut sum = 0;
     let mut max = 0;
+    let mut add = |d: usize| {
+        sum += d;
+        max = max.max(d);
+    };
+    if !board.cells().contains(&Cell::Wall) {
+        for (&s, &t) in starts.iter().zip(goals) {
+            add((s / cols).abs_diff(t / cols) + (s % cols).abs_diff(t % cols));
+        }
+        return (sum, max);
+    }
+    let g = OpenCells::of_open(board);
+    let mut dist = vec![u32::MAX; g.len()];
+    let mut seen: Vec<u32> = Vec::new();
+    let mut queue = std::collections::VecDeque::new();
     for (&s, &t) in starts.iter().zip(goals) {
         let (Some(a), Some(b)) = (g.vertex(s), g.vertex(t)) else {
             continue;
         };
-        let d = if a == b {
-            0
-        } else {
-            g.distances(a, |_| true)[b]
-        };
-        if d != usize::MAX {
-            sum += d;
-            max = max.max(d);
+        for &v in &seen {
+            dist[v as usize] = u32::MAX;
+        }
+        seen.clear();
+        queue.clear();
+        dist[a] = 0;
+        seen.push(a as u32);
+        queue.push_back(a as u32);
+        while dist[b] == u32::MAX
+            && let Some(v) = queue.pop_front()
+        {
+            let d = dist[v as usize] + 1;
+            for &u in g.neighbor_ids(v as usize) {
+                if dist[u as usize] == u32::MAX {
+                    dist[u as usize] = d;
+                    seen.push(u);
+                    queue.push_back(u);
+                }
+            }
+        }
+        if dist[b] != u32::MAX {
+            add(dist[b] as usize);
         }
     }
     (sum, max)

@@ -22,7 +22,7 @@ use ahash::AHashMap;
 use crate::puzzle::{Board, Move};
 
 use crate::solution::strip::tile_key;
-pub use options::ImproveOptions;
+pub use options::{ImproveOptions, MAX_IMPROVE_MOVES};
 
 /// What [`improve`] did.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
@@ -62,12 +62,20 @@ pub fn cancel_pairs(moves: &[Move]) -> Vec<Move> {
     out
 }
 
+/// Moves of input [`cut_cycles`] remembers states for at a time: cycles within such a stretch
+/// are found (the hash index then takes about 40 MB), longer ones that cross a stretch's end
+/// are kept.
+pub const CYCLE_CHUNK: usize = 1 << 20;
+
 /// Cuts out every stretch of `moves` (played from `start`) that returns to a board state seen
-/// before, keeping the first visit. Returns `None` when a move is illegal. States are told
-/// apart by 64-bit Zobrist hashes, so [`improve`] replays the result before trusting it.
+/// before, keeping the first visit; states are remembered for [`CYCLE_CHUNK`] input moves at a
+/// time, so a cycle is found when it starts and ends within one such stretch. Returns `None`
+/// when a move is illegal. States are told apart by 64-bit Zobrist hashes, so [`improve`]
+/// replays the result before trusting it.
 ///
 /// # Complexity
-/// `O(cells + moves)` expected time, `O(moves)` memory.
+/// `O(cells + moves)` expected time; `O(moves)` memory for the result, `O(CYCLE_CHUNK)` for
+/// the states.
 ///
 /// # Panics
 /// Never for moves that replay; an illegal move ends the cut (`None`).
@@ -75,11 +83,20 @@ pub fn cut_cycles(start: &Board, moves: &[Move]) -> Option<Vec<Move>> {
     let mut board = start.clone();
     let mut hash = crate::solution::strip::board_hash(&board);
     let mut kept: Vec<Move> = Vec::with_capacity(moves.len());
-    // hashes[i]: the state after i kept moves; index: hash -> i.
+    // Within a stretch starting at `base` kept moves: hashes[i] is the state after base + i
+    // kept moves; index: hash -> i.
+    let mut base = 0;
     let mut hashes = vec![hash];
-    let mut index: AHashMap<u64, usize> = AHashMap::with_capacity(moves.len() + 1);
+    let mut index: AHashMap<u64, usize> = AHashMap::with_capacity(moves.len().min(CYCLE_CHUNK) + 1);
     index.insert(hash, 0);
-    for &mv in moves {
+    for (n, &mv) in moves.iter().enumerate() {
+        if n > 0 && n % CYCLE_CHUNK == 0 {
+            base = kept.len();
+            hashes.clear();
+            hashes.push(hash);
+            index.clear();
+            index.insert(hash, 0);
+        }
         let from = board.position(mv.tile)?;
         board.apply(mv).ok()?;
         let to = board.position(mv.tile)?;
@@ -95,6 +112,7 @@ pub fn cut_cycles(start: &Board, moves: &[Move]) -> Option<Vec<Move>> {
             hashes.push(hash);
             index.insert(hash, hashes.len() - 1);
         }
+        debug_assert_eq!(kept.len(), base + hashes.len() - 1);
     }
     Some(kept)
 }
@@ -108,11 +126,13 @@ fn end_of(start: &Board, moves: &[Move]) -> Option<Board> {
 /// windowed re-planning ([`window::replan`]) of growing window lengths until `options`'s
 /// deadline passes or a whole sweep of lengths gains nothing. The result is never longer,
 /// and it is replayed: it is returned only if it reaches the same board as `moves` (else
-/// `moves` come back unchanged). Illegal input comes back unchanged too.
+/// `moves` come back unchanged). Illegal input, a deadline already passed and a solution of
+/// more than `options.max_moves` moves come back unchanged too.
 ///
 /// # Complexity
 /// The cheap steps `O(cells + moves)` per round; each window's search at most
-/// `window_nodes` stored positions of at most `max_region` cells.
+/// `window_nodes` stored positions of at most `max_region` cells. Memory: a few copies of
+/// the moves (8 bytes a move each) and the states of [`cut_cycles`].
 pub fn improve(
     start: &Board,
     moves: &[Move],
@@ -123,6 +143,10 @@ pub fn improve(
         after: moves.len(),
         ..ImproveReport::default()
     };
+    let out_of_time = || options.deadline.is_some_and(|d| Instant::now() >= d);
+    if out_of_time() || moves.len() > options.max_moves {
+        return (moves.to_vec(), report);
+    }
     let Some(end) = end_of(start, moves) else {
         return (moves.to_vec(), report);
     };
@@ -132,7 +156,6 @@ pub fn improve(
         report.cycles_cut = best.len() - cut.len();
         best = cut;
     }
-    let out_of_time = || options.deadline.is_some_and(|d| Instant::now() >= d);
     let lengths = [4usize, 8, 12, 16, 24, 32, 48, 64];
     let mut idle = 0;
     let mut li = 0;

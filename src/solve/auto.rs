@@ -10,7 +10,9 @@
 //! - boards of at most [`BOUNDED_CELLS`] open cells (the 24-, 35-, 48-puzzles, walled boards
 //!   that small): restarting weighted A* with falling weights on the strongest tables that
 //!   are cached or can be built in the budget;
-//! - larger boards: the improver on the hybrid solution until the budget is spent.
+//! - larger boards: the improver on the hybrid solution until the budget is spent (not on
+//!   solutions above [`MAX_IMPROVE_MOVES`](crate::improve::MAX_IMPROVE_MOVES) moves, nor when
+//!   the hybrid planner used up the budget).
 //!
 //! The shortest replayed solution wins; its engine and the proven lower bound are reported,
 //! and "optimal" is claimed only when the length equals a proven bound.
@@ -77,6 +79,16 @@ pub fn tier(puzzle: &Puzzle, options: &OptimalOptions) -> Tier {
     } else {
         Tier::Improve
     }
+}
+
+/// True when the auto planner can only return the hybrid planner's solution: a board of the
+/// improver's tier whose lower bound (Manhattan distance with linear conflicts) already
+/// exceeds the improver's [`ImproveOptions::max_moves`], so that the solution will too. The
+/// dispatcher then streams the hybrid planner's moves instead of keeping them (9 bytes a
+/// move: 190 MB for the 21 M moves of a 200×200 board). `O(cells)`.
+pub(super) fn streams(puzzle: &Puzzle, options: &SolveOptions) -> bool {
+    tier(puzzle, &options.optimal) == Tier::Improve
+        && heuristic::manhattan_conflicts(puzzle) > ImproveOptions::default().max_moves
 }
 
 /// The best solution found so far and where it came from.
@@ -154,15 +166,16 @@ pub(super) fn solve_checked(
         Tier::Improve => deadline,
         _ => (Instant::now() + budget / 20).min(deadline),
     };
-    let (improved, _) = improve(
-        &puzzle.start,
-        &best.moves,
-        &ImproveOptions {
-            deadline: Some(improve_until),
-            ..ImproveOptions::default()
-        },
-    );
-    best.offer(improved, "hybrid + improver");
+    let improve_options = ImproveOptions {
+        deadline: Some(improve_until),
+        ..ImproveOptions::default()
+    };
+    // Not when the hybrid planner spent the budget, nor on solutions too long for it (it
+    // would hand back a copy: 8 bytes a move).
+    if Instant::now() < improve_until && best.moves.len() <= improve_options.max_moves {
+        let (improved, _) = improve(&puzzle.start, &best.moves, &improve_options);
+        best.offer(improved, "hybrid + improver");
+    }
     let mut reason = None;
     if tier != Tier::Improve {
         match search_tier(puzzle, options, tier, deadline, best.moves.len(), progress) {

@@ -88,6 +88,21 @@ pub fn solve_into_with(
         Planner::Optimal | Planner::Bounded => {
             exact::optimal_solution(puzzle, options, verdict, searched, started, progress)
         }
+        Planner::Auto if auto::streams(puzzle, options) => {
+            // Nothing after the hybrid planner could run (see `auto::streams`): its moves go
+            // straight to the sink, in `O(cells)` memory, as with `--planner hybrid`.
+            let mut sol = hybrid::stream_checked(
+                puzzle,
+                &options.planner(Planner::Hybrid),
+                verdict,
+                searched,
+                started,
+                sink,
+            );
+            sol.planner = Planner::Auto;
+            sol.search = Some(crate::solution::SearchReport::named("hybrid"));
+            return sol;
+        }
         Planner::Auto => auto::solve_checked(puzzle, options, verdict, searched, started, progress),
         Planner::Hybrid | Planner::Field => {
             return hybrid::stream_checked(puzzle, options, verdict, searched, started, sink);
