@@ -92,7 +92,8 @@ fn bad_search_options_exit_2() {
         assert_eq!(out.status.code(), Some(2), "{args:?}");
         assert!(!out.stderr.is_empty());
     }
-    // Sizes that do not add up to the tiles are reported, not guessed.
+    // Sizes that do not add up to the tiles are reported, not guessed: bad usage (exit 2, on
+    // standard error), like every other --partition mistake (issue 22).
     let out = sbp(&[
         "solve",
         "puzzles/15-2blank.txt",
@@ -103,9 +104,10 @@ fn bad_search_options_exit_2() {
         "--pdb-dir",
         temp_path("cli-pdb-bad").to_str().unwrap(),
     ]);
-    let text = String::from_utf8(out.stdout).unwrap();
-    assert_eq!(out.status.code(), Some(1), "{text}");
+    let text = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(out.status.code(), Some(2), "{text}");
     assert!(text.contains("do not add up"), "{text}");
+    assert!(out.stdout.is_empty());
 }
 
 #[test]

@@ -672,8 +672,7 @@ fn mapf_check_holds_the_header_to_the_steps_and_the_instance() {
     ]);
     assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
     assert!(
-        String::from_utf8_lossy(&out.stdout)
-            .contains("invalid: ")
+        String::from_utf8_lossy(&out.stdout).contains("invalid: ")
             && String::from_utf8_lossy(&out.stdout).contains("lists 5 agents, the instance has 4"),
         "{}",
         String::from_utf8_lossy(&out.stdout)

@@ -357,14 +357,16 @@ impl<'a> Serial<'a> {
                 if y < 0 || y >= rows as isize {
                     continue;
                 }
-                for x in [c - dc, c + dc].into_iter().take(if dc == 0 { 1 } else { 2 }) {
+                for x in [c - dc, c + dc]
+                    .into_iter()
+                    .take(if dc == 0 { 1 } else { 2 })
+                {
                     if x < 0 || x >= cols as isize {
                         continue;
                     }
                     checked += 1;
                     let b = y as usize * cols + x as usize;
-                    if eligible(b)
-                        && first.is_none_or(|f| self.blank_slot[b] < self.blank_slot[f])
+                    if eligible(b) && first.is_none_or(|f| self.blank_slot[b] < self.blank_slot[f])
                     {
                         first = Some(b);
                     }

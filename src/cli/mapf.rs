@@ -194,8 +194,14 @@ pub fn run(args: &MapfArgs) -> anyhow::Result<u8> {
     if let Some(plan) = &args.check {
         return run_check(args, plan);
     }
-    let limit = args.time_limit;
+    // The limit covers reading the map and the scenario too (a 4000×4000 map takes about half
+    // a second), so the command ends within it plus the time to print.
+    let started = std::time::Instant::now();
     let (board, agents, _) = super::maps::load_agents(&args.map, &args.scen, args.agents)?;
+    let limit = args
+        .time_limit
+        .saturating_sub(started.elapsed())
+        .max(Duration::from_millis(1));
     let options = MapfOptions {
         guide: args.guide.into(),
         ties: args.ties.into(),

@@ -183,6 +183,11 @@ impl Guides {
         deadline: Option<std::time::Instant>,
     ) -> Result<Guides, GuideError> {
         let expired = || deadline.is_some_and(|d| std::time::Instant::now() >= d);
+        // Past the deadline already (building the instance of a huge map can take that
+        // long): nothing is allocated.
+        if expired() {
+            return Err(GuideError::TimedOut);
+        }
         let (n, v) = (inst.agents(), inst.vertex_count());
         let per_cell = if kind == GuideKind::Distance { 4 } else { 12 };
         let bytes = n.saturating_mul(v).saturating_mul(per_cell);
