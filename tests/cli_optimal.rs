@@ -108,7 +108,8 @@ fn bad_search_options_exit_2() {
         assert_eq!(out.status.code(), Some(2), "{args:?}");
         assert!(!out.stderr.is_empty());
     }
-    // Sizes that do not add up to the tiles are reported, not guessed.
+    // Sizes that do not add up to the tiles are reported, not guessed: bad usage (exit 2, on
+    // standard error), like every other --partition mistake (issue 22).
     let out = sbp(&[
         "solve",
         "puzzles/15-2blank.txt",

@@ -12,7 +12,9 @@
 //!   that small): a short improver pass on the hybrid solution, then restarting weighted A*
 //!   with falling weights on the strongest tables that are cached or can be built in the
 //!   budget;
-//! - larger boards: the improver on the hybrid solution until the budget is spent.
+//! - larger boards: the improver on the hybrid solution until the budget is spent (not on
+//!   solutions above [`MAX_IMPROVE_MOVES`](crate::improve::MAX_IMPROVE_MOVES) moves, nor when
+//!   the hybrid planner used up the budget).
 //!
 //! The shortest replayed solution wins; its engine and the proven lower bound are reported,
 //! and "optimal" is claimed only when the length equals a proven bound.
@@ -79,6 +81,16 @@ pub fn tier(puzzle: &Puzzle, options: &OptimalOptions) -> Tier {
     } else {
         Tier::Improve
     }
+}
+
+/// True when the auto planner can only return the hybrid planner's solution: a board of the
+/// improver's tier whose lower bound (Manhattan distance with linear conflicts) already
+/// exceeds the improver's [`ImproveOptions::max_moves`], so that the solution will too. The
+/// dispatcher then streams the hybrid planner's moves instead of keeping them (9 bytes a
+/// move: 190 MB for the 21 M moves of a 200×200 board). `O(cells)`.
+pub(super) fn streams(puzzle: &Puzzle, options: &SolveOptions) -> bool {
+    tier(puzzle, &options.optimal) == Tier::Improve
+        && heuristic::manhattan_conflicts(puzzle) > ImproveOptions::default().max_moves
 }
 
 /// The best solution found so far and where it came from.
@@ -196,14 +208,16 @@ pub(super) fn solve_checked(
 /// Shortens `best` with the improver until `until`, naming the engine "... + improver" when
 /// it gains. The improver's complexity (see [`improve`]).
 fn improve_best(puzzle: &Puzzle, best: &mut Best, until: Instant) {
-    let (improved, _) = improve(
-        &puzzle.start,
-        &best.moves,
-        &ImproveOptions {
-            deadline: Some(until),
-            ..ImproveOptions::default()
-        },
-    );
+    let options = ImproveOptions {
+        deadline: Some(until),
+        ..ImproveOptions::default()
+    };
+    // Not when the budget is spent already, nor on solutions too long for it (it would hand
+    // back a copy: 8 bytes a move).
+    if Instant::now() >= until || best.moves.len() > options.max_moves {
+        return;
+    }
+    let (improved, _) = improve(&puzzle.start, &best.moves, &options);
     let engine = match best.engine {
         "hybrid" => "hybrid + improver",
         "restarting weighted a*" => "restarting weighted a* + improver",
