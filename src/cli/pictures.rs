@@ -40,8 +40,8 @@ pub struct PlotArgs {
     #[arg(long, value_name = "FILE.svg")]
     pub plot_ratio: Option<PathBuf>,
     /// Draw the mean solution length over the Manhattan lower bound against the board side as
-    /// SVG, one line per planner (and blank count), the bound (1) dashed: every planner against
-    /// the same bound.
+    /// SVG, one line per planner (and blank count), the bound (ratio 1) dashed: every planner
+    /// against the same bound.
     #[arg(long, value_name = "FILE.svg")]
     pub plot_ratio_manhattan: Option<PathBuf>,
 }
