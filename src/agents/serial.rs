@@ -782,6 +782,50 @@ mod tests {
         }
     }
 
+    /// The ring search of `nearest_blank` picks what the plain scan of the blank list picks
+    /// (nearest by Manhattan distance, the first listed of several as near), with and without
+    /// `avoid`, on boards from almost full to almost empty and with fixed cells.
+    #[test]
+    fn nearest_blank_rings_agree_with_the_list_scan() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(22);
+        for (rows, cols, blank_share) in [(7, 9, 0.05), (12, 5, 0.5), (16, 16, 0.97), (1, 30, 0.3)]
+        {
+            let n: usize = rows * cols;
+            let mut next = 0u32;
+            let cells: Vec<Cell> = (0..n)
+                .map(|_| {
+                    if rng.random::<f64>() < blank_share {
+                        Cell::Blank
+                    } else {
+                        next += 1;
+                        Cell::Tile(next - 1)
+                    }
+                })
+                .collect();
+            let mut s = Serial::new(Board::new(rows, cols, cells), rect(rows, cols), 0.0);
+            for c in 0..n {
+                s.fixed[c] = rng.random::<f64>() < 0.2;
+            }
+            let scan = |s: &Serial, cell: usize, avoid: Option<usize>| {
+                s.blanks
+                    .iter()
+                    .copied()
+                    .filter(|&b| s.free(b) && Some(b) != avoid)
+                    .min_by_key(|&b| manhattan(b, cell, cols))
+            };
+            for cell in 0..n {
+                let avoid = scan(&s, cell, None);
+                assert_eq!(s.nearest_blank(cell, None), scan(&s, cell, None), "{cell}");
+                assert_eq!(
+                    s.nearest_blank(cell, avoid),
+                    scan(&s, cell, avoid),
+                    "{cell}"
+                );
+            }
+        }
+    }
+
     #[test]
     fn freeze_plan_shapes() {
         let (lines, last) = freeze_plan(rect(4, 4), 4);

@@ -211,6 +211,34 @@ mod tests {
     }
 
     #[test]
+    fn a_passed_deadline_or_a_too_long_solution_comes_back_unchanged() {
+        let p = Puzzle::parse("1 2 3\n4 5 6\n7 8 .\n", "p").unwrap();
+        let mut board = p.start.clone();
+        // Round the 2×2 block twice: a cycle the cheap passes would cut entirely.
+        let cycle = [(7, 8), (4, 7), (5, 4), (8, 5)];
+        let mut moves = Vec::new();
+        for _ in 0..6 {
+            for &(from, to) in &cycle {
+                moves.push(board.slide(from, to).unwrap());
+            }
+        }
+        let (cut, _) = improve(&p.start, &moves, &ImproveOptions::default());
+        assert!(cut.is_empty());
+        let past = ImproveOptions {
+            deadline: Some(Instant::now()),
+            ..ImproveOptions::default()
+        };
+        assert_eq!(improve(&p.start, &moves, &past).0, moves);
+        let short_cap = ImproveOptions {
+            max_moves: moves.len() - 1,
+            ..ImproveOptions::default()
+        };
+        let (out, report) = improve(&p.start, &moves, &short_cap);
+        assert_eq!(out, moves);
+        assert_eq!(report.after, moves.len());
+    }
+
+    #[test]
     fn nested_inverse_pairs_cancel() {
         let a = mv(0, Dir::Left);
         let b = mv(1, Dir::Up);
