@@ -7,41 +7,19 @@ use std::time::Duration;
 use crate::common;
 use crate::mapf_check;
 
-use mapf_check::{check_plan, random_map, xorshift};
+use mapf_check::check_plan;
 use proptest::prelude::*;
 use sbp::mapf::lacam::{Objective, SearchOptions, SearchStatus, search};
 use sbp::mapf::lns::{Destroy, LnsOptions, refine};
 use sbp::mapf::{
     GuideKind, Guides, Instance, MapfOptions, MapfStatus, Plan, Refine, Rules, solve, validate,
 };
+use sbp::puzzle::Board;
 use sbp::puzzle::movingai::{Agents, read_map_file, read_scen_file};
-use sbp::puzzle::{Board, Cell};
 
 /// A random map (4×4 to 8×8, about 1/6 walls) with `n` agents on distinct cells and goals.
 fn instance() -> impl Strategy<Value = (Board, Agents, u64)> {
-    (4usize..=8, 4usize..=8, 1usize..=16, any::<u64>()).prop_filter_map(
-        "too few open cells",
-        |(r, c, n, seed)| {
-            let mut next = xorshift(seed);
-            let m = random_map(r, c, 6, &mut next);
-            let open: Vec<usize> = (0..r * c).filter(|&k| m.cell(k) != Cell::Wall).collect();
-            if open.len() < n + 2 {
-                return None;
-            }
-            let mut draw = || {
-                let mut cells = open.clone();
-                for k in (1..cells.len()).rev() {
-                    cells.swap(k, next(k + 1));
-                }
-                cells[..n].to_vec()
-            };
-            let agents = Agents {
-                starts: draw(),
-                goals: draw(),
-            };
-            Some((m, agents, seed))
-        },
-    )
+    mapf_check::random_instance(4..=8, 1..=16, 2)
 }
 
 fn plan_of(inst: &Instance, configs: &[Vec<u32>]) -> Plan {

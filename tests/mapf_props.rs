@@ -5,7 +5,7 @@ use crate::common;
 
 use crate::mapf_check;
 
-use mapf_check::{legal_step, random_map, xorshift};
+use mapf_check::legal_step;
 use proptest::prelude::*;
 use sbp::field::PairSolver;
 use sbp::graph::Grid;
@@ -13,35 +13,13 @@ use sbp::mapf::guide::Ties;
 use sbp::mapf::instance::NONE;
 use sbp::mapf::pibt::Pibt;
 use sbp::mapf::{GuideKind, Guides, Instance, Rules};
+use sbp::puzzle::Board;
 use sbp::puzzle::movingai::Agents;
-use sbp::puzzle::{Board, Cell};
 
 /// A random map (3×3 to 7×7, about 1/6 walls), `n` agents on distinct open cells with distinct
 /// goals, and a seed for the rest.
 fn instance() -> impl Strategy<Value = (Board, Agents, u64)> {
-    (3usize..=7, 3usize..=7, 1usize..=12, any::<u64>()).prop_filter_map(
-        "too few open cells",
-        |(r, c, n, seed)| {
-            let mut next = xorshift(seed);
-            let m = random_map(r, c, 6, &mut next);
-            let open: Vec<usize> = (0..r * c).filter(|&k| m.cell(k) != Cell::Wall).collect();
-            if open.len() < n + 1 {
-                return None;
-            }
-            let mut draw = || {
-                let mut cells = open.clone();
-                for k in (1..cells.len()).rev() {
-                    cells.swap(k, next(k + 1));
-                }
-                cells[..n].to_vec()
-            };
-            let agents = Agents {
-                starts: draw(),
-                goals: draw(),
-            };
-            Some((m, agents, seed))
-        },
-    )
+    mapf_check::random_instance(3..=7, 1..=12, 1)
 }
 
 fn kind(k: usize) -> GuideKind {

@@ -31,6 +31,40 @@ pub fn xorshift(seed: u64) -> impl FnMut(usize) -> usize {
     }
 }
 
+/// A proptest strategy: a random map with sides in `sides` (about 1/6 walls), `n` agents in
+/// `agents` on distinct open cells with distinct goals (at least `spare` open cells left over),
+/// and a seed for the rest.
+pub fn random_instance(
+    sides: std::ops::RangeInclusive<usize>,
+    agents: std::ops::RangeInclusive<usize>,
+    spare: usize,
+) -> impl proptest::strategy::Strategy<Value = (Board, Agents, u64)> {
+    use proptest::prelude::*;
+    (sides.clone(), sides, agents, any::<u64>()).prop_filter_map(
+        "too few open cells",
+        move |(r, c, n, seed)| {
+            let mut next = xorshift(seed);
+            let m = random_map(r, c, 6, &mut next);
+            let open: Vec<usize> = (0..r * c).filter(|&k| m.cell(k) != Cell::Wall).collect();
+            if open.len() < n + spare {
+                return None;
+            }
+            let mut draw = || {
+                let mut cells = open.clone();
+                for k in (1..cells.len()).rev() {
+                    cells.swap(k, next(k + 1));
+                }
+                cells[..n].to_vec()
+            };
+            let agents = Agents {
+                starts: draw(),
+                goals: draw(),
+            };
+            Some((m, agents, seed))
+        },
+    )
+}
+
 /// An `r`×`c` map whose cells are walls with probability `1 / one_in`, drawn from `next`.
 pub fn random_map(
     r: usize,
