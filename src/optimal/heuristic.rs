@@ -165,6 +165,44 @@ impl Partition {
         Some(Partition(groups))
     }
 
+    /// Compact groups on a goal without walls whose blanks all lie in one row (Korf and
+    /// Felner's 6-6-3 shape on the 15-puzzle): the last, smaller group is the tiles of the
+    /// blank row; the other rows, read column by column, are cut into the groups of size `k`,
+    /// each then a block of `h × k/h` cells for the `h` other rows. `None` unless `sizes` is
+    /// `k, …, k, r` with `r` the blank row's tile count and `k` a multiple of `h`.
+    /// Compact blocks bound far better than strips of goal order (their tiles interact).
+    /// `O(cells)`.
+    pub fn blocks(goal: &Board, tiles: usize, sizes: &[usize]) -> Option<Partition> {
+        let (rows, cols) = (goal.rows(), goal.cols());
+        let blanks = goal.blanks();
+        let blank_row = blanks.first()? / cols;
+        let (&last, big) = sizes.split_last()?;
+        let k = *big.first()?;
+        let h = rows.checked_sub(1).filter(|&h| h > 0)?;
+        let walls = goal.cells().iter().any(|c| matches!(c, Cell::Wall));
+        if walls
+            || blanks.iter().any(|&b| b / cols != blank_row)
+            || last != cols - blanks.len()
+            || big.iter().any(|&s| s != k)
+            || k % h != 0
+            || sizes.iter().sum::<usize>() != tiles
+            || k > MAX_PATTERN
+        {
+            return None;
+        }
+        let tile_at = |r: usize, c: usize| match goal.cell(r * cols + c) {
+            Cell::Tile(t) => Some(t),
+            _ => None,
+        };
+        let rest: Vec<TileId> = (0..cols)
+            .flat_map(|c| (0..rows).filter(move |&r| r != blank_row).map(move |r| (r, c)))
+            .filter_map(|(r, c)| tile_at(r, c))
+            .collect();
+        let mut groups: Vec<Vec<TileId>> = rest.chunks(k).map(<[TileId]>::to_vec).collect();
+        groups.push((0..cols).filter_map(|c| tile_at(blank_row, c)).collect());
+        (groups.iter().map(Vec::len).collect::<Vec<_>>() == sizes).then_some(Partition(groups))
+    }
+
     /// Group sizes: as many groups of the largest size `k ≤ max_k` whose table has at most
     /// `max_entries` placements on `cells` open cells, then the remainder (e.g. 6-6-3 for the
     /// 15-puzzle with 2²³ entries, 5-5-5-5-4 for the 24-puzzle).
@@ -209,6 +247,15 @@ pub struct PdbBound {
     tiles: Vec<Vec<u32>>,
     slot: Vec<(u16, u16)>,
     reflection: Option<Reflection>,
+}
+
+/// The tiles of each pattern and the (pattern, slot) of each tile of a [`PdbBound`]; with the
+/// reflection, the mirror map of cells, the tile whose mirror image fills each (pattern, slot)
+/// and the (pattern, slot) of each tile's mirror image.
+pub(super) struct Layout<'a> {
+    pub tiles: &'a [Vec<u32>],
+    pub slot: &'a [(u16, u16)],
+    pub reflection: Option<(&'a [u8], &'a [Vec<u32>], &'a [(u16, u16)])>,
 }
 
 /// The incremental data of [`PdbBound`]: each pattern's rank and value, direct and reflected.
@@ -316,6 +363,19 @@ impl PdbBound {
     /// The databases.
     pub fn databases(&self) -> &[Arc<PatternDb>] {
         &self.dbs
+    }
+
+    /// Which tiles each pattern holds and where each tile sits, directly and reflected: what
+    /// a specialised search ([`super::lean`]) needs to keep its own incremental state.
+    pub(super) fn layout(&self) -> Layout<'_> {
+        Layout {
+            tiles: &self.tiles,
+            slot: &self.slot,
+            reflection: self
+                .reflection
+                .as_ref()
+                .map(|r| (&r.cell[..], &r.source[..], &r.slot[..])),
+        }
     }
 
     fn gather(&self, p: usize, pos: &[u8], out: &mut [u8; MAX_PATTERN]) -> usize {

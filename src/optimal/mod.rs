@@ -32,6 +32,7 @@ pub(crate) mod cache;
 pub mod geometry;
 pub mod heuristic;
 pub(crate) mod ida;
+pub(crate) mod lean;
 pub(crate) mod pdb;
 pub(crate) mod position;
 pub(crate) mod wastar;
@@ -179,7 +180,13 @@ impl PartitionSpec {
     pub fn partition(&self, puzzle: &Puzzle, cells: usize) -> Result<Partition, OptimalError> {
         let tiles = puzzle.tile_count();
         let sizes = match *self {
-            PartitionSpec::Auto { max_entries } => Partition::auto_sizes(cells, tiles, max_entries),
+            PartitionSpec::Auto { max_entries } => {
+                let sizes = Partition::auto_sizes(cells, tiles, max_entries);
+                if let Some(p) = Partition::blocks(&puzzle.goal, tiles, &sizes) {
+                    return Ok(p);
+                }
+                sizes
+            }
             PartitionSpec::Sizes { sizes, len } => {
                 sizes[..len as usize].iter().map(|&s| s as usize).collect()
             }
@@ -608,7 +615,8 @@ fn ida_outcome(
     mut report: SearchReport,
 ) -> Outcome {
     report.engine = "ida*";
-    let (outcome, stats) = ida_star(geometry, &tables.bound, start, target, limits);
+    let (outcome, stats) = lean::ida_one_blank(geometry, &tables.bound, start, target, limits)
+        .unwrap_or_else(|| ida_star(geometry, &tables.bound, start, target, limits));
     report.nodes = stats.nodes;
     report.iterations = stats.iterations;
     report.initial_bound = stats.initial_bound as usize;

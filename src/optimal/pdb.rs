@@ -211,6 +211,11 @@ impl PatternDb {
         &self.table
     }
 
+    /// The rank multiplier of each slot (`rank = Σ cᵢ·multᵢ`, see the module documentation).
+    pub fn multipliers(&self) -> &[u64] {
+        &self.mult
+    }
+
     /// The rank of a placement (`pos[i]`: the cell of slot `i`). `O(k²)`.
     pub fn rank(&self, pos: &[u8]) -> u64 {
         let mut r = 0;

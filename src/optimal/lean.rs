@@ -1,0 +1,365 @@
+//! IDA* specialised to one blank and the pattern-database bound: the search the 15-puzzle's
+//! optimal solves run (Korf's 100), kept as lean per node as the fastest peers.
+//!
+//! What a node costs, and why:
+//! - the state is the board's bytes, the blank's cell, and per pattern its rank, its value and
+//!   a cell → slot map (the same, in mirror coordinates, for the reflected lookup); nothing is
+//!   allocated, hashed or copied per node;
+//! - a move changes one pattern's rank, updated in place from the cell → slot map: a
+//!   horizontal slide (neighbouring open indices) changes it by one multiplier, a vertical one
+//!   looks at the `cols − 1` cells between its ends (`PatternDb::rank_delta` without the loop
+//!   over all the pattern's tiles);
+//! - the reflected table is read only when the direct sum does not already prune the child
+//!   (a cut child costs one table read);
+//! - the move that would undo the last slide is never generated (the slide back into the
+//!   previous blank cell).
+//!
+//! It explores exactly the tree of [`super::ida::ida_star`] on the same bound, in the same
+//! order (the blank's neighbours in [`Geometry`] order), so it finds the same solution and
+//! counts the same nodes.
+
+use super::geometry::Geometry;
+use super::heuristic::PdbBound;
+use super::ida::{IdaOutcome, IdaStats, Limits};
+use super::position::Position;
+
+/// No slot: the cell holds no tile of this pattern.
+const NONE: u8 = u8::MAX;
+
+/// Cells, tiles and slots are bytes: arrays of 256 are indexed without bounds checks.
+const CELLS: usize = 256;
+
+/// One pattern's table and multipliers, and where each cell's tile sits in it.
+#[derive(Debug, Clone)]
+struct Pattern<'a> {
+    table: &'a [u8],
+    /// Multiplier of each slot (16 entries, so that a slot masked to 4 bits indexes it).
+    mult: [u64; 16],
+    /// Cell → slot of this pattern's tile there (direct or mirror coordinates), or [`NONE`].
+    occ: [u8; CELLS],
+    rank: u64,
+    value: u8,
+}
+
+impl Pattern<'_> {
+    /// The rank after slot `i` moves from cell `from` to the free cell `to`. `O(|to − from|)`.
+    #[inline(always)]
+    fn moved(&self, i: u8, from: u8, to: u8) -> u64 {
+        let mi = self.mult[i as usize & 15];
+        let mut rank = self.rank;
+        if to > from {
+            rank += u64::from(to - from) * mi;
+            for c in from + 1..to {
+                let j = self.occ[c as usize];
+                if j != NONE {
+                    if j < i {
+                        rank -= mi;
+                    } else {
+                        rank += self.mult[j as usize & 15];
+                    }
+                }
+            }
+        } else {
+            rank -= u64::from(from - to) * mi;
+            for c in to + 1..from {
+                let j = self.occ[c as usize];
+                if j != NONE {
+                    if j < i {
+                        rank += mi;
+                    } else {
+                        rank -= self.mult[j as usize & 15];
+                    }
+                }
+            }
+        }
+        rank
+    }
+
+    #[inline(always)]
+    fn read(&self, rank: u64) -> u8 {
+        self.table[rank as usize]
+    }
+}
+
+/// A child being evaluated: the slide and its new ranks, values and sums.
+#[derive(Debug, Clone, Copy, Default)]
+struct Kid {
+    from: u8,
+    p: u8,
+    i: u8,
+    q: u8,
+    j: u8,
+    value: u8,
+    rvalue: u8,
+    /// False once a sum already cuts it.
+    live: bool,
+    rank: u64,
+    rrank: u64,
+    sum: u32,
+}
+
+/// The search's whole state.
+struct Lean<'a> {
+    /// Neighbours of each cell, [`NONE`]-padded to four, in [`Geometry`] order.
+    nbr: [[u8; 4]; CELLS],
+    cells: [u8; CELLS],
+    goal: &'a [u8],
+    len: usize,
+    blank: u8,
+    /// Per tile: its pattern and slot, directly and (when reflected) for its mirror image.
+    slot: [(u8, u8); CELLS],
+    rslot: [(u8, u8); CELLS],
+    /// Open cell → its mirror image.
+    mirror: [u8; CELLS],
+    direct: Vec<Pattern<'a>>,
+    reflected: Vec<Pattern<'a>>,
+    sum: u32,
+    rsum: u32,
+    path: Vec<(u8, u8)>,
+    nodes: u64,
+    next: u32,
+    limits: Limits,
+    stopped: bool,
+}
+
+impl Lean<'_> {
+    /// Depth-first search below the current position (`g` moves made, `prev`: the blank's
+    /// cell before the last slide); true when the goal was reached. The children's table
+    /// reads are issued together (independent loads, so their cache misses overlap), the
+    /// reflected ones only for children the direct sum keeps.
+    fn dfs(&mut self, g: u32, limit: u32, prev: u8) -> bool {
+        let to = self.blank;
+        let mut kids = [Kid::default(); 4];
+        let mut n = 0;
+        for from in self.nbr[to as usize] {
+            if from == NONE {
+                break;
+            }
+            if from == prev {
+                continue;
+            }
+            let tile = self.cells[from as usize].wrapping_sub(1);
+            let (p, i) = self.slot[tile as usize];
+            let pat = &self.direct[p as usize];
+            let rank = pat.moved(i, from, to);
+            kids[n] = Kid {
+                from,
+                p,
+                i,
+                rank,
+                value: pat.read(rank),
+                ..Kid::default()
+            };
+            n += 1;
+        }
+        let kids = &mut kids[..n];
+        let bound = limit - g - 1;
+        for kid in kids.iter_mut() {
+            let pat = &self.direct[kid.p as usize];
+            kid.sum = self.sum + u32::from(kid.value) - u32::from(pat.value);
+            if kid.sum > bound {
+                self.next = self.next.min(g + 1 + kid.sum);
+                continue;
+            }
+            kid.live = true;
+            if !self.reflected.is_empty() {
+                let tile = self.cells[kid.from as usize].wrapping_sub(1);
+                (kid.q, kid.j) = self.rslot[tile as usize];
+                let (mf, mt) = (self.mirror[kid.from as usize], self.mirror[to as usize]);
+                let rp = &self.reflected[kid.q as usize];
+                kid.rrank = rp.moved(kid.j, mf, mt);
+                kid.rvalue = rp.read(kid.rrank);
+            }
+        }
+        for kid in kids.iter() {
+            if !kid.live {
+                continue;
+            }
+            let from = kid.from;
+            let mut h = kid.sum;
+            let (mf, mt) = (self.mirror[from as usize], self.mirror[to as usize]);
+            let mut rsum = 0;
+            if !self.reflected.is_empty() {
+                let rp = &self.reflected[kid.q as usize];
+                rsum = self.rsum + u32::from(kid.rvalue) - u32::from(rp.value);
+                if rsum > bound {
+                    self.next = self.next.min(g + 1 + rsum);
+                    continue;
+                }
+                h = h.max(rsum);
+            }
+            self.nodes += 1;
+            // Enter the child.
+            let pat = &mut self.direct[kid.p as usize];
+            let (old_rank, old_value, old_sum) = (pat.rank, pat.value, self.sum);
+            pat.rank = kid.rank;
+            pat.value = kid.value;
+            pat.occ[from as usize] = NONE;
+            pat.occ[to as usize] = kid.i;
+            self.sum = kid.sum;
+            let mut rold = (0, 0, 0);
+            if !self.reflected.is_empty() {
+                let rp = &mut self.reflected[kid.q as usize];
+                rold = (rp.rank, rp.value, self.rsum);
+                rp.rank = kid.rrank;
+                rp.value = kid.rvalue;
+                rp.occ[mf as usize] = NONE;
+                rp.occ[mt as usize] = kid.j;
+                self.rsum = rsum;
+            }
+            self.cells[to as usize] = self.cells[from as usize];
+            self.cells[from as usize] = 0;
+            self.blank = from;
+            self.path.push((from, to));
+            if h == 0 && self.cells[..self.len] == *self.goal {
+                return true;
+            }
+            if self.nodes.trailing_zeros() >= 12 && self.limits.exceeded(self.nodes) {
+                self.stopped = true;
+            }
+            if !self.stopped && self.dfs(g + 1, limit, to) {
+                return true;
+            }
+            // Leave it.
+            self.path.pop();
+            self.blank = to;
+            self.cells[from as usize] = self.cells[to as usize];
+            self.cells[to as usize] = 0;
+            if !self.reflected.is_empty() {
+                let rp = &mut self.reflected[kid.q as usize];
+                (rp.rank, rp.value, self.rsum) = rold;
+                rp.occ[mt as usize] = NONE;
+                rp.occ[mf as usize] = kid.j;
+            }
+            let pat = &mut self.direct[kid.p as usize];
+            pat.rank = old_rank;
+            pat.value = old_value;
+            pat.occ[to as usize] = NONE;
+            pat.occ[from as usize] = kid.i;
+            self.sum = old_sum;
+            if self.stopped {
+                return false;
+            }
+        }
+        false
+    }
+}
+
+/// IDA* from `start` (exactly one blank) to `goal` on the pattern databases of `bound`: the
+/// same search as [`super::ida::ida_star`] with that bound, `None` when `start` does not have
+/// one blank.
+///
+/// # Complexity
+/// Time proportional to the nodes generated (exponential in the solution length, reduced by the
+/// bound's strength), `O(1)` per child on open boards (`O(cols)` for a vertical slide's rank
+/// update); memory `O(cells · patterns + solution length)`.
+pub fn ida_one_blank(
+    geometry: &Geometry,
+    bound: &PdbBound,
+    start: &Position,
+    goal: &Position,
+    limits: Limits,
+) -> Option<(IdaOutcome, IdaStats)> {
+    let &[blank] = start.blanks.as_slice() else {
+        return None;
+    };
+    let n = geometry.len();
+    let layout = bound.layout();
+    let patterns = |pos: &dyn Fn(usize) -> u8, source: &[Vec<u32>]| -> Vec<Pattern<'_>> {
+        source
+            .iter()
+            .zip(bound.databases())
+            .map(|(tiles, db)| {
+                let cells: Vec<u8> = tiles.iter().map(|&t| pos(t as usize)).collect();
+                let mut occ = [NONE; CELLS];
+                for (i, &c) in cells.iter().enumerate() {
+                    occ[c as usize] = i as u8;
+                }
+                let mut mult = [0u64; 16];
+                mult[..db.multipliers().len()].copy_from_slice(db.multipliers());
+                let rank = db.rank(&cells);
+                Pattern {
+                    table: db.table(),
+                    mult,
+                    occ,
+                    rank,
+                    value: db.at(rank),
+                }
+            })
+            .collect()
+    };
+    let direct = patterns(&|t| start.pos[t], layout.tiles);
+    let mut mirror = [0u8; CELLS];
+    let mut rslot = [(0u8, 0u8); CELLS];
+    let reflected = match &layout.reflection {
+        Some((cell, source, slots)) => {
+            mirror[..cell.len()].copy_from_slice(cell);
+            for (r, &(p, i)) in rslot.iter_mut().zip(slots.iter()) {
+                *r = (p as u8, i as u8);
+            }
+            patterns(&|t| cell[start.pos[t] as usize], source)
+        }
+        None => Vec::new(),
+    };
+    let sum: u32 = direct.iter().map(|p| u32::from(p.value)).sum();
+    let rsum: u32 = reflected.iter().map(|p| u32::from(p.value)).sum();
+    let h0 = sum.max(rsum);
+    let mut stats = IdaStats {
+        initial_bound: h0,
+        ..IdaStats::default()
+    };
+    if start.cells == goal.cells {
+        return Some((IdaOutcome::Found(Vec::new()), stats));
+    }
+    let mut nbr = [[NONE; 4]; CELLS];
+    for (c, a) in nbr.iter_mut().enumerate().take(n) {
+        for (k, &(m, _)) in geometry.neighbors(c).iter().enumerate() {
+            a[k] = m;
+        }
+    }
+    let mut cells = [0u8; CELLS];
+    cells[..n].copy_from_slice(&start.cells);
+    let mut slot = [(0u8, 0u8); CELLS];
+    for (s, &(p, i)) in slot.iter_mut().zip(layout.slot) {
+        *s = (p as u8, i as u8);
+    }
+    let mut search = Box::new(Lean {
+        nbr,
+        cells,
+        goal: &goal.cells,
+        len: n,
+        blank,
+        slot,
+        rslot,
+        mirror,
+        direct,
+        reflected,
+        sum,
+        rsum,
+        path: Vec::with_capacity(256),
+        nodes: 0,
+        next: u32::MAX,
+        limits,
+        stopped: false,
+    });
+    let mut limit = h0.max(1);
+    loop {
+        stats.iterations += 1;
+        search.next = u32::MAX;
+        let found = search.dfs(0, limit, NONE);
+        stats.nodes = search.nodes;
+        if found {
+            return Some((IdaOutcome::Found(search.path), stats));
+        }
+        if search.stopped {
+            return Some((IdaOutcome::Stopped { lower_bound: limit }, stats));
+        }
+        if search.next == u32::MAX {
+            return Some((IdaOutcome::Unreachable, stats));
+        }
+        limit = search.next;
+        if limits.exceeded(search.nodes) {
+            return Some((IdaOutcome::Stopped { lower_bound: limit }, stats));
+        }
+    }
+}
