@@ -26,6 +26,7 @@
 //!   [`solve::auto`] the default planner of the command line (the shortest solution a time
 //!   budget allows).
 //! - [`generate`]: seeded puzzle generators.
+//! - [`beam`]: beam search for short solutions on any board (rectangles, walls, maps).
 //! - [`improve`]: shortening any sequential solution (inverse pairs, cycles, windowed
 //!   re-planning).
 //! - [`text`]: located parse errors shared by the readers.
@@ -56,6 +57,7 @@
 #![warn(missing_docs)]
 
 pub mod agents;
+pub mod beam;
 pub mod cell_field;
 pub mod cells;
 #[cfg(feature = "draw")]

@@ -9,12 +9,13 @@
 //!   first, restarting weighted A* on the same tables for what is left, and then the
 //!   [`improve`](crate::improve) steps on the best solution found;
 //! - boards of at most [`BOUNDED_CELLS`] open cells (the 24-, 35-, 48-puzzles, walled boards
-//!   that small): a short improver pass on the hybrid solution, then restarting weighted A*
+//!   that small): beam search ([`crate::beam`], doubling widths) for [`BEAM_SHARE`] of the
+//!   budget left, a short improver pass on the best solution, then restarting weighted A*
 //!   with falling weights on the strongest tables that are cached or can be built in the
 //!   budget;
 //! - larger boards: the improver on the hybrid solution until the budget is spent (not on
 //!   solutions above [`MAX_IMPROVE_MOVES`](crate::improve::MAX_IMPROVE_MOVES) moves, nor when
-//!   the hybrid planner used up the budget).
+//!   the hybrid planner used up the budget). The beam does not run there ([`beam_fits`]).
 //!
 //! The shortest replayed solution wins; its engine and the proven lower bound are reported,
 //! and "optimal" is claimed only when the length equals a proven bound.
@@ -23,6 +24,7 @@ use std::time::{Duration, Instant};
 
 use super::hybrid;
 use super::options::SolveOptions;
+use crate::beam::{self, BeamOptions};
 use crate::improve::{ImproveOptions, improve};
 use crate::optimal::{
     BuildProgress, Goal, OptimalOptions, Outcome, PartitionSpec, heuristic, search_with,
@@ -48,6 +50,18 @@ pub const OPTIMAL_CELLS: usize = 16;
 
 /// Boards with at most this many open cells get the bounded (anytime) search.
 pub const BOUNDED_CELLS: usize = 64;
+
+/// The share of the budget left after the hybrid planner that beam search gets where it runs.
+pub const BEAM_SHARE: f64 = 0.75;
+
+/// True when the auto planner runs beam search on a board of `tier`: the bounded tier only.
+/// On the larger boards of the improver's tier the beam was measured not to reach the goal
+/// within the hybrid planner's length (10×10 and 20×20 rectangles, staged; walled 16×16 with
+/// two blanks; `random-32-32-10` with 400 agents: docs/experiments.md), so it would only
+/// take the improver's time. `O(1)`.
+pub fn beam_fits(tier: Tier) -> bool {
+    tier == Tier::Bounded
+}
 
 /// Estimated build time of a table entry, in nanoseconds on two cores (measured: the 6-6-3
 /// free-cell tables of the 15-puzzle, 11.4 M entries, take about 5 s).
@@ -168,6 +182,11 @@ pub(super) fn solve_checked(
     // that search did not prove its answer (IDA* on cached tables takes about 0.1 s on the
     // 15-puzzle, less than the pass would).
     let improve_pass = |best: &mut Best, until: Instant| improve_best(puzzle, best, until);
+    if beam_fits(tier) {
+        let now = Instant::now();
+        let until = now + deadline.saturating_duration_since(now).mul_f64(BEAM_SHARE);
+        beam_best(puzzle, &mut best, until);
+    }
     match tier {
         Tier::Improve => improve_pass(&mut best, deadline),
         Tier::Bounded => improve_pass(&mut best, (Instant::now() + budget / 20).min(deadline)),
@@ -221,9 +240,27 @@ fn improve_best(puzzle: &Puzzle, best: &mut Best, until: Instant) {
     let engine = match best.engine {
         "hybrid" => "hybrid + improver",
         "restarting weighted a*" => "restarting weighted a* + improver",
+        "beam" => "beam + improver",
         other => other,
     };
     best.offer(improved, engine);
+}
+
+/// Beam search on `puzzle` until `until`, for solutions shorter than `best`'s; the best
+/// replayed one found replaces it (engine "beam"). The beam's complexity (see
+/// [`beam::search`]); nothing when the board is too large for it.
+fn beam_best(puzzle: &Puzzle, best: &mut Best, until: Instant) {
+    if Instant::now() >= until {
+        return;
+    }
+    let options = BeamOptions {
+        deadline: Some(until),
+        max_moves: best.moves.len(),
+        ..BeamOptions::default()
+    };
+    if let Ok((Some(moves), _)) = beam::search(puzzle, &options) {
+        best.offer(moves, "beam");
+    }
 }
 
 /// Without an explicit limit, the search after a table build gets at least a fifth of the
