@@ -6,6 +6,7 @@ mod mapf_check;
 
 mod architecture;
 mod auto_improve;
+mod beam;
 mod cli_animate;
 mod cli_animate_pty;
 mod cli_batch;

@@ -1,0 +1,98 @@
+//! The beam engine: every solution it returns replays and reaches the goal, on random boards
+//! with walls and several blanks (whole-board runs) and on open rectangles (staged runs), and
+//! it respects its length bound.
+
+use proptest::prelude::*;
+use sbp::beam::{BeamError, BeamOptions, Model, run, search, staged};
+use sbp::generate::{instance_rng, random_walls, solved, uniform};
+use sbp::pebble::solvability;
+use sbp::puzzle::{Puzzle, Verdict};
+
+/// A random solvable board with `walls` random walls (kept connected) and `blanks` blanks.
+fn board(rows: usize, cols: usize, walls: usize, blanks: usize, seed: u64) -> Option<Puzzle> {
+    let mut rng = instance_rng(seed, &[rows as u64, cols as u64, walls as u64, 7]);
+    let walls = random_walls(rows, cols, walls, &mut rng);
+    if blanks >= rows * cols - walls.len() {
+        return None;
+    }
+    let p = uniform(&solved(rows, cols, blanks, &walls), &mut rng);
+    (solvability(&p).verdict == Verdict::Solvable).then_some(p)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    #[test]
+    fn beam_solutions_replay_and_reach_the_goal(
+        rows in 2usize..=6, cols in 2usize..=6, walls in 0usize..=5, blanks in 1usize..=5,
+        width in 1usize..=64, seed in any::<u64>(),
+    ) {
+        let Some(p) = board(rows, cols, walls, blanks, seed) else { return Ok(()) };
+        let options = BeamOptions {
+            first_width: width,
+            max_width: 4 * width,
+            max_moves: 400,
+            ..BeamOptions::default()
+        };
+        let (moves, report) = search(&p, &options).unwrap();
+        prop_assert!(report.runs >= 1);
+        if let Some(moves) = moves {
+            prop_assert!(moves.len() < 400);
+            prop_assert!(p.verify(&moves).is_ok(), "beam moves do not replay to the goal");
+            prop_assert!(report.solved_runs >= 1);
+            // Each move shifts one tile by one cell: never below the Manhattan bound.
+            prop_assert!(moves.len() >= p.manhattan_lower_bound());
+        } else {
+            prop_assert_eq!(report.solved_runs, 0);
+        }
+    }
+
+    #[test]
+    fn staged_runs_replay_on_open_rectangles(
+        rows in 3usize..=7, cols in 3usize..=7, blanks in 1usize..=3, seed in any::<u64>(),
+    ) {
+        let Some(p) = board(rows, cols, 0, blanks, seed) else { return Ok(()) };
+        if let Some(moves) = staged(&p, 64, 5000, None) {
+            prop_assert!(moves.len() < 5000);
+            prop_assert!(p.verify(&moves).is_ok(), "staged moves do not replay to the goal");
+        }
+    }
+}
+
+#[test]
+fn whole_board_runs_solve_small_boards_and_wider_beams_are_kept_only_when_shorter() {
+    let mut solved_boards = 0;
+    for seed in 0..12u64 {
+        let Some(p) = board(4, 4, 0, 1 + (seed % 2) as usize, seed) else {
+            continue;
+        };
+        let model = Model::new(&p).unwrap();
+        let narrow = run(&model, 16, 2000, None);
+        let (best, report) = search(
+            &p,
+            &BeamOptions {
+                first_width: 16,
+                max_width: 256,
+                max_moves: 2000,
+                ..BeamOptions::default()
+            },
+        )
+        .unwrap();
+        let best = best.expect("a 4×4 board is solved by a beam of width 16 to 256");
+        p.verify(&best).unwrap();
+        if let Some(n) = narrow {
+            p.verify(&n).unwrap();
+            assert!(best.len() <= n.len(), "the search keeps the shortest run");
+        }
+        assert!(report.best_width >= 16 && report.widest <= 256);
+        solved_boards += 1;
+    }
+    assert!(solved_boards >= 10);
+}
+
+#[test]
+fn a_tile_cut_off_from_its_goal_is_reported() {
+    // Wall in the middle column: tile 1 on the left, its goal on the right.
+    let p = Puzzle::parse("1 # .\n. # .\n\n. # 1\n. # .\n", "cut").unwrap();
+    assert!(matches!(Model::new(&p), Err(BeamError::Unreachable(0))));
+}
