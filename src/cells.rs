@@ -289,9 +289,25 @@ impl OpenCells {
     /// # Panics
     /// If `dist` has fewer slots than vertices.
     pub fn fill_distances(&self, source: usize, dist: &mut [u32], stop: impl Fn() -> bool) -> bool {
-        dist.fill(u32::MAX);
+        self.fill_distances_in(source, dist, stop)
+    }
+
+    /// [`fill_distances`](Self::fill_distances) into slots of any [`BfsDistance`] width
+    /// (`u16` halves the memory of per-agent tables on maps of fewer than 65 535 cells);
+    /// unreachable vertices get [`BfsDistance::UNREACHED`]. `O(V)`.
+    ///
+    /// # Panics
+    /// If `dist` has fewer slots than vertices, or a distance does not fit `D` (never when
+    /// `len() < D::UNREACHED`).
+    pub fn fill_distances_in<D: BfsDistance>(
+        &self,
+        source: usize,
+        dist: &mut [D],
+        stop: impl Fn() -> bool,
+    ) -> bool {
+        dist.fill(D::UNREACHED);
         let mut queue = VecDeque::with_capacity(64);
-        dist[source] = 0;
+        dist[source] = D::ZERO;
         queue.push_back(source as u32);
         let mut popped = 0u32;
         while let Some(v) = queue.pop_front() {
@@ -299,15 +315,63 @@ impl OpenCells {
             if popped % 65_536 == 0 && stop() {
                 return false;
             }
-            let d = dist[v as usize] + 1;
+            let d = dist[v as usize].next();
             for &u in self.neighbor_ids(v as usize) {
-                if dist[u as usize] == u32::MAX {
+                if dist[u as usize] == D::UNREACHED {
                     dist[u as usize] = d;
                     queue.push_back(u);
                 }
             }
         }
         true
+    }
+}
+
+/// An unsigned integer a breadth-first distance is stored in (`u16` or `u32`); its largest
+/// value marks "unreachable".
+pub trait BfsDistance: Copy + Eq + Send + Sync + std::fmt::Debug {
+    /// The distance 0.
+    const ZERO: Self;
+    /// The mark of an unreachable vertex (the type's largest value).
+    const UNREACHED: Self;
+    /// The distance plus one.
+    ///
+    /// # Panics
+    /// If that is [`UNREACHED`](Self::UNREACHED) or more (a path longer than the type holds).
+    fn next(self) -> Self;
+    /// The distance as `u32`, [`UNREACHED`](Self::UNREACHED) as `u32::MAX`.
+    fn widen(self) -> u32;
+}
+
+impl BfsDistance for u16 {
+    const ZERO: u16 = 0;
+    const UNREACHED: u16 = u16::MAX;
+    #[inline]
+    fn next(self) -> u16 {
+        assert!(self < u16::MAX - 1, "distance does not fit u16");
+        self + 1
+    }
+    #[inline]
+    fn widen(self) -> u32 {
+        if self == u16::MAX {
+            u32::MAX
+        } else {
+            u32::from(self)
+        }
+    }
+}
+
+impl BfsDistance for u32 {
+    const ZERO: u32 = 0;
+    const UNREACHED: u32 = u32::MAX;
+    #[inline]
+    fn next(self) -> u32 {
+        assert!(self < u32::MAX - 1, "distance does not fit u32");
+        self + 1
+    }
+    #[inline]
+    fn widen(self) -> u32 {
+        self
     }
 }
 

@@ -25,7 +25,7 @@
 
 use rayon::prelude::*;
 
-use super::instance::Instance;
+use super::instance::{DistRow, Instance};
 use crate::field::{FieldError, PairSolver};
 use crate::graph::Grid;
 
@@ -42,6 +42,34 @@ pub const DISTANCE_WEIGHT: f64 = 1e-9;
 /// `RESERVOIR_CONDUCTANCE`) stays large enough for the solver's Kirchhoff check (with
 /// `/ V²` the current was so small that rounding failed that check's relative tolerance).
 pub const RESERVOIR_CONDUCTANCE: f64 = 1e-2;
+
+/// The agents' distance tables, agent-major: `u16` slots where every distance fits.
+#[derive(Debug, Clone)]
+enum DistTable {
+    Short(Vec<u16>),
+    Wide(Vec<u32>),
+}
+
+/// Fills agent-major distance rows (one per agent, `v` slots each) in parallel; `false` when
+/// `expired` stopped a search.
+fn fill_rows<D: crate::cells::BfsDistance>(
+    inst: &Instance,
+    rows: &mut [D],
+    v: usize,
+    expired: &(impl Fn() -> bool + Sync),
+) -> bool {
+    rows.par_chunks_mut(v.max(1))
+        .enumerate()
+        .all(|(i, row)| {
+            inst.cells()
+                .fill_distances_in(inst.goals[i] as usize, row, expired)
+        })
+}
+
+/// Bytes per (agent, vertex) of the distance table on a map of `vertices` open cells.
+pub fn distance_bytes(vertices: usize) -> usize {
+    if vertices < usize::from(u16::MAX) { 2 } else { 4 }
+}
 
 /// Largest memory the per-agent tables may take (bytes).
 pub const MAX_GUIDE_BYTES: usize = 8 << 30;
@@ -138,13 +166,14 @@ pub enum GuideError {
 
 /// Every agent's guide over every vertex: breadth-first distances to the goal (always; they
 /// also give the lower bounds and the search heuristic) and, for the field and Ceq guides, the
-/// guide values. Memory `N·V·4` bytes, plus `N·V·8` for field and Ceq.
+/// guide values. Memory `N·V·2` bytes on maps of fewer than 65 535 open cells (`u16`
+/// distances; `N·V·4` above), plus `N·V·8` for field and Ceq.
 #[derive(Debug, Clone)]
 pub struct Guides {
     kind: GuideKind,
     ties: Ties,
     vertices: usize,
-    dist: Vec<u32>,
+    dist: DistTable,
     value: Vec<f64>,
     tolerance: Vec<f64>,
 }
@@ -189,7 +218,8 @@ impl Guides {
             return Err(GuideError::TimedOut);
         }
         let (n, v) = (inst.agents(), inst.vertex_count());
-        let per_cell = if kind == GuideKind::Distance { 4 } else { 12 };
+        let short = distance_bytes(v) == 2;
+        let per_cell = distance_bytes(v) + if kind == GuideKind::Distance { 0 } else { 8 };
         let bytes = n.saturating_mul(v).saturating_mul(per_cell);
         if bytes > MAX_GUIDE_BYTES {
             return Err(GuideError::TooLarge {
@@ -199,18 +229,30 @@ impl Guides {
                 limit: MAX_GUIDE_BYTES,
             });
         }
-        let mut dist = vec![0u32; n * v];
-        let complete = dist
-            .par_chunks_mut(v.max(1))
-            .enumerate()
-            .all(|(i, row)| inst.fill_distances(inst.goals[i], row, expired));
+        let (dist, complete) = if short {
+            let mut d = vec![0u16; n * v];
+            let ok = fill_rows(inst, &mut d, v, &expired);
+            (DistTable::Short(d), ok)
+        } else {
+            let mut d = vec![0u32; n * v];
+            let ok = fill_rows(inst, &mut d, v, &expired);
+            (DistTable::Wide(d), ok)
+        };
         if !complete || expired() {
             return Err(GuideError::TimedOut);
         }
+        let mut guides = Guides {
+            kind,
+            ties,
+            vertices: v,
+            dist,
+            value: Vec::new(),
+            tolerance: Vec::new(),
+        };
         let mut value = match kind {
             GuideKind::Distance => Vec::new(),
             GuideKind::Field | GuideKind::FieldAll | GuideKind::Ceq => {
-                harmonic_values(inst, kind, &dist)?
+                harmonic_values(inst, kind, &guides)?
             }
         };
         let tolerance = (0..n)
@@ -227,21 +269,29 @@ impl Guides {
                 FLAT_TOLERANCE * max
             })
             .collect();
-        if ties == Ties::Additive {
-            for (x, &d) in value.iter_mut().zip(&dist) {
-                if d != u32::MAX {
-                    *x += DISTANCE_WEIGHT * f64::from(d);
+        if ties == Ties::Additive && v > 0 {
+            for (i, row) in value.chunks_mut(v).enumerate() {
+                let dist = guides.distances(i);
+                for (k, x) in row.iter_mut().enumerate() {
+                    let d = dist.get(k as u32);
+                    if d != u32::MAX {
+                        *x += DISTANCE_WEIGHT * f64::from(d);
+                    }
                 }
             }
         }
-        Ok(Guides {
-            kind,
-            ties,
-            vertices: v,
-            dist,
-            value,
-            tolerance,
-        })
+        guides.value = value;
+        guides.tolerance = tolerance;
+        Ok(guides)
+    }
+
+    /// Bytes the guide tables take (distances, values, tolerances).
+    pub fn bytes(&self) -> usize {
+        let dist = match &self.dist {
+            DistTable::Short(d) => 2 * d.len(),
+            DistTable::Wide(d) => 4 * d.len(),
+        };
+        dist + 8 * self.value.len() + 8 * self.tolerance.len()
     }
 
     /// The guide's kind.
@@ -257,13 +307,22 @@ impl Guides {
     /// Breadth-first distance from `v` to agent `i`'s goal (`u32::MAX` if unreachable).
     #[inline]
     pub fn distance(&self, i: usize, v: u32) -> u32 {
-        self.dist[i * self.vertices + v as usize]
+        use crate::cells::BfsDistance;
+        let k = i * self.vertices + v as usize;
+        match &self.dist {
+            DistTable::Short(d) => d[k].widen(),
+            DistTable::Wide(d) => d[k],
+        }
     }
 
     /// Breadth-first distances of every vertex to agent `i`'s goal (`u32::MAX` if unreachable).
     #[inline]
-    pub fn distances(&self, i: usize) -> &[u32] {
-        &self.dist[i * self.vertices..(i + 1) * self.vertices]
+    pub fn distances(&self, i: usize) -> DistRow<'_> {
+        let r = i * self.vertices..(i + 1) * self.vertices;
+        match &self.dist {
+            DistTable::Short(d) => DistRow::Short(&d[r]),
+            DistTable::Wide(d) => DistRow::Wide(&d[r]),
+        }
     }
 
     /// Agent `i`'s guide value at `v` (with [`Ties::Additive`], the distance term included;
@@ -422,7 +481,11 @@ impl ComponentField {
 }
 
 /// Field or Ceq values for every agent (agent-major, `N·V`; `+∞` outside the goal's component).
-fn harmonic_values(inst: &Instance, kind: GuideKind, dist: &[u32]) -> Result<Vec<f64>, FieldError> {
+fn harmonic_values(
+    inst: &Instance,
+    kind: GuideKind,
+    guides: &Guides,
+) -> Result<Vec<f64>, FieldError> {
     let (n, nv) = (inst.agents(), inst.vertex_count());
     let mut by_component: Vec<Vec<usize>> = Vec::new();
     for i in 0..n {
@@ -462,7 +525,7 @@ fn harmonic_values(inst: &Instance, kind: GuideKind, dist: &[u32]) -> Result<Vec
                     &comp,
                     kind,
                     i,
-                    &dist[i * nv..(i + 1) * nv],
+                    guides.distances(i),
                     &to_reference,
                 )?;
                 Ok((i, row))
@@ -483,7 +546,7 @@ fn agent_values(
     comp: &ComponentField,
     kind: GuideKind,
     agent: usize,
-    dist: &[u32],
+    dist: DistRow<'_>,
     to_reference: &[f64],
 ) -> Result<Vec<f64>, FieldError> {
     let size = comp.instance_vertex.len();
@@ -503,7 +566,7 @@ fn agent_values(
                 comp.instance_vertex
                     .iter()
                     .enumerate()
-                    .max_by_key(|&(k, &v)| (dist[v as usize], std::cmp::Reverse(k)))
+                    .max_by_key(|&(k, &v)| (dist.get(v), std::cmp::Reverse(k)))
                     .map(|(k, _)| k)
                     .expect("non-empty component")
             };

@@ -126,6 +126,48 @@ impl Instance {
     }
 }
 
+/// One agent's breadth-first distances to a vertex (its goal), as the guides store them:
+/// `u16` slots on maps of fewer than 65 535 open cells, else `u32`. [`get`](Self::get) reads
+/// either as `u32` (`u32::MAX`: unreachable).
+#[derive(Debug, Clone, Copy)]
+pub enum DistRow<'a> {
+    /// Two bytes a vertex (`u16::MAX`: unreachable).
+    Short(&'a [u16]),
+    /// Four bytes a vertex (`u32::MAX`: unreachable).
+    Wide(&'a [u32]),
+}
+
+impl DistRow<'_> {
+    /// The distance of vertex `v` (`u32::MAX` if unreachable). `O(1)`.
+    #[inline]
+    pub fn get(self, v: u32) -> u32 {
+        use crate::cells::BfsDistance;
+        match self {
+            DistRow::Short(r) => r[v as usize].widen(),
+            DistRow::Wide(r) => r[v as usize],
+        }
+    }
+
+    /// Number of vertices.
+    pub fn len(self) -> usize {
+        match self {
+            DistRow::Short(r) => r.len(),
+            DistRow::Wide(r) => r.len(),
+        }
+    }
+
+    /// Whether the row has no vertex.
+    pub fn is_empty(self) -> bool {
+        self.len() == 0
+    }
+}
+
+impl<'a> From<&'a [u32]> for DistRow<'a> {
+    fn from(r: &'a [u32]) -> Self {
+        DistRow::Wide(r)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -568,7 +568,7 @@ impl Refiner<'_> {
                     }
                 }
             }
-            if dist[v as usize] == 0 {
+            if dist.get(v) == 0 {
                 break;
             }
             let next: Vec<u32> = self
@@ -576,7 +576,7 @@ impl Refiner<'_> {
                 .neighbors(v)
                 .iter()
                 .copied()
-                .filter(|&u| dist[u as usize] < dist[v as usize])
+                .filter(|&u| dist.get(u) < dist.get(v))
                 .collect();
             v = next[rng.random_range(0..next.len())];
             t += 1;

@@ -21,7 +21,7 @@ use std::time::Instant;
 
 use ahash::AHashSet;
 
-use super::instance::{Instance, NONE};
+use super::instance::{DistRow, Instance, NONE};
 
 /// The other agents' positions over time, as the planned agent sees them.
 pub trait Occupancy {
@@ -41,7 +41,7 @@ pub struct Query<'a> {
     /// Goal vertex, where the agent rests from its arrival on.
     pub goal: u32,
     /// Breadth-first distance of every vertex to `goal` (the heuristic).
-    pub dist: &'a [u32],
+    pub dist: DistRow<'a>,
     /// Longest acceptable arrival time (states with `t + h > max_cost` are pruned).
     pub max_cost: u32,
     /// Whether the agent may move into a cell whose holder leaves it in the same step.
@@ -150,7 +150,7 @@ fn plan_with(
 ) -> Option<Vec<u32>> {
     let earliest = earliest_rest(occ, q.goal);
     let horizon = occ.horizon().max(earliest);
-    let h = |v: u32| q.dist[v as usize];
+    let h = |v: u32| q.dist.get(v);
     if h(q.start) == u32::MAX || h(q.start).max(earliest) > q.max_cost {
         return None;
     }
@@ -274,7 +274,7 @@ mod tests {
         Query {
             start: inst.starts[0],
             goal: inst.goals[0],
-            dist,
+            dist: DistRow::Wide(dist),
             max_cost: 100,
             follow,
             deadline: None,
