@@ -316,6 +316,34 @@ fn progress_bar(f: &Frame, board: &Board, moves: usize, timing: Timing, total: f
         )
 }
 
+/// One tile alone as an SVG document of `side × side` units on the floor colour: the rounded
+/// square and its label as the frames draw them (the label left out below 12 units, where it
+/// would not be legible). The GIF frames ([`super::movie`]) are made of these.
+pub fn tile_svg(label: &str, fill: &str, side: u32) -> String {
+    let f = Frame {
+        s: f64::from(side),
+        width: f64::from(side),
+        height: f64::from(side),
+        cols: 1,
+        left: 0.0,
+        top: 0.0,
+    };
+    let (rect, text) = f.tile(label, fill);
+    let mut doc = Document::new()
+        .set("width", side)
+        .set("height", side)
+        .set("viewBox", (0, 0, side, side))
+        .set("font-family", "sans-serif")
+        .add(rect);
+    if side >= 12 {
+        doc = doc.add(text);
+    }
+    doc.to_string()
+}
+
+/// Fill of an empty open cell, `#eeeeee`.
+pub const FLOOR_FILL: &str = FLOOR;
+
 /// One still frame: `board` with every tile at its cell, `moving` in its own colour, and a
 /// caption.
 pub fn frame_svg(puzzle: &Puzzle, board: &Board, moving: Option<TileId>, caption: &str) -> String {

@@ -8,9 +8,11 @@
 //! - [`field`]: a field on a grid — cells shaded by potential, positive flows as arrows whose
 //!   width grows with the flow, source and sink marked, walls drawn as walls.
 //! - [`board`]: a solution on its board as an animated SVG, or one still SVG per move.
+//! - [`raster`]: any of these SVGs as a PNG (`resvg`, with an embedded font).
+//! - [`movie`]: a solution or a MAPF plan as an animated GIF (capped frames, stated size).
 //!
-//! Everything here is pure: data in, an SVG document (a `String`) out. The command line
-//! writes the files.
+//! Everything here is pure: data in, an SVG document (a `String`) or PNG/GIF bytes out. The
+//! command line writes the files.
 
 pub mod batch;
 pub mod board;
@@ -18,7 +20,9 @@ pub mod chart;
 pub mod field;
 pub mod hops;
 pub mod mapf;
+pub mod movie;
 mod palette;
+pub mod raster;
 
 pub use chart::{MovesChart, MovesPoint, MovesSeries, RateChart, RatePoint, RateSeries};
 pub use field::FieldPicture;
@@ -35,6 +39,9 @@ pub enum DrawError {
     /// The plotting library failed.
     #[error("cannot draw the chart: {0}")]
     Plot(String),
+    /// Rendering or encoding a PNG or GIF failed.
+    #[error("cannot render the picture: {0}")]
+    Render(String),
 }
 
 /// A generous estimate of the width of `text` in pixels at `font_size` in a sans-serif font,
