@@ -1163,12 +1163,13 @@ fn numbers_and_options_at_their_extremes_get_short_clear_messages() {
     ]);
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("not a directory"), "{}", stderr(&out));
-    // --plot x.png is refused before the batch runs; gen --walls takes percentages.
-    let png = temp_path("r3-plot.png");
-    let out = sbp(&["batch", "--size", "3x3", "--count", "1", "--plot", s(&png)]);
+    // --plot x.jpg is refused before the batch runs (SVG and PNG are drawn); gen --walls
+    // takes percentages.
+    let jpg = temp_path("r3-plot.jpg");
+    let out = sbp(&["batch", "--size", "3x3", "--count", "1", "--plot", s(&jpg)]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("SVG only"), "{}", stderr(&out));
-    assert!(!png.exists());
+    assert!(stderr(&out).contains("SVG and PNG"), "{}", stderr(&out));
+    assert!(!jpg.exists());
     let out = sbp(&["gen", "--size", "6x6", "--walls", "25%"]);
     assert!(out.status.success(), "{}", stderr(&out));
     let walls = String::from_utf8_lossy(&out.stdout).matches('#').count();

@@ -17,6 +17,7 @@ mod cli_mapf_journal;
 mod cli_maps;
 mod cli_optimal;
 mod cli_pictures;
+mod cli_raster;
 mod cli_solve;
 mod docs_examples;
 mod draw_props;

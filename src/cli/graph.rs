@@ -44,6 +44,10 @@ pub enum GraphCommand {
         /// arrows (width by flow), source and target marked, walls as walls.
         #[arg(long, value_name = "FILE.svg")]
         svg: Option<PathBuf>,
+        /// With --grid: the same picture as a PNG (rendered at 2 pixels per unit with the
+        /// embedded font).
+        #[arg(long, value_name = "FILE.png")]
+        png: Option<PathBuf>,
         /// Stop after this many seconds (exit 1, nothing printed but the reason).
         #[arg(long, allow_negative_numbers = true, value_parser = super::parse_time_limit)]
         time_limit: Option<std::time::Duration>,
@@ -179,16 +183,26 @@ pub fn run(cmd: GraphCommand) -> anyhow::Result<u8> {
             method,
             format,
             svg,
+            png,
             time_limit,
         } => {
-            let input = field_input(graph, grid.as_deref(), &source, &target, svg.is_some())?;
+            let pictures = super::pictures::Pictures {
+                svg: svg.as_deref(),
+                png: png.as_deref(),
+            };
+            pictures.check()?;
+            let input = field_input(graph, grid.as_deref(), &source, &target, pictures)?;
             super::with_time_limit(time_limit, "graph field", move || {
+                let pictures = super::pictures::Pictures {
+                    svg: svg.as_deref(),
+                    png: png.as_deref(),
+                };
                 let request = FieldRequest {
                     source: &source,
                     target: &target,
                     method,
                     format,
-                    svg: svg.as_deref(),
+                    pictures,
                     time_limit,
                 };
                 field_command(&input, &request)
@@ -253,18 +267,24 @@ impl From<FamilyArg> for Family {
     }
 }
 
-/// The graph `sbp graph field` works on: the grid of `--grid` (required with `--svg`), else
+/// The graph `sbp graph field` works on: the grid of `--grid` (required with `--svg` and
+/// `--png`), else
 /// the graph file.
 fn field_input(
     graph: Option<PathBuf>,
     grid: Option<&str>,
     source: &str,
     target: &str,
-    svg: bool,
+    pictures: super::pictures::Pictures<'_>,
 ) -> anyhow::Result<FieldInput> {
-    if svg && grid.is_none() {
+    let flag = match (pictures.svg, pictures.png) {
+        (Some(_), _) => Some("--svg"),
+        (None, Some(_)) => Some("--png"),
+        (None, None) => None,
+    };
+    if let (Some(flag), None) = (flag, grid) {
         bail!(
-            "--svg draws fields on grids: give the grid with --grid (RxC, a .map file or a puzzle file)"
+            "{flag} draws fields on grids: give the grid with --grid (RxC, a .map file or a puzzle file)"
         );
     }
     Ok(match (graph, grid) {
@@ -305,7 +325,7 @@ struct FieldRequest<'a> {
     target: &'a str,
     method: MethodArg,
     format: Format,
-    svg: Option<&'a Path>,
+    pictures: super::pictures::Pictures<'a>,
     time_limit: Option<std::time::Duration>,
 }
 
@@ -315,7 +335,7 @@ fn field_command(input: &FieldInput, request: &FieldRequest) -> anyhow::Result<u
         target,
         method,
         format,
-        svg,
+        pictures,
         time_limit,
     } = request;
     let (loaded, grid_name);
@@ -355,12 +375,13 @@ fn field_command(input: &FieldInput, request: &FieldRequest) -> anyhow::Result<u
             source_name(path)
         );
     }
-    if let (Some(out), FieldInput::Grid(grid)) = (svg, input) {
+    let drawn = pictures.svg.is_some() || pictures.png.is_some();
+    if let (true, FieldInput::Grid(grid)) = (drawn, input) {
         let title = format!(
             "{}: field with source {source} at 1, target {target} at 0 (Ceq {ceq:.3})",
             grid.name
         );
-        super::pictures::write_grid_field(out, grid, &f.pair.field.potentials, s, t, title)?;
+        super::pictures::write_grid_field(pictures, grid, &f.pair.field.potentials, s, t, title)?;
     }
     let mut out = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
     match format {

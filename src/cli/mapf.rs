@@ -185,6 +185,11 @@ pub struct MapfArgs {
     /// Write the plan as a self-contained HTML player (see `sbp view`).
     #[arg(long, value_name = "FILE.html", conflicts_with = "check")]
     pub view: Option<PathBuf>,
+    #[command(flatten)]
+    pub gifs: super::pictures::GifArgs,
+    /// With --gif: frames (time steps) per second (0.1 to 50).
+    #[arg(long, default_value_t = 8.0, requires = "gif")]
+    pub fps: f64,
     /// Do not plan: validate this plan file against the instance (exit 0 valid, 1 invalid).
     #[arg(long, conflicts_with_all = ["out", "refine"])]
     pub check: Option<PathBuf>,
@@ -197,6 +202,7 @@ pub fn run(args: &MapfArgs) -> anyhow::Result<u8> {
     // The limit covers reading the map and the scenario too (a 4000×4000 map takes about half
     // a second), so the command ends within it plus the time to print.
     let started = std::time::Instant::now();
+    args.gifs.check(args.fps)?;
     let (board, agents, _) = super::maps::load_agents(&args.map, &args.scen, args.agents)?;
     let limit = args
         .time_limit
@@ -232,6 +238,28 @@ pub fn run(args: &MapfArgs) -> anyhow::Result<u8> {
             sbp::text::source_name(&args.scen)
         );
         super::view::after_mapf(path, title, &board, &agents, &report)?;
+    }
+    if let Some(path) = &args.gifs.gif {
+        match &report.best {
+            Some(best) => {
+                let title = format!(
+                    "{} · {} agents",
+                    sbp::text::source_name(&args.map),
+                    agents.starts.len()
+                );
+                let opts = args.gifs.options(args.fps);
+                let line = super::pictures::write_plan_gif(
+                    path,
+                    &board,
+                    &agents.goals,
+                    &best.plan,
+                    &title,
+                    &opts,
+                )?;
+                eprintln!("sbp: {line}");
+            }
+            None => eprintln!("sbp: no plan found: {} not written", path.display()),
+        }
     }
     let mut stdout = std::io::stdout().lock();
     match args.format {

@@ -99,12 +99,13 @@ pub struct MapfBatchArgs {
     #[arg(long, value_parser = super::journal::parse_shard)]
     shard: Option<(usize, usize)>,
     /// Draw the success rate against the number of agents as SVG: one line per (map, guide),
-    /// 95% Wilson intervals as error bars.
-    #[arg(long, value_name = "FILE.svg")]
+    /// 95% Wilson intervals as error bars (PNG when FILE ends in `.png`).
+    #[arg(long, value_name = "FILE.svg|.png")]
     plot: Option<PathBuf>,
     /// Draw the mean first-solution sum of costs against the number of agents as SVG, on
-    /// log–log axes, one line per (map, guide), each map's mean lower bound dashed.
-    #[arg(long, value_name = "FILE.svg")]
+    /// log–log axes, one line per (map, guide), each map's mean lower bound dashed (PNG when
+    /// FILE ends in `.png`).
+    #[arg(long, value_name = "FILE.svg|.png")]
     plot_cost: Option<PathBuf>,
     /// With --plot-cost: draw the mean SOC / lower bound instead, one line for the first
     /// solutions and one for the refined plans of each guide.
@@ -228,7 +229,7 @@ fn write_plots(
     if let Some(path) = &a.plot {
         let svg = sbp::draw::chart::rate_svg(&sbp::draw::mapf::rate_chart(groups))
             .with_context(|| format!("cannot draw {}", path.display()))?;
-        super::write_atomically(path, svg.as_bytes())?;
+        super::pictures::write_chart("--plot", path, &svg)?;
     }
     if let Some(path) = &a.plot_cost {
         let chart = if a.cost_ratio || a.external.is_some() {
@@ -242,7 +243,7 @@ fn write_plots(
         };
         let svg = sbp::draw::chart::moves_svg(&chart)
             .with_context(|| format!("cannot draw {} (no run was solved?)", path.display()))?;
-        write_atomically(path, svg.as_bytes())?;
+        super::pictures::write_chart("--plot-cost", path, &svg)?;
     }
     Ok(())
 }
@@ -270,10 +271,10 @@ fn merge(a: &MapfBatchArgs) -> anyhow::Result<u8> {
 
 pub fn run(a: &MapfBatchArgs) -> anyhow::Result<u8> {
     if let Some(p) = &a.plot {
-        super::pictures::check_svg_path("--plot", p)?;
+        super::pictures::chart_format("--plot", p)?;
     }
     if let Some(p) = &a.plot_cost {
-        super::pictures::check_svg_path("--plot-cost", p)?;
+        super::pictures::chart_format("--plot-cost", p)?;
     }
     if !a.merge.is_empty() {
         return merge(a);

@@ -2,6 +2,11 @@
 //! figure (`route --plot`), field images (`graph field --grid ... --svg`, `solve --field
 //! TILE --svg`), animated solutions (`solve --svg`, `--svg-frames`) and asciicast recordings
 //! (`solve --animate --cast`). Every file is written atomically.
+//!
+//! PNG beside SVG: a chart flag takes its format from the file name (`--plot rate.png`), and
+//! `--png FILE` stands beside each `--svg FILE`; a PNG is the same SVG rendered by `resvg` with
+//! the embedded font. `--gif FILE` writes a solution or plan as an animated GIF
+//! (`sbp::draw::movie`).
 
 use std::path::{Path, PathBuf};
 
@@ -13,66 +18,173 @@ use super::write_atomically;
 use sbp::draw::board::{Timing, animation_svg, frame_svg};
 use sbp::draw::field::FieldPicture;
 use sbp::draw::hops::{HopPlot, hops_svg};
+use sbp::draw::movie::{self, GifOptions, GifSummary};
+use sbp::draw::raster::{self, Fonts};
 use sbp::draw::{batch, chart};
 use sbp::experiment::{GroupStats, Record};
 use sbp::graph::{Graph, Grid, LabeledGraph};
-use sbp::puzzle::{Board, Cell, Puzzle};
+use sbp::puzzle::{Board, Cell, Move, Puzzle};
 use sbp::solution::{Solution, Status};
 use sbp::text::source_name;
 use sbp::tui::Player;
 use sbp::tui::cast::write_cast;
 use sbp::tui::player::{MAX_FPS, MIN_FPS, check_fps};
 
-/// The chart options of `sbp batch` and `sbp batch merge`.
+/// The chart options of `sbp batch` and `sbp batch merge`. Each chart is SVG, or PNG when
+/// its file name ends in `.png`.
 #[derive(Debug, Args)]
 pub struct PlotArgs {
-    /// Draw the success rate against the board side as SVG: one line per planner (and blank
-    /// count and CRF weight when the batch has several), 95% Wilson intervals as error bars.
-    #[arg(long, value_name = "FILE.svg")]
+    /// Draw the success rate against the board side as SVG (PNG for FILE.png): one line per
+    /// planner (and blank count and CRF weight when the batch has several), 95% Wilson
+    /// intervals as error bars.
+    #[arg(long, value_name = "FILE.svg|.png")]
     pub plot: Option<PathBuf>,
-    /// Draw the mean moves of solved instances against the board side as SVG, on log–log axes,
-    /// with the mean Manhattan lower bound (and the optimum, for Korf-format input) dashed and
+    /// Draw the mean moves of solved instances against the board side as SVG (PNG for
+    /// FILE.png), on log–log axes, with the mean Manhattan lower bound (and the optimum, for Korf-format input) dashed and
     /// an n³ reference line.
-    #[arg(long, value_name = "FILE.svg")]
+    #[arg(long, value_name = "FILE.svg|.png")]
     pub plot_moves: Option<PathBuf>,
     /// Draw the mean solution length over the proven lower bound against the board side as
-    /// SVG, one line per planner (and blank count), the bound (ratio 1) dashed.
-    #[arg(long, value_name = "FILE.svg")]
+    /// SVG (PNG for FILE.png), one line per planner (and blank count), the bound (ratio 1)
+    /// dashed.
+    #[arg(long, value_name = "FILE.svg|.png")]
     pub plot_ratio: Option<PathBuf>,
     /// Draw the mean solution length over the Manhattan lower bound against the board side as
-    /// SVG, one line per planner (and blank count), the bound (ratio 1) dashed: every planner
+    /// SVG (PNG for FILE.png), one line per planner (and blank count), the bound (ratio 1)
+    /// dashed: every planner
     /// against the same bound.
-    #[arg(long, value_name = "FILE.svg")]
+    #[arg(long, value_name = "FILE.svg|.png")]
     pub plot_ratio_manhattan: Option<PathBuf>,
 }
 
-/// Refuses a picture path named for another image format (`--plot x.png`, `.jpg`, `.pdf`,
-/// ...): every picture is SVG, and SVG bytes in a `.png` file open nowhere. Any other name (a
-/// FIFO, `/dev/stdout`) is taken as it is.
+/// Image formats sbp does not write: a picture path named for one of them is refused.
+const OTHER_FORMATS: &[&str] = &[
+    "jpg", "jpeg", "gif", "bmp", "webp", "tif", "tiff", "pdf", "eps", "ps", "avif",
+];
+
+/// The format of a picture file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PictureFormat {
+    /// SVG: any name but the ones below.
+    Svg,
+    /// PNG: a name ending in `.png`.
+    Png,
+}
+
+fn has_extension(path: &Path, ext: &str) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case(ext))
+}
+
+/// Refuses a `--svg` path named for another image format (`--svg x.png`, `.jpg`, `.pdf`,
+/// ...): SVG bytes in a `.png` file open nowhere. Any other name (a FIFO, `/dev/stdout`) is
+/// taken as it is.
 ///
 /// # Errors
 /// The path and the way out.
 pub fn check_svg_path(flag: &str, path: &Path) -> anyhow::Result<()> {
-    const OTHER_FORMATS: &[&str] = &[
-        "png", "jpg", "jpeg", "gif", "bmp", "webp", "tif", "tiff", "pdf", "eps", "ps", "avif",
-    ];
-    match path.extension() {
-        Some(ext) if OTHER_FORMATS.iter().any(|f| ext.eq_ignore_ascii_case(f)) => {
-            bail!(
-                "{flag} {}: sbp draws SVG only; name the file `.svg` (and convert it if needed, e.g. `rsvg-convert -o {} {}`)",
-                path.display(),
-                path.display(),
-                path.with_extension("svg").display()
-            )
-        }
-        _ => Ok(()),
+    if has_extension(path, "png") {
+        bail!(
+            "{flag} {}: {flag} writes SVG; for a PNG use --png {}",
+            path.display(),
+            path.display()
+        );
+    }
+    if OTHER_FORMATS.iter().any(|f| has_extension(path, f)) {
+        bail!(
+            "{flag} {}: sbp draws SVG and PNG; name the file `.svg` (and convert it if needed, e.g. `rsvg-convert -o {} {}`)",
+            path.display(),
+            path.display(),
+            path.with_extension("svg").display()
+        )
+    }
+    Ok(())
+}
+
+/// Refuses a `--png` path named for another image format (`--png x.svg`).
+///
+/// # Errors
+/// The path and the way out.
+pub fn check_png_path(flag: &str, path: &Path) -> anyhow::Result<()> {
+    if has_extension(path, "svg") || OTHER_FORMATS.iter().any(|f| has_extension(path, f)) {
+        bail!(
+            "{flag} {}: {flag} writes PNG; name the file `.png`",
+            path.display()
+        );
+    }
+    Ok(())
+}
+
+/// Refuses a `--gif` path named for another image format (`--gif x.png`).
+///
+/// # Errors
+/// The path and the way out.
+pub fn check_gif_path(flag: &str, path: &Path) -> anyhow::Result<()> {
+    if ["svg", "png", "jpg", "jpeg", "webp", "html", "apng"]
+        .iter()
+        .any(|f| has_extension(path, f))
+    {
+        bail!(
+            "{flag} {}: {flag} writes an animated GIF; name the file `.gif`",
+            path.display()
+        );
+    }
+    Ok(())
+}
+
+/// The format of a chart path (`--plot FILE`): PNG for `.png`, SVG for any other name but
+/// those of other image formats, which are refused.
+///
+/// # Errors
+/// The path and the way out.
+pub fn chart_format(flag: &str, path: &Path) -> anyhow::Result<PictureFormat> {
+    if has_extension(path, "png") {
+        return Ok(PictureFormat::Png);
+    }
+    if OTHER_FORMATS.iter().any(|f| has_extension(path, f)) {
+        bail!(
+            "{flag} {}: sbp draws SVG and PNG; name the file `.svg` or `.png`",
+            path.display()
+        );
+    }
+    Ok(PictureFormat::Svg)
+}
+
+/// The fonts PNGs and GIFs are drawn with: the embedded font, and the system's unless
+/// `SBP_NO_SYSTEM_FONTS` is set (to see what a machine without fonts gets).
+pub fn fonts() -> Fonts {
+    if std::env::var_os("SBP_NO_SYSTEM_FONTS").is_some() {
+        Fonts::Embedded
+    } else {
+        Fonts::WithSystem
     }
 }
 
-/// [`check_svg_path`] for every chart of `args`, before a batch runs.
+/// Writes `svg` rendered as a PNG (see [`raster::PNG_SCALE`]) to `path`.
 ///
 /// # Errors
-/// A chart path that is not `.svg`.
+/// Rendering and writing failures, naming the path.
+pub fn write_png(path: &Path, svg: &str) -> anyhow::Result<()> {
+    let bytes = raster::svg_to_png(svg, fonts())
+        .with_context(|| format!("cannot draw {}", path.display()))?;
+    write_atomically(path, &bytes)
+}
+
+/// Writes a chart as SVG or PNG, as its file name says ([`chart_format`]).
+///
+/// # Errors
+/// A refused name, rendering and writing failures.
+pub fn write_chart(flag: &str, path: &Path, svg: &str) -> anyhow::Result<()> {
+    match chart_format(flag, path)? {
+        PictureFormat::Svg => write_atomically(path, svg.as_bytes()),
+        PictureFormat::Png => write_png(path, svg),
+    }
+}
+
+/// [`chart_format`] for every chart of `args`, before a batch runs.
+///
+/// # Errors
+/// A chart path named for another image format.
 pub fn check_plot_paths(args: &PlotArgs) -> anyhow::Result<()> {
     for (flag, path) in [
         ("--plot", &args.plot),
@@ -81,7 +193,7 @@ pub fn check_plot_paths(args: &PlotArgs) -> anyhow::Result<()> {
         ("--plot-ratio-manhattan", &args.plot_ratio_manhattan),
     ] {
         if let Some(p) = path {
-            check_svg_path(flag, p)?;
+            chart_format(flag, p)?;
         }
     }
     Ok(())
@@ -102,22 +214,22 @@ pub fn write_batch_plots(
     if let Some(path) = &args.plot {
         let svg = chart::rate_svg(&batch::rate_chart(stats))
             .with_context(|| format!("cannot draw {}", path.display()))?;
-        write_svg("--plot", path, &svg)?;
+        write_chart("--plot", path, &svg)?;
     }
     if let Some(path) = &args.plot_moves {
         let svg = chart::moves_svg(&batch::moves_chart(stats, records))
             .with_context(|| format!("cannot draw {} (no instance was solved?)", path.display()))?;
-        write_svg("--plot-moves", path, &svg)?;
+        write_chart("--plot-moves", path, &svg)?;
     }
     if let Some(path) = &args.plot_ratio {
         let svg = chart::moves_svg(&batch::ratio_chart(stats))
             .with_context(|| format!("cannot draw {} (no instance was solved?)", path.display()))?;
-        write_atomically(path, svg.as_bytes())?;
+        write_chart("--plot-ratio", path, &svg)?;
     }
     if let Some(path) = &args.plot_ratio_manhattan {
         let svg = chart::moves_svg(&batch::manhattan_ratio_chart(stats))
             .with_context(|| format!("cannot draw {} (no instance was solved?)", path.display()))?;
-        write_svg("--plot-ratio-manhattan", path, &svg)?;
+        write_chart("--plot-ratio-manhattan", path, &svg)?;
     }
     Ok(())
 }
@@ -126,7 +238,7 @@ pub fn write_batch_plots(
 pub fn write_hop_plot(path: &Path, title: String, hops: Vec<Option<usize>>) -> anyhow::Result<()> {
     let svg = hops_svg(&HopPlot { title, hops })
         .with_context(|| format!("cannot draw {}", path.display()))?;
-    write_svg("--plot", path, &svg)
+    write_chart("--plot", path, &svg)
 }
 
 /// A grid graph for `sbp graph field --grid`: the open cells connected to the source, vertices
@@ -219,7 +331,7 @@ pub fn load_grid(spec: &str, source: &str, target: &str) -> anyhow::Result<GridG
 /// Writes the image of a field on a `--grid` graph: `potentials` per vertex of
 /// `g.grid`, source `s` and target `t` as vertices.
 pub fn write_grid_field(
-    path: &Path,
+    out: Pictures<'_>,
     g: &GridGraph,
     potentials: &[f64],
     s: usize,
@@ -246,29 +358,227 @@ pub fn write_grid_field(
         g.grid.cell(s),
         g.grid.cell(t),
     )
-    .with_context(|| format!("cannot draw {}", path.display()))?
+    .context("cannot draw the field")?
     .with_title(title);
-    write_svg("--svg", path, &picture.to_svg())
+    out.write(&picture.to_svg())
 }
 
-/// `sbp solve FILE --field TILE --svg OUT`: draws the tile's purpose field on the start board
-/// (without solving) and returns exit code 0.
+/// Where a still picture goes: `--svg FILE`, `--png FILE`, or both.
+#[derive(Debug, Clone, Copy)]
+pub struct Pictures<'a> {
+    /// `--svg FILE`.
+    pub svg: Option<&'a Path>,
+    /// `--png FILE`.
+    pub png: Option<&'a Path>,
+}
+
+impl Pictures<'_> {
+    /// Refuses names of the wrong format, before any work.
+    pub fn check(&self) -> anyhow::Result<()> {
+        if let Some(p) = self.svg {
+            check_svg_path("--svg", p)?;
+        }
+        if let Some(p) = self.png {
+            check_png_path("--png", p)?;
+        }
+        Ok(())
+    }
+
+    /// Writes `svg` to the SVG file and, rendered, to the PNG file.
+    pub fn write(&self, svg: &str) -> anyhow::Result<()> {
+        if let Some(p) = self.svg {
+            write_svg("--svg", p, svg)?;
+        }
+        if let Some(p) = self.png {
+            check_png_path("--png", p)?;
+            write_png(p, svg)?;
+        }
+        Ok(())
+    }
+}
+
+/// `sbp solve FILE --field TILE --svg OUT` (or `--png OUT`): draws the tile's purpose field
+/// on the start board (without solving) and returns exit code 0.
 pub fn write_tile_field(puzzle: &Puzzle, args: &SolveArgs) -> anyhow::Result<u8> {
     let name = source_name(&args.file);
-    let (Some(label), Some(path)) = (&args.field, &args.svg) else {
-        bail!("--field needs --svg FILE");
+    let out = Pictures {
+        svg: args.svg.as_deref(),
+        png: args.png.as_deref(),
     };
-    check_svg_path("--svg", path)?;
-    let svg = tile_field(puzzle, label, &name)?.to_svg();
-    write_atomically(path, svg.as_bytes())?;
+    let Some(label) = &args.field else {
+        bail!("--field needs --svg FILE or --png FILE");
+    };
+    if out.svg.is_none() && out.png.is_none() {
+        bail!("--field needs --svg FILE or --png FILE");
+    }
+    out.check()?;
+    out.write(&tile_field(puzzle, label, &name)?.to_svg())?;
     Ok(super::EXIT_OK)
 }
 
-/// Checks the picture options of `sbp solve` before solving: the speed of an animated SVG.
+/// The GIF options of `sbp solve`, `sbp view` and `sbp mapf`.
+#[derive(Debug, Args)]
+pub struct GifArgs {
+    /// Write the solution or plan as an animated GIF (loops; plays in chats and issue
+    /// trackers): at most --max-frames frames, sampled evenly over a longer solution (the
+    /// start and the end always in), at --cell-px pixels per cell.
+    #[arg(long, value_name = "FILE.gif")]
+    pub gif: Option<PathBuf>,
+    /// With --gif: the most frames (at least 2); longer solutions are sampled evenly.
+    #[arg(long, value_name = "N", default_value_t = movie::DEFAULT_MAX_FRAMES, requires = "gif", value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(2..=100_000))]
+    pub max_frames: usize,
+    /// With --gif: pixels per cell (default: as many as fit --gif-width, at most 40).
+    #[arg(long, value_name = "PX", requires = "gif", value_parser = clap::value_parser!(u32).range(1..=512))]
+    pub cell_px: Option<u32>,
+    /// With --gif and no --cell-px: the widest board in pixels.
+    #[arg(long, value_name = "PX", default_value_t = movie::DEFAULT_MAX_WIDTH, requires = "gif", value_parser = clap::value_parser!(u32).range(16..=4096))]
+    pub gif_width: u32,
+}
+
+impl GifArgs {
+    /// The options of the GIF at `fps` frames per second.
+    pub fn options(&self, fps: f64) -> GifOptions {
+        GifOptions {
+            max_frames: self.max_frames,
+            cell_px: self.cell_px,
+            max_width: self.gif_width,
+            fps,
+        }
+    }
+
+    /// Refuses a bad name or speed before any work.
+    pub fn check(&self, fps: f64) -> anyhow::Result<()> {
+        if let Some(p) = &self.gif {
+            check_gif_path("--gif", p)?;
+            if !(fps.is_finite() && (0.1..=movie::MAX_FPS).contains(&fps)) {
+                bail!(
+                    "--fps must be between 0.1 and {} frames per second for a GIF, got {}",
+                    movie::MAX_FPS,
+                    super::short_number(fps)
+                );
+            }
+        }
+        Ok(())
+    }
+}
+
+/// What a GIF holds, in one line.
+pub fn describe_gif(path: &Path, s: &GifSummary, unit: &str) -> String {
+    let sampled = if s.frames < s.steps + 1 {
+        format!(" (sampled from {} {unit})", s.steps)
+    } else {
+        format!(" ({} {unit})", s.steps)
+    };
+    format!(
+        "{}: GIF of {} frames{sampled}, {}×{} px at {} px per cell, {:.1} kB",
+        path.display(),
+        s.frames,
+        s.width,
+        s.height,
+        s.cell_px,
+        s.bytes as f64 / 1e3
+    )
+}
+
+/// Writes the GIF of a puzzle solution through the one output writer.
+///
+/// # Errors
+/// Drawing (moves that do not replay, too large a picture) and writing failures.
+pub fn write_puzzle_gif(
+    path: &Path,
+    puzzle: &Puzzle,
+    moves: &[Move],
+    title: &str,
+    opts: &GifOptions,
+) -> anyhow::Result<String> {
+    let mut summary = None;
+    super::output::write_with(path, |out| {
+        let s = movie::puzzle_gif(out, puzzle, moves, title, opts)
+            .with_context(|| format!("cannot draw {}", path.display()))?;
+        summary = Some(s);
+        Ok(())
+    })?;
+    Ok(describe_gif(path, &summary.expect("written"), "moves"))
+}
+
+/// Writes the GIF of a MAPF plan through the one output writer.
+///
+/// # Errors
+/// Drawing (a plan that does not fit the map, too large a picture) and writing failures.
+pub fn write_plan_gif(
+    path: &Path,
+    map: &Board,
+    goals: &[usize],
+    plan: &sbp::mapf::Plan,
+    title: &str,
+    opts: &GifOptions,
+) -> anyhow::Result<String> {
+    let mut summary = None;
+    super::output::write_with(path, |out| {
+        let s = movie::plan_gif(out, map, goals, plan, title, opts)
+            .with_context(|| format!("cannot draw {}", path.display()))?;
+        summary = Some(s);
+        Ok(())
+    })?;
+    Ok(describe_gif(path, &summary.expect("written"), "steps"))
+}
+
+/// The first and the last frame of a solution side by side, as one PNG (`--png FILE`): the
+/// still frames `--svg-frames` writes, rendered.
+///
+/// # Errors
+/// Moves that do not replay; rendering and writing failures.
+pub fn write_ends_png(
+    path: &Path,
+    puzzle: &Puzzle,
+    moves: &[Move],
+    name: &str,
+) -> anyhow::Result<()> {
+    check_png_path("--png", path)?;
+    let mut end = puzzle.start.clone();
+    for (i, &m) in moves.iter().enumerate() {
+        end.apply(m)
+            .with_context(|| format!("move {} of the solution does not replay", i + 1))?;
+    }
+    let n = moves.len();
+    let first = frame_svg(puzzle, &puzzle.start, None, &format!("{name} · start"));
+    let last = frame_svg(puzzle, &end, None, &format!("{name} · after {n} moves"));
+    let render = |svg: &str| {
+        raster::Svg::parse(svg, fonts())
+            .and_then(|d| d.render(raster::PNG_SCALE))
+            .with_context(|| format!("cannot draw {}", path.display()))
+    };
+    let both = raster::side_by_side(&[render(&first)?, render(&last)?], 40)
+        .with_context(|| format!("cannot draw {}", path.display()))?;
+    let bytes =
+        raster::png_bytes(&both).with_context(|| format!("cannot draw {}", path.display()))?;
+    write_atomically(path, &bytes)
+}
+
+/// The `--png` and `--gif` of `sbp solve` for `moves` (held, or read back from the moves
+/// file).
+pub fn write_solve_raster(puzzle: &Puzzle, moves: &[Move], args: &SolveArgs) -> anyhow::Result<()> {
+    let name = source_name(&args.file);
+    if let Some(path) = &args.png {
+        write_ends_png(path, puzzle, moves, &name)?;
+    }
+    if let Some(path) = &args.gifs.gif {
+        let line = write_puzzle_gif(path, puzzle, moves, &name, &args.gifs.options(args.fps))?;
+        eprintln!("sbp: {line}");
+    }
+    Ok(())
+}
+
+/// Checks the picture options of `sbp solve` before solving: the names, and the speed of an
+/// animated SVG or GIF.
 pub fn check_solve_pictures(args: &SolveArgs) -> anyhow::Result<()> {
     if let Some(p) = &args.svg {
         check_svg_path("--svg", p)?;
     }
+    if let Some(p) = &args.png {
+        check_png_path("--png", p)?;
+    }
+    args.gifs.check(args.fps)?;
     if args.svg.is_some() && check_fps(args.fps).is_err() {
         bail!(
             "--fps must be between {MIN_FPS} and {MAX_FPS} moves per second, got {}",
@@ -304,7 +614,7 @@ pub fn write_solve_pictures(
     if let Some(dir) = &args.svg_frames {
         write_frames(dir, puzzle, sol, &name)?;
     }
-    Ok(())
+    write_solve_raster(puzzle, &sol.moves, args)
 }
 
 /// Most moves an animated `--svg` draws (the document grows by about 50 bytes a move per

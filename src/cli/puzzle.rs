@@ -40,6 +40,11 @@ pub fn run_solve(args: &SolveArgs) -> anyhow::Result<u8> {
         let mut file = super::moves_file::MovesFile::create(path, &puzzle.labels)?;
         let sol = solve_into_with(&puzzle, &opts, &mut file, &super::progress::TableBar::new());
         file.commit()?;
+        if args.png.is_some() || args.gifs.gif.is_some() {
+            let text = sbp::text::read_text(path)?;
+            let moves = sbp::view::moves::read_moves(&text, &source_name(path), &puzzle)?;
+            super::pictures::write_solve_raster(&puzzle, &moves, args)?;
+        }
         super::view::after_solve(args, &puzzle, &sol, Some(path))?;
         write_result(&mut std::io::stdout().lock(), args, &puzzle, &sol)?;
         return Ok(exit_code(sol.status));

@@ -46,8 +46,9 @@ pub struct RouteArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
-    /// Draw the hops to delivery per trial and their histogram (the paper's Fig. 14) as SVG.
-    #[arg(long, value_name = "FILE.svg")]
+    /// Draw the hops to delivery per trial and their histogram (the paper's Fig. 14) as SVG
+    /// (PNG when FILE ends in `.png`).
+    #[arg(long, value_name = "FILE.svg|.png")]
     plot: Option<PathBuf>,
     /// Stop after this many seconds (exit 1, nothing printed but the reason).
     #[arg(long, allow_negative_numbers = true, value_parser = super::parse_time_limit)]
@@ -64,6 +65,9 @@ enum ModeArg {
 
 /// Runs `sbp route` (within `--time-limit`, when given).
 pub fn run(args: RouteArgs) -> anyhow::Result<u8> {
+    if let Some(p) = &args.plot {
+        super::pictures::chart_format("--plot", p)?;
+    }
     super::with_time_limit(args.time_limit, "routing", move || run_route(&args))
 }
 

@@ -113,7 +113,8 @@ impl SearchArgs {
     clippy::struct_excessive_bools,
     reason = "command-line flags: clap maps each switch to a bool"
 )]
-#[command(group(clap::ArgGroup::new("motion").args(["animate", "svg"]).multiple(true)))]
+#[command(group(clap::ArgGroup::new("motion").args(["animate", "svg", "gif"]).multiple(true)))]
+#[command(group(clap::ArgGroup::new("still").args(["svg", "png"]).multiple(true)))]
 pub struct SolveArgs {
     /// Puzzle file (start board, optional goal board), or a MovingAI map (`.map`) with
     /// `--scen`.
@@ -166,7 +167,7 @@ pub struct SolveArgs {
     #[arg(long)]
     pub animate: bool,
     /// Moves per second of the animation (0.1 to 1000), of a --cast recording and of an
-    /// animated --svg. With --plain: the pace of the frames on a terminal; when standard output
+    /// animated --svg; frames per second of a --gif (0.1 to 50). With --plain: the pace of the frames on a terminal; when standard output
     /// is not a terminal the frames are written at once.
     #[arg(long, default_value_t = 8.0, requires = "motion")]
     pub fps: f64,
@@ -191,10 +192,15 @@ pub struct SolveArgs {
     /// tile's purpose field on the start board instead.
     #[arg(long, value_name = "FILE.svg")]
     pub svg: Option<PathBuf>,
-    /// With --svg: draw the purpose field of the tile with this label on the start board —
-    /// cells shaded by potential, positive flows as arrows, the tile's cell (at 1) and goal cell
-    /// (at 0) marked — and stop (the board is not solved).
-    #[arg(long, value_name = "TILE", requires = "svg", conflicts_with_all = ["animate", "svg_frames"])]
+    /// Write the first and the last frame of the solution side by side as a PNG (the still
+    /// frames of --svg-frames, rendered at 2 pixels per unit with the embedded font); with
+    /// --field TILE, that tile's purpose field instead.
+    #[arg(long, value_name = "FILE.png")]
+    pub png: Option<PathBuf>,
+    /// With --svg or --png: draw the purpose field of the tile with this label on the start
+    /// board — cells shaded by potential, positive flows as arrows, the tile's cell (at 1) and
+    /// goal cell (at 0) marked — and stop (the board is not solved).
+    #[arg(long, value_name = "TILE", requires = "still", conflicts_with_all = ["animate", "svg_frames", "gif"])]
     pub field: Option<String>,
     /// Write one still SVG per frame into DIR: frame-0000.svg (the start) to frame-N.svg.
     #[arg(long, value_name = "DIR")]
@@ -208,6 +214,8 @@ pub struct SolveArgs {
     /// Write the solution as a self-contained HTML player (see `sbp view`).
     #[arg(long, value_name = "FILE.html")]
     pub view: Option<PathBuf>,
+    #[command(flatten)]
+    pub gifs: super::pictures::GifArgs,
     #[command(flatten)]
     pub search: SearchArgs,
 }

@@ -41,9 +41,17 @@ pub struct ViewArgs {
     #[arg(long, value_name = "N")]
     pub agents: Option<usize>,
     /// Where to write the page (default: INPUT with the extension `.html`, in the current
-    /// directory).
+    /// directory; no page unless asked when --gif or --png is given).
     #[arg(long, value_name = "FILE.html")]
     pub out: Option<PathBuf>,
+    /// A puzzle solution's first and last frame side by side as a PNG.
+    #[arg(long, value_name = "FILE.png", conflicts_with_all = ["plan", "map"])]
+    pub png: Option<PathBuf>,
+    #[command(flatten)]
+    pub gifs: super::pictures::GifArgs,
+    /// With --gif: frames per second (0.1 to 50).
+    #[arg(long, default_value_t = 8.0, requires = "gif")]
+    pub fps: f64,
 }
 
 /// Writes a page through the one output writer (a temporary file renamed into place for a
@@ -111,12 +119,21 @@ fn default_out(input: &Path) -> PathBuf {
 }
 
 pub fn run(args: &ViewArgs) -> anyhow::Result<u8> {
-    let out = args.out.clone().unwrap_or_else(|| default_out(&args.input));
+    let pictures_only = args.gifs.gif.is_some() || args.png.is_some();
+    let out = match &args.out {
+        Some(p) => Some(p.clone()),
+        None if pictures_only => None,
+        None => Some(default_out(&args.input)),
+    };
+    args.gifs.check(args.fps)?;
+    if let Some(p) = &args.png {
+        super::pictures::check_png_path("--png", p)?;
+    }
     if let Some(plan) = &args.plan {
-        return view_plan(args, &args.input, plan, &out);
+        return view_plan(args, &args.input, plan, out.as_deref());
     }
     if let Some(map) = &args.map {
-        return view_plan(args, map, &args.input, &out);
+        return view_plan(args, map, &args.input, out.as_deref());
     }
     if super::maps::is_map(&args.input) && args.scen.is_none() {
         bail!(
@@ -147,14 +164,34 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<u8> {
     if moves.is_empty() {
         info.push((String::new(), "no solution given: play it yourself".into()));
     }
-    println!(
-        "{}",
-        puzzle_page(&out, &puzzle, &moves, source_name(&args.input), info)?
-    );
+    let title = source_name(&args.input);
+    if let Some(path) = &args.png {
+        super::pictures::write_ends_png(path, &puzzle, &moves, &title)?;
+        println!(
+            "{}: first and last frame, {} moves",
+            path.display(),
+            moves.len()
+        );
+    }
+    if let Some(path) = &args.gifs.gif {
+        let opts = args.gifs.options(args.fps);
+        println!(
+            "{}",
+            super::pictures::write_puzzle_gif(path, &puzzle, &moves, &title, &opts)?
+        );
+    }
+    if let Some(out) = &out {
+        println!("{}", puzzle_page(out, &puzzle, &moves, title, info)?);
+    }
     Ok(EXIT_OK)
 }
 
-fn view_plan(args: &ViewArgs, map_path: &Path, plan_path: &Path, out: &Path) -> anyhow::Result<u8> {
+fn view_plan(
+    args: &ViewArgs,
+    map_path: &Path,
+    plan_path: &Path,
+    out: Option<&Path>,
+) -> anyhow::Result<u8> {
     let map: Board = read_map_file(map_path)?;
     let text = read_text(plan_path)?;
     let file = read_plan_file(&text, &source_name(plan_path))?;
@@ -209,6 +246,17 @@ fn view_plan(args: &ViewArgs, map_path: &Path, plan_path: &Path, out: &Path) -> 
         }
     };
     info.push(("check".into(), verdict));
+    if let Some(path) = &args.gifs.gif {
+        let opts = args.gifs.options(args.fps);
+        let title = source_name(plan_path);
+        println!(
+            "{}",
+            super::pictures::write_plan_gif(path, &map, &goals, &plan, &title, &opts)?
+        );
+    }
+    let Some(out) = out else {
+        return Ok(EXIT_OK);
+    };
     let page = PlanPage {
         map: &map,
         starts: &starts,

@@ -117,7 +117,10 @@ pub struct Layout {
 impl Layout {
     /// The pixel at the centre of `cell` (row-major index).
     pub fn centre(&self, cell: usize) -> (u32, u32) {
-        let (r, c) = ((cell / self.cols as usize) as u32, (cell % self.cols as usize) as u32);
+        let (r, c) = (
+            (cell / self.cols as usize) as u32,
+            (cell % self.cols as usize) as u32,
+        );
         (
             self.left + c * self.cell + self.cell / 2,
             self.top + r * self.cell + self.cell / 2,
@@ -126,7 +129,10 @@ impl Layout {
 
     /// The top-left pixel of `cell`.
     fn corner(&self, cell: usize) -> (u32, u32) {
-        let (r, c) = ((cell / self.cols as usize) as u32, (cell % self.cols as usize) as u32);
+        let (r, c) = (
+            (cell / self.cols as usize) as u32,
+            (cell % self.cols as usize) as u32,
+        );
         (self.left + c * self.cell, self.top + r * self.cell)
     }
 }
@@ -334,7 +340,7 @@ impl<W: Write> Canvas<W> {
     /// The caption and the progress bar of step `k` of `n`.
     fn chrome(&mut self, title: &str, k: usize, n: usize, unit: &str) -> Result<(), DrawError> {
         let w = self.layout.width;
-        let text = format!("{title} · {unit} {k}/{n}");
+        let text = fit_caption(title, &format!(" · {unit} {k}/{n}"), w);
         let svg = format!(
             r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{CAPTION}" font-family="sans-serif"><rect width="100%" height="100%" fill="white"/><text x="{}" y="13" font-size="12" text-anchor="middle" fill="{INK}">{}</text></svg>"#,
             w / 2,
@@ -351,7 +357,10 @@ impl<W: Write> Canvas<W> {
         } else {
             (u64::from(bar_w) * k as u64 / n as u64) as u32
         };
-        let (fill, track) = (self.palette.index(rgb(BAR_FILL)), self.palette.index(rgb(TRACK)));
+        let (fill, track) = (
+            self.palette.index(rgb(BAR_FILL)),
+            self.palette.index(rgb(TRACK)),
+        );
         let row: Vec<u8> = (0..bar_w)
             .map(|x| if x < done { fill } else { track })
             .collect();
@@ -412,6 +421,19 @@ impl<W: Write> Canvas<W> {
     }
 }
 
+/// `title` and `tail`, the title cut from the left (after an ellipsis) so that the caption
+/// fits `width` pixels at 12 pixels a line (about 7 pixels a character, generously).
+fn fit_caption(title: &str, tail: &str, width: u32) -> String {
+    let room = (width.saturating_sub(12) / 7) as usize;
+    let (t, n) = (title.chars().count(), tail.chars().count());
+    if t + n <= room {
+        return format!("{title}{tail}");
+    }
+    let keep = room.saturating_sub(n + 1);
+    let cut: String = title.chars().skip(t - keep.min(t)).collect();
+    format!("…{cut}{tail}")
+}
+
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
@@ -448,10 +470,12 @@ fn delay_ms(i: usize, count: usize, fps: f64) -> u32 {
 /// A cell with 1-pixel white lines on its top and left edges (the floor's grid), as RGB.
 fn cell_pixmap(side: u32, fill: [u8; 3]) -> Result<Pixmap, DrawError> {
     let mut p = new_pixmap(side, side)?;
-    p.fill(resvg::tiny_skia::Color::from_rgba8(fill[0], fill[1], fill[2], 255));
+    p.fill(resvg::tiny_skia::Color::from_rgba8(
+        fill[0], fill[1], fill[2], 255,
+    ));
     if side >= 6 {
-        let white = resvg::tiny_skia::PremultipliedColorU8::from_rgba(255, 255, 255, 255)
-            .expect("opaque");
+        let white =
+            resvg::tiny_skia::PremultipliedColorU8::from_rgba(255, 255, 255, 255).expect("opaque");
         let s = side as usize;
         let px = p.pixels_mut();
         for i in 0..s {
@@ -651,14 +675,7 @@ enum MapCell {
 fn plan_palette() -> Palette {
     let floor = rgb(FLOOR_FILL);
     let ink = rgb(INK);
-    let mut wanted = vec![
-        WHITE,
-        floor,
-        rgb(WALL),
-        ink,
-        rgb(BAR_FILL),
-        rgb(TRACK),
-    ];
+    let mut wanted = vec![WHITE, floor, rgb(WALL), ink, rgb(BAR_FILL), rgb(TRACK)];
     wanted.extend((1..16).map(|i| mix(ink, WHITE, f64::from(i) / 16.0)));
     for k in 0..AGENT_COLOURS {
         wanted.push(agent_rgb(k));
@@ -690,7 +707,13 @@ fn map_sprite(side: u32, what: MapCell) -> Result<Pixmap, DrawError> {
             let mut paint = Paint::default();
             paint.set_color_rgba8(a[0], a[1], a[2], 255);
             paint.anti_alias = true;
-            p.fill_path(&path, &paint, FillRule::Winding, Transform::identity(), None);
+            p.fill_path(
+                &path,
+                &paint,
+                FillRule::Winding,
+                Transform::identity(),
+                None,
+            );
             Ok(p)
         }
     }
@@ -850,7 +873,11 @@ pub fn decode_gif(bytes: &[u8]) -> Result<DecodedGif, DrawError> {
     let mut frames = Vec::new();
     while let Some(f) = d.read_next_frame().map_err(bad)? {
         let palette = f.palette.clone().unwrap_or_else(|| global.clone());
-        let (fx, fy, fw) = (usize::from(f.left), usize::from(f.top), usize::from(f.width));
+        let (fx, fy, fw) = (
+            usize::from(f.left),
+            usize::from(f.top),
+            usize::from(f.width),
+        );
         for (j, &ix) in f.buffer.iter().enumerate() {
             if Some(ix) == f.transparent {
                 continue;
@@ -879,6 +906,18 @@ mod tests {
     use super::*;
     use crate::solution::Status;
     use crate::solve::{SolveOptions, solve};
+
+    #[test]
+    fn long_titles_are_cut_from_the_left() {
+        assert_eq!(fit_caption("a.txt", " · move 3/9", 240), "a.txt · move 3/9");
+        let long = "/very/long/path/to/some/puzzle/file/named/15-1blank.txt";
+        let c = fit_caption(long, " · move 30/57", 240);
+        assert!(
+            c.starts_with('…') && c.ends_with("15-1blank.txt · move 30/57"),
+            "{c}"
+        );
+        assert!(c.chars().count() <= 228 / 7, "{c}");
+    }
 
     #[test]
     fn samples_keep_the_ends_and_never_exceed_the_cap() {
@@ -934,7 +973,11 @@ mod tests {
 
     #[test]
     fn bad_plans_and_options_are_errors() {
-        let map = Board::new(2, 2, vec![Cell::Blank, Cell::Wall, Cell::Blank, Cell::Blank]);
+        let map = Board::new(
+            2,
+            2,
+            vec![Cell::Blank, Cell::Wall, Cell::Blank, Cell::Blank],
+        );
         let plan = Plan {
             steps: vec![vec![0], vec![1]],
         };
