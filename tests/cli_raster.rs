@@ -75,7 +75,7 @@ fn expected(puzzle: &Puzzle, board: &Board, cell: usize) -> [u8; 3] {
         Cell::Blank => rgb(FLOOR_FILL),
         Cell::Wall => rgb(sbp_wall()),
         c if puzzle.goal.cell(cell) == c => rgb(HOME),
-        _ => rgb(AWAY),
+        Cell::Tile(_) => rgb(AWAY),
     }
 }
 

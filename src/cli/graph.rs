@@ -186,17 +186,11 @@ pub fn run(cmd: GraphCommand) -> anyhow::Result<u8> {
             png,
             time_limit,
         } => {
-            let pictures = super::pictures::Pictures {
-                svg: svg.as_deref(),
-                png: png.as_deref(),
-            };
+            let pictures = super::pictures::Pictures::of(svg.as_ref(), png.as_ref());
             pictures.check()?;
             let input = field_input(graph, grid.as_deref(), &source, &target, pictures)?;
             super::with_time_limit(time_limit, "graph field", move || {
-                let pictures = super::pictures::Pictures {
-                    svg: svg.as_deref(),
-                    png: png.as_deref(),
-                };
+                let pictures = super::pictures::Pictures::of(svg.as_ref(), png.as_ref());
                 let request = FieldRequest {
                     source: &source,
                     target: &target,

@@ -372,7 +372,15 @@ pub struct Pictures<'a> {
     pub png: Option<&'a Path>,
 }
 
-impl Pictures<'_> {
+impl<'a> Pictures<'a> {
+    /// The pictures of `--svg` and `--png`.
+    pub fn of(svg: Option<&'a PathBuf>, png: Option<&'a PathBuf>) -> Pictures<'a> {
+        Pictures {
+            svg: svg.map(PathBuf::as_path),
+            png: png.map(PathBuf::as_path),
+        }
+    }
+
     /// Refuses names of the wrong format, before any work.
     pub fn check(&self) -> anyhow::Result<()> {
         if let Some(p) = self.svg {
@@ -401,10 +409,7 @@ impl Pictures<'_> {
 /// on the start board (without solving) and returns exit code 0.
 pub fn write_tile_field(puzzle: &Puzzle, args: &SolveArgs) -> anyhow::Result<u8> {
     let name = source_name(&args.file);
-    let out = Pictures {
-        svg: args.svg.as_deref(),
-        png: args.png.as_deref(),
-    };
+    let out = Pictures::of(args.svg.as_ref(), args.png.as_ref());
     let Some(label) = &args.field else {
         bail!("--field needs --svg FILE or --png FILE");
     };

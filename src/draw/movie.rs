@@ -18,6 +18,7 @@
 //! a still), and the pictures here are flat colours that fit a 256-colour palette.
 
 use std::collections::HashMap;
+use std::collections::hash_map::Entry;
 use std::io::Write;
 
 use resvg::tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, Transform};
@@ -597,25 +598,23 @@ pub fn puzzle_gif<W: Write>(
             applied += 1;
         }
         let moving = (i > 0 && i + 1 < steps.len()).then(|| moves[k - 1].tile);
-        for cell in 0..cells {
+        for (cell, slot) in shown.iter_mut().enumerate() {
             let what = match board.cell(cell) {
                 Cell::Wall => PuzzleCell::Wall,
                 Cell::Blank => PuzzleCell::Floor,
                 c @ Cell::Tile(t) => {
                     let shade = if Some(t) == moving {
                         2
-                    } else if puzzle.goal.cell(cell) == c {
-                        0
                     } else {
-                        1
+                        u8::from(puzzle.goal.cell(cell) != c)
                     };
                     PuzzleCell::Tile(t, shade)
                 }
             };
-            if shown[cell] != Some(what) {
+            if *slot != Some(what) {
                 let sprite = sprites.get(what, &mut canvas.palette)?.clone();
                 canvas.put_cell(cell, &sprite);
-                shown[cell] = Some(what);
+                *slot = Some(what);
             }
         }
         canvas.chrome(title, k, n, "move")?;
@@ -719,25 +718,8 @@ fn map_sprite(side: u32, what: MapCell) -> Result<Pixmap, DrawError> {
     }
 }
 
-/// Writes a MAPF plan on `map` as an animated GIF to `out`: walls dark, each agent a disc in
-/// its colour ([`agent_rgb`]), each goal cell a light shade of its agent's colour.
-///
-/// # Errors
-/// [`DrawError::BadValue`] for an empty plan, steps of different sizes, cells off the map or
-/// on walls, goals not one per agent, bad options or too large a picture;
-/// [`DrawError::Render`] when writing fails.
-///
-/// # Complexity
-/// `O(steps · agents)` to check, plus per frame `O(cells + changed cells · cell² + picture)`.
-pub fn plan_gif<W: Write>(
-    out: W,
-    map: &Board,
-    goals: &[usize],
-    plan: &Plan,
-    title: &str,
-    opts: &GifOptions,
-) -> Result<GifSummary, DrawError> {
-    check_options(opts)?;
+/// Checks that `plan` and `goals` fit `map`; the number of cells.
+fn check_plan(map: &Board, goals: &[usize], plan: &Plan) -> Result<usize, DrawError> {
     let Some(first) = plan.steps.first() else {
         return Err(DrawError::Empty("the plan has no step".into()));
     };
@@ -768,6 +750,29 @@ pub fn plan_gif<W: Write>(
             "goal cell {c} is not an open cell of the map"
         )));
     }
+    Ok(cells)
+}
+
+/// Writes a MAPF plan on `map` as an animated GIF to `out`: walls dark, each agent a disc in
+/// its colour ([`agent_rgb`]), each goal cell a light shade of its agent's colour.
+///
+/// # Errors
+/// [`DrawError::BadValue`] for an empty plan, steps of different sizes, cells off the map or
+/// on walls, goals not one per agent, bad options or too large a picture;
+/// [`DrawError::Render`] when writing fails.
+///
+/// # Complexity
+/// `O(steps · agents)` to check, plus per frame `O(cells + changed cells · cell² + picture)`.
+pub fn plan_gif<W: Write>(
+    out: W,
+    map: &Board,
+    goals: &[usize],
+    plan: &Plan,
+    title: &str,
+    opts: &GifOptions,
+) -> Result<GifSummary, DrawError> {
+    check_options(opts)?;
+    let cells = check_plan(map, goals, plan)?;
     let l = layout(map.rows(), map.cols(), opts)?;
     let n = plan.steps.len() - 1;
     let steps = sample_steps(n, opts.max_frames);
@@ -794,16 +799,16 @@ pub fn plan_gif<W: Write>(
         for (a, &c) in plan.steps[k].iter().enumerate() {
             now[c] = MapCell::Agent(colour(a), ground[c]);
         }
-        for cell in 0..cells {
-            let what = now[cell];
-            if shown[cell] != Some(what) {
-                if !cache.contains_key(&what) {
-                    let p = map_sprite(l.cell, what)?;
-                    cache.insert(what, canvas.palette.indices(&p));
-                }
-                let sprite = cache[&what].clone();
-                canvas.put_cell(cell, &sprite);
-                shown[cell] = Some(what);
+        for (cell, (slot, &what)) in shown.iter_mut().zip(&now).enumerate() {
+            if *slot != Some(what) {
+                let sprite = match cache.entry(what) {
+                    Entry::Occupied(e) => e.into_mut(),
+                    Entry::Vacant(e) => {
+                        e.insert(canvas.palette.indices(&map_sprite(l.cell, what)?))
+                    }
+                };
+                canvas.put_cell(cell, sprite);
+                *slot = Some(what);
             }
         }
         canvas.chrome(title, k, n, "step")?;
@@ -955,7 +960,7 @@ mod tests {
         let colour_of = |board: &Board, cell: usize| match board.cell(cell) {
             Cell::Blank => rgb(FLOOR_FILL),
             Cell::Wall => rgb(WALL),
-            c => {
+            c @ Cell::Tile(_) => {
                 if p.goal.cell(cell) == c {
                     rgb(HOME)
                 } else {

@@ -1,5 +1,5 @@
 //! SVG to PNG in pure Rust: the documents of this module's siblings rendered with `resvg`,
-//! text set in the font embedded in the binary (a subset of DejaVu Sans, `assets/fonts/`),
+//! text set in the font embedded in the binary (a subset of `DejaVu Sans`, `assets/fonts/`),
 //! system fonts only in addition — so a PNG has its text on a machine without any font.
 
 use std::sync::{Arc, OnceLock};
@@ -9,7 +9,7 @@ use resvg::usvg::{self, fontdb};
 
 use super::DrawError;
 
-/// The embedded font: DejaVu Sans cut to Latin, Greek, punctuation, arrows and mathematical
+/// The embedded font: `DejaVu Sans` cut to Latin, Greek, punctuation, arrows and mathematical
 /// operators (about 110 kB; licence in `assets/fonts/LICENSE`).
 pub const EMBEDDED_FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans-sbp.ttf");
 /// The family name of [`EMBEDDED_FONT`], which `sans-serif` and unnamed text resolve to.
