@@ -6,6 +6,7 @@ mod mapf_check;
 
 mod architecture;
 mod auto_improve;
+mod beam;
 mod cli_animate;
 mod cli_animate_pty;
 mod cli_batch;
@@ -17,6 +18,7 @@ mod cli_mapf_journal;
 mod cli_maps;
 mod cli_optimal;
 mod cli_pictures;
+mod cli_raster;
 mod cli_solve;
 mod docs_examples;
 mod draw_props;
