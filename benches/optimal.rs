@@ -1,8 +1,11 @@
 //! Pattern-database lookups and IDA* on Korf instances.
 //!
-//! Uses the 6-6-3 tables (one-blank tables, about 11.5 MB, built into the cache directory on
-//! the first run, `$XDG_CACHE_HOME/sbp` or `~/.cache/sbp`, in about half a minute) so that the
-//! bench starts quickly; `SBP_BENCH_PARTITION=7-7-1` measures the 7-7-1 tables instead (115 MB,
+//! Uses the default tables (`auto`: the one-blank 6-6-3 tables in Korf and Felner's block
+//! shape, about 11.5 MB, built into the cache directory on the first run, `$XDG_CACHE_HOME/sbp`
+//! or `~/.cache/sbp`, in a few seconds) so that the bench starts quickly; each `ida-korf`
+//! instance prints its nodes, so criterion's time over them is the time per node of the
+//! one-blank search (`optimal::lean`). `SBP_BENCH_PARTITION=6-6-3` measures the goal-order
+//! strips of the same sizes, `SBP_BENCH_PARTITION=7-7-1` the 7-7-1 tables (115 MB,
 //! a few minutes to build once), `SBP_BENCH_PARTITION=7-8` the 7-8 ones (the 8-tile table is a
 //! free-cell table, 576 MB).
 
@@ -21,7 +24,7 @@ fn korf() -> Vec<KorfInstance> {
 }
 
 fn options() -> OptimalOptions {
-    let spec = std::env::var("SBP_BENCH_PARTITION").unwrap_or_else(|_| "6-6-3".into());
+    let spec = std::env::var("SBP_BENCH_PARTITION").unwrap_or_else(|_| "auto".into());
     OptimalOptions {
         partition: PartitionSpec::parse(&spec).expect("partition"),
         ..OptimalOptions::default()

@@ -153,11 +153,10 @@ impl Lean<'_> {
             n += 1;
         }
         let kids = &mut kids[..n];
-        let bound = limit - g - 1;
         for kid in kids.iter_mut() {
             let pat = &self.direct[kid.p as usize];
             kid.sum = self.sum + u32::from(kid.value) - u32::from(pat.value);
-            if kid.sum > bound {
+            if g + 1 + kid.sum > limit {
                 self.next = self.next.min(g + 1 + kid.sum);
                 continue;
             }
@@ -182,7 +181,7 @@ impl Lean<'_> {
             if !self.reflected.is_empty() {
                 let rp = &self.reflected[kid.q as usize];
                 rsum = self.rsum + u32::from(kid.rvalue) - u32::from(rp.value);
-                if rsum > bound {
+                if g + 1 + rsum > limit {
                     self.next = self.next.min(g + 1 + rsum);
                     continue;
                 }
@@ -361,5 +360,71 @@ pub fn ida_one_blank(
         if limits.exceeded(search.nodes) {
             return Some((IdaOutcome::Stopped { lower_bound: limit }, stats));
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optimal::ida::ida_star;
+    use crate::optimal::{OptimalOptions, PartitionSpec, tables};
+    use crate::puzzle::Puzzle;
+    use rand::{RngExt, SeedableRng};
+
+    /// `goal` scrambled by a random walk of `steps` legal moves.
+    fn scrambled(goal: &Puzzle, steps: usize, rng: &mut rand_chacha::ChaCha8Rng) -> Puzzle {
+        let mut p = goal.clone();
+        for _ in 0..steps {
+            let moves = p.start.legal_moves();
+            let mv = moves[rng.random_range(0..moves.len())];
+            p.start.apply(mv).unwrap();
+        }
+        p
+    }
+
+    /// The lean search and the generic IDA* on the same tables: the same outcome (so the same
+    /// path), the same nodes and iterations, on open boards (with the reflection and the
+    /// block partition) and walled ones, and a node limit stops both alike.
+    #[test]
+    fn lean_search_is_the_generic_ida() {
+        let boards = [
+            ("1 2 3\n4 5 6\n7 8 .\n", 1 << 12, 30),
+            (". 1 2 3\n4 5 6 7\n8 9 10 11\n12 13 14 15\n", 1 << 16, 16),
+            ("1 2 3 4\n5 6 7 8\n9 10 11 .\n", 1 << 14, 20),
+            ("1 . 2\n3 # 4\n5 6 7\n", 1 << 10, 40),
+            ("1 2 3 4\n5 # # 6\n7 8 9 .\n", 1 << 12, 40),
+        ];
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(20);
+        for (text, max_entries, steps) in boards {
+            let goal = Puzzle::parse(text, "g").unwrap();
+            let options = OptimalOptions {
+                partition: PartitionSpec::Auto { max_entries },
+                ..OptimalOptions::default()
+            };
+            let t = tables(&goal, &options).unwrap();
+            let g = Geometry::of(&goal.start).unwrap();
+            let tiles = goal.tile_count();
+            let target = Position::of(&g, &goal.goal, tiles).unwrap();
+            for case in 0..8 {
+                let p = scrambled(&goal, steps, &mut rng);
+                let start = Position::of(&g, &p.start, tiles).unwrap();
+                let limits = Limits {
+                    deadline: None,
+                    max_nodes: (case % 4 == 3).then_some(200),
+                };
+                let want = ida_star(&g, &t.bound, &start, &target, limits);
+                let got = ida_one_blank(&g, &t.bound, &start, &target, limits).unwrap();
+                assert_eq!(got, want, "{text} case {case}:\n{}", p.to_text(false));
+                if let IdaOutcome::Found(path) = &got.0 {
+                    p.verify(&start.moves(&g, path)).unwrap();
+                }
+            }
+        }
+        // Two blanks: not this search's.
+        let two = Puzzle::parse("1 2 3\n4 5 6\n7 . .\n", "g").unwrap();
+        let g = Geometry::of(&two.start).unwrap();
+        let t = tables(&two, &OptimalOptions::default()).unwrap();
+        let s = Position::of(&g, &two.start, two.tile_count()).unwrap();
+        assert!(ida_one_blank(&g, &t.bound, &s, &s, Limits::default()).is_none());
     }
 }
