@@ -97,6 +97,9 @@ pub const MAX_TABLE: usize = 1 << 26;
 /// Weight of a stage's tiles (their distances and their conflicts among themselves) against
 /// the other tiles' in the staged runs on open rectangles.
 pub const STAGE_WEIGHT: u32 = 4;
+
+/// Weight of the other tiles in a stage (1: they are ranked too, so a stage's moves also
+/// bring them closer; measured on two 10×10 boards: weight 0 gave 7–16 % longer solutions).
 const OTHER_WEIGHT: u32 = 1;
 
 /// Open rectangles of at most this many cells are searched whole; larger ones are peeled a
@@ -138,6 +141,8 @@ pub struct Model {
     /// Tiles of the current stage (weight [`Model::k`]; a run ends when they are all home).
     stage: Vec<bool>,
     k: u32,
+    /// Weight of the other tiles.
+    other: u32,
     /// Linear conflicts on (open rectangles only).
     conflicts: bool,
     start_cells: Vec<u16>,
@@ -308,6 +313,7 @@ impl Model {
             dist,
             stage,
             k,
+            other: OTHER_WEIGHT,
             conflicts,
             start_cells,
             start_blanks,
@@ -339,60 +345,86 @@ impl Model {
         }
     }
 
+    /// True when tile `t` tells states apart: every tile in whole-board runs; in a stage only
+    /// its own tiles, so that states differing only in where the other tiles are count as one
+    /// (the blanks' cells count always). A stage's plateaus are then finite and the seen-set
+    /// drives the beam off them.
+    #[inline]
+    fn counts(&self, t: u16) -> bool {
+        self.k == 1 || self.stage[usize::from(t)]
+    }
+
     #[inline]
     fn weight(&self, t: u16) -> u32 {
         if self.stage[usize::from(t)] {
             self.k
         } else {
-            OTHER_WEIGHT
+            self.other
         }
     }
 
-    /// Weighted pairs of tiles in linear conflict on the row (`horizontal`) or column of
-    /// vertex `v`: pairs of tiles whose goals lie on that line and whose order there is the
-    /// reverse of their goals' order, weighing [`Model::k`] when both are stage tiles and 1
-    /// otherwise. `O(line length + pairs)`; the first 64 tiles of a line that belong to it
-    /// are compared. Zero on boards without conflicts.
-    fn line_conflicts(&self, cells: &[u16], v: u32, horizontal: bool) -> u32 {
+    /// Weighted conflicts of tile `t`, standing on vertex `at`, with the other tiles of the
+    /// row (`horizontal`) or column through `at`, when that line holds `t`'s goal (else 0);
+    /// the cell `at` itself is not read. `O(line length)`.
+    fn tile_conflicts(&self, cells: &[u16], t: u16, at: u32, horizontal: bool) -> u32 {
         let Dist::Manhattan {
             goal_row, goal_col, ..
         } = &self.dist
         else {
             return 0;
         };
-        let v = v as usize;
-        let (line, len, step, first) = if horizontal {
-            let r = v / self.width;
-            (r as u16, self.width, 1, r * self.width)
+        let (at, tu) = (at as usize, usize::from(t));
+        let (first, len, step, pos, on, g) = if horizontal {
+            let r = at / self.width;
+            (
+                r * self.width,
+                self.width,
+                1,
+                at % self.width,
+                usize::from(goal_row[tu]) == r,
+                goal_col[tu],
+            )
         } else {
-            let c = v % self.width;
-            (c as u16, self.n / self.width, self.width, c)
+            let c = at % self.width;
+            (
+                c,
+                self.n / self.width,
+                self.width,
+                at / self.width,
+                usize::from(goal_col[tu]) == c,
+                goal_row[tu],
+            )
         };
+        if !on {
+            return 0;
+        }
+        let line = if horizontal {
+            goal_row[tu]
+        } else {
+            goal_col[tu]
+        };
+        let st = self.stage[tu];
         let mut count = 0;
-        let mut goals = [(0u16, false); 64];
-        let mut k = 0;
         for i in 0..len {
-            let t = cells[first + i * step];
-            if t == EMPTY {
+            if i == pos {
                 continue;
             }
-            let tu = usize::from(t);
-            let (on, at) = if horizontal {
-                (goal_row[tu] == line, goal_col[tu])
+            let s = cells[first + i * step];
+            if s == EMPTY {
+                continue;
+            }
+            let su = usize::from(s);
+            let (son, sg) = if horizontal {
+                (goal_row[su] == line, goal_col[su])
             } else {
-                (goal_col[tu] == line, goal_row[tu])
+                (goal_col[su] == line, goal_row[su])
             };
-            if on {
-                let st = self.stage[tu];
-                for &(g, gs) in &goals[..k] {
-                    if g > at {
-                        count += if st && gs { self.k } else { OTHER_WEIGHT };
-                    }
-                }
-                if k < 64 {
-                    goals[k] = (at, st);
-                    k += 1;
-                }
+            if son && ((i < pos && sg > g) || (i > pos && sg < g)) {
+                count += if st && self.stage[su] {
+                    self.k
+                } else {
+                    self.other
+                };
             }
         }
         count
@@ -411,13 +443,15 @@ impl Model {
             }
         }
         if self.conflicts {
-            let rows = self.n / self.width;
-            for r in 0..rows {
-                v.h += 2 * self.line_conflicts(cells, (r * self.width) as u32, true);
+            // Every conflicting pair is seen from both of its tiles.
+            let mut twice = 0;
+            for (x, &t) in cells.iter().enumerate() {
+                if t != EMPTY {
+                    twice += self.tile_conflicts(cells, t, x as u32, true)
+                        + self.tile_conflicts(cells, t, x as u32, false);
+                }
             }
-            for c in 0..self.width {
-                v.h += 2 * self.line_conflicts(cells, c as u32, false);
-            }
+            v.h += twice;
         }
         v
     }
@@ -425,7 +459,7 @@ impl Model {
     /// The heuristic after tile `t` slides from vertex `u` into the blank `b`, given the one
     /// before (`cells` before the move; restored on return). `O(1)`, plus `O(rows + cols)`
     /// with conflicts.
-    fn after_move(&self, cells: &mut [u16], value: Value, t: u16, u: u32, b: u32) -> Value {
+    fn after_move(&self, cells: &[u16], value: Value, t: u16, u: u32, b: u32) -> Value {
         let (before, after) = (self.distance(t, u), self.distance(t, b));
         let w = self.weight(t);
         let mut v = Value {
@@ -438,15 +472,12 @@ impl Model {
         };
         if self.conflicts {
             // A horizontal move changes the conflicts of the two columns, a vertical one those
-            // of the two rows (the tile's own line keeps its order).
+            // of the two rows (the tile's own line keeps its order); there only the pairs with
+            // the moving tile change, and only on a line that holds its goal.
             let w = self.width as u32;
-            let lines = u / w != b / w;
-            let old = self.line_conflicts(cells, u, lines) + self.line_conflicts(cells, b, lines);
-            cells[b as usize] = t;
-            cells[u as usize] = EMPTY;
-            let new = self.line_conflicts(cells, u, lines) + self.line_conflicts(cells, b, lines);
-            cells[u as usize] = t;
-            cells[b as usize] = EMPTY;
+            let vertical_lines = u / w == b / w;
+            let old = self.tile_conflicts(cells, t, u, !vertical_lines);
+            let new = self.tile_conflicts(cells, t, b, !vertical_lines);
             v.h = v.h + 2 * new - 2 * old;
         }
         v
@@ -523,7 +554,9 @@ pub fn run(
     }
     let mut hash0 = 0u64;
     for (v, &t) in model.start_cells.iter().enumerate() {
-        if t != EMPTY {
+        if t == EMPTY {
+            hash0 ^= key(EMPTY, v as u32);
+        } else if model.counts(t) {
             hash0 ^= key(t, v as u32);
         }
     }
@@ -543,7 +576,6 @@ pub fn run(
     // Every state kept so far (by hash): a run never returns to one, so it cannot circle.
     let mut seen: hashbrown::HashSet<u64, BuildNoHash> = hashbrown::HashSet::default();
     seen.insert(hash0);
-    let mut scratch = vec![0u16; n];
     for depth in 0..max_depth {
         if deadline.is_some_and(|d| Instant::now() >= d) {
             return None;
@@ -552,17 +584,17 @@ pub fn run(
         for s in 0..values.len() {
             let state = &cells[s * n..(s + 1) * n];
             let (value, hash, (bk, bv)) = (values[s], hashes[s], back[s]);
-            if model.conflicts {
-                scratch.copy_from_slice(state);
-            }
             for (k, &b) in blanks[s * nb..(s + 1) * nb].iter().enumerate() {
                 for (slot, &u) in model.graph.neighbor_ids(b as usize).iter().enumerate() {
                     let t = state[u as usize];
                     if t == EMPTY || (k as u32 == bk && u == bv) {
                         continue;
                     }
-                    let vc = model.after_move(&mut scratch, value, t, u, b);
-                    let hashc = hash ^ key(t, u) ^ key(t, b);
+                    let vc = model.after_move(state, value, t, u, b);
+                    let mut hashc = hash ^ key(EMPTY, u) ^ key(EMPTY, b);
+                    if model.counts(t) {
+                        hashc ^= key(t, u) ^ key(t, b);
+                    }
                     cands.push(Cand {
                         key: u64::from(vc.h) << 32 | (hashc & 0xFFFF_FFFF),
                         hash: hashc,
@@ -776,8 +808,9 @@ pub fn staged(
 /// Beam runs of doubling width on `puzzle` until the deadline, the width limit or the memory
 /// limit (staged runs on open rectangles larger than [`WHOLE_CELLS`], whole-board runs
 /// elsewhere); the shortest replayed solution found (shorter than [`BeamOptions::max_moves`])
-/// and what was done. A run is not started when the one before took more than the time left
-/// divided by 2.2 (it would not finish).
+/// and what was done. With a deadline, the next width is the smaller of twice the last and
+/// the width the time left allows at the last run's rate (runs take time about linear in the
+/// width); none is started when that would not widen by a fifth.
 ///
 /// # Complexity
 /// The sum of the runs' (see [`run`]); the model's `O(tiles·cells)` on walled boards.
@@ -822,13 +855,20 @@ pub fn search(
                 }
             }
         }
+        // The next width: double, or as wide as the time left allows at the rate of this run
+        // (runs take about linear time in the width), when that is less; none when it would
+        // not widen by a fifth.
+        let mut next = width.saturating_mul(2);
         if let Some(d) = options.deadline {
-            let took = began.elapsed();
-            if d.saturating_duration_since(Instant::now()) < took.mul_f64(2.2) {
+            let took = began.elapsed().as_secs_f64().max(1e-6);
+            let left = d.saturating_duration_since(Instant::now()).as_secs_f64();
+            let fits = (width as f64 * left / (took * 1.15)) as usize;
+            if fits < width + width / 5 {
                 break;
             }
+            next = next.min(fits);
         }
-        width *= 2;
+        width = next;
     }
     Ok((best, report))
 }
@@ -853,7 +893,7 @@ mod tests {
             if t == EMPTY {
                 continue;
             }
-            value = m.after_move(&mut cells, value, t, u, b);
+            value = m.after_move(&cells, value, t, u, b);
             cells[b as usize] = t;
             cells[u as usize] = EMPTY;
             blanks[k] = u;

@@ -13,9 +13,11 @@
 //!   budget left, a short improver pass on the best solution, then restarting weighted A*
 //!   with falling weights on the strongest tables that are cached or can be built in the
 //!   budget;
-//! - larger boards: the improver on the hybrid solution until the budget is spent (not on
-//!   solutions above [`MAX_IMPROVE_MOVES`](crate::improve::MAX_IMPROVE_MOVES) moves, nor when
-//!   the hybrid planner used up the budget). The beam does not run there ([`beam_fits`]).
+//! - larger boards: on open rectangles of at most [`BEAM_RECT_CELLS`] cells the staged beam
+//!   first, for [`BEAM_SHARE`] of the budget left ([`beam_fits`]); then the improver on the
+//!   best solution until the budget is spent (not on solutions above
+//!   [`MAX_IMPROVE_MOVES`](crate::improve::MAX_IMPROVE_MOVES) moves, nor when the hybrid
+//!   planner used up the budget).
 //!
 //! The shortest replayed solution wins; its engine and the proven lower bound are reported,
 //! and "optimal" is claimed only when the length equals a proven bound.
@@ -52,15 +54,27 @@ pub const OPTIMAL_CELLS: usize = 16;
 pub const BOUNDED_CELLS: usize = 64;
 
 /// The share of the budget left after the hybrid planner that beam search gets where it runs.
-pub const BEAM_SHARE: f64 = 0.75;
+pub const BEAM_SHARE: f64 = 0.85;
 
-/// True when the auto planner runs beam search on a board of `tier`: the bounded tier only.
-/// On the larger boards of the improver's tier the beam was measured not to reach the goal
-/// within the hybrid planner's length (10×10 and 20×20 rectangles, staged; walled 16×16 with
-/// two blanks; `random-32-32-10` with 400 agents: docs/experiments.md), so it would only
-/// take the improver's time. `O(1)`.
-pub fn beam_fits(tier: Tier) -> bool {
-    tier == Tier::Bounded
+/// Open rectangles of the improver's tier with at most this many cells get beam search
+/// (staged, [`beam::staged`]); larger ones only the improver: a staged beam on 100×100 does
+/// not finish its narrowest run within seconds.
+pub const BEAM_RECT_CELLS: usize = 1024;
+
+/// True when the auto planner runs beam search on `puzzle` of `tier`: every board of the
+/// bounded tier, and open rectangles of at most [`BEAM_RECT_CELLS`] cells. Not on the walled
+/// boards and maps of the improver's tier: there the whole-board beam was measured not to
+/// reach the goal within the hybrid planner's length (walled 16×16 with two blanks;
+/// `random-32-32-10` with 400 agents: docs/experiments.md), so it would only take the
+/// improver's time. `O(1)`.
+pub fn beam_fits(puzzle: &Puzzle, tier: Tier) -> bool {
+    match tier {
+        Tier::Optimal => false,
+        Tier::Bounded => true,
+        Tier::Improve => {
+            puzzle.wall_count() == 0 && puzzle.rows() * puzzle.cols() <= BEAM_RECT_CELLS
+        }
+    }
 }
 
 /// Estimated build time of a table entry, in nanoseconds on two cores (measured: the 6-6-3
@@ -182,7 +196,7 @@ pub(super) fn solve_checked(
     // that search did not prove its answer (IDA* on cached tables takes about 0.1 s on the
     // 15-puzzle, less than the pass would).
     let improve_pass = |best: &mut Best, until: Instant| improve_best(puzzle, best, until);
-    if beam_fits(tier) {
+    if beam_fits(puzzle, tier) {
         let now = Instant::now();
         let until = now + deadline.saturating_duration_since(now).mul_f64(BEAM_SHARE);
         beam_best(puzzle, &mut best, until);
