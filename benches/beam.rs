@@ -19,7 +19,10 @@ fn beam(c: &mut Criterion) {
     let mut group = c.benchmark_group("beam");
     group.sample_size(10);
     group.measurement_time(Duration::from_secs(5));
-    for (name, p) in [("5x5-2blank", board(5, 2, 0)), ("6x6-3walls", board(6, 2, 3))] {
+    for (name, p) in [
+        ("5x5-2blank", board(5, 2, 0)),
+        ("6x6-3walls", board(6, 2, 3)),
+    ] {
         let model = Model::new(&p).expect("small board");
         for width in [64usize, 512] {
             let moves = run(&model, width, 4000, None);

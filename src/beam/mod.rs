@@ -188,6 +188,9 @@ impl Model {
     /// # Errors
     /// [`BeamError::TooLarge`] at 65 535 tiles or more or a table above [`MAX_TABLE`]
     /// entries; [`BeamError::Unreachable`] when a tile cannot reach its goal.
+    ///
+    /// # Panics
+    /// Never for a [`Puzzle`]: its goal board holds every tile, on open cells.
     pub fn new(puzzle: &Puzzle) -> Result<Model, BeamError> {
         if puzzle.wall_count() == 0 {
             let all = Region {
@@ -298,9 +301,9 @@ impl Model {
         let n = graph.len();
         let mut start_cells = vec![EMPTY; n];
         let mut start_blanks = Vec::new();
-        for v in 0..n {
+        for (v, slot) in start_cells.iter_mut().enumerate() {
             match board.cell(graph.cell(v)) {
-                Cell::Tile(t) => start_cells[v] = t as u16,
+                Cell::Tile(t) => *slot = t as u16,
                 Cell::Blank => start_blanks.push(v as u32),
                 Cell::Wall => unreachable!("open cells only"),
             }
@@ -537,6 +540,10 @@ struct Cand {
 /// `O(depth · width · blanks · 4)` successor evaluations of `O(1)` each (plus `O(rows + cols)`
 /// with conflicts) and a partial sort of them per layer; `O(depth · width · cells)` bytes
 /// copied; 8 bytes of trail and about 16 of seen-set per kept state.
+#[expect(
+    clippy::too_many_lines,
+    reason = "one layer loop: successors, selection and the next layer share their buffers"
+)]
 pub fn run(
     model: &Model,
     width: usize,
@@ -552,19 +559,19 @@ pub fn run(
     if nb == 0 || width == 0 {
         return None;
     }
-    let mut hash0 = 0u64;
+    let mut start_hash = 0u64;
     for (v, &t) in model.start_cells.iter().enumerate() {
         if t == EMPTY {
-            hash0 ^= key(EMPTY, v as u32);
+            start_hash ^= key(EMPTY, v as u32);
         } else if model.counts(t) {
-            hash0 ^= key(t, v as u32);
+            start_hash ^= key(t, v as u32);
         }
     }
     // The current layer: boards, blanks, value, hash, the last move's (blank, vertex).
     let mut cells = model.start_cells.clone();
     let mut blanks = model.start_blanks.clone();
     let mut values = vec![v0];
-    let mut hashes = vec![hash0];
+    let mut hashes = vec![start_hash];
     let mut back = vec![(u32::MAX, u32::MAX)];
     let mut next_cells: Vec<u16> = Vec::new();
     let mut next_blanks: Vec<u32> = Vec::new();
@@ -575,7 +582,7 @@ pub fn run(
     let mut picked: Vec<Cand> = Vec::new();
     // Every state kept so far (by hash): a run never returns to one, so it cannot circle.
     let mut seen: hashbrown::HashSet<u64, BuildNoHash> = hashbrown::HashSet::default();
-    seen.insert(hash0);
+    seen.insert(start_hash);
     for depth in 0..max_depth {
         if deadline.is_some_and(|d| Instant::now() >= d) {
             return None;
@@ -591,13 +598,13 @@ pub fn run(
                         continue;
                     }
                     let vc = model.after_move(state, value, t, u, b);
-                    let mut hashc = hash ^ key(EMPTY, u) ^ key(EMPTY, b);
+                    let mut child_hash = hash ^ key(EMPTY, u) ^ key(EMPTY, b);
                     if model.counts(t) {
-                        hashc ^= key(t, u) ^ key(t, b);
+                        child_hash ^= key(t, u) ^ key(t, b);
                     }
                     cands.push(Cand {
-                        key: u64::from(vc.h) << 32 | (hashc & 0xFFFF_FFFF),
-                        hash: hashc,
+                        key: u64::from(vc.h) << 32 | (child_hash & 0xFFFF_FFFF),
+                        hash: child_hash,
                         parent: s as u32,
                         code: (k as u32) << 2 | slot as u32,
                         home: vc.home,
@@ -658,15 +665,15 @@ pub fn run(
         for c in &picked {
             let s = c.parent as usize;
             let (k, slot) = ((c.code >> 2) as usize, (c.code & 3) as usize);
-            let base = next_cells.len();
+            let cell_base = next_cells.len();
             next_cells.extend_from_slice(&cells[s * n..(s + 1) * n]);
-            let bbase = next_blanks.len();
+            let blank_base = next_blanks.len();
             next_blanks.extend_from_slice(&blanks[s * nb..(s + 1) * nb]);
-            let b = next_blanks[bbase + k];
+            let b = next_blanks[blank_base + k];
             let u = model.graph.neighbor_ids(b as usize)[slot];
-            next_cells[base + b as usize] = next_cells[base + u as usize];
-            next_cells[base + u as usize] = EMPTY;
-            next_blanks[bbase + k] = u;
+            next_cells[cell_base + b as usize] = next_cells[cell_base + u as usize];
+            next_cells[cell_base + u as usize] = EMPTY;
+            next_blanks[blank_base + k] = u;
             next_values.push(Value {
                 h: (c.key >> 32) as u32,
                 home: c.home,
