@@ -338,6 +338,7 @@ pub trait BfsDistance: Copy + Eq + Send + Sync + std::fmt::Debug {
     ///
     /// # Panics
     /// If that is [`UNREACHED`](Self::UNREACHED) or more (a path longer than the type holds).
+    #[must_use]
     fn next(self) -> Self;
     /// The distance as `u32`, [`UNREACHED`](Self::UNREACHED) as `u32::MAX`.
     fn widen(self) -> u32;

@@ -27,6 +27,7 @@ mod fuzz;
 mod mapf_complete;
 mod mapf_lns;
 mod mapf_props;
+mod mapf_scatter;
 mod optimal;
 mod pebble_planner;
 mod plan_counterexample;

@@ -174,8 +174,16 @@ pub struct MapfArgs {
     pub no_swap: bool,
     /// PIBT draws per successor configuration; the one of least cost plus heuristic is kept
     /// (LaCAM3's Monte-Carlo generation; better first solutions, proportionally slower steps).
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=64))]
+    /// `0` (the default): 4 for at most 1000 agents, else 1.
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u64).range(0..=64))]
     pub samples: u64,
+    /// Space-utilisation guides (LaCAM3's "scatter"): before the search each agent gets a path
+    /// at most MARGIN steps over its shortest that crosses the others' paths least, and PIBT
+    /// tries its next cell first (at most a quarter of the time left; none when its first round
+    /// would not fit). A margin in steps, or
+    /// `off`.
+    #[arg(long, value_name = "MARGIN|off", default_value = "10", value_parser = parse_scatter)]
+    pub scatter: ScatterArg,
     /// Write the plan here in the lacam / mapf-visualizer format (atomically).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -188,6 +196,20 @@ pub struct MapfArgs {
     /// Do not plan: validate this plan file against the instance (exit 0 valid, 1 invalid).
     #[arg(long, conflicts_with_all = ["out", "refine"])]
     pub check: Option<PathBuf>,
+}
+
+/// `--scatter`: a margin, or none.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ScatterArg(pub Option<u32>);
+
+fn parse_scatter(s: &str) -> Result<ScatterArg, String> {
+    match s {
+        "off" | "none" | "no" => Ok(ScatterArg(None)),
+        _ => s
+            .parse::<u32>()
+            .map(|m| ScatterArg(Some(m)))
+            .map_err(|_| format!("expected a margin (steps) or `off`, got `{s}`")),
+    }
 }
 
 pub fn run(args: &MapfArgs) -> anyhow::Result<u8> {
@@ -216,6 +238,7 @@ pub fn run(args: &MapfArgs) -> anyhow::Result<u8> {
         group_size: args.group_size as usize,
         swap: !args.no_swap,
         samples: args.samples as usize,
+        scatter: args.scatter.0,
         ..MapfOptions::default()
     };
     let report =
@@ -251,10 +274,15 @@ pub fn run(args: &MapfArgs) -> anyhow::Result<u8> {
 }
 
 /// Runs `f` on a thread with a large stack: PIBT's priority inheritance recurses once per
-/// agent it pushes.
+/// agent it pushes. The rayon workers (PIBT draws in parallel with `--samples`) get the same
+/// stack size.
 pub fn run_with_big_stack<T: Send + 'static>(
     f: impl FnOnce() -> Result<T, sbp::mapf::MapfError> + Send + 'static,
 ) -> anyhow::Result<T> {
+    // Fails only when the global pool exists already (then it is kept as it is).
+    let _ = rayon::ThreadPoolBuilder::new()
+        .stack_size(512 << 20)
+        .build_global();
     let handle = std::thread::Builder::new()
         .name("mapf".into())
         .stack_size(512 << 20)
@@ -316,6 +344,15 @@ fn write_text(w: &mut impl Write, args: &MapfArgs, n: usize, r: &MapfReport) -> 
             w,
             "refine: lns  rounds: {}  groups: {} (replanned {}, accepted {}, improved {})",
             l.rounds, l.proposed, l.replanned, l.accepted, l.improved
+        )?;
+    }
+    if let (Some(first), Some(last)) = (r.scatter_collisions.first(), r.scatter_collisions.last()) {
+        writeln!(
+            w,
+            "scatter: {:.1} ms  rounds: {}  collisions: {first} -> {last}  length: {}",
+            ms(r.scatter_time),
+            r.scatter_collisions.len(),
+            r.scatter_length
         )?;
     }
     writeln!(
@@ -385,6 +422,9 @@ fn report_json<'a>(
         "stats": {
             "time_ms": ms(r.elapsed),
             "setup_ms": ms(r.setup),
+            "scatter_ms": ms(r.scatter_time),
+            "scatter_collisions": r.scatter_collisions,
+            "scatter_length": r.scatter_length,
             "nodes": r.nodes,
             "iterations": r.iterations,
             "exhausted": r.exhausted,

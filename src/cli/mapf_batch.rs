@@ -71,8 +71,8 @@ pub struct MapfBatchArgs {
     /// Turn off PIBT's swap operation.
     #[arg(long)]
     no_swap: bool,
-    /// PIBT draws per successor configuration (see `sbp mapf --samples`).
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=64))]
+    /// PIBT draws per successor configuration (see `sbp mapf --samples`; `0`: automatic).
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u64).range(0..=64))]
     samples: u64,
     /// How the harmonic guides break ties and flat regions.
     #[arg(long, value_enum, default_value_t = TiesArg::Additive)]

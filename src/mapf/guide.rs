@@ -58,17 +58,19 @@ fn fill_rows<D: crate::cells::BfsDistance>(
     v: usize,
     expired: &(impl Fn() -> bool + Sync),
 ) -> bool {
-    rows.par_chunks_mut(v.max(1))
-        .enumerate()
-        .all(|(i, row)| {
-            inst.cells()
-                .fill_distances_in(inst.goals[i] as usize, row, expired)
-        })
+    rows.par_chunks_mut(v.max(1)).enumerate().all(|(i, row)| {
+        inst.cells()
+            .fill_distances_in(inst.goals[i] as usize, row, expired)
+    })
 }
 
 /// Bytes per (agent, vertex) of the distance table on a map of `vertices` open cells.
 pub fn distance_bytes(vertices: usize) -> usize {
-    if vertices < usize::from(u16::MAX) { 2 } else { 4 }
+    if vertices < usize::from(u16::MAX) {
+        2
+    } else {
+        4
+    }
 }
 
 /// Largest memory the per-agent tables may take (bytes).
@@ -520,14 +522,7 @@ fn harmonic_values(
         let rows: Vec<(usize, Vec<f64>)> = agents
             .par_iter()
             .map(|&i| {
-                let row = agent_values(
-                    inst,
-                    &comp,
-                    kind,
-                    i,
-                    guides.distances(i),
-                    &to_reference,
-                )?;
+                let row = agent_values(inst, &comp, kind, i, guides.distances(i), &to_reference)?;
                 Ok((i, row))
             })
             .collect::<Result<_, FieldError>>()?;

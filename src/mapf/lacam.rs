@@ -32,6 +32,7 @@ use super::guide::Guides;
 use super::instance::{Instance, NONE};
 use super::pibt::Pibt;
 use super::plan::Rules;
+use super::scatter::Scatter;
 
 /// What the search minimises after its first solution.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -192,9 +193,40 @@ struct Search<'a> {
 /// Per iteration one PIBT step (`O(N·Δ)`) and one hash of a configuration (`O(N)`); memory
 /// `O(N)` per configuration generated.
 pub fn search(inst: &Instance, guides: &Guides, options: &SearchOptions) -> SearchResult {
+    search_with(inst, guides, None, options)
+}
+
+/// [`search`] with PIBT following `scatter`'s paths where the agents stand on them
+/// ([`Pibt::with_scatter`]). With [`SearchOptions::samples`] above 1 the draws of a successor
+/// run in parallel on the current rayon pool, each with its own random stream (the result
+/// depends on the seed, not on the thread count); PIBT recurses once per agent it pushes, so
+/// that pool's threads need stacks as large as the caller's.
+///
+/// # Panics
+/// When `guides` or `scatter` were not built for `inst`; never otherwise.
+///
+/// # Complexity
+/// As [`search`], times the draws per successor (divided by the threads).
+pub fn search_with(
+    inst: &Instance,
+    guides: &Guides,
+    scatter: Option<&Scatter>,
+    options: &SearchOptions,
+) -> SearchResult {
     let started = Instant::now();
     let mut s = Search::new(inst, guides, options);
-    let mut pibt = Pibt::new(inst, guides, options.rules, options.swap, options.seed);
+    // One PIBT per draw, each with its own stream, so the draws can run in parallel and the
+    // result does not depend on the thread count.
+    let mut pibt: Vec<Pibt<'_>> = (0..options.samples.max(1) as u64)
+        .map(|k| {
+            let seed = if k == 0 {
+                options.seed
+            } else {
+                options.seed ^ k.wrapping_mul(0x9e37_79b9_7f4a_7c15)
+            };
+            Pibt::new(inst, guides, options.rules, options.swap, seed).with_scatter(scatter)
+        })
+        .collect();
     let root = s.add_node(inst.starts.clone().into(), NONE);
     s.open.push(root);
     let mut result = SearchResult {
@@ -291,23 +323,31 @@ impl Search<'_> {
     /// Completes the constrained configuration `to` into a successor of node `top` by PIBT
     /// (with several samples: the draw of least edge cost + heuristic, LaCAM3's Monte-Carlo
     /// configuration generation). False when PIBT fails under the constraints.
-    fn successor(&mut self, pibt: &mut Pibt<'_>, top: u32, to: &mut [u32]) -> bool {
+    fn successor(&mut self, pibt: &mut [Pibt<'_>], top: u32, to: &mut [u32]) -> bool {
+        use rayon::prelude::*;
         let order = std::mem::take(&mut self.nodes[top as usize].order);
         let from = &self.nodes[top as usize].config;
-        let ok = if self.options.samples <= 1 {
-            pibt.step(from, to, &order)
+        let ok = if pibt.len() <= 1 {
+            pibt[0].step(from, to, &order)
         } else {
             let base = to.to_vec();
-            let mut best: Option<(u64, Vec<u32>)> = None;
-            for _ in 0..self.options.samples {
-                let mut cand = base.clone();
-                if pibt.step(from, &mut cand, &order) {
-                    let f = self.edge_cost(from, &cand) + self.heuristic(&cand);
-                    if best.as_ref().is_none_or(|(bf, _)| f < *bf) {
-                        best = Some((f, cand));
-                    }
-                }
-            }
+            let (inst, guides, objective) = (self.inst, self.guides, self.options.objective);
+            let from_slice: &[u32] = from;
+            let order_slice: &[u32] = &order;
+            // Draws in parallel; the least cost, then the lowest draw index, wins.
+            let best = pibt
+                .par_iter_mut()
+                .enumerate()
+                .filter_map(|(k, p)| {
+                    let mut cand = base.clone();
+                    p.step(from_slice, &mut cand, order_slice).then(|| {
+                        let f = edge_cost(inst, objective, from_slice, &cand)
+                            + heuristic(guides, objective, &cand);
+                        (f, k, cand)
+                    })
+                })
+                .min_by_key(|(f, k, _)| (*f, *k))
+                .map(|(f, _, cand)| (f, cand));
             match best {
                 Some((_, cand)) => {
                     to.copy_from_slice(&cand);
@@ -391,26 +431,11 @@ impl Search<'_> {
         result
     }
     fn edge_cost(&self, a: &[u32], b: &[u32]) -> u64 {
-        match self.options.objective {
-            Objective::Soc => {
-                let goals = &self.inst.goals;
-                (0..a.len())
-                    .filter(|&i| a[i] != goals[i] || b[i] != goals[i])
-                    .count() as u64
-            }
-            Objective::Makespan => 1,
-        }
+        edge_cost(self.inst, self.options.objective, a, b)
     }
 
     fn heuristic(&self, q: &[u32]) -> u64 {
-        let d = q
-            .iter()
-            .enumerate()
-            .map(|(i, &v)| u64::from(self.guides.distance(i, v)));
-        match self.options.objective {
-            Objective::Soc => d.sum(),
-            Objective::Makespan => d.max().unwrap_or(0),
-        }
+        heuristic(self.guides, self.options.objective, q)
     }
 
     /// Adds a node for `config` reached from `parent` (`NONE` for the root).
@@ -572,5 +597,32 @@ impl Search<'_> {
             elapsed: started.elapsed(),
             cost: self.nodes[id as usize].g,
         }
+    }
+}
+
+/// The cost of the step `a → b` in `objective`'s model: agents not resting on their goals
+/// (sum of loss), or 1 (makespan). `O(N)`.
+fn edge_cost(inst: &Instance, objective: Objective, a: &[u32], b: &[u32]) -> u64 {
+    match objective {
+        Objective::Soc => {
+            let goals = &inst.goals;
+            (0..a.len())
+                .filter(|&i| a[i] != goals[i] || b[i] != goals[i])
+                .count() as u64
+        }
+        Objective::Makespan => 1,
+    }
+}
+
+/// The search's heuristic of `q`: the sum (or the largest) of the agents' distances to their
+/// goals. `O(N)`.
+fn heuristic(guides: &Guides, objective: Objective, q: &[u32]) -> u64 {
+    let d = q
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| u64::from(guides.distance(i, v)));
+    match objective {
+        Objective::Soc => d.sum(),
+        Objective::Makespan => d.max().unwrap_or(0),
     }
 }

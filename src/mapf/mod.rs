@@ -3,6 +3,7 @@
 //! - [`plan`]: parallel plans, their validity rules and costs, and the lacam plan file.
 //! - [`instance`]: the open cells of a map as vertices, with the agents' starts and goals.
 //! - [`guide`]: per-agent guides (harmonic field, equivalent cost, breadth-first distance).
+//! - [`scatter`]: space-utilisation paths PIBT follows first (LaCAM3's "scatter").
 //! - [`pibt`]: one step of all agents by priority inheritance with backtracking.
 //! - [`lacam`]: the complete search over configurations (LaCAM, LaCAM*).
 //! - [`lns`]: the anytime refiner (large neighbourhood search over groups of agents).
@@ -31,6 +32,7 @@ pub mod lacam;
 pub mod lns;
 pub mod pibt;
 pub mod plan;
+pub mod scatter;
 pub mod schedule;
 pub mod solve;
 pub mod stastar;

@@ -14,6 +14,7 @@ use rand_chacha::ChaCha8Rng;
 use super::guide::Guides;
 use super::instance::{Instance, NONE};
 use super::plan::Rules;
+use super::scatter::Scatter;
 
 /// Reusable PIBT state for one instance: occupancy tables (`O(V)`) and a random stream for
 /// tie-breaking.
@@ -21,6 +22,7 @@ use super::plan::Rules;
 pub struct Pibt<'a> {
     inst: &'a Instance,
     guides: &'a Guides,
+    scatter: Option<&'a Scatter>,
     rules: Rules,
     swap: bool,
     occupied_now: Vec<u32>,
@@ -42,12 +44,22 @@ impl<'a> Pibt<'a> {
         Pibt {
             inst,
             guides,
+            scatter: None,
             rules,
             swap,
             occupied_now: vec![NONE; v],
             occupied_next: vec![NONE; v],
             rng: ChaCha8Rng::seed_from_u64(seed),
         }
+    }
+
+    /// The same PIBT ranking first, for each agent, the next cell of its scatter path
+    /// ([`scatter`](super::scatter)) when it stands on that path (as LaCAM3 does); `None`:
+    /// the guide alone.
+    #[must_use]
+    pub fn with_scatter(mut self, scatter: Option<&'a Scatter>) -> Self {
+        self.scatter = scatter;
+        self
     }
 
     /// One step from configuration `from`: fills every `NONE` entry of `to` (entries already
@@ -126,7 +138,8 @@ impl<'a> Pibt<'a> {
     /// `floor(Δ / s + ρ)` with `s` the steepest drop among the candidates (the smallest rise
     /// where there is none) and one `ρ ~ U(0, 1)` per call; levels, then the guide's secondary
     /// key, then a random number order the candidates. Two candidates whose guide values differ
-    /// by a fraction `f < 1` of a step share a level with probability `1 − f`. For the
+    /// by a fraction `f < 1` of a step share a level with probability `1 − f`. With a scatter,
+    /// the next cell of the agent's scatter path (if it stands on it) comes first. For the
     /// distance guide (`Δ ∈ {−1, 0, 1}`, `s = 1`) this is exactly LaCAM's ranking: distance
     /// first, ties at random.
     fn candidates(&mut self, i: usize, v: u32) -> ([u32; 5], usize) {
@@ -154,6 +167,11 @@ impl<'a> Pibt<'a> {
             for c in cands.iter_mut() {
                 c.0 = (c.0 / step + rho).floor();
             }
+        }
+        if let Some(p) = self.scatter.and_then(|sc| sc.next(i, v))
+            && let Some(c) = cands.iter_mut().find(|c| c.3 == p)
+        {
+            c.0 = f64::NEG_INFINITY;
         }
         cands.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
         let mut out = [NONE; 5];

@@ -5,9 +5,10 @@ use std::time::{Duration, Instant};
 
 use super::guide::{GuideError, GuideKind, Guides, Ties};
 use super::instance::Instance;
-use super::lacam::{Objective, SearchOptions, SearchStatus, Solution, search};
+use super::lacam::{Objective, SearchOptions, SearchStatus, Solution, search_with};
 use super::lns::{Destroy, LnsOptions, LnsStats, refine};
 use super::plan::{Plan, PlanCosts, PlanError, Rules, validate};
+use super::scatter::{self, ScatterOptions};
 use crate::puzzle::Board;
 use crate::puzzle::movingai::Agents;
 
@@ -36,9 +37,26 @@ pub struct MapfOptions {
     pub stall_rounds: u64,
     /// Use PIBT's swap operation.
     pub swap: bool,
-    /// PIBT draws per successor (the best by edge cost plus heuristic is kept).
+    /// PIBT draws per successor (the best by edge cost plus heuristic is kept; drawn in
+    /// parallel). `0`: [`AUTO_SAMPLES`] for at most [`AUTO_SAMPLES_AGENTS`] agents, else 1.
     pub samples: usize,
+    /// Space-utilisation paths PIBT follows first ([`scatter`](super::scatter)): their
+    /// margin over the shortest path, `None` for none.
+    pub scatter: Option<u32>,
 }
+
+/// PIBT draws per successor under `samples: 0` on small instances.
+pub const AUTO_SAMPLES: usize = 4;
+
+/// The most agents for which `samples: 0` draws [`AUTO_SAMPLES`] (above, one draw: each
+/// draw costs a PIBT step over all agents).
+pub const AUTO_SAMPLES_AGENTS: usize = 1000;
+
+/// The scatter margin of [`MapfOptions::default`].
+pub const DEFAULT_SCATTER_MARGIN: u32 = 10;
+
+/// Share of the time left after the guides that the scatter paths may take at most.
+pub const SCATTER_SHARE: f64 = 0.25;
 
 impl Default for MapfOptions {
     fn default() -> Self {
@@ -54,7 +72,8 @@ impl Default for MapfOptions {
             group_size: 8,
             stall_rounds: 2000,
             swap: true,
-            samples: 1,
+            samples: 0,
+            scatter: Some(DEFAULT_SCATTER_MARGIN),
         }
     }
 }
@@ -139,6 +158,12 @@ pub struct MapfReport {
     pub improvements: Vec<(Duration, u64)>,
     /// The LNS refiner's counters (when it ran).
     pub lns: Option<LnsStats>,
+    /// Time spent on the scatter paths (included in [`setup`](Self::setup)).
+    pub scatter_time: Duration,
+    /// Collisions among the scatter paths after each round (empty: no scatter).
+    pub scatter_collisions: Vec<u64>,
+    /// Sum of the scatter paths' lengths (0: no scatter).
+    pub scatter_length: u64,
 }
 
 /// Why [`solve`] could not run or produced an invalid plan.
@@ -185,12 +210,38 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
         }
         g => g?,
     };
+    let sc = options.scatter.map(|margin| {
+        let at = Instant::now();
+        let left = deadline.map(|d| d.saturating_duration_since(at));
+        let sc = scatter::build(
+            &inst,
+            &guides,
+            &ScatterOptions {
+                margin,
+                deadline: left.map(|l| at + l.mul_f64(SCATTER_SHARE)),
+                seed: options.seed,
+                ..ScatterOptions::default()
+            },
+        );
+        report.scatter_time = at.elapsed();
+        sc
+    });
+    let sc = sc.filter(|sc| !sc.is_empty());
+    if let Some(sc) = &sc {
+        report.scatter_collisions.clone_from(&sc.collisions);
+        report.scatter_length = sc.length;
+    }
     report.setup = started.elapsed();
     let distances = (0..inst.agents()).map(|i| guides.distance(i, inst.starts[i]) as usize);
     report.soc_lb = distances.clone().sum();
     report.makespan_lb = distances.max().unwrap_or(0);
     let offset = started.elapsed();
-    let result = search(&inst, &guides, &search_options(options, deadline));
+    let result = search_with(
+        &inst,
+        &guides,
+        sc.as_ref(),
+        &search_options(options, deadline, inst.agents()),
+    );
     report.flat_share = guides.flat_share(&inst);
     report.iterations = result.iterations;
     report.nodes = result.nodes;
@@ -278,12 +329,24 @@ impl MapfReport {
             flat_share: 0.0,
             improvements: Vec::new(),
             lns: None,
+            scatter_time: Duration::ZERO,
+            scatter_collisions: Vec::new(),
+            scatter_length: 0,
         }
     }
 }
 
 /// The search's options from the planner's.
-fn search_options(options: &MapfOptions, deadline: Option<Instant>) -> SearchOptions {
+fn search_options(
+    options: &MapfOptions,
+    deadline: Option<Instant>,
+    agents: usize,
+) -> SearchOptions {
+    let samples = match options.samples {
+        0 if agents <= AUTO_SAMPLES_AGENTS => AUTO_SAMPLES,
+        0 => 1,
+        k => k,
+    };
     SearchOptions {
         deadline,
         seed: options.seed,
@@ -291,7 +354,7 @@ fn search_options(options: &MapfOptions, deadline: Option<Instant>) -> SearchOpt
         objective: options.objective,
         refine: options.refine == Refine::LacamStar,
         swap: options.swap,
-        samples: options.samples.max(1),
+        samples,
         ..SearchOptions::default()
     }
 }
