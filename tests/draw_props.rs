@@ -11,6 +11,7 @@ use roxmltree::Document;
 use sbp::draw::board::{Timing, animation_svg, frame_svg};
 use sbp::draw::chart::{RateChart, RatePoint, RateSeries, rate_svg};
 use sbp::draw::field::FieldPicture;
+use sbp::draw::movie::{GifOptions, decode_gif, layout, puzzle_gif};
 use sbp::field::{Method, solve as solve_field};
 use sbp::generate::{instance_rng, solved, uniform};
 use sbp::solution::Status;
@@ -125,6 +126,43 @@ proptest! {
         let end = final_positions(&svg);
         prop_assert_eq!(end.len(), p.labels.len());
         prop_assert_eq!(end, final_positions(&frame_svg(&p, &p.goal, None, "t")));
+    }
+
+    /// A random board's solution as a GIF at a random cap and cell size: as many frames as the
+    /// cap allows (every step when they fit), the first showing each tile where the start board
+    /// has it and the last each tile home — read from the tile's fill at each cell.
+    #[test]
+    fn gifs_start_on_the_start_and_end_on_the_goal(rows in 2usize..=5, cols in 2usize..=5, blanks in 1usize..=2, seed in any::<u64>(), cap in 2usize..=20, cell in 3u32..=30) {
+        let goal = solved(rows, cols, blanks, &[]);
+        let p = uniform(&goal, &mut instance_rng(seed, &[rows as u64, cols as u64, 7]));
+        let sol = solve(&p, &SolveOptions::default());
+        prop_assert_eq!(sol.status, Status::Solved);
+        let opts = GifOptions { max_frames: cap, cell_px: Some(cell), ..GifOptions::default() };
+        let mut bytes = Vec::new();
+        let summary = puzzle_gif(&mut bytes, &p, &sol.moves, "t", &opts).unwrap();
+        let g = decode_gif(&bytes).unwrap();
+        prop_assert_eq!(g.frames.len(), summary.frames);
+        prop_assert_eq!(g.frames.len(), (sol.moves.len() + 1).min(cap));
+        prop_assert_eq!(summary.frame_steps[0], 0);
+        prop_assert_eq!(*summary.frame_steps.last().unwrap(), sol.moves.len());
+        let l = layout(rows, cols, &opts).unwrap();
+        let hex = |h: &str| {
+            let v = u32::from_str_radix(&h[1..], 16).unwrap();
+            [(v >> 16) as u8, (v >> 8) as u8, v as u8]
+        };
+        let colour = |board: &sbp::puzzle::Board, c: usize| match board.cell(c) {
+            sbp::puzzle::Cell::Tile(_) if p.goal.cell(c) == board.cell(c) => hex(sbp::draw::board::HOME),
+            sbp::puzzle::Cell::Tile(_) => hex(sbp::draw::board::AWAY),
+            _ => hex(sbp::draw::board::FLOOR_FILL),
+        };
+        let last = g.frames.len() - 1;
+        for c in 0..rows * cols {
+            let (cx, cy) = l.centre(c);
+            // Off the label (drawn from 12 pixels a cell up), inside the fill.
+            let (x, y) = if cell < 12 { (cx, cy) } else { (cx - cell / 2 + cell / 5, cy - cell / 2 + cell / 5) };
+            prop_assert_eq!(g.pixel(0, x, y), colour(&p.start, c), "start {}", c);
+            prop_assert_eq!(g.pixel(last, x, y), colour(&p.goal, c), "end {}", c);
+        }
     }
 
     /// A recording has a header, one event per frame at `i / fps` and a last one after the

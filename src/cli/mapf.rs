@@ -197,6 +197,11 @@ pub struct MapfArgs {
 
 pub fn run(args: &MapfArgs) -> anyhow::Result<u8> {
     if let Some(plan) = &args.check {
+        if args.gifs.gif.is_some() {
+            anyhow::bail!(
+                "--gif draws the plan found here; for a plan file use `sbp view MAP --plan FILE --gif FILE.gif`"
+            );
+        }
         return run_check(args, plan);
     }
     // The limit covers reading the map and the scenario too (a 4000×4000 map takes about half
