@@ -197,11 +197,6 @@ pub struct MapfArgs {
 
 pub fn run(args: &MapfArgs) -> anyhow::Result<u8> {
     if let Some(plan) = &args.check {
-        if args.gifs.gif.is_some() {
-            anyhow::bail!(
-                "--gif draws the plan found here; for a plan file use `sbp view MAP --plan FILE --gif FILE.gif`"
-            );
-        }
         return run_check(args, plan);
     }
     // The limit covers reading the map and the scenario too (a 4000×4000 map takes about half
@@ -244,28 +239,7 @@ pub fn run(args: &MapfArgs) -> anyhow::Result<u8> {
         );
         super::view::after_mapf(path, title, &board, &agents, &report)?;
     }
-    if let Some(path) = &args.gifs.gif {
-        match &report.best {
-            Some(best) => {
-                let title = format!(
-                    "{} · {} agents",
-                    sbp::text::source_name(&args.map),
-                    agents.starts.len()
-                );
-                let opts = args.gifs.options(args.fps);
-                let line = super::pictures::write_plan_gif(
-                    path,
-                    &board,
-                    &agents.goals,
-                    &best.plan,
-                    &title,
-                    &opts,
-                )?;
-                eprintln!("sbp: {line}");
-            }
-            None => eprintln!("sbp: no plan found: {} not written", path.display()),
-        }
-    }
+    write_gif(args, &board, &agents, &report)?;
     let mut stdout = std::io::stdout().lock();
     match args.format {
         Format::Text => write_text(&mut stdout, args, agents.starts.len(), &report)?,
@@ -281,6 +255,38 @@ pub fn run(args: &MapfArgs) -> anyhow::Result<u8> {
         MapfStatus::Failed => EXIT_NOT_SOLVED,
         MapfStatus::Unsolvable => EXIT_UNSOLVABLE,
     })
+}
+
+/// `sbp mapf --gif FILE`: the best plan found as an animated GIF.
+fn write_gif(
+    args: &MapfArgs,
+    board: &sbp::puzzle::Board,
+    agents: &sbp::puzzle::movingai::Agents,
+    report: &sbp::mapf::MapfReport,
+) -> anyhow::Result<()> {
+    if let Some(path) = &args.gifs.gif {
+        match &report.best {
+            Some(best) => {
+                let title = format!(
+                    "{} · {} agents",
+                    sbp::text::source_name(&args.map),
+                    agents.starts.len()
+                );
+                let opts = args.gifs.options(args.fps);
+                let line = super::pictures::write_plan_gif(
+                    path,
+                    board,
+                    &agents.goals,
+                    &best.plan,
+                    &title,
+                    &opts,
+                )?;
+                eprintln!("sbp: {line}");
+            }
+            None => eprintln!("sbp: no plan found: {} not written", path.display()),
+        }
+    }
+    Ok(())
 }
 
 /// Runs `f` on a thread with a large stack: PIBT's priority inheritance recurses once per
@@ -467,6 +473,11 @@ fn plan_file(args: &MapfArgs, board: &Board, agents: &Agents, r: &MapfReport) ->
 }
 
 fn run_check(args: &MapfArgs, plan_path: &Path) -> anyhow::Result<u8> {
+    if args.gifs.gif.is_some() {
+        anyhow::bail!(
+            "--gif draws the plan found here; for a plan file use `sbp view MAP --plan FILE --gif FILE.gif`"
+        );
+    }
     let text = sbp::text::read_text(plan_path)?;
     let name = source_name(plan_path);
     let file = read_plan_file(&text, &name)?;

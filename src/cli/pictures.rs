@@ -40,8 +40,8 @@ pub struct PlotArgs {
     #[arg(long, value_name = "FILE.svg|.png")]
     pub plot: Option<PathBuf>,
     /// Draw the mean moves of solved instances against the board side as SVG (PNG for
-    /// FILE.png), on log–log axes, with the mean Manhattan lower bound (and the optimum, for Korf-format input) dashed and
-    /// an n³ reference line.
+    /// FILE.png), on log–log axes, with the mean Manhattan lower bound (and the optimum, for
+    /// Korf-format input) dashed and an n³ reference line.
     #[arg(long, value_name = "FILE.svg|.png")]
     pub plot_moves: Option<PathBuf>,
     /// Draw the mean solution length over the proven lower bound against the board side as
@@ -51,8 +51,7 @@ pub struct PlotArgs {
     pub plot_ratio: Option<PathBuf>,
     /// Draw the mean solution length over the Manhattan lower bound against the board side as
     /// SVG (PNG for FILE.png), one line per planner (and blank count), the bound (ratio 1)
-    /// dashed: every planner
-    /// against the same bound.
+    /// dashed: every planner against the same bound.
     #[arg(long, value_name = "FILE.svg|.png")]
     pub plot_ratio_manhattan: Option<PathBuf>,
 }
