@@ -332,77 +332,90 @@ fn chart_and_field_pngs_carry_their_text_with_the_embedded_font_alone() {
     assert!(dark_in_top(&tile, 0.15) > 100, "no title text");
 }
 
+/// Commands that must fail with exit 2, and what their message names.
+const BAD: &[(&[&str], &str)] = &[
+    (
+        &[
+            "solve",
+            "puzzles/8-1blank.txt",
+            "--png",
+            "/no/such/dir/x.png",
+        ],
+        "/no/such/dir",
+    ),
+    (
+        &[
+            "solve",
+            "puzzles/8-1blank.txt",
+            "--gif",
+            "/no/such/dir/x.gif",
+        ],
+        "/no/such/dir",
+    ),
+    (
+        &["solve", "puzzles/8-1blank.txt", "--svg", "x.png"],
+        "--png",
+    ),
+    (&["solve", "puzzles/8-1blank.txt", "--png", "x.svg"], ".png"),
+    (&["solve", "puzzles/8-1blank.txt", "--gif", "x.png"], ".gif"),
+    (
+        &[
+            "solve",
+            "puzzles/8-1blank.txt",
+            "--gif",
+            "x.gif",
+            "--max-frames",
+            "1",
+        ],
+        "max-frames",
+    ),
+    (
+        &[
+            "solve",
+            "puzzles/99-2blank-10x10.txt",
+            "--gif",
+            "x.gif",
+            "--cell-px",
+            "512",
+        ],
+        "4096",
+    ),
+    (
+        &["batch", "--size", "2x2", "--count", "1", "--plot", "x.jpg"],
+        "SVG and PNG",
+    ),
+    (
+        &[
+            "batch",
+            "--size",
+            "2x2",
+            "--count",
+            "1",
+            "--plot",
+            "/no/such/dir/x.png",
+        ],
+        "/no/such/dir",
+    ),
+    (
+        &[
+            "mapf",
+            MAP,
+            "--scen",
+            SCEN,
+            "--agents",
+            "4",
+            "--refine",
+            "none",
+            "--gif",
+            "/no/such/dir/x.gif",
+        ],
+        "/no/such/dir",
+    ),
+];
+
 #[test]
 fn bad_names_and_paths_fail_with_exit_2_and_leave_nothing() {
-    let cases: &[(&[&str], &str)] = &[
-        (
-            &[
-                "solve",
-                "puzzles/8-1blank.txt",
-                "--png",
-                "/no/such/dir/x.png",
-            ],
-            "/no/such/dir",
-        ),
-        (
-            &[
-                "solve",
-                "puzzles/8-1blank.txt",
-                "--gif",
-                "/no/such/dir/x.gif",
-            ],
-            "/no/such/dir",
-        ),
-        (
-            &["solve", "puzzles/8-1blank.txt", "--svg", "x.png"],
-            "--png",
-        ),
-        (&["solve", "puzzles/8-1blank.txt", "--png", "x.svg"], ".png"),
-        (&["solve", "puzzles/8-1blank.txt", "--gif", "x.png"], ".gif"),
-        (
-            &[
-                "solve",
-                "puzzles/8-1blank.txt",
-                "--gif",
-                "x.gif",
-                "--max-frames",
-                "1",
-            ],
-            "max-frames",
-        ),
-        (
-            &["batch", "--size", "2x2", "--count", "1", "--plot", "x.jpg"],
-            "SVG and PNG",
-        ),
-        (
-            &[
-                "batch",
-                "--size",
-                "2x2",
-                "--count",
-                "1",
-                "--plot",
-                "/no/such/dir/x.png",
-            ],
-            "/no/such/dir",
-        ),
-        (
-            &[
-                "mapf",
-                MAP,
-                "--scen",
-                SCEN,
-                "--agents",
-                "4",
-                "--refine",
-                "none",
-                "--gif",
-                "/no/such/dir/x.gif",
-            ],
-            "/no/such/dir",
-        ),
-    ];
-    for (args, needle) in cases {
+    for (args, needle) in BAD {
         let out = sbp(args);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
         assert!(stderr(&out).contains(needle), "{args:?}: {}", stderr(&out));

@@ -186,7 +186,7 @@ pub struct MapfArgs {
     #[arg(long, value_name = "FILE.html", conflicts_with = "check")]
     pub view: Option<PathBuf>,
     #[command(flatten)]
-    pub gifs: super::pictures::GifArgs,
+    pub gifs: super::gif_args::GifArgs,
     /// With --gif: frames (time steps) per second (0.1 to 50).
     #[arg(long, default_value_t = 8.0, requires = "gif")]
     pub fps: f64,

@@ -3,6 +3,7 @@
 mod animate;
 mod batch;
 mod common;
+mod gif_args;
 mod graph;
 mod journal;
 mod mapf;

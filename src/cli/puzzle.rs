@@ -32,6 +32,11 @@ pub fn run_solve(args: &SolveArgs) -> anyhow::Result<u8> {
         return super::pictures::write_tile_field(&puzzle, args);
     }
     super::pictures::check_solve_pictures(args)?;
+    if args.gifs.gif.is_some() {
+        // Too large a GIF is refused before the solve, not after it.
+        let opts = args.gifs.options(args.fps);
+        sbp::draw::movie::layout(puzzle.rows(), puzzle.cols(), &opts).context("--gif")?;
+    }
     if args.animate {
         // Bad --fps or no terminal: say so before spending time on the solve.
         super::animate::check(args)?;

@@ -215,7 +215,7 @@ pub struct SolveArgs {
     #[arg(long, value_name = "FILE.html")]
     pub view: Option<PathBuf>,
     #[command(flatten)]
-    pub gifs: super::pictures::GifArgs,
+    pub gifs: super::gif_args::GifArgs,
     #[command(flatten)]
     pub search: SearchArgs,
 }

@@ -48,7 +48,7 @@ pub struct ViewArgs {
     #[arg(long, value_name = "FILE.png", conflicts_with_all = ["plan", "map"])]
     pub png: Option<PathBuf>,
     #[command(flatten)]
-    pub gifs: super::pictures::GifArgs,
+    pub gifs: super::gif_args::GifArgs,
     /// With --gif: frames per second (0.1 to 50).
     #[arg(long, default_value_t = 8.0, requires = "gif")]
     pub fps: f64,

@@ -318,7 +318,7 @@ fn progress_bar(f: &Frame, board: &Board, moves: usize, timing: Timing, total: f
 
 /// One tile alone as an SVG document of `side × side` units on the floor colour: the rounded
 /// square and its label as the frames draw them (the label left out below 12 units, where it
-/// would not be legible). The GIF frames ([`super::movie`]) are made of these.
+/// would not be legible). The GIF frames (`draw::movie`) are made of these.
 pub fn tile_svg(label: &str, fill: &str, side: u32) -> String {
     let f = Frame {
         s: f64::from(side),

@@ -83,7 +83,7 @@ impl Svg {
     /// The document at `scale` pixels per unit on an opaque white background.
     ///
     /// # Errors
-    /// [`DrawError::Render`] for an empty or too large picture (more than 2^28 pixels).
+    /// [`DrawError::Render`] for an empty or too large picture (more than 2^26 pixels).
     ///
     /// # Complexity
     /// Linear in the document's elements plus the pixels they cover.
@@ -108,11 +108,11 @@ impl Svg {
 /// A white pixmap of `width × height` pixels.
 ///
 /// # Errors
-/// [`DrawError::Render`] for an empty picture or one above 2^28 pixels.
+/// [`DrawError::Render`] for an empty picture or one above 2^26 pixels (256 MB).
 pub fn new_pixmap(width: u32, height: u32) -> Result<Pixmap, DrawError> {
-    if u64::from(width) * u64::from(height) > 1 << 28 {
+    if u64::from(width) * u64::from(height) > 1 << 26 {
         return Err(DrawError::Render(format!(
-            "a {width}×{height} picture is too large (at most 2^28 pixels)"
+            "a {width}×{height} picture is too large (at most 2^26 pixels; the SVG has no such limit)"
         )));
     }
     let mut pixmap = Pixmap::new(width, height)
@@ -231,6 +231,6 @@ mod tests {
             Svg::parse("<svg", Fonts::Embedded),
             Err(DrawError::Render(_))
         ));
-        assert!(new_pixmap(1 << 15, 1 << 15).is_err());
+        assert!(new_pixmap(1 << 13, 1 << 14).is_err());
     }
 }
