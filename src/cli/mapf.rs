@@ -180,7 +180,7 @@ pub struct MapfArgs {
     /// Space-utilisation guides (LaCAM3's "scatter"): before the search each agent gets a path
     /// at most MARGIN steps over its shortest that crosses the others' paths least, and PIBT
     /// tries its next cell first (at most a quarter of the time left; none when its first round
-    /// would not fit). A margin in steps, or
+    /// would not fit; with the distance guide only). A margin in steps, or
     /// `off`.
     #[arg(long, value_name = "MARGIN|off", default_value = "10", value_parser = parse_scatter)]
     pub scatter: ScatterArg,

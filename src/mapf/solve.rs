@@ -41,7 +41,7 @@ pub struct MapfOptions {
     /// parallel). `0`: [`AUTO_SAMPLES`] for at most [`AUTO_SAMPLES_AGENTS`] agents, else 1.
     pub samples: usize,
     /// Space-utilisation paths PIBT follows first ([`scatter`](super::scatter)): their
-    /// margin over the shortest path, `None` for none.
+    /// margin over the shortest path, `None` for none. Used with [`GuideKind::Distance`] only.
     pub scatter: Option<u32>,
 }
 
@@ -158,7 +158,7 @@ pub struct MapfReport {
     pub improvements: Vec<(Duration, u64)>,
     /// The LNS refiner's counters (when it ran).
     pub lns: Option<LnsStats>,
-    /// Time spent on the scatter paths (included in [`setup`](Self::setup)).
+    /// Time spent on the scatter paths (after [`setup`](Self::setup), before the search).
     pub scatter_time: Duration,
     /// Collisions among the scatter paths after each round (empty: no scatter).
     pub scatter_collisions: Vec<u64>,
@@ -210,7 +210,13 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
         }
         g => g?,
     };
-    let sc = options.scatter.map(|margin| {
+    report.setup = started.elapsed();
+    // Scatter paths follow breadth-first distances; the harmonic guides keep their own
+    // ranking (with them scatter was measured to slow the search down several-fold).
+    let scatter_margin = options
+        .scatter
+        .filter(|_| options.guide == GuideKind::Distance);
+    let sc = scatter_margin.map(|margin| {
         let at = Instant::now();
         let left = deadline.map(|d| d.saturating_duration_since(at));
         let sc = scatter::build(
@@ -231,7 +237,6 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
         report.scatter_collisions.clone_from(&sc.collisions);
         report.scatter_length = sc.length;
     }
-    report.setup = started.elapsed();
     let distances = (0..inst.agents()).map(|i| guides.distance(i, inst.starts[i]) as usize);
     report.soc_lb = distances.clone().sum();
     report.makespan_lb = distances.max().unwrap_or(0);
