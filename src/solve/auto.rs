@@ -56,10 +56,11 @@ pub const BOUNDED_CELLS: usize = 64;
 /// The share of the budget left after the hybrid planner that beam search gets where it runs.
 pub const BEAM_SHARE: f64 = 0.85;
 
-/// Open rectangles of the improver's tier with at most this many cells get beam search
-/// (staged, [`beam::staged`]); larger ones only the improver: a staged beam on 100×100 does
-/// not finish its narrowest run within seconds.
-pub const BEAM_RECT_CELLS: usize = 1024;
+/// Open rectangles of the improver's tier with at most this many cells (20×20) get beam
+/// search (staged, [`beam::staged`]); larger ones only the improver: on a 32×32 board the
+/// staged beam did not finish a run within the default budget (measured once, 2026-12-18),
+/// and on 100×100 not its narrowest run within seconds.
+pub const BEAM_RECT_CELLS: usize = 400;
 
 /// True when the auto planner runs beam search on `puzzle` of `tier`: every board of the
 /// bounded tier, and open rectangles of at most [`BEAM_RECT_CELLS`] cells. Not on the walled
