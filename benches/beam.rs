@@ -1,6 +1,8 @@
 //! The beam engine: one whole-board run on a two-blank 5×5 board and on a walled 6×6 board at
-//! a few widths, and the staged run on a 6×6 rectangle. Lengths over the Manhattan bound are
-//! printed once per case before timing.
+//! a few widths, and the staged run on a 6×6 rectangle. Lengths and the Manhattan bound are
+//! printed once per case before timing (the walled board is not solved within 4000 moves at
+//! these widths: its time is that of a failing run, which is why the auto planner does not
+//! run the beam on walled boards).
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use sbp::beam::{Model, run, staged};

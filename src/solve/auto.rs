@@ -9,8 +9,9 @@
 //!   first, restarting weighted A* on the same tables for what is left, and then the
 //!   [`improve`](crate::improve) steps on the best solution found;
 //! - boards of at most [`BOUNDED_CELLS`] open cells (the 24-, 35-, 48-puzzles, walled boards
-//!   that small): beam search ([`crate::beam`], doubling widths) for [`BEAM_SHARE`] of the
-//!   budget left, a short improver pass on the best solution, then restarting weighted A*
+//!   that small): on open rectangles beam search ([`crate::beam`], doubling widths) for
+//!   [`BEAM_SHARE`] of the budget left; a short improver pass on the best solution, then
+//!   restarting weighted A*
 //!   with falling weights on the strongest tables that are cached or can be built in the
 //!   budget;
 //! - larger boards: on open rectangles of at most [`BEAM_RECT_CELLS`] cells the staged beam
@@ -62,20 +63,16 @@ pub const BEAM_SHARE: f64 = 0.85;
 /// and on 100×100 not its narrowest run within seconds.
 pub const BEAM_RECT_CELLS: usize = 400;
 
-/// True when the auto planner runs beam search on `puzzle` of `tier`: every board of the
-/// bounded tier, and open rectangles of at most [`BEAM_RECT_CELLS`] cells. Not on the walled
-/// boards and maps of the improver's tier: there the whole-board beam was measured not to
-/// reach the goal within the hybrid planner's length (walled 16×16 with two blanks;
-/// `random-32-32-10` with 400 agents: docs/experiments.md), so it would only take the
-/// improver's time. `O(1)`.
+/// True when the auto planner runs beam search on `puzzle` of `tier`: open rectangles (no
+/// walls) of the bounded tier and of at most [`BEAM_RECT_CELLS`] cells. Not on walled boards
+/// and maps: there the whole-board beam was measured not to reach the goal (a walled 6×6 with
+/// two blanks within 4000 moves, `benches/beam.rs`; walled 16×16 with two blanks and
+/// `random-32-32-10` with 400 agents within 5× Manhattan: docs/experiments.md), so it would
+/// only take the other engines' time. `O(1)`.
 pub fn beam_fits(puzzle: &Puzzle, tier: Tier) -> bool {
-    match tier {
-        Tier::Optimal => false,
-        Tier::Bounded => true,
-        Tier::Improve => {
-            puzzle.wall_count() == 0 && puzzle.rows() * puzzle.cols() <= BEAM_RECT_CELLS
-        }
-    }
+    tier != Tier::Optimal
+        && puzzle.wall_count() == 0
+        && puzzle.rows() * puzzle.cols() <= BEAM_RECT_CELLS
 }
 
 /// Estimated build time of a table entry, in nanoseconds on two cores (measured: the 6-6-3
