@@ -10,9 +10,15 @@ use sbp::optimal::{Goal, OptimalOptions, PartitionSpec, PdbDir, search, tables};
 use std::time::Instant;
 
 fn main() {
-    let args: Vec<usize> = std::env::args().skip(1).filter_map(|a| a.parse().ok()).collect();
+    let args: Vec<usize> = std::env::args()
+        .skip(1)
+        .filter_map(|a| a.parse().ok())
+        .collect();
     let first = args.first().copied().unwrap_or(1);
-    let last = args.get(1).copied().unwrap_or(if args.is_empty() { 100 } else { first });
+    let last = args
+        .get(1)
+        .copied()
+        .unwrap_or(if args.is_empty() { 100 } else { first });
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/data/korf100.txt"))
         .expect("data/korf100.txt");
     let all = read_korf(&text, "korf100.txt").expect("valid");
@@ -31,7 +37,9 @@ fn main() {
         let s = began.elapsed().as_secs_f64();
         let len = out.moves.as_ref().map_or(0, Vec::len);
         assert_eq!(len, k.optimal, "instance {}", k.id);
-        k.puzzle.verify(out.moves.as_ref().expect("moves")).expect("replays");
+        k.puzzle
+            .verify(out.moves.as_ref().expect("moves"))
+            .expect("replays");
         println!(
             "{} {} {} {:.4} {:.1}",
             k.id,

@@ -195,7 +195,11 @@ impl Partition {
             _ => None,
         };
         let rest: Vec<TileId> = (0..cols)
-            .flat_map(|c| (0..rows).filter(move |&r| r != blank_row).map(move |r| (r, c)))
+            .flat_map(|c| {
+                (0..rows)
+                    .filter(move |&r| r != blank_row)
+                    .map(move |r| (r, c))
+            })
             .filter_map(|(r, c)| tile_at(r, c))
             .collect();
         let mut groups: Vec<Vec<TileId>> = rest.chunks(k).map(<[TileId]>::to_vec).collect();
@@ -524,6 +528,31 @@ mod tests {
         assert_eq!(Partition::auto_sizes(25, 24, 1 << 23), vec![5, 5, 5, 5, 4]);
         assert_eq!(Partition::auto_sizes(9, 8, 1 << 23), vec![8]);
         assert_eq!(Partition::auto_sizes(2, 1, 1), vec![1]);
+    }
+
+    #[test]
+    fn blocks_are_korf_and_felners_shape() {
+        let text = ". 1 2 3\n4 5 6 7\n8 9 10 11\n12 13 14 15\n";
+        let korf = Puzzle::parse(&format!("{text}\n{text}"), "h").unwrap();
+        let tile = |p: &Puzzle, l: &str| p.tile(l).unwrap();
+        let ids = |p: &Puzzle, ls: &[&str]| ls.iter().map(|l| tile(p, l)).collect::<Vec<_>>();
+        let b = Partition::blocks(&korf.goal, 15, &[6, 6, 3]).unwrap();
+        assert_eq!(b.0[0], ids(&korf, &["4", "8", "12", "5", "9", "13"]));
+        assert_eq!(b.0[1], ids(&korf, &["6", "10", "14", "7", "11", "15"]));
+        assert_eq!(b.0[2], ids(&korf, &["1", "2", "3"]));
+        assert_eq!(b.describe(), "6-6-3");
+        // The standard goal and two blanks in the last row: 3×2 blocks over the rows above.
+        let two = Puzzle::parse("1 2 3 4\n5 6 7 8\n9 10 11 12\n13 14 . .\n", "h").unwrap();
+        let b = Partition::blocks(&two.goal, 14, &[6, 6, 2]).unwrap();
+        assert_eq!(b.0[0], ids(&two, &["1", "5", "9", "2", "6", "10"]));
+        assert_eq!(b.0[2], ids(&two, &["13", "14"]));
+        // Sizes that do not fit the rows, walls, blanks in two rows: no blocks.
+        assert!(Partition::blocks(&korf.goal, 15, &[5, 5, 5]).is_none());
+        assert!(Partition::blocks(&korf.goal, 15, &[4, 4, 4, 3]).is_none());
+        let walled = Puzzle::parse("1 2 3\n4 # 5\n6 7 .\n", "h").unwrap();
+        assert!(Partition::blocks(&walled.goal, 7, &[4, 3]).is_none());
+        let apart = Puzzle::parse(". 1 2\n3 4 5\n6 7 .\n\n. 1 2\n3 4 5\n6 7 .\n", "h").unwrap();
+        assert!(Partition::blocks(&apart.goal, 7, &[4, 3]).is_none());
     }
 
     #[test]

@@ -371,9 +371,10 @@ mod tests {
     use crate::puzzle::Puzzle;
     use rand::{RngExt, SeedableRng};
 
-    /// `goal` scrambled by a random walk of `steps` legal moves.
+    /// `goal`'s goal board scrambled by a random walk of `steps` legal moves.
     fn scrambled(goal: &Puzzle, steps: usize, rng: &mut rand_chacha::ChaCha8Rng) -> Puzzle {
         let mut p = goal.clone();
+        p.start = p.goal.clone();
         for _ in 0..steps {
             let moves = p.start.legal_moves();
             let mv = moves[rng.random_range(0..moves.len())];
@@ -389,8 +390,12 @@ mod tests {
     fn lean_search_is_the_generic_ida() {
         let boards = [
             ("1 2 3\n4 5 6\n7 8 .\n", 1 << 12, 30),
-            (". 1 2 3\n4 5 6 7\n8 9 10 11\n12 13 14 15\n", 1 << 16, 16),
-            ("1 2 3 4\n5 6 7 8\n9 10 11 .\n", 1 << 14, 20),
+            (
+                ". 1 2 3\n4 5 6 7\n8 9 10 11\n12 13 14 15\n\n. 1 2 3\n4 5 6 7\n8 9 10 11\n12 13 14 15\n",
+                1 << 16,
+                30,
+            ),
+            ("1 2 3 4\n5 6 7 8\n9 10 11 .\n", 1 << 14, 30),
             ("1 . 2\n3 # 4\n5 6 7\n", 1 << 10, 40),
             ("1 2 3 4\n5 # # 6\n7 8 9 .\n", 1 << 12, 40),
         ];
