@@ -259,8 +259,12 @@ pub struct PdbBound {
 pub(super) struct Layout<'a> {
     pub tiles: &'a [Vec<u32>],
     pub slot: &'a [(u16, u16)],
-    pub reflection: Option<(&'a [u8], &'a [Vec<u32>], &'a [(u16, u16)])>,
+    pub reflection: Option<Mirrored<'a>>,
 }
+
+/// The reflection's part of a [`Layout`]: cell → mirror cell, the tile in each (pattern,
+/// slot) of the mirror image, and each tile's mirror (pattern, slot).
+pub(super) type Mirrored<'a> = (&'a [u8], &'a [Vec<u32>], &'a [(u16, u16)]);
 
 /// The incremental data of [`PdbBound`]: each pattern's rank and value, direct and reflected.
 #[derive(Debug, Clone)]

@@ -43,7 +43,7 @@ struct Pattern<'a> {
 
 impl Pattern<'_> {
     /// The rank after slot `i` moves from cell `from` to the free cell `to`. `O(|to − from|)`.
-    #[inline(always)]
+    #[inline]
     fn moved(&self, i: u8, from: u8, to: u8) -> u64 {
         let mi = self.mult[i as usize & 15];
         let mut rank = self.rank;
@@ -75,7 +75,7 @@ impl Pattern<'_> {
         rank
     }
 
-    #[inline(always)]
+    #[inline]
     fn read(&self, rank: u64) -> u8 {
         self.table[rank as usize]
     }
@@ -123,13 +123,12 @@ struct Lean<'a> {
 }
 
 impl Lean<'_> {
-    /// Depth-first search below the current position (`g` moves made, `prev`: the blank's
-    /// cell before the last slide); true when the goal was reached. The children's table
-    /// reads are issued together (independent loads, so their cache misses overlap), the
-    /// reflected ones only for children the direct sum keeps.
-    fn dfs(&mut self, g: u32, limit: u32, prev: u8) -> bool {
+    /// The children of the current position (the blank's neighbours but `prev`) with their
+    /// direct ranks and values: the reads are issued together (independent loads, so their
+    /// cache misses overlap). Returns how many there are.
+    #[inline]
+    fn children(&self, prev: u8, kids: &mut [Kid; 4]) -> usize {
         let to = self.blank;
-        let mut kids = [Kid::default(); 4];
         let mut n = 0;
         for from in self.nbr[to as usize] {
             if from == NONE {
@@ -152,7 +151,70 @@ impl Lean<'_> {
             };
             n += 1;
         }
-        let kids = &mut kids[..n];
+        n
+    }
+
+    /// Slides `kid`'s tile into the blank and moves the patterns' state along (`rsum`: the
+    /// reflected sum after the move); returns what [`leave`](Lean::leave) restores.
+    #[inline]
+    fn enter(&mut self, kid: &Kid, rsum: u32) -> Saved {
+        let (from, to) = (kid.from, self.blank);
+        let pat = &mut self.direct[kid.p as usize];
+        let mut saved = Saved {
+            direct: (pat.rank, pat.value, self.sum),
+            reflected: (0, 0, 0),
+        };
+        pat.rank = kid.rank;
+        pat.value = kid.value;
+        pat.occ[from as usize] = NONE;
+        pat.occ[to as usize] = kid.i;
+        self.sum = kid.sum;
+        if !self.reflected.is_empty() {
+            let (mf, mt) = (self.mirror[from as usize], self.mirror[to as usize]);
+            let rp = &mut self.reflected[kid.q as usize];
+            saved.reflected = (rp.rank, rp.value, self.rsum);
+            rp.rank = kid.rrank;
+            rp.value = kid.rvalue;
+            rp.occ[mf as usize] = NONE;
+            rp.occ[mt as usize] = kid.j;
+            self.rsum = rsum;
+        }
+        self.cells[to as usize] = self.cells[from as usize];
+        self.cells[from as usize] = 0;
+        self.blank = from;
+        self.path.push((from, to));
+        saved
+    }
+
+    /// Undoes [`enter`](Lean::enter) of `kid`, the blank having been at `to`.
+    #[inline]
+    fn leave(&mut self, kid: &Kid, to: u8, saved: Saved) {
+        let from = kid.from;
+        self.path.pop();
+        self.blank = to;
+        self.cells[from as usize] = self.cells[to as usize];
+        self.cells[to as usize] = 0;
+        if !self.reflected.is_empty() {
+            let (mf, mt) = (self.mirror[from as usize], self.mirror[to as usize]);
+            let rp = &mut self.reflected[kid.q as usize];
+            (rp.rank, rp.value, self.rsum) = saved.reflected;
+            rp.occ[mt as usize] = NONE;
+            rp.occ[mf as usize] = kid.j;
+        }
+        let pat = &mut self.direct[kid.p as usize];
+        (pat.rank, pat.value, self.sum) = saved.direct;
+        pat.occ[to as usize] = NONE;
+        pat.occ[from as usize] = kid.i;
+    }
+
+    /// Depth-first search below the current position (`g` moves made, `prev`: the blank's
+    /// cell before the last slide); true when the goal was reached. The reflected tables are
+    /// read only for the children the direct sum keeps.
+    fn dfs(&mut self, g: u32, limit: u32, prev: u8) -> bool {
+        let to = self.blank;
+        let mut all = [Kid::default(); 4];
+        let n = self.children(prev, &mut all);
+        let kids = &mut all[..n];
         for kid in kids.iter_mut() {
             let pat = &self.direct[kid.p as usize];
             kid.sum = self.sum + u32::from(kid.value) - u32::from(pat.value);
@@ -174,9 +236,7 @@ impl Lean<'_> {
             if !kid.live {
                 continue;
             }
-            let from = kid.from;
             let mut h = kid.sum;
-            let (mf, mt) = (self.mirror[from as usize], self.mirror[to as usize]);
             let mut rsum = 0;
             if !self.reflected.is_empty() {
                 let rp = &self.reflected[kid.q as usize];
@@ -188,28 +248,7 @@ impl Lean<'_> {
                 h = h.max(rsum);
             }
             self.nodes += 1;
-            // Enter the child.
-            let pat = &mut self.direct[kid.p as usize];
-            let (old_rank, old_value, old_sum) = (pat.rank, pat.value, self.sum);
-            pat.rank = kid.rank;
-            pat.value = kid.value;
-            pat.occ[from as usize] = NONE;
-            pat.occ[to as usize] = kid.i;
-            self.sum = kid.sum;
-            let mut rold = (0, 0, 0);
-            if !self.reflected.is_empty() {
-                let rp = &mut self.reflected[kid.q as usize];
-                rold = (rp.rank, rp.value, self.rsum);
-                rp.rank = kid.rrank;
-                rp.value = kid.rvalue;
-                rp.occ[mf as usize] = NONE;
-                rp.occ[mt as usize] = kid.j;
-                self.rsum = rsum;
-            }
-            self.cells[to as usize] = self.cells[from as usize];
-            self.cells[from as usize] = 0;
-            self.blank = from;
-            self.path.push((from, to));
+            let saved = self.enter(kid, rsum);
             if h == 0 && self.cells[..self.len] == *self.goal {
                 return true;
             }
@@ -219,29 +258,21 @@ impl Lean<'_> {
             if !self.stopped && self.dfs(g + 1, limit, to) {
                 return true;
             }
-            // Leave it.
-            self.path.pop();
-            self.blank = to;
-            self.cells[from as usize] = self.cells[to as usize];
-            self.cells[to as usize] = 0;
-            if !self.reflected.is_empty() {
-                let rp = &mut self.reflected[kid.q as usize];
-                (rp.rank, rp.value, self.rsum) = rold;
-                rp.occ[mt as usize] = NONE;
-                rp.occ[mf as usize] = kid.j;
-            }
-            let pat = &mut self.direct[kid.p as usize];
-            pat.rank = old_rank;
-            pat.value = old_value;
-            pat.occ[to as usize] = NONE;
-            pat.occ[from as usize] = kid.i;
-            self.sum = old_sum;
+            self.leave(kid, to, saved);
             if self.stopped {
                 return false;
             }
         }
         false
     }
+}
+
+/// What [`Lean::enter`] changed: (rank, value, sum) of the moved tile's pattern, directly and
+/// reflected.
+#[derive(Debug, Clone, Copy)]
+struct Saved {
+    direct: (u64, u8, u32),
+    reflected: (u64, u8, u32),
 }
 
 /// IDA* from `start` (exactly one blank) to `goal` on the pattern databases of `bound`: the
@@ -264,30 +295,7 @@ pub fn ida_one_blank(
     };
     let n = geometry.len();
     let layout = bound.layout();
-    let patterns = |pos: &dyn Fn(usize) -> u8, source: &[Vec<u32>]| -> Vec<Pattern<'_>> {
-        source
-            .iter()
-            .zip(bound.databases())
-            .map(|(tiles, db)| {
-                let cells: Vec<u8> = tiles.iter().map(|&t| pos(t as usize)).collect();
-                let mut occ = [NONE; CELLS];
-                for (i, &c) in cells.iter().enumerate() {
-                    occ[c as usize] = i as u8;
-                }
-                let mut mult = [0u64; 16];
-                mult[..db.multipliers().len()].copy_from_slice(db.multipliers());
-                let rank = db.rank(&cells);
-                Pattern {
-                    table: db.table(),
-                    mult,
-                    occ,
-                    rank,
-                    value: db.at(rank),
-                }
-            })
-            .collect()
-    };
-    let direct = patterns(&|t| start.pos[t], layout.tiles);
+    let direct = patterns(bound, &|t| start.pos[t], layout.tiles);
     let mut mirror = [0u8; CELLS];
     let mut rslot = [(0u8, 0u8); CELLS];
     let reflected = match &layout.reflection {
@@ -296,14 +304,14 @@ pub fn ida_one_blank(
             for (r, &(p, i)) in rslot.iter_mut().zip(slots.iter()) {
                 *r = (p as u8, i as u8);
             }
-            patterns(&|t| cell[start.pos[t] as usize], source)
+            patterns(bound, &|t| cell[start.pos[t] as usize], source)
         }
         None => Vec::new(),
     };
     let sum: u32 = direct.iter().map(|p| u32::from(p.value)).sum();
     let rsum: u32 = reflected.iter().map(|p| u32::from(p.value)).sum();
     let h0 = sum.max(rsum);
-    let mut stats = IdaStats {
+    let stats = IdaStats {
         initial_bound: h0,
         ..IdaStats::default()
     };
@@ -341,6 +349,41 @@ pub fn ida_one_blank(
         limits,
         stopped: false,
     });
+    Some(iterate(&mut search, h0, stats))
+}
+
+/// The tables' patterns in `source` (the tiles of each, direct or mirror), with the cells
+/// `pos(t)` of each tile `t`: their maps, ranks and values.
+fn patterns<'a>(
+    bound: &'a PdbBound,
+    pos: &dyn Fn(usize) -> u8,
+    source: &[Vec<u32>],
+) -> Vec<Pattern<'a>> {
+    source
+        .iter()
+        .zip(bound.databases())
+        .map(|(tiles, db)| {
+            let cells: Vec<u8> = tiles.iter().map(|&t| pos(t as usize)).collect();
+            let mut occ = [NONE; CELLS];
+            for (i, &c) in cells.iter().enumerate() {
+                occ[c as usize] = i as u8;
+            }
+            let mut mult = [0u64; 16];
+            mult[..db.multipliers().len()].copy_from_slice(db.multipliers());
+            let rank = db.rank(&cells);
+            Pattern {
+                table: db.table(),
+                mult,
+                occ,
+                rank,
+                value: db.at(rank),
+            }
+        })
+        .collect()
+}
+
+/// The iterations of IDA* from the search's start, whose bound is `h0`.
+fn iterate(search: &mut Lean<'_>, h0: u32, mut stats: IdaStats) -> (IdaOutcome, IdaStats) {
     let mut limit = h0.max(1);
     loop {
         stats.iterations += 1;
@@ -348,17 +391,17 @@ pub fn ida_one_blank(
         let found = search.dfs(0, limit, NONE);
         stats.nodes = search.nodes;
         if found {
-            return Some((IdaOutcome::Found(search.path), stats));
+            return (IdaOutcome::Found(std::mem::take(&mut search.path)), stats);
         }
         if search.stopped {
-            return Some((IdaOutcome::Stopped { lower_bound: limit }, stats));
+            return (IdaOutcome::Stopped { lower_bound: limit }, stats);
         }
         if search.next == u32::MAX {
-            return Some((IdaOutcome::Unreachable, stats));
+            return (IdaOutcome::Unreachable, stats);
         }
         limit = search.next;
-        if limits.exceeded(search.nodes) {
-            return Some((IdaOutcome::Stopped { lower_bound: limit }, stats));
+        if search.limits.exceeded(search.nodes) {
+            return (IdaOutcome::Stopped { lower_bound: limit }, stats);
         }
     }
 }
