@@ -60,6 +60,7 @@ pub mod agents;
 pub mod beam;
 pub mod cell_field;
 pub mod cells;
+pub mod counting;
 #[cfg(feature = "draw")]
 pub mod draw;
 pub mod experiment;

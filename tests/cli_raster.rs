@@ -8,7 +8,7 @@ use crate::common;
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
-use common::temp_path;
+use common::{ok, temp_path};
 use sbp::draw::board::{AWAY, FLOOR_FILL, HOME};
 use sbp::draw::movie::{GifOptions, agent_rgb, decode_gif, layout};
 use sbp::puzzle::movingai::{read_map_file, read_scen_file};
@@ -24,17 +24,6 @@ fn sbp(args: &[&str]) -> Output {
         .env("SBP_NO_SYSTEM_FONTS", "1")
         .output()
         .expect("sbp runs")
-}
-
-fn ok(out: &Output) -> &Output {
-    assert!(
-        out.status.success(),
-        "exit {:?}\nstdout: {}\nstderr: {}",
-        out.status.code(),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
 }
 
 fn stderr(out: &Output) -> String {

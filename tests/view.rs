@@ -13,20 +13,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use common::sbp;
+use common::{ok, sbp};
 use sbp::puzzle::movingai::{read_map_file, read_scen_file};
 use sbp::puzzle::{Cell, Puzzle};
-
-fn ok(out: &Output) -> &Output {
-    assert!(
-        out.status.success(),
-        "exit {:?}\nstdout: {}\nstderr: {}",
-        out.status.code(),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
 
 /// A scratch path in Cargo's temporary directory, unique to this test process: the directory
 /// is shared by every checkout that builds into the same target directory, and another run of

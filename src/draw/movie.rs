@@ -27,6 +27,7 @@ use super::DrawError;
 use super::board::{AWAY, FLOOR_FILL, HOME, MOVING, tile_svg};
 use super::palette::{INK, WALL};
 use super::raster::{Fonts, Svg, new_pixmap};
+use crate::counting::CountingWriter;
 use crate::mapf::Plan;
 use crate::puzzle::{Board, Cell, Move, Puzzle, TileId};
 
@@ -276,23 +277,6 @@ struct Canvas<W: Write> {
     frames: usize,
 }
 
-/// Counts the bytes that pass.
-struct CountingWriter<W: Write> {
-    inner: W,
-    bytes: u64,
-}
-
-impl<W: Write> Write for CountingWriter<W> {
-    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        let n = self.inner.write(buf)?;
-        self.bytes += n as u64;
-        Ok(n)
-    }
-    fn flush(&mut self) -> std::io::Result<()> {
-        self.inner.flush()
-    }
-}
-
 fn gif_error(e: impl std::fmt::Display) -> DrawError {
     DrawError::Render(format!("cannot write the GIF: {e}"))
 }
@@ -303,10 +287,7 @@ impl<W: Write> Canvas<W> {
         let mut palette = palette;
         let white = palette.index(WHITE);
         let mut encoder = gif::Encoder::new(
-            CountingWriter {
-                inner: out,
-                bytes: 0,
-            },
+            CountingWriter::new(out),
             layout.width as u16,
             layout.height as u16,
             &palette.table(),
@@ -415,10 +396,21 @@ impl<W: Write> Canvas<W> {
         Ok(())
     }
 
-    fn finish(self) -> Result<u64, DrawError> {
+    /// Ends the GIF and sums it up: `steps` of the solution, `frame_steps` shown.
+    fn finish(self, steps: usize, frame_steps: Vec<usize>) -> Result<GifSummary, DrawError> {
+        let frames = self.frames;
+        let layout = self.layout;
         let mut inner = self.encoder.into_inner().map_err(gif_error)?;
         inner.flush().map_err(gif_error)?;
-        Ok(inner.bytes)
+        Ok(GifSummary {
+            frames,
+            steps,
+            frame_steps,
+            width: layout.width,
+            height: layout.height,
+            cell_px: layout.cell,
+            bytes: inner.bytes(),
+        })
     }
 }
 
@@ -620,17 +612,7 @@ pub fn puzzle_gif<W: Write>(
         canvas.chrome(title, k, n, "move")?;
         canvas.emit(delay_ms(i, steps.len(), opts.fps))?;
     }
-    let frames = canvas.frames;
-    let bytes = canvas.finish()?;
-    Ok(GifSummary {
-        frames,
-        steps: n,
-        frame_steps: steps,
-        width: l.width,
-        height: l.height,
-        cell_px: l.cell,
-        bytes,
-    })
+    canvas.finish(n, steps)
 }
 
 /// How many agent colours a plan GIF cycles through.
@@ -814,17 +796,7 @@ pub fn plan_gif<W: Write>(
         canvas.chrome(title, k, n, "step")?;
         canvas.emit(delay_ms(i, steps.len(), opts.fps))?;
     }
-    let frames = canvas.frames;
-    let bytes = canvas.finish()?;
-    Ok(GifSummary {
-        frames,
-        steps: n,
-        frame_steps: steps,
-        width: l.width,
-        height: l.height,
-        cell_px: l.cell,
-        bytes,
-    })
+    canvas.finish(n, steps)
 }
 
 /// One frame of a GIF read back whole.

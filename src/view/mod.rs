@@ -23,6 +23,7 @@ use base64::engine::general_purpose::STANDARD;
 use base64::write::EncoderWriter;
 use serde_json::json;
 
+use crate::counting::CountingWriter;
 use crate::mapf::Plan;
 use crate::puzzle::{Board, Cell, Dir, Move, MoveError, Puzzle};
 
@@ -107,23 +108,6 @@ pub struct PageSummary {
     pub ends_on_goal: bool,
     /// How the motion is packed: `slot` or `tile` (puzzles), `dir` or `cell` (plans).
     pub encoding: &'static str,
-}
-
-/// Counts the bytes going through.
-struct Counting<W> {
-    inner: W,
-    bytes: u64,
-}
-
-impl<W: Write> Write for Counting<W> {
-    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        let n = self.inner.write(buf)?;
-        self.bytes += n as u64;
-        Ok(n)
-    }
-    fn flush(&mut self) -> std::io::Result<()> {
-        self.inner.flush()
-    }
 }
 
 /// A direction's code in the page: U 0, D 1, L 2, R 3.
@@ -226,16 +210,13 @@ pub fn write_puzzle_page(
         "encoding": encoding,
         "info": page.info,
     });
-    let mut out = Counting {
-        inner: out,
-        bytes: 0,
-    };
+    let mut out = CountingWriter::new(out);
     write_head(&mut out, &meta)?;
     let end = write_block(&mut out, "d-moves", |w| pack_moves(w, p, page.moves, slot))?;
     write_tail(&mut out)?;
     out.flush()?;
     Ok(PageSummary {
-        bytes: out.bytes,
+        bytes: out.bytes(),
         steps: page.moves.len(),
         ends_on_goal: p.is_goal(&end),
         encoding,
@@ -358,10 +339,7 @@ pub fn write_plan_page(
         "encoding": encoding,
         "info": page.info,
     });
-    let mut out = Counting {
-        inner: out,
-        bytes: 0,
-    };
+    let mut out = CountingWriter::new(out);
     write_head(&mut out, &meta)?;
     write_block::<_, _, std::io::Error>(&mut out, "d-map", |w| {
         let walls: Vec<u8> = map
@@ -397,7 +375,7 @@ pub fn write_plan_page(
     out.flush()?;
     let last = steps[steps.len() - 1];
     Ok(PageSummary {
-        bytes: out.bytes,
+        bytes: out.bytes(),
         steps: steps.len() - 1,
         ends_on_goal: last == page.goals,
         encoding,

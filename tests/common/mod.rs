@@ -9,6 +9,19 @@ use proptest::prelude::*;
 use sbp::graph::{Graph, Grid};
 
 /// Runs the `sbp` binary with `args` and waits for it.
+/// `out` when the command succeeded; fails the test with its exit code and both streams
+/// otherwise.
+pub fn ok(out: &Output) -> &Output {
+    assert!(
+        out.status.success(),
+        "exit {:?}\nstdout: {}\nstderr: {}",
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
 pub fn sbp(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_sbp"))
         .args(args)
