@@ -22,6 +22,7 @@ use std::time::Instant;
 
 use crate::cells::OpenCells;
 use crate::puzzle::{Board, Cell, Dir, Move, Puzzle};
+use crate::solution::strip::tile_key;
 
 /// An empty cell in a beam state.
 const EMPTY: u16 = u16::MAX;
@@ -161,14 +162,11 @@ enum Dist {
     Table(Vec<u16>),
 }
 
-/// A 64-bit mix of a tile and a vertex (splitmix64's finaliser): the Zobrist key of "tile `t`
-/// on vertex `v`", computed rather than stored, so that large boards need no key table.
+/// The Zobrist key of "tile `t` on vertex `v`": the one the improver's cycle cutter uses
+/// ([`tile_key`], computed rather than stored, so that large boards need no key table).
 #[inline]
 fn key(t: u16, v: u32) -> u64 {
-    let mut z = (u64::from(t) << 32 | u64::from(v)).wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
+    tile_key(u32::from(t), v as usize)
 }
 
 /// The heuristic of a state: `h` ranks states (stage tiles weighted, conflicts included),
