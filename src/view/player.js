@@ -476,20 +476,31 @@
   }
   function setPlaying(on) {
     playing = on; frac = 0;
-    if (on) { if (T.cur >= T.len && !handover) seek(0); lastTime = performance.now(); requestAnimationFrame(tick); }
+    if (on) { if (T.cur >= T.len && !handover) seek(0); lastTime = performance.now(); nextFrame(); }
     draw();
+  }
+  // The next frame of the animation loop: on the browser's frame clock, and on a timer as well,
+  // whichever comes first, so that playing goes on where frames are not drawn (a hidden tab, a
+  // headless browser that only dumps the page); the clock is read here, never taken from the
+  // frame's timestamp (which can lie before the last reading: a negative step).
+  let frameToken = 0;
+  function nextFrame() {
+    const token = ++frameToken;
+    const run = () => { if (token === frameToken) { frameToken++; tick(performance.now()); } };
+    requestAnimationFrame(run);
+    setTimeout(run, 50);
   }
   function tick(now) {
     if (!playing) return;
-    const dt = Math.min(0.25, (now - lastTime) / 1000); lastTime = now;
-    if (handover) { tickHandover(dt); requestAnimationFrame(tick); return; }
+    const dt = Math.min(0.25, Math.max(0, now - lastTime) / 1000); lastTime = now;
+    if (handover) { tickHandover(dt); nextFrame(); return; }
     frac += dt * speed;
     const whole = Math.floor(frac);
     if (whole > 0) { const rest = frac - whole; seek(T.cur + whole); frac = rest; }
     if (T.cur >= T.len) { playing = false; frac = 0; }
     if (follow >= 0 && playing) keepInView(T.where(follow));
     draw();
-    if (playing) requestAnimationFrame(tick);
+    if (playing) nextFrame();
   }
   function keepInView(cell) {
     const x = ox + (cell % C + 0.5) * scale, y = oy + (Math.floor(cell / C) + 0.5) * scale;
@@ -583,7 +594,7 @@
     say("Hand-over: " + undo + " of your " + mine.length + " moves undone, then the solver's " + (T.len - keep) +
       " from move " + keep + ": " + (undo + T.len - keep) + " more moves.", 8000);
     handover = { undo, keep, acc: 0 };
-    playing = true; lastTime = performance.now(); requestAnimationFrame(tick);
+    playing = true; lastTime = performance.now(); nextFrame();
   }
   function puzzleShadow() {
     // An independent replay of the solver's moves from the start (for comparing openings).
