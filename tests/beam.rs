@@ -3,9 +3,10 @@
 //! it respects its length bound.
 
 use proptest::prelude::*;
-use sbp::beam::{BeamError, BeamOptions, Model, run, search, staged};
+use sbp::beam::{BeamError, BeamOptions, Model, one_blank_form, run, search, staged};
 use sbp::generate::{instance_rng, random_walls, solved, uniform};
 use sbp::pebble::solvability;
+use sbp::puzzle::search::{SearchOutcome, bfs};
 use sbp::puzzle::{Puzzle, Verdict};
 
 /// A random solvable board with `walls` random walls (kept connected) and `blanks` blanks.
@@ -57,6 +58,51 @@ proptest! {
             prop_assert!(p.verify(&moves).is_ok(), "staged moves do not replay to the goal");
         }
     }
+
+    /// The one-blank form of a board with two to four blanks is solvable (its parities
+    /// agree; on a rectangle that is exactly solvability, checked here by breadth-first
+    /// search), and a shortest solution of it, with the extra tiles' moves dropped and the
+    /// lead move first, solves the board.
+    #[test]
+    fn one_blank_forms_are_solvable_and_their_solutions_solve_the_board(
+        shape in proptest::sample::select(vec![(2usize, 2usize), (2, 3), (3, 2), (2, 4), (4, 2), (3, 3)]),
+        blanks in 2usize..=4, seed in any::<u64>(),
+    ) {
+        // At most nine cells: the form's state space (9! arrangements) is searched whole.
+        let Some(p) = board(shape.0, shape.1, 0, blanks, seed) else { return Ok(()) };
+        let (lead, form) = one_blank_form(&p).expect("a form of every open rectangle with two blanks or more");
+        prop_assert!(lead.len() <= 1);
+        prop_assert_eq!(form.blank_count(), 1);
+        prop_assert_eq!(form.tile_count(), p.tile_count() + blanks - 1);
+        let (perm, blank) = form.one_blank_parity();
+        prop_assert_eq!(perm, blank);
+        let SearchOutcome::Found(form_moves) = bfs(&form.start, &form.goal, 1 << 22) else {
+            return Err(TestCaseError::fail("the form has no solution"));
+        };
+        let tiles = p.tile_count() as u32;
+        let moves: Vec<_> = lead.iter().copied()
+            .chain(form_moves.into_iter().filter(|m| m.tile < tiles))
+            .collect();
+        prop_assert!(p.verify(&moves).is_ok(), "the form's solution does not solve the board");
+    }
+}
+
+#[test]
+fn twenty_by_twenty_with_two_blanks_is_staged_on_its_one_blank_form() {
+    // Before the one-blank form the staged beam did not finish on 20×20 with two blanks at
+    // widths 64 and 256 (docs/experiments.md); on the form it does, well under 3× Manhattan.
+    let p = board(20, 20, 0, 2, 5).unwrap();
+    let options = BeamOptions {
+        first_width: 256,
+        max_width: 256,
+        max_moves: 5 * p.manhattan_lower_bound(),
+        ..BeamOptions::default()
+    };
+    let (moves, _) = search(&p, &options).unwrap();
+    let moves = moves.expect("a staged solution on the one-blank form");
+    assert!(p.verify(&moves).is_ok());
+    let ratio = moves.len() as f64 / p.manhattan_lower_bound() as f64;
+    assert!(ratio < 3.0, "{ratio:.3}× Manhattan");
 }
 
 #[test]

@@ -810,9 +810,102 @@ pub fn staged(
     }
 }
 
+/// The one-blank form of an open rectangle with two or more blanks, and the moves to make
+/// first: every blank but one becomes an extra tile (ids from [`Puzzle::tile_count`] up, in
+/// cell order) whose goal is another blank's goal cell, chosen so that the form is solvable
+/// (the two parities of [`Puzzle::one_blank_parity`] agree); where no choice agrees (two
+/// blanks on cells of different colours, their goals too), one tile slides into the second
+/// blank first (`lead`, one move) and the choice is made after it. A solution of the form,
+/// with the extra tiles' moves dropped (each swaps two blanks, which leaves the board as it
+/// is), solves `puzzle` after `lead`. `None` on walled boards and with fewer than two blanks.
+///
+/// The staged beam works better on the form than on the board itself: its stages peel every
+/// line (no goal blank holds one back) and it does not spend moves bringing home tiles off the
+/// stage because a second blank makes that cheap (docs/experiments.md, issue 20).
+///
+/// # Complexity
+/// `O(cells)` for each of at most eight choices.
+pub fn one_blank_form(puzzle: &Puzzle) -> Option<(Vec<Move>, Puzzle)> {
+    if puzzle.wall_count() > 0 || puzzle.blank_count() < 2 {
+        return None;
+    }
+    let choose = |start: &Board| {
+        let (starts, goals) = (start.blanks(), puzzle.goal.blanks());
+        let tiles = puzzle.tile_count() as u32;
+        // The blank kept, the goal it takes, and (three blanks or more) whether the first two
+        // extra tiles trade goals: each trade of two goals flips the permutation's parity.
+        for keep in 0..2 {
+            for target in 0..2 {
+                for trade in [false, true] {
+                    if trade && starts.len() < 3 {
+                        continue;
+                    }
+                    let from: Vec<usize> = (0..starts.len()).filter(|&i| i != keep).collect();
+                    let mut to: Vec<usize> = (0..goals.len()).filter(|&i| i != target).collect();
+                    if trade {
+                        to.swap(0, 1);
+                    }
+                    let mut s = start.cells().to_vec();
+                    let mut g = puzzle.goal.cells().to_vec();
+                    for (k, (&a, &b)) in from.iter().zip(&to).enumerate() {
+                        s[starts[a]] = Cell::Tile(tiles + k as u32);
+                        g[goals[b]] = Cell::Tile(tiles + k as u32);
+                    }
+                    let mut labels = puzzle.labels.clone();
+                    labels.extend((0..from.len()).map(|k| format!("blank{}", k + 1)));
+                    let form = Puzzle {
+                        labels,
+                        start: Board::new(start.rows(), start.cols(), s),
+                        goal: Board::new(start.rows(), start.cols(), g),
+                    };
+                    let (perm, blank) = form.one_blank_parity();
+                    if perm == blank {
+                        return Some(form);
+                    }
+                }
+            }
+        }
+        None
+    };
+    if let Some(form) = choose(&puzzle.start) {
+        return Some((Vec::new(), form));
+    }
+    let second = puzzle.start.blanks()[1];
+    let mut board = puzzle.start.clone();
+    let lead = Dir::ALL.into_iter().find_map(|d| {
+        let from = board.neighbor(second, d.opposite())?;
+        match board.cell(from) {
+            Cell::Tile(tile) => Some(Move { tile, dir: d }),
+            _ => None,
+        }
+    })?;
+    board.apply(lead).ok()?;
+    choose(&board).map(|form| (vec![lead], form))
+}
+
+/// [`staged`] on the [`one_blank_form`] of `puzzle`, mapped back: the lead move, then the
+/// form's moves without the extra tiles'. At most `max_moves` (counting the form's moves).
+fn staged_one_blank(
+    puzzle: &Puzzle,
+    form: &(Vec<Move>, Puzzle),
+    width: usize,
+    max_moves: usize,
+    deadline: Option<Instant>,
+) -> Option<Vec<Move>> {
+    let (lead, form) = form;
+    let moves = staged(form, width, max_moves.checked_sub(lead.len())?, deadline)?;
+    let tiles = puzzle.tile_count() as u32;
+    Some(
+        lead.iter()
+            .copied()
+            .chain(moves.into_iter().filter(|m| m.tile < tiles))
+            .collect(),
+    )
+}
+
 /// Beam runs of doubling width on `puzzle` until the deadline, the width limit or the memory
-/// limit (staged runs on open rectangles larger than [`WHOLE_CELLS`], whole-board runs
-/// elsewhere); the shortest replayed solution found (shorter than [`BeamOptions::max_moves`])
+/// limit (staged runs on open rectangles larger than [`WHOLE_CELLS`], on their
+/// [`one_blank_form`] where they have two blanks or more; whole-board runs elsewhere); the shortest replayed solution found (shorter than [`BeamOptions::max_moves`])
 /// and what was done. With a deadline, the next width is the smaller of twice the last and
 /// the width the time left allows at the last run's rate (runs take time about linear in the
 /// width); none is started when that would not widen by a fifth.
@@ -828,6 +921,7 @@ pub fn search(
 ) -> Result<(Option<Vec<Move>>, BeamReport), BeamError> {
     let model = Model::new(puzzle)?;
     let stages = puzzle.wall_count() == 0 && puzzle.rows() * puzzle.cols() > WHOLE_CELLS;
+    let form = if stages { one_blank_form(puzzle) } else { None };
     let mut report = BeamReport {
         start_heuristic: model.value(&model.start_cells).h as usize,
         ..BeamReport::default()
@@ -845,7 +939,9 @@ pub fn search(
         }
         report.runs += 1;
         report.widest = width;
-        let found = if stages {
+        let found = if let Some(form) = &form {
+            staged_one_blank(puzzle, form, width, cap.saturating_sub(1), options.deadline)
+        } else if stages {
             staged(puzzle, width, cap.saturating_sub(1), options.deadline)
         } else {
             run(&model, width, cap.saturating_sub(1), options.deadline)

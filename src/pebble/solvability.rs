@@ -98,7 +98,7 @@ pub fn solvability_and_search(p: &Puzzle) -> (Solvability, Option<Vec<Move>>) {
 /// The one-blank parity rule: reachable iff the permutation parity (blank counted as a piece)
 /// equals the parity of the blank's displacement; `setting` and `source` frame the reason.
 fn parity_verdict(p: &Puzzle, setting: &str, source: &str) -> Solvability {
-    let (perm, blank) = permutation_parity(p);
+    let (perm, blank) = p.one_blank_parity();
     let (pn, bn) = (parity_name(perm), parity_name(blank));
     if perm == blank {
         Solvability {
@@ -119,44 +119,6 @@ fn parity_verdict(p: &Puzzle, setting: &str, source: &str) -> Solvability {
 
 fn parity_name(odd: bool) -> &'static str {
     if odd { "odd" } else { "even" }
-}
-
-/// Parity of the permutation taking start positions to goal positions (the blank counted as a
-/// piece), and parity of the blank's Manhattan displacement. One blank only.
-fn permutation_parity(p: &Puzzle) -> (bool, bool) {
-    let n = p.start.cells().len();
-    let blank_start = p.start.blanks()[0];
-    let blank_goal = p.goal.blanks()[0];
-    // target[i] = where the piece now at cell i must go.
-    let mut target: Vec<usize> = (0..n).collect();
-    for (i, c) in p.start.cells().iter().enumerate() {
-        match c {
-            Cell::Tile(t) => target[i] = p.goal.position(*t).expect("tile in goal"),
-            Cell::Blank => target[i] = blank_goal,
-            Cell::Wall => {}
-        }
-    }
-    let mut seen = vec![false; n];
-    let mut odd = false;
-    for i in 0..n {
-        if seen[i] {
-            continue;
-        }
-        let mut len = 0;
-        let mut j = i;
-        while !seen[j] {
-            seen[j] = true;
-            j = target[j];
-            len += 1;
-        }
-        if len % 2 == 0 {
-            odd = !odd;
-        }
-    }
-    let cols = p.cols();
-    let manhattan = (blank_start / cols).abs_diff(blank_goal / cols)
-        + (blank_start % cols).abs_diff(blank_goal % cols);
-    (odd, manhattan % 2 == 1)
 }
 
 #[cfg(test)]

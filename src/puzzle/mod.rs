@@ -112,4 +112,48 @@ impl Puzzle {
             })
             .sum()
     }
+
+    /// Parity of the permutation taking start positions to goal positions (the blank counted
+    /// as a piece), and parity of the blank's Manhattan displacement: a one-blank board is
+    /// solvable by sliding only where the two agree (every move changes both), and on an open
+    /// rectangle exactly there. `O(cells)`.
+    ///
+    /// # Panics
+    /// If the board has no blank, or a start tile is missing from the goal board.
+    #[must_use]
+    pub fn one_blank_parity(&self) -> (bool, bool) {
+        let n = self.start.cells().len();
+        let blank_start = self.start.blanks()[0];
+        let blank_goal = self.goal.blanks()[0];
+        // target[i] = where the piece now at cell i must go.
+        let mut target: Vec<usize> = (0..n).collect();
+        for (i, c) in self.start.cells().iter().enumerate() {
+            match c {
+                Cell::Tile(t) => target[i] = self.goal.position(*t).expect("tile in goal"),
+                Cell::Blank => target[i] = blank_goal,
+                Cell::Wall => {}
+            }
+        }
+        let mut seen = vec![false; n];
+        let mut odd = false;
+        for i in 0..n {
+            if seen[i] {
+                continue;
+            }
+            let mut len = 0;
+            let mut j = i;
+            while !seen[j] {
+                seen[j] = true;
+                j = target[j];
+                len += 1;
+            }
+            if len % 2 == 0 {
+                odd = !odd;
+            }
+        }
+        let cols = self.cols();
+        let manhattan = (blank_start / cols).abs_diff(blank_goal / cols)
+            + (blank_start % cols).abs_diff(blank_goal % cols);
+        (odd, manhattan % 2 == 1)
+    }
 }
