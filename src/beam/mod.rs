@@ -494,12 +494,15 @@ impl Model {
     fn bytes(&self, width: usize, depth: usize) -> usize {
         let state = self.n * 2 + self.blanks * 4 + 24;
         width
-            .saturating_mul(24)
+            .saturating_mul(STATE_BYTES)
             .saturating_mul(depth)
             .saturating_add(width.saturating_mul(state).saturating_mul(2))
             .saturating_add(width.saturating_mul(self.blanks * 4 * 32))
     }
 }
+
+/// Bytes a run spends per state it keeps: 8 of trail, about 16 of seen-set.
+const STATE_BYTES: usize = 24;
 
 /// Hashes are already mixed: the seen-set uses them as they are.
 #[derive(Default, Clone, Copy)]
@@ -538,15 +541,27 @@ struct Cand {
 /// `O(depth · width · blanks · 4)` successor evaluations of `O(1)` each (plus `O(rows + cols)`
 /// with conflicts) and a partial sort of them per layer; `O(depth · width · cells)` bytes
 /// copied; 8 bytes of trail and about 16 of seen-set per kept state.
-#[expect(
-    clippy::too_many_lines,
-    reason = "one layer loop: successors, selection and the next layer share their buffers"
-)]
 pub fn run(
     model: &Model,
     width: usize,
     max_depth: usize,
     deadline: Option<Instant>,
+) -> Option<Vec<Move>> {
+    run_within(model, width, max_depth, deadline, usize::MAX)
+}
+
+/// [`run`] keeping at most `max_states` states in all (trail and seen-set: the run gives up,
+/// `None`, when the next layer would pass that).
+#[expect(
+    clippy::too_many_lines,
+    reason = "one layer loop: successors, selection and the next layer share their buffers"
+)]
+fn run_within(
+    model: &Model,
+    width: usize,
+    max_depth: usize,
+    deadline: Option<Instant>,
+    max_states: usize,
 ) -> Option<Vec<Move>> {
     let n = model.n;
     let nb = model.blanks;
@@ -646,7 +661,7 @@ pub fn run(
             }
         }
         let chosen = picked.len();
-        if chosen == 0 {
+        if chosen == 0 || trail.len() + chosen > max_states {
             return None;
         }
         starts.push(trail.len());
@@ -780,6 +795,19 @@ pub fn staged(
     max_moves: usize,
     deadline: Option<Instant>,
 ) -> Option<Vec<Move>> {
+    staged_within(puzzle, width, max_moves, deadline, usize::MAX).map(|(moves, _)| moves)
+}
+
+/// [`staged`] with each stage's run keeping at most `max_states` states; the moves and the
+/// length of the longest stage.
+fn staged_within(
+    puzzle: &Puzzle,
+    width: usize,
+    max_moves: usize,
+    deadline: Option<Instant>,
+    max_states: usize,
+) -> Option<(Vec<Move>, usize)> {
+    let mut longest = 0;
     let mut board = puzzle.start.clone();
     let mut region = Region {
         r0: 0,
@@ -795,13 +823,15 @@ pub fn staged(
             None
         };
         let model = Model::region(&board, &puzzle.goal, region, line, STAGE_WEIGHT).ok()?;
-        let found = run(&model, width, max_moves.checked_sub(moves.len())?, deadline)?;
+        let left = max_moves.checked_sub(moves.len())?;
+        let found = run_within(&model, width, left, deadline, max_states)?;
         for &mv in &found {
             board.apply(mv).ok()?;
         }
+        longest = longest.max(found.len());
         moves.extend(found);
         match line {
-            None => return Some(moves),
+            None => return Some((moves, longest)),
             Some((l, false)) if l == region.r0 => region.r0 += 1,
             Some((_, false)) => region.r1 -= 1,
             Some((l, true)) if l == region.c0 => region.c0 += 1,
@@ -891,16 +921,18 @@ fn staged_one_blank(
     width: usize,
     max_moves: usize,
     deadline: Option<Instant>,
-) -> Option<Vec<Move>> {
+    max_states: usize,
+) -> Option<(Vec<Move>, usize)> {
     let (lead, form) = form;
-    let moves = staged(form, width, max_moves.checked_sub(lead.len())?, deadline)?;
+    let left = max_moves.checked_sub(lead.len())?;
+    let (moves, longest) = staged_within(form, width, left, deadline, max_states)?;
     let tiles = puzzle.tile_count() as u32;
-    Some(
-        lead.iter()
-            .copied()
-            .chain(moves.into_iter().filter(|m| m.tile < tiles))
-            .collect(),
-    )
+    let moves = lead
+        .iter()
+        .copied()
+        .chain(moves.into_iter().filter(|m| m.tile < tiles))
+        .collect();
+    Some((moves, longest))
 }
 
 /// Beam runs of doubling width on `puzzle` until the deadline, the width limit or the memory
@@ -928,23 +960,50 @@ pub fn search(
     };
     let mut best: Option<Vec<Move>> = None;
     let mut width = options.first_width.max(1);
+    // Staged runs keep one stage's states at a time: the longest stage of the last run that
+    // finished, with half again for safety, is the depth the memory must hold (each run is
+    // also capped, and gives up rather than pass the limit).
+    let mut stage_depth: Option<usize> = None;
     while width <= options.max_width {
         let cap = best.as_ref().map_or(options.max_moves, Vec::len);
-        if cap == 0 || model.bytes(width, cap.min(1 << 24)) > options.memory && width > 1 {
+        let depth = stage_depth.map_or(cap, |d| (d + d / 2).min(cap));
+        if cap == 0 || model.bytes(width, depth.min(1 << 24)) > options.memory && width > 1 {
             break;
         }
+        let max_states = options.memory.saturating_sub(model.bytes(width, 0)) / STATE_BYTES;
         let began = Instant::now();
         if options.deadline.is_some_and(|d| began >= d) {
             break;
         }
         report.runs += 1;
         report.widest = width;
-        let found = if let Some(form) = &form {
-            staged_one_blank(puzzle, form, width, cap.saturating_sub(1), options.deadline)
+        let limit = cap.saturating_sub(1);
+        let staged_run = if let Some(form) = &form {
+            Some(staged_one_blank(
+                puzzle,
+                form,
+                width,
+                limit,
+                options.deadline,
+                max_states,
+            ))
         } else if stages {
-            staged(puzzle, width, cap.saturating_sub(1), options.deadline)
+            Some(staged_within(
+                puzzle,
+                width,
+                limit,
+                options.deadline,
+                max_states,
+            ))
         } else {
-            run(&model, width, cap.saturating_sub(1), options.deadline)
+            None
+        };
+        let found = match staged_run {
+            Some(run) => run.map(|(moves, longest)| {
+                stage_depth = Some(longest);
+                moves
+            }),
+            None => run_within(&model, width, limit, options.deadline, max_states),
         };
         if let Some(moves) = found {
             if puzzle.verify(&moves).is_ok() && moves.len() < cap {
