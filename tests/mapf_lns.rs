@@ -12,7 +12,8 @@ use proptest::prelude::*;
 use sbp::mapf::lacam::{Objective, SearchOptions, SearchStatus, search};
 use sbp::mapf::lns::{Destroy, LnsOptions, refine};
 use sbp::mapf::{
-    GuideKind, Guides, Instance, MapfOptions, MapfStatus, Plan, Refine, Rules, solve, validate,
+    GuideKind, Guides, Instance, MapfOptions, MapfStatus, Plan, Refine, Rules, sequentialize,
+    solve, validate,
 };
 use sbp::puzzle::Board;
 use sbp::puzzle::movingai::{Agents, read_map_file, read_scen_file};
@@ -93,6 +94,102 @@ proptest! {
             prop_assert_eq!((soc, mk), (cost_after.soc, cost_after.makespan));
         }
     }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(80))]
+
+    /// Rotations forbidden on crowded maps (where replanned agents must follow others): every
+    /// accepted plan passes the checker with rotations forbidden and sbp's validator under
+    /// `Rules { rotations: false }`, is never costlier, logs its costs, and turns into a
+    /// one-move-at-a-time sliding sequence that replays.
+    #[test]
+    fn rotation_free_refinement_stays_rotation_free_and_never_costlier(
+        (m, ag, seed) in mapf_check::random_instance(4..=7, 6..=24, 2),
+        group_size in 1usize..6,
+        heuristic in 0usize..4,
+        rounds in 1u64..40,
+    ) {
+        let inst = Instance::new(&m, &ag);
+        prop_assume!(inst.disconnected_agent().is_none());
+        let guides = Guides::new(&inst, GuideKind::Distance).unwrap();
+        let rules = Rules { rotations: false };
+        let so = SearchOptions {
+            seed,
+            rules,
+            deadline: Some(std::time::Instant::now() + Duration::from_secs(2)),
+            ..SearchOptions::default()
+        };
+        let first = search(&inst, &guides, &so);
+        prop_assume!(first.status == SearchStatus::Solved);
+        let configs = first.first.unwrap().configs;
+        let before = plan_of(&inst, &configs);
+        let cost_before = validate(&m, &ag.starts, &ag.goals, &before, rules).unwrap();
+        let options = LnsOptions {
+            seed,
+            rules,
+            group_size,
+            proposals: 2,
+            destroy: destroy(heuristic),
+            max_rounds: rounds,
+            ..LnsOptions::default()
+        };
+        let r = refine(&inst, &guides, &configs, &options);
+        let after = plan_of(&inst, &r.configs);
+        check_plan(&m, &ag, &after, false);
+        let cost_after = validate(&m, &ag.starts, &ag.goals, &after, rules).unwrap();
+        prop_assert!(cost_after.soc <= cost_before.soc, "{cost_before:?} -> {cost_after:?}");
+        // Each logged change is a plan the refiner accepted: its sum of costs never rises.
+        let mut floor = cost_before.soc;
+        for &(_, soc, _) in &r.improvements {
+            prop_assert!(soc <= floor, "{floor} -> {soc}");
+            floor = soc;
+        }
+        if let Some(&(_, soc, mk)) = r.improvements.last() {
+            prop_assert_eq!((soc, mk), (cost_after.soc, cost_after.makespan));
+        }
+        let moves = sequentialize(&after, m.cols()).unwrap();
+        let puzzle = ag.puzzle(&m).unwrap();
+        prop_assert!(puzzle.verify(&moves).is_ok());
+    }
+}
+
+/// Rotations forbidden on a dense map: the refiner lets replanned agents follow others in
+/// chains, so it improves the first plan (it used to accept no group at all, never following),
+/// and the refined plan stays rotation-free.
+#[test]
+fn rotation_free_refinement_improves_a_dense_plan() {
+    let (m, ag) = benchmark("random-32-32-10", 300);
+    let inst = Instance::new(&m, &ag);
+    let guides = Guides::new(&inst, GuideKind::Distance).unwrap();
+    let rules = Rules { rotations: false };
+    let first = search(
+        &inst,
+        &guides,
+        &SearchOptions {
+            rules,
+            ..SearchOptions::default()
+        },
+    );
+    let configs = first.first.unwrap().configs;
+    let r = refine(
+        &inst,
+        &guides,
+        &configs,
+        &LnsOptions {
+            seed: 3,
+            rules,
+            proposals: 2,
+            max_rounds: 60,
+            ..LnsOptions::default()
+        },
+    );
+    let before = validate(&m, &ag.starts, &ag.goals, &plan_of(&inst, &configs), rules).unwrap();
+    let after_plan = plan_of(&inst, &r.configs);
+    check_plan(&m, &ag, &after_plan, false);
+    let after = validate(&m, &ag.starts, &ag.goals, &after_plan, rules).unwrap();
+    assert!(r.stats.improved > 0, "{:?}", r.stats);
+    assert!(after.soc < before.soc, "{before:?} -> {after:?}");
 }
 
 fn benchmark(name: &str, n: usize) -> (Board, Agents) {

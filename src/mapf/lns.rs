@@ -84,7 +84,8 @@ pub struct LnsOptions {
     pub seed: u64,
     /// What may not rise.
     pub objective: Objective,
-    /// Whether rotations are allowed (if not, replanned agents never follow another).
+    /// Whether rotations are allowed (if not, replanned agents follow others only in chains:
+    /// no move closes a cycle of followers, see [`stastar::closes_cycle`]).
     pub rules: Rules,
     /// Agents per group.
     pub group_size: usize,
@@ -443,7 +444,7 @@ impl Refiner<'_> {
         self.paths.iter().map(|p| cost(p)).max().unwrap_or(0)
     }
 
-    fn follow(&self) -> bool {
+    fn rotations(&self) -> bool {
         self.options.rules.rotations
     }
 
@@ -613,7 +614,7 @@ impl Refiner<'_> {
                 goal: self.inst.goals[i],
                 dist: self.guides.distances(i),
                 max_cost: u32::try_from(max_cost).unwrap_or(u32::MAX),
-                follow: self.follow(),
+                rotations: self.rotations(),
                 deadline: self.options.deadline,
                 node_limit: self.options.node_limit,
             };
@@ -663,7 +664,7 @@ impl Refiner<'_> {
         for (&a, q) in group.iter().zip(paths) {
             if q[0] != self.inst.starts[a as usize]
                 || *q.last().expect("non-empty") != self.inst.goals[a as usize]
-                || !stastar::path_fits(self.inst, &view, q, self.follow())
+                || !stastar::path_fits(self.inst, &view, q, self.rotations())
             {
                 return None;
             }

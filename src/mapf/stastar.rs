@@ -6,8 +6,10 @@
 //! last time anyone is on a vertex (so the agent may rest on its goal only after that). A move
 //! `v → u` from `t` to `t + 1` is legal when nobody is on `u` at `t + 1` (vertex conflict),
 //! and not against an agent moving `u → v` at the same time (swap). Moving into the cell its
-//! holder leaves in the same step (following) is allowed unless [`Query::follow`] is off, which
-//! keeps the agent out of every rotation (a rotation is a cycle of followers).
+//! holder leaves in the same step (following) is allowed; with [`Query::rotations`] off, only
+//! when it does not close a cycle of followers (a rotation): the chain of moves from `u` on —
+//! `u`'s holder at `t` moves on to `w`, `w`'s holder at `t` moves on, … — must end at a cell
+//! free at `t`, not at the agent's own cell `v` ([`closes_cycle`]).
 //!
 //! After [`Occupancy::horizon`] every other agent rests, so states `(v, t ≥ T)` with
 //! `T = max(horizon, earliest arrival)` are merged into `(v, T)`: the search is finite. The
@@ -44,8 +46,9 @@ pub struct Query<'a> {
     pub dist: DistRow<'a>,
     /// Longest acceptable arrival time (states with `t + h > max_cost` are pruned).
     pub max_cost: u32,
-    /// Whether the agent may move into a cell whose holder leaves it in the same step.
-    pub follow: bool,
+    /// Whether the agent's moves may close rotations (cycles of three or more agents each
+    /// moving into the next one's cell). Following in chains is allowed either way.
+    pub rotations: bool,
     /// Give up when this instant passes (checked every 256 expansions).
     pub deadline: Option<Instant>,
     /// Give up after this many expansions.
@@ -53,18 +56,61 @@ pub struct Query<'a> {
 }
 
 /// Whether the move `v → u` from time `t` to `t + 1` (`u == v`: a wait) is legal among the
-/// others of `occ`. `O(1)` lookups.
+/// others of `occ`: no vertex conflict, no swap, and with `rotations` off no rotation closed
+/// ([`closes_cycle`]). `O(1)` lookups, plus `O(L·Δ)` for a chain of `L` followers ahead
+/// when rotations are off.
 #[inline]
-pub fn move_ok(occ: &impl Occupancy, v: u32, t: u32, u: u32, follow: bool) -> bool {
+pub fn move_ok(
+    inst: &Instance,
+    occ: &impl Occupancy,
+    v: u32,
+    t: u32,
+    u: u32,
+    rotations: bool,
+) -> bool {
     if occ.occupant(u, t + 1) != NONE {
         return false;
     }
     if u != v {
         let c = occ.occupant(u, t);
-        if c != NONE && (!follow || occ.occupant(v, t + 1) == c) {
+        if c != NONE
+            && (occ.occupant(v, t + 1) == c || (!rotations && closes_cycle(inst, occ, v, t, u)))
+        {
             return false;
         }
     }
+    true
+}
+
+/// Whether the planned agent's move `v → u` (from `t` to `t + 1`, `u` held at `t` by another
+/// agent that leaves it) closes a cycle of followers among the others of `occ`: walks the
+/// chain ahead — `u`'s holder at `t` moves to `w` at `t + 1`, `w`'s holder at `t` moves on, … —
+/// until a cell free at `t` (a chain: no cycle) or `v` itself (a cycle; a swap is the cycle of
+/// two). A chain agent found nowhere next to its cell at `t + 1` (an inconsistent view) counts
+/// as a cycle, so the answer errs on the side of refusing.
+///
+/// # Complexity
+/// `O(L·Δ)` occupancy lookups for a chain of `L` agents (`L` at most the number of vertices).
+pub fn closes_cycle(inst: &Instance, occ: &impl Occupancy, v: u32, t: u32, u: u32) -> bool {
+    let mut x = u;
+    for _ in 0..inst.vertex_count() {
+        let c = occ.occupant(x, t);
+        if c == NONE {
+            return false;
+        }
+        let Some(&next) = inst
+            .neighbors(x)
+            .iter()
+            .find(|&&w| occ.occupant(w, t + 1) == c)
+        else {
+            return true;
+        };
+        if next == v {
+            return true;
+        }
+        x = next;
+    }
+    // Longer than the map: the others' moves themselves cycle (never in a valid plan).
     true
 }
 
@@ -189,7 +235,7 @@ fn plan_with(
             if f > q.max_cost || s.is_closed(key(u, nt)) {
                 continue;
             }
-            if !move_ok(occ, v, t, u, q.follow) {
+            if !move_ok(inst, occ, v, t, u, q.rotations) {
                 continue;
             }
             let i = s.nodes.len() as u32;
@@ -213,9 +259,9 @@ fn path_to(nodes: &[(u32, u32, u32)], mut idx: u32) -> Vec<u32> {
 
 /// Whether `path` (from its first vertex, resting on its last from its end on) is legal among
 /// the others of `occ`: every step a wait or a move to a neighbour, no vertex or swap conflict
-/// (no following when `follow` is off), and no one on the last vertex after the arrival.
-/// `O(len · Δ)`.
-pub fn path_fits(inst: &Instance, occ: &impl Occupancy, path: &[u32], follow: bool) -> bool {
+/// (no rotation closed when `rotations` is off), and no one on the last vertex after the
+/// arrival. `O(len · Δ)`, times the chain lengths when rotations are off.
+pub fn path_fits(inst: &Instance, occ: &impl Occupancy, path: &[u32], rotations: bool) -> bool {
     let Some(&last) = path.last() else {
         return false;
     };
@@ -227,7 +273,7 @@ pub fn path_fits(inst: &Instance, occ: &impl Occupancy, path: &[u32], follow: bo
         if u != v && !inst.neighbors(v).contains(&u) {
             return false;
         }
-        if !move_ok(occ, v, t as u32, u, follow) {
+        if !move_ok(inst, occ, v, t as u32, u, rotations) {
             return false;
         }
     }
@@ -270,13 +316,13 @@ mod tests {
         Instance::new(&map, &agents)
     }
 
-    fn query<'a>(inst: &Instance, dist: &'a [u32], follow: bool) -> Query<'a> {
+    fn query<'a>(inst: &Instance, dist: &'a [u32], rotations: bool) -> Query<'a> {
         Query {
             start: inst.starts[0],
             goal: inst.goals[0],
             dist: DistRow::Wide(dist),
             max_cost: 100,
-            follow,
+            rotations,
             deadline: None,
             node_limit: 1 << 20,
         }
@@ -347,17 +393,49 @@ mod tests {
     }
 
     #[test]
-    fn following_is_refused_without_follow() {
+    fn following_in_a_chain_is_allowed_without_rotations() {
         let inst = corridor();
         let v = |c: usize| inst.vertex(c).unwrap();
-        // The other agent leaves cell 6 for 7 at time 0 -> 1; we are at 5.
-        let occ = Paths(vec![vec![v(6), v(7), v(8), v(9), v(2)]]);
-        let moves_into_6 = |p: &[u32]| p.get(1) == Some(&v(6));
+        // The other agent leaves cell 6 for 7 at time 0 -> 1 and 7 for the pocket (cell 2)
+        // at 1 -> 2; we are at 5 and follow it twice on the shortest path.
+        let occ = Paths(vec![vec![v(6), v(7), v(2)]]);
         let dist = inst.distances_from(inst.goals[0]);
-        let p = plan(&inst, &occ, &query(&inst, &dist, true)).unwrap();
-        assert!(moves_into_6(&p));
-        let p = plan(&inst, &occ, &query(&inst, &dist, false)).unwrap();
-        assert!(!moves_into_6(&p));
-        assert!(path_fits(&inst, &occ, &p, false));
+        for rotations in [true, false] {
+            let p = plan(&inst, &occ, &query(&inst, &dist, rotations)).unwrap();
+            assert_eq!(p, [5, 6, 7, 8, 9].map(v), "rotations {rotations}");
+            assert!(path_fits(&inst, &occ, &p, false));
+        }
+    }
+
+    #[test]
+    fn a_move_closing_a_rotation_is_refused_without_rotations() {
+        // A 2×3 block: cells 0 1 / 2 3 / 4 5. We move 2 -> 0 while 0 -> 1, 1 -> 3 and 3 -> ?.
+        let map = read_map("type octile\nheight 3\nwidth 2\nmap\n..\n..\n..\n", "m").unwrap();
+        let agents = Agents {
+            starts: vec![2],
+            goals: vec![0],
+        };
+        let inst = Instance::new(&map, &agents);
+        let v = |c: usize| inst.vertex(c).unwrap();
+        let others = |last: usize| {
+            Paths(vec![
+                vec![v(0), v(1)],
+                vec![v(1), v(3)],
+                vec![v(3), v(last)],
+            ])
+        };
+        // 3 -> 2 closes the cycle 2 -> 0 -> 1 -> 3 -> 2.
+        let rotation = others(2);
+        assert!(move_ok(&inst, &rotation, v(2), 0, v(0), true));
+        assert!(!move_ok(&inst, &rotation, v(2), 0, v(0), false));
+        assert!(closes_cycle(&inst, &rotation, v(2), 0, v(0)));
+        // 3 -> 5 ends the chain at a free cell.
+        let chain = others(5);
+        assert!(move_ok(&inst, &chain, v(2), 0, v(0), false));
+        assert!(!closes_cycle(&inst, &chain, v(2), 0, v(0)));
+        // A swap is refused either way.
+        let swap = Paths(vec![vec![v(0), v(2)]]);
+        assert!(!move_ok(&inst, &swap, v(2), 0, v(0), true));
+        assert!(!move_ok(&inst, &swap, v(2), 0, v(0), false));
     }
 }
