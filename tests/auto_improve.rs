@@ -1,16 +1,22 @@
 //! The auto planner and the improver: the improver never lengthens a solution and its output
 //! always replays (random boards with walls, sliding rules); the auto planner is never longer
-//! than the hybrid planner; every length it calls optimal equals breadth-first search.
+//! than the hybrid planner (also on maps with agents, where it runs rotation-free MAPF); every
+//! length it calls optimal equals breadth-first search.
 
 use std::time::{Duration, Instant};
+
+use crate::mapf_check;
 
 use proptest::prelude::*;
 use sbp::generate::{instance_rng, random_walls, solved, uniform};
 use sbp::improve::{ImproveOptions, cancel_pairs, cut_cycles, improve};
+use sbp::mapf::schedule::parallelize;
+use sbp::mapf::{Instance, Rules, validate};
 use sbp::optimal::{OptimalOptions, PdbDir};
 use sbp::pebble::solvability;
+use sbp::puzzle::movingai::{Agents, read_map_file, read_scen_file};
 use sbp::puzzle::search::{SearchOutcome, bfs};
-use sbp::puzzle::{Move, Puzzle, Verdict};
+use sbp::puzzle::{Board, Move, Puzzle, Verdict};
 use sbp::{Planner, SolveOptions, Status, solve};
 
 /// A random board with `walls` random walls (kept connected) and `blanks` blanks, or `None`
@@ -172,4 +178,80 @@ fn the_improver_respects_its_deadline_on_a_long_solution() {
     );
     assert!(out.len() <= sol.moves.len());
     assert!(p.verify(&out).is_ok());
+}
+
+/// The first `n` agents of a map benchmark's scenario `k`, as the map, the agents and the
+/// sliding puzzle they make.
+fn map_puzzle(name: &str, k: usize, n: usize) -> (Board, Agents, Puzzle) {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/data/maps");
+    let map = read_map_file(format!("{dir}/{name}.map").as_ref()).unwrap();
+    let scen = read_scen_file(format!("{dir}/scen/{name}-random-{k}.scen").as_ref()).unwrap();
+    let agents = scen.agents(&map, n).unwrap();
+    let p = agents.puzzle(&map).unwrap();
+    (map, agents, p)
+}
+
+/// Sum over agents of the breadth-first distance from start to goal on the map.
+fn soc_lower_bound(map: &Board, ag: &Agents) -> usize {
+    let inst = Instance::new(map, ag);
+    (0..inst.agents())
+        .map(|i| inst.distances_from(inst.goals[i])[inst.starts[i] as usize] as usize)
+        .sum()
+}
+
+/// On a map with agents the auto planner runs rotation-free MAPF: within a second its
+/// sequence is shorter than the hybrid planner's, replays (independently), and its parallel
+/// schedule is valid with rotations forbidden and far below the hybrid's sum of costs.
+#[test]
+fn auto_on_a_map_with_agents_is_shorter_than_hybrid_and_replays() {
+    for (name, k, n) in [("random-32-32-10", 2, 150), ("room-32-32-4", 3, 100)] {
+        let (m, ag, p) = map_puzzle(name, k, n);
+        let h = solve(&p, &hybrid());
+        let a = solve(&p, &auto(1000));
+        assert_eq!(a.status, Status::Solved, "{:?}", a.failure);
+        assert!(
+            a.moves.len() < h.moves.len(),
+            "{name}: auto {} >= hybrid {}",
+            a.moves.len(),
+            h.moves.len()
+        );
+        let engine = a.search.as_ref().unwrap().engine;
+        assert!(engine.contains("lacam"), "{name}: engine {engine}");
+        mapf_check::check_moves(&m, &ag, &a.moves);
+        assert!(p.verify(&a.moves).is_ok());
+        let lb = soc_lower_bound(&m, &ag);
+        let soc = |moves: &[Move]| {
+            let plan = parallelize(&p.start, moves).unwrap();
+            mapf_check::check_plan(&m, &ag, &plan, false);
+            validate(&m, &ag.starts, &ag.goals, &plan, Rules { rotations: false })
+                .unwrap()
+                .soc
+        };
+        let (sa, sh) = (soc(&a.moves), soc(&h.moves));
+        assert!(sa <= 3 * lb, "{name}: sum of costs {sa}, lower bound {lb}");
+        assert!(sa < sh, "{name}: sum of costs {sa} >= hybrid's {sh}");
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(12))]
+
+    /// Random walled maps with agents (of the improver's tier, with room to move: where the
+    /// auto planner runs rotation-free MAPF): never longer than the hybrid planner, and the
+    /// moves replay (independently of the library's replay too).
+    #[test]
+    fn auto_on_random_maps_with_agents_is_never_longer_than_hybrid(
+        (m, ag, _) in mapf_check::random_instance(10..=13, 5..=45, 8),
+    ) {
+        let p = ag.puzzle(&m).unwrap();
+        prop_assume!(solvability(&p).verdict == Verdict::Solvable);
+        let h = solve(&p, &hybrid());
+        let a = solve(&p, &auto(200));
+        prop_assert_eq!(h.status, Status::Solved);
+        prop_assert_eq!(a.status, Status::Solved, "{:?}", a.failure);
+        prop_assert!(a.moves.len() <= h.moves.len(), "auto {} > hybrid {}", a.moves.len(), h.moves.len());
+        prop_assert!(p.verify(&a.moves).is_ok());
+        mapf_check::check_moves(&m, &ag, &a.moves);
+        prop_assert!(a.stats.lower_bound <= a.moves.len());
+    }
 }

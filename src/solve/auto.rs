@@ -15,8 +15,11 @@
 //!   with falling weights on the strongest tables that are cached or can be built in the
 //!   budget;
 //! - larger boards: on open rectangles of at most [`BEAM_RECT_CELLS`] cells the staged beam
-//!   first, for [`BEAM_SHARE`] of the budget left ([`beam_fits`]); then the improver on the
-//!   best solution until the budget is spent (not on solutions above
+//!   first, for [`BEAM_SHARE`] of the budget left ([`beam_fits`]); elsewhere, where at least
+//!   [`MAPF_BLANK_SHARE`] of the open cells are blank (maps with agents), rotation-free
+//!   multi-agent path finding (LaCAM, then the LNS refiner) for [`MAPF_SHARE`] of the budget
+//!   left, its parallel plan made one move at a time ([`mapf_fits`]); then the improver on
+//!   the best solution until the budget is spent (not on solutions above
 //!   [`MAX_IMPROVE_MOVES`](crate::improve::MAX_IMPROVE_MOVES) moves, nor when the hybrid
 //!   planner used up the budget).
 //!
@@ -29,12 +32,14 @@ use super::hybrid;
 use super::options::SolveOptions;
 use crate::beam::{self, BeamOptions};
 use crate::improve::{ImproveOptions, improve};
+use crate::mapf::{self, MapfOptions, Refine, Rules};
 use crate::optimal::{
     BuildProgress, Goal, OptimalOptions, Outcome, PartitionSpec, heuristic, search_with,
     table_plan, tables_with,
 };
+use crate::puzzle::movingai::Agents;
 use crate::puzzle::search::arrangement_count;
-use crate::puzzle::{Move, Puzzle, Solvability};
+use crate::puzzle::{Board, Cell, Move, Puzzle, Solvability};
 use crate::solution::{
     Failure, OptimalError, Phase, Planner, SearchReport, Solution, Stats, Status,
 };
@@ -73,6 +78,27 @@ pub fn beam_fits(puzzle: &Puzzle, tier: Tier) -> bool {
     tier != Tier::Optimal
         && puzzle.wall_count() == 0
         && puzzle.rows() * puzzle.cols() <= BEAM_RECT_CELLS
+}
+
+/// Boards of the improver's tier without beam search on which at least this share of the open
+/// cells is blank get rotation-free MAPF ([`mapf_fits`]): there the tiles are agents with
+/// room to move at once, as on the maps of the MovingAI benchmarks.
+pub const MAPF_BLANK_SHARE: f64 = 0.1;
+
+/// The share of the budget left after the hybrid planner that rotation-free MAPF gets where it
+/// runs (the improver has the rest).
+pub const MAPF_SHARE: f64 = 0.85;
+
+/// True when the auto planner runs rotation-free MAPF on `puzzle` of `tier`: boards of the
+/// improver's tier where beam search does not run ([`beam_fits`]) and at least
+/// [`MAPF_BLANK_SHARE`] of the open cells are blank. On `random-32-32-10` with 400 agents the
+/// sequential form of its plan was measured at 1.25× Manhattan against the complete
+/// planner's 1.9× (docs/experiments.md). `O(1)`.
+pub fn mapf_fits(puzzle: &Puzzle, tier: Tier) -> bool {
+    let open = puzzle.rows() * puzzle.cols() - puzzle.wall_count();
+    tier == Tier::Improve
+        && !beam_fits(puzzle, tier)
+        && puzzle.blank_count() as f64 >= MAPF_BLANK_SHARE * open as f64
 }
 
 /// Estimated build time of a table entry, in nanoseconds on two cores (measured: the 6-6-3
@@ -199,6 +225,11 @@ pub(super) fn solve_checked(
         let until = now + deadline.saturating_duration_since(now).mul_f64(BEAM_SHARE);
         beam_best(puzzle, &mut best, until);
     }
+    if mapf_fits(puzzle, tier) {
+        let now = Instant::now();
+        let until = now + deadline.saturating_duration_since(now).mul_f64(MAPF_SHARE);
+        mapf_best(puzzle, &mut best, until, options.seed);
+    }
     match tier {
         Tier::Improve => improve_pass(&mut best, deadline),
         Tier::Bounded => improve_pass(&mut best, (Instant::now() + budget / 20).min(deadline)),
@@ -253,6 +284,7 @@ fn improve_best(puzzle: &Puzzle, best: &mut Best, until: Instant) {
         "hybrid" => "hybrid + improver",
         "restarting weighted a*" => "restarting weighted a* + improver",
         "beam" => "beam + improver",
+        MAPF_ENGINE => "rotation-free lacam + lns + improver",
         other => other,
     };
     best.offer(improved, engine);
@@ -273,6 +305,65 @@ fn beam_best(puzzle: &Puzzle, best: &mut Best, until: Instant) {
     if let Ok((Some(moves), _)) = beam::search(puzzle, &options) {
         best.offer(moves, "beam");
     }
+}
+
+/// The engine name of a solution from rotation-free MAPF.
+const MAPF_ENGINE: &str = "rotation-free lacam + lns";
+
+/// Rotation-free multi-agent path finding on `puzzle` (its tiles as agents, its walls as the
+/// map) until `until`: LaCAM's first plan refined by LNS, validated with rotations forbidden,
+/// then made one move at a time ([`mapf::sequentialize`]: the movers of each step form
+/// chains, each slid head first). The sequence replaces `best` if it is shorter (engine
+/// [`MAPF_ENGINE`]); nothing if no plan is found in time. Its moves scheduled as a parallel
+/// plan again ([`mapf::schedule::parallelize`], each move as early as possible) cost no more
+/// than the MAPF plan: every move lands no later than in it.
+///
+/// # Complexity
+/// The MAPF planner's ([`mapf::solve`]), bounded by the deadline; `O(T·N)` to sequentialize a
+/// plan of makespan `T` over `N` agents.
+fn mapf_best(puzzle: &Puzzle, best: &mut Best, until: Instant, seed: u64) {
+    let left = until.saturating_duration_since(Instant::now());
+    if left.is_zero() {
+        return;
+    }
+    let (map, agents) = map_and_agents(puzzle);
+    let options = MapfOptions {
+        rules: Rules { rotations: false },
+        refine: Refine::Lns,
+        time_limit: Some(left),
+        seed,
+        ..MapfOptions::default()
+    };
+    let Ok(report) = mapf::solve(&map, &agents, &options) else {
+        return;
+    };
+    let Some(found) = report.best else {
+        return;
+    };
+    if let Ok(moves) = mapf::sequentialize(&found.plan, puzzle.cols()) {
+        best.offer(moves, MAPF_ENGINE);
+    }
+}
+
+/// The map of `puzzle` (its walls; every other cell open) and its tiles as agents (agent `t`
+/// is tile `t`, as [`Agents::of_puzzle`] numbers them). `O(cells)`.
+fn map_and_agents(puzzle: &Puzzle) -> (Board, Agents) {
+    let cells = puzzle
+        .start
+        .cells()
+        .iter()
+        .map(|&c| {
+            if c == Cell::Wall {
+                Cell::Wall
+            } else {
+                Cell::Blank
+            }
+        })
+        .collect();
+    (
+        Board::new(puzzle.rows(), puzzle.cols(), cells),
+        Agents::of_puzzle(puzzle),
+    )
 }
 
 /// Without an explicit limit, the search after a table build gets at least a fifth of the

@@ -188,3 +188,38 @@ pub fn parse_plan_lines(text: &str, cols: usize) -> Plan {
     }
     Plan { steps }
 }
+
+/// The independent replay of one-move-at-a-time sliding moves on a map: tile `t` is agent
+/// `t`, each move slides it one cell (`U`, `D`, `L`, `R`: row − 1, row + 1, column − 1,
+/// column + 1) into an open cell no agent holds, and every agent ends on its goal.
+pub fn check_moves(m: &Board, ag: &Agents, moves: &[sbp::puzzle::Move]) {
+    use sbp::puzzle::Dir;
+    let (rows, cols) = (m.rows(), m.cols());
+    let mut at = ag.starts.clone();
+    let mut holder: HashMap<usize, usize> = at.iter().enumerate().map(|(i, &c)| (c, i)).collect();
+    for (k, mv) in moves.iter().enumerate() {
+        let a = mv.tile as usize;
+        assert!(a < at.len(), "move {k}: no agent {a}");
+        let (r, c) = (at[a] / cols, at[a] % cols);
+        let (nr, nc) = match mv.dir {
+            Dir::Up => (r.checked_sub(1), Some(c)),
+            Dir::Down => (Some(r + 1).filter(|&x| x < rows), Some(c)),
+            Dir::Left => (Some(r), c.checked_sub(1)),
+            Dir::Right => (Some(r), Some(c + 1).filter(|&x| x < cols)),
+        };
+        let (Some(nr), Some(nc)) = (nr, nc) else {
+            panic!("move {k}: agent {a} leaves the map");
+        };
+        let to = nr * cols + nc;
+        assert!(m.cell(to) != Cell::Wall, "move {k}: agent {a} into a wall");
+        assert!(
+            !holder.contains_key(&to),
+            "move {k}: agent {a} into agent {}'s cell",
+            holder[&to]
+        );
+        holder.remove(&at[a]);
+        holder.insert(to, a);
+        at[a] = to;
+    }
+    assert_eq!(at, ag.goals, "the moves do not end at the goals");
+}
