@@ -14,7 +14,9 @@
 //! After [`Occupancy::horizon`] every other agent rests, so states `(v, t ≥ T)` with
 //! `T = max(horizon, earliest arrival)` are merged into `(v, T)`: the search is finite. The
 //! heuristic is the breadth-first distance to the goal, raised to the earliest time the agent
-//! may rest there (consistent), so the first goal state popped is a shortest admissible path; [`Query::max_cost`] prunes states that cannot arrive
+//! may rest there (consistent), so the first goal state popped is a shortest admissible path, and
+//! among those one with the fewest moves (ties go to the fewest moves plus distance left);
+//! [`Query::max_cost`] prunes states that cannot arrive
 //! in time.
 
 use std::cmp::Reverse;
@@ -130,6 +132,10 @@ pub fn plan(inst: &Instance, occ: &impl Occupancy, q: &Query) -> Option<Vec<u32>
     SCRATCH.with(|s| plan_with(&mut s.borrow_mut(), inst, occ, q))
 }
 
+/// An open-list entry `(f, moves + h, Reverse(t), node)`: earliest arrival first, then fewest
+/// moves, then deepest.
+type OpenKey = (u32, u32, Reverse<u32>, u32);
+
 /// Reusable buffers of one thread's searches: a closed set stamped per search (no clearing),
 /// the node arena and the heap.
 #[derive(Default)]
@@ -139,7 +145,7 @@ struct Scratch {
     /// The closed set when the dense one would pass [`DENSE_CLOSED`] slots.
     sparse: Option<AHashSet<usize>>,
     nodes: Vec<(u32, u32, u32)>,
-    open: BinaryHeap<Reverse<(u32, Reverse<u32>, u32)>>,
+    open: BinaryHeap<Reverse<OpenKey>>,
 }
 
 /// Largest dense closed set (slots of 4 bytes) a thread keeps.
@@ -200,9 +206,13 @@ fn plan_with(
     if h(q.start) == u32::MAX || h(q.start).max(earliest) > q.max_cost {
         return None;
     }
-    // The agent cannot finish before `earliest`: f = max(t + h, earliest) stays consistent,
-    // and its ties (deepest first) send the search straight on instead of through every
-    // waiting state below `earliest`.
+    // The agent cannot finish before `earliest`: f = max(t + h, earliest) stays consistent.
+    // Its ties go to the fewest moves (moves so far + h, consistent too: a wait keeps it, a
+    // step towards the goal keeps it, any other step raises it by 2), so among the paths that
+    // arrive first the one with the fewest moves (and the most waits) is returned — one move
+    // less is one sliding move less when the plan is made sequential. Then deepest first,
+    // which sends the search straight on instead of through every waiting state below
+    // `earliest`.
     let f_of = |t: u32, v: u32| t.saturating_add(h(v)).max(earliest);
     let nv = inst.vertex_count();
     // Times past `max_cost` are never reached, so the merged horizon is at most that.
@@ -213,10 +223,11 @@ fn plan_with(
     s.open.clear();
     s.nodes.push((q.start, 0, NONE));
     s.open
-        .push(Reverse((f_of(0, q.start), Reverse(0u32), 0u32)));
+        .push(Reverse((f_of(0, q.start), h(q.start), Reverse(0u32), 0u32)));
     let mut expanded = 0usize;
-    while let Some(Reverse((_, Reverse(t), idx))) = s.open.pop() {
+    while let Some(Reverse((_, moves_h, Reverse(t), idx))) = s.open.pop() {
         let (v, _, _) = s.nodes[idx as usize];
+        let moves = moves_h.saturating_sub(h(v));
         if !s.close(key(v, t)) {
             continue;
         }
@@ -240,7 +251,9 @@ fn plan_with(
             }
             let i = s.nodes.len() as u32;
             s.nodes.push((u, nt, idx));
-            s.open.push(Reverse((f, Reverse(nt), i)));
+            let m = moves + u32::from(u != v);
+            s.open
+                .push(Reverse((f, m.saturating_add(h(u)), Reverse(nt), i)));
         }
     }
     None
@@ -437,5 +450,32 @@ mod tests {
         let swap = Paths(vec![vec![v(0), v(2)]]);
         assert!(!move_ok(&inst, &swap, v(2), 0, v(0), true));
         assert!(!move_ok(&inst, &swap, v(2), 0, v(0), false));
+    }
+
+    #[test]
+    fn among_the_earliest_arrivals_the_fewest_moves_win() {
+        // Row 0 is a pocket above cell 5; rows 1 and 2 are open. We go from 4 to 7 (3 steps);
+        // the other agent holds 5 until time 2 and parks in the pocket at time 3. Arriving at
+        // time 5 takes either two waits and 3 moves or a detour of 5 moves through row 2.
+        let map = read_map(
+            "type octile\nheight 3\nwidth 4\nmap\n@.@@\n....\n....\n",
+            "m",
+        )
+        .unwrap();
+        let agents = Agents {
+            starts: vec![4],
+            goals: vec![7],
+        };
+        let inst = Instance::new(&map, &agents);
+        let v = |c: usize| inst.vertex(c).unwrap();
+        let occ = Paths(vec![vec![v(5), v(5), v(5), v(1)]]);
+        let dist = inst.distances_from(inst.goals[0]);
+        for rotations in [true, false] {
+            let p = plan(&inst, &occ, &query(&inst, &dist, rotations)).unwrap();
+            assert_eq!(p.len(), 6, "arrival at time 5: {p:?}");
+            let moves = p.windows(2).filter(|w| w[0] != w[1]).count();
+            assert_eq!(moves, 3, "{p:?}");
+            assert!(path_fits(&inst, &occ, &p, rotations));
+        }
     }
 }
