@@ -92,7 +92,7 @@ pub const MAPF_SHARE: f64 = 0.85;
 /// True when the auto planner runs rotation-free MAPF on `puzzle` of `tier`: boards of the
 /// improver's tier where beam search does not run ([`beam_fits`]) and at least
 /// [`MAPF_BLANK_SHARE`] of the open cells are blank. On `random-32-32-10` with 400 agents the
-/// sequential form of its plan was measured at 1.25× Manhattan against the complete
+/// sequential form of its plan was measured at 1.17× the Manhattan bound against the complete
 /// planner's 1.9× (docs/experiments.md). `O(1)`.
 pub fn mapf_fits(puzzle: &Puzzle, tier: Tier) -> bool {
     let open = puzzle.rows() * puzzle.cols() - puzzle.wall_count();
