@@ -199,15 +199,16 @@ fn soc_lower_bound(map: &Board, ag: &Agents) -> usize {
         .sum()
 }
 
-/// On a map with agents the auto planner runs rotation-free MAPF: within a second its
-/// sequence is shorter than the hybrid planner's, replays (independently), and its parallel
+/// On a map with agents the auto planner runs rotation-free MAPF: within 4 s (alone it
+/// needs well under a second; the budget is wall time, shared with the tests running beside
+/// it — 1 s failed once with the suite running in parallel) its sequence is shorter than the hybrid planner's, replays (independently), and its parallel
 /// schedule is valid with rotations forbidden and far below the hybrid's sum of costs.
 #[test]
 fn auto_on_a_map_with_agents_is_shorter_than_hybrid_and_replays() {
     for (name, k, n) in [("random-32-32-10", 2, 150), ("room-32-32-4", 3, 100)] {
         let (m, ag, p) = map_puzzle(name, k, n);
         let h = solve(&p, &hybrid());
-        let a = solve(&p, &auto(1000));
+        let a = solve(&p, &auto(4000));
         assert_eq!(a.status, Status::Solved, "{:?}", a.failure);
         assert!(
             a.moves.len() < h.moves.len(),
