@@ -388,10 +388,15 @@ fn write_text(w: &mut impl Write, args: &MapfArgs, n: usize, r: &MapfReport) -> 
     if let (Some(first), Some(last)) = (r.scatter_collisions.first(), r.scatter_collisions.last()) {
         writeln!(
             w,
-            "scatter: {:.1} ms  rounds: {}  collisions: {first} -> {last}  length: {}",
+            "scatter: {:.1} ms  rounds: {}  collisions: {first} -> {last}  length: {}{}",
             ms(r.scatter_time),
             r.scatter_collisions.len(),
-            r.scatter_length
+            r.scatter_length,
+            if r.late_scatter {
+                "  (after the first solution; the search run again along it)"
+            } else {
+                ""
+            }
         )?;
     }
     writeln!(
@@ -464,6 +469,7 @@ fn report_json<'a>(
             "scatter_ms": ms(r.scatter_time),
             "scatter_collisions": r.scatter_collisions,
             "scatter_length": r.scatter_length,
+            "late_scatter": r.late_scatter,
             "nodes": r.nodes,
             "iterations": r.iterations,
             "exhausted": r.exhausted,

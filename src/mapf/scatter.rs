@@ -21,13 +21,17 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::time::Instant;
 
-use ahash::AHashMap;
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 
 use super::guide::Guides;
 use super::instance::{Instance, NONE};
+
+/// Agents whose paths are replanned together (in parallel, each against the table of the
+/// batch's start) under [`ScatterOptions::default`].
+pub const DEFAULT_BATCH: usize = 32;
 
 /// How the scatter paths are built.
 #[derive(Debug, Clone, Copy)]
@@ -36,10 +40,19 @@ pub struct ScatterOptions {
     pub margin: u32,
     /// Most rounds over all agents.
     pub rounds: usize,
-    /// Stop (keeping the paths of the last finished agent) when this instant passes.
+    /// Stop (keeping the paths of the last finished batch) when this instant passes.
     pub deadline: Option<Instant>,
     /// Seed of the agents' planning order.
     pub seed: u64,
+    /// Agents replanned together: each against the table as it was at the batch's start
+    /// (without its own old path), in parallel; then the batch's paths are enrolled in order.
+    /// The paths depend on the batch size, not on the thread count. `1`: one agent after the
+    /// other (each sees every earlier agent's new path).
+    pub batch: usize,
+    /// Build nothing when the first round would not end before the deadline (extrapolated
+    /// from its first agents); `false`: keep the paths of the agents done by then (the others
+    /// follow their guides alone).
+    pub whole_first_round: bool,
 }
 
 impl Default for ScatterOptions {
@@ -49,6 +62,8 @@ impl Default for ScatterOptions {
             rounds: 8,
             deadline: None,
             seed: 0,
+            batch: DEFAULT_BATCH,
+            whole_first_round: true,
         }
     }
 }
@@ -95,72 +110,134 @@ impl Scatter {
     }
 }
 
-/// Space-time counts of the paths: `count[t·V + v]` agents on `v` at `t` (resting on the
-/// goal counted until `T`).
+/// Bits of a table slot's vertex count (the rest: 6 bits per neighbour for the moves).
+const COUNT_BITS: u32 = 8;
+
+/// Bits of each of a slot's four move counts.
+const MOVE_BITS: u32 = 6;
+
+/// Side of the square tiles the table's slots follow (so that neighbouring vertices at one
+/// time mostly share a cache line).
+const TILE: usize = 4;
+
+/// Space-time counts of the paths, one `u32` slot per (time, vertex): the low
+/// [`COUNT_BITS`] count the paths on the vertex at that time (resting on the goal counted
+/// until `T`), the next four fields of [`MOVE_BITS`] the paths moving from it to each of its
+/// neighbours to the next time. Counts saturate and then stay (a crowded slot stays
+/// crowded). Slots are laid out time-major, the vertices of a time in tile order.
 struct Table {
     v: usize,
     horizon: usize,
-    count: Vec<u16>,
-    /// Moves `(from, to, t)` (from `from` at `t` to `to` at `t + 1`) and how many paths make them.
-    moves: AHashMap<(u32, u32, u32), u16>,
+    slots: Vec<u32>,
+    /// Each vertex's position within a time's slots (tile order).
+    perm: Vec<u32>,
+    /// `back[v·4 + k]`: the index of `v` among the neighbours of its `k`-th neighbour.
+    back: Vec<u8>,
+}
+
+/// `field` of `slot` (`bits` wide at `shift`) raised or lowered by one; a saturated field
+/// stays.
+#[inline]
+fn bump(slot: &mut u32, shift: u32, bits: u32, add: bool) {
+    let max = (1u32 << bits) - 1;
+    let x = (*slot >> shift) & max;
+    let y = if x == max {
+        x
+    } else if add {
+        x + 1
+    } else {
+        x.saturating_sub(1)
+    };
+    *slot = (*slot & !(max << shift)) | (y << shift);
 }
 
 impl Table {
-    #[inline]
-    fn at(&self, v: u32, t: usize) -> u16 {
-        self.count[t.min(self.horizon) * self.v + v as usize]
+    fn new(inst: &Instance, horizon: usize) -> Table {
+        let nv = inst.vertex_count();
+        let mut back = vec![0u8; 4 * nv];
+        for v in 0..nv as u32 {
+            for (k, &u) in inst.neighbors(v).iter().enumerate() {
+                let j = inst.neighbors(u).iter().position(|&w| w == v);
+                back[4 * v as usize + k] = j.expect("symmetric adjacency") as u8;
+            }
+        }
+        let cols = inst.cols().max(1);
+        let tile_of = |v: u32| {
+            let c = inst.cell(v);
+            let (r, c) = (c / cols, c % cols);
+            (r / TILE, c / TILE, r % TILE, c % TILE)
+        };
+        let mut by_tile: Vec<u32> = (0..nv as u32).collect();
+        by_tile.sort_by_key(|&v| tile_of(v));
+        let mut perm = vec![0u32; nv];
+        for (k, &v) in by_tile.iter().enumerate() {
+            perm[v as usize] = k as u32;
+        }
+        Table {
+            v: nv,
+            horizon,
+            slots: vec![0; nv * (horizon + 1)],
+            perm,
+            back,
+        }
     }
 
-    /// Collisions of the move `v → u` from `t` to `t + 1`: paths on `u` at `t + 1`, and paths
-    /// moving `u → v` at the same time (a swap).
     #[inline]
-    fn cost(&self, v: u32, u: u32, t: usize) -> u64 {
-        let swap = if self.moves.is_empty() {
-            0
-        } else {
-            self.moves.get(&(u, v, t as u32)).copied().unwrap_or(0)
-        };
-        u64::from(self.at(u, t + 1)) + u64::from(swap)
+    fn slot(&self, v: u32, t: usize) -> u32 {
+        self.slots[t.min(self.horizon) * self.v + self.perm[v as usize] as usize]
+    }
+
+    #[inline]
+    fn slot_mut(&mut self, v: u32, t: usize) -> &mut u32 {
+        let k = t.min(self.horizon) * self.v + self.perm[v as usize] as usize;
+        &mut self.slots[k]
+    }
+
+    /// Paths on `v` at `t`.
+    #[inline]
+    fn at(&self, v: u32, t: usize) -> u32 {
+        self.slot(v, t) & ((1 << COUNT_BITS) - 1)
+    }
+
+    /// Collisions of the move `v → u` (`u` the `k`-th neighbour of `v`) from `t` to `t + 1`:
+    /// paths on `u` at `t + 1`, and paths moving `u → v` at the same time (a swap).
+    #[inline]
+    fn cost(&self, v: u32, k: usize, u: u32, t: usize) -> u64 {
+        let j = u32::from(self.back[4 * v as usize + k]);
+        let swaps = (self.slot(u, t) >> (COUNT_BITS + MOVE_BITS * j)) & ((1 << MOVE_BITS) - 1);
+        u64::from(self.at(u, t + 1)) + u64::from(swaps)
     }
 
     /// Adds (`add`) or removes a path's occupation, its goal held to the horizon.
-    fn enroll(&mut self, path: &[u32], add: bool) {
+    fn enroll(&mut self, inst: &Instance, path: &[u32], add: bool) {
         let Some(&last) = path.last() else { return };
         for (t, w) in path.windows(2).enumerate() {
-            let key = (w[0], w[1], t as u32);
-            if add {
-                *self.moves.entry(key).or_insert(0) += 1;
-            } else if let Some(c) = self.moves.get_mut(&key) {
-                *c -= 1;
-                if *c == 0 {
-                    self.moves.remove(&key);
-                }
+            if let Some(k) = inst.neighbors(w[0]).iter().position(|&u| u == w[1]) {
+                let shift = COUNT_BITS + MOVE_BITS * k as u32;
+                bump(self.slot_mut(w[0], t), shift, MOVE_BITS, add);
             }
         }
-        let mut bump = |k: usize| {
-            let c = &mut self.count[k];
-            *c = if add {
-                c.saturating_add(1)
-            } else {
-                c.saturating_sub(1)
-            };
-        };
         for (t, &v) in path.iter().enumerate() {
-            bump(t * self.v + v as usize);
+            bump(self.slot_mut(v, t), 0, COUNT_BITS, add);
         }
         for t in path.len()..=self.horizon {
-            bump(t * self.v + last as usize);
+            bump(self.slot_mut(last, t), 0, COUNT_BITS, add);
         }
     }
 
     /// Collisions of `path` (not counted) with the counted paths: its moves against theirs,
     /// and theirs through its goal after it rests there.
-    fn collisions(&self, path: &[u32]) -> u64 {
+    fn collisions(&self, inst: &Instance, path: &[u32]) -> u64 {
         let Some(&last) = path.last() else { return 0 };
         let moves: u64 = path
             .windows(2)
             .enumerate()
-            .map(|(t, w)| self.cost(w[0], w[1], t))
+            .map(
+                |(t, w)| match inst.neighbors(w[0]).iter().position(|&u| u == w[1]) {
+                    Some(k) => self.cost(w[0], k, w[1], t),
+                    None => u64::from(self.at(w[1], t + 1)),
+                },
+            )
             .sum();
         let rest: u64 = (path.len()..=self.horizon)
             .map(|t| u64::from(self.at(last, t)))
@@ -174,7 +251,9 @@ impl Table {
 /// # Complexity
 /// Per agent and round one best-first search over the vertices `v` with
 /// `d(start, v) + d(v, goal) ≤ d(start, goal) + margin` (each closed once): `O(E log E)` at
-/// worst, usually far less; rounds × agents searches.
+/// worst, usually far less; rounds × agents searches, a batch of them at a time in parallel
+/// (rayon). Memory `4·V·(T + 1)` bytes for the table (`T` the makespan lower bound plus the
+/// margin) while building.
 ///
 /// # Panics
 /// If the paths have `2^32` steps or more together.
@@ -186,34 +265,27 @@ pub fn build(inst: &Instance, guides: &Guides, options: &ScatterOptions) -> Scat
         .max()
         .unwrap_or(0);
     let horizon = lb + options.margin as usize + 1;
-    let mut table = Table {
-        v: nv,
-        horizon,
-        count: vec![0; nv * (horizon + 1)],
-        moves: AHashMap::new(),
-    };
+    let mut table = Table::new(inst, horizon);
     let mut paths: Vec<Vec<u32>> = vec![Vec::new(); n];
     let mut rng = ChaCha8Rng::seed_from_u64(options.seed ^ 0x5ca7_7e12);
-    let mut search = AStar {
-        parent: vec![NONE; nv],
-        touched: Vec::new(),
-        open: BinaryHeap::new(),
-    };
     let expired = || options.deadline.is_some_and(|d| Instant::now() >= d);
     let mut collisions = Vec::new();
     let mut order: Vec<usize> = (0..n).collect();
     // The collisions among all enrolled paths, kept up to date.
     let mut total = 0u64;
     let started = Instant::now();
+    let batch = options.batch.max(1);
     'rounds: for round in 0..options.rounds.max(1) {
         order.shuffle(&mut rng);
-        for (done, &i) in order.iter().enumerate() {
+        for (b, chunk) in order.chunks(batch).enumerate() {
             if expired() {
                 break 'rounds;
             }
             // A first round that will not finish before the deadline (extrapolated from the
             // agents done, once there are 32) is not worth its time: no scatter at all.
+            let done = b * batch;
             if round == 0
+                && options.whole_first_round
                 && done >= 32
                 && options.deadline.is_some_and(|d| {
                     started + started.elapsed().mul_f64(n as f64 / done as f64) > d
@@ -221,13 +293,32 @@ pub fn build(inst: &Instance, guides: &Guides, options: &ScatterOptions) -> Scat
             {
                 return Scatter::none(n);
             }
-            table.enroll(&paths[i], false);
-            total = total.saturating_sub(table.collisions(&paths[i]));
-            if let Some(p) = search.plan(inst, guides, &table, i, options.margin) {
+            let planned: Vec<Option<Vec<u32>>> = if chunk.len() == 1 {
+                vec![AStar::new(nv).plan(
+                    inst,
+                    guides,
+                    &table,
+                    chunk[0],
+                    &paths[chunk[0]],
+                    options.margin,
+                )]
+            } else {
+                chunk
+                    .par_iter()
+                    .map_init(
+                        || AStar::new(nv),
+                        |s, &i| s.plan(inst, guides, &table, i, &paths[i], options.margin),
+                    )
+                    .collect()
+            };
+            for (&i, p) in chunk.iter().zip(planned) {
+                let Some(p) = p else { continue };
+                table.enroll(inst, &paths[i], false);
+                total = total.saturating_sub(table.collisions(inst, &paths[i]));
                 paths[i] = p;
+                total += table.collisions(inst, &paths[i]);
+                table.enroll(inst, &paths[i], true);
             }
-            total += table.collisions(&paths[i]);
-            table.enroll(&paths[i], true);
         }
         let stalled = round >= 1 && collisions.last().is_some_and(|&c| total >= c);
         collisions.push(total);
@@ -235,65 +326,120 @@ pub fn build(inst: &Instance, guides: &Guides, options: &ScatterOptions) -> Scat
             break;
         }
     }
-    let mut offsets = Vec::with_capacity(n + 1);
-    let mut entries = Vec::new();
-    let mut length = 0u64;
-    offsets.push(0u32);
-    for p in &paths {
-        let start = entries.len();
-        entries.extend(p.windows(2).map(|w| (w[0], w[1])));
-        entries[start..].sort_unstable_by_key(|e| e.0);
-        length += p.len().saturating_sub(1) as u64;
-        offsets.push(u32::try_from(entries.len()).expect("fewer than 2^32 path steps"));
+    if collisions.is_empty() && paths.iter().any(|p| !p.is_empty()) {
+        // A first round cut by the deadline (`whole_first_round` off): its count so far.
+        collisions.push(total);
     }
-    Scatter {
-        offsets,
-        entries,
-        collisions,
-        length,
+    Scatter::of_paths(&paths, collisions)
+}
+
+impl Scatter {
+    /// The lookup of `paths` (each from its start to its goal; empty: none).
+    ///
+    /// # Panics
+    /// If the paths have `2^32` steps or more together.
+    fn of_paths(paths: &[Vec<u32>], collisions: Vec<u64>) -> Scatter {
+        let mut offsets = Vec::with_capacity(paths.len() + 1);
+        let mut entries = Vec::new();
+        let mut length = 0u64;
+        offsets.push(0u32);
+        for p in paths {
+            let start = entries.len();
+            entries.extend(p.windows(2).map(|w| (w[0], w[1])));
+            entries[start..].sort_unstable_by_key(|e| e.0);
+            length += p.len().saturating_sub(1) as u64;
+            offsets.push(u32::try_from(entries.len()).expect("fewer than 2^32 path steps"));
+        }
+        Scatter {
+            offsets,
+            entries,
+            collisions,
+            length,
+        }
     }
 }
 
-/// A search entry: `(collisions, f, h, vertex, parent)`.
-type Entry = (u64, u32, u32, u32, u32);
+/// Bits of a search key for each of `f` and `h` (larger values are clamped, which only
+/// blurs the order among equal collision counts).
+const KEY_BITS: u32 = 20;
+
+/// A search entry: `(key, vertex, parent)`, the key `(collisions, f, h)` packed into 64 bits
+/// (collisions clamped to 24 bits).
+type Entry = (u64, u32, u32);
+
+/// The packed, lexicographically ordered key of `(c, f, h)`.
+#[inline]
+fn pack(c: u64, f: u32, h: u32) -> u64 {
+    let m = (1u64 << KEY_BITS) - 1;
+    (c.min((1 << (64 - 2 * KEY_BITS)) - 1) << (2 * KEY_BITS))
+        | (u64::from(f).min(m) << KEY_BITS)
+        | u64::from(h).min(m)
+}
 
 /// The reusable state of the per-agent search.
 struct AStar {
     parent: Vec<u32>,
+    /// Time (steps from the start) at which each closed vertex is reached.
+    time: Vec<u32>,
     touched: Vec<u32>,
     /// Smallest first.
     open: BinaryHeap<Reverse<Entry>>,
 }
 
 impl AStar {
+    fn new(vertices: usize) -> AStar {
+        AStar {
+            parent: vec![NONE; vertices],
+            time: vec![0; vertices],
+            touched: Vec::new(),
+            open: BinaryHeap::new(),
+        }
+    }
+
     /// Agent `i`'s path of fewest collisions with `table` (then shortest), at most `margin`
     /// steps over its shortest; `None` when the goal is not reached (another component).
+    /// `own` is the agent's path as counted in `table` (empty if none): it is not a
+    /// collision with itself.
     fn plan(
         &mut self,
         inst: &Instance,
         guides: &Guides,
         table: &Table,
         i: usize,
+        own: &[u32],
         margin: u32,
     ) -> Option<Vec<u32>> {
         let (s, goal) = (inst.starts[i], inst.goals[i]);
         let dist = guides.distances(i);
         let bound = dist.get(s).checked_add(margin)?;
+        // Own occupation of `u` at `t`, and own move `u → v` from `t`.
+        let own_at = |u: u32, t: usize| -> u64 {
+            own.last()
+                .is_some_and(|_| own[t.min(own.len() - 1)] == u)
+                .into()
+        };
+        let own_move = |u: u32, v: u32, t: usize| -> u64 {
+            (t + 1 < own.len() && own[t] == u && own[t + 1] == v).into()
+        };
         self.open.clear();
-        self.open.push(Reverse((0, dist.get(s), dist.get(s), s, s)));
+        self.open
+            .push(Reverse((pack(0, dist.get(s), dist.get(s)), s, s)));
+        // Collisions so far, recovered from the key's high bits.
         let mut found = false;
-        while let Some(Reverse((c, f, h, v, p))) = self.open.pop() {
+        while let Some(Reverse((key, v, p))) = self.open.pop() {
             if self.parent[v as usize] != NONE {
                 continue;
             }
             self.parent[v as usize] = p;
+            let g = if v == s { 0 } else { self.time[p as usize] + 1 };
+            self.time[v as usize] = g;
             self.touched.push(v);
             if v == goal {
                 found = true;
                 break;
             }
-            let g = f - h;
-            for &u in inst.neighbors(v) {
+            let c = key >> (2 * KEY_BITS);
+            for (k, &u) in inst.neighbors(v).iter().enumerate() {
                 let hu = dist.get(u);
                 if u == s || self.parent[u as usize] != NONE || hu == u32::MAX {
                     continue;
@@ -302,8 +448,11 @@ impl AStar {
                 if fu > bound {
                     continue;
                 }
-                let cu = c + table.cost(v, u, g as usize);
-                self.open.push(Reverse((cu, fu, hu, u, v)));
+                let t = g as usize;
+                let cost = table
+                    .cost(v, k, u, t)
+                    .saturating_sub(own_at(u, t + 1) + own_move(u, v, t));
+                self.open.push(Reverse((pack(c + cost, fu, hu), u, v)));
             }
         }
         let path = found.then(|| {
@@ -357,6 +506,90 @@ mod tests {
             }
             assert_eq!(v, inst.goals[i]);
             assert!(steps <= guides.distance(i, inst.starts[i]) + 10);
+        }
+    }
+    #[test]
+    fn batched_paths_do_not_depend_on_the_threads_and_stay_walks() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/data/maps");
+        let map = crate::puzzle::movingai::read_map_file(std::path::Path::new(&format!(
+            "{dir}/random-32-32-10.map"
+        )))
+        .unwrap();
+        let scen = crate::puzzle::movingai::read_scen_file(std::path::Path::new(&format!(
+            "{dir}/scen/random-32-32-10-random-1.scen"
+        )))
+        .unwrap();
+        let agents = scen.agents(&map, 200).unwrap();
+        let inst = Instance::new(&map, &agents);
+        let guides = Guides::new(&inst, GuideKind::Distance).unwrap();
+        let run = |threads: usize, batch: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| {
+                build(
+                    &inst,
+                    &guides,
+                    &ScatterOptions {
+                        batch,
+                        seed: 5,
+                        ..ScatterOptions::default()
+                    },
+                )
+            })
+        };
+        for batch in [1, 7, 32] {
+            let (a, b) = (run(1, batch), run(2, batch));
+            assert_eq!(a.collisions, b.collisions, "batch {batch}");
+            assert_eq!(a.entries, b.entries, "batch {batch}");
+            // Later rounds lower the collisions of the first.
+            assert!(
+                a.collisions.last() <= a.collisions.first(),
+                "{:?}",
+                a.collisions
+            );
+            for i in 0..inst.agents() {
+                let mut v = inst.starts[i];
+                let mut steps = 0;
+                while let Some(u) = a.next(i, v) {
+                    assert!(inst.neighbors(v).contains(&u));
+                    v = u;
+                    steps += 1;
+                }
+                assert_eq!(v, inst.goals[i]);
+                assert!(steps <= guides.distance(i, inst.starts[i]) + 10);
+            }
+        }
+    }
+
+    #[test]
+    fn past_the_deadline_nothing_is_built_whole_round_or_not() {
+        let map = read_map(
+            "type octile\nheight 3\nwidth 5\nmap\n.....\n.@@@.\n.....\n",
+            "m",
+        )
+        .unwrap();
+        let agents = Agents {
+            starts: vec![5, 10],
+            goals: vec![9, 14],
+        };
+        let inst = Instance::new(&map, &agents);
+        let guides = Guides::new(&inst, GuideKind::Distance).unwrap();
+        let past = Some(Instant::now());
+        for whole_first_round in [true, false] {
+            let sc = build(
+                &inst,
+                &guides,
+                &ScatterOptions {
+                    deadline: past,
+                    whole_first_round,
+                    ..ScatterOptions::default()
+                },
+            );
+            // Past the deadline before the first batch: no path at all, and no round counted.
+            assert!(sc.is_empty());
+            assert!(sc.collisions.is_empty());
         }
     }
 }

@@ -58,6 +58,13 @@ pub const DEFAULT_SCATTER_MARGIN: u32 = 10;
 /// Share of the time left after the guides that the scatter paths may take at most.
 pub const SCATTER_SHARE: f64 = 0.25;
 
+/// With [`Refine::Lns`], when the scatter did not fit before the first solution: the share of
+/// the time left after it (less three times the first search's time, kept for the second
+/// search)
+/// that a scatter built then may take; the search is then run again along its paths and the
+/// cheaper plan is refined.
+pub const LATE_SCATTER_SHARE: f64 = 0.75;
+
 impl Default for MapfOptions {
     fn default() -> Self {
         MapfOptions {
@@ -164,6 +171,9 @@ pub struct MapfReport {
     pub scatter_collisions: Vec<u64>,
     /// Sum of the scatter paths' lengths (0: no scatter).
     pub scatter_length: u64,
+    /// The scatter was built after the first solution (it did not fit before; see
+    /// [`LATE_SCATTER_SHARE`]), and the search run again along it.
+    pub late_scatter: bool,
 }
 
 /// Why [`solve`] could not run or produced an invalid plan.
@@ -232,6 +242,9 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
         report.scatter_time = at.elapsed();
         sc
     });
+    // Dropped for want of time (not for want of paths): perhaps built after the first plan.
+    let dropped =
+        sc.as_ref().is_some_and(scatter::Scatter::is_empty) && !inst.starts.eq(&inst.goals);
     let sc = sc.filter(|sc| !sc.is_empty());
     if let Some(sc) = &sc {
         report.scatter_collisions.clone_from(&sc.collisions);
@@ -271,17 +284,52 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
     if options.refine == Refine::Lns
         && let Some(first) = &result.first
     {
+        let late = match (dropped, scatter_margin, deadline) {
+            (true, Some(margin), Some(d)) => late_scatter(
+                &inst,
+                &guides,
+                options,
+                margin,
+                d,
+                (started + offset, first.elapsed),
+                &mut report,
+            ),
+            _ => None,
+        };
+        let better = |a: &PlanCosts, b: &PlanCosts| match options.objective {
+            Objective::Soc => (a.soc, a.makespan) < (b.soc, b.makespan),
+            Objective::Makespan => (a.makespan, a.soc) < (b.makespan, b.soc),
+        };
+        let mut start = first;
+        let late = late.map(|s| (check(&s), s)).map(|(c, s)| c.map(|c| (c, s)));
+        let late = late.transpose()?;
+        if let Some((found, s)) = &late
+            && report
+                .first
+                .as_ref()
+                .is_some_and(|f| better(&found.costs, &f.costs))
+        {
+            report.improvements.push((
+                found.elapsed,
+                match options.objective {
+                    Objective::Soc => found.costs.soc,
+                    Objective::Makespan => found.costs.makespan,
+                } as u64,
+            ));
+            report.best = Some(found.clone());
+            start = s;
+        }
         let from = started.elapsed();
         let lns = refine(
             &inst,
             &guides,
-            &first.configs,
+            &start.configs,
             &lns_options(options, deadline),
         );
         // The refiner logs every change of (soc, makespan); the report lists the objective's
         // strict gains.
         let mut floor = report
-            .first
+            .best
             .as_ref()
             .map_or(u64::MAX, |f| match options.objective {
                 Objective::Soc => f.costs.soc,
@@ -300,7 +348,7 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
         let elapsed = lns
             .improvements
             .last()
-            .map_or(first.elapsed + offset, |i| i.0 + from);
+            .map_or(start.elapsed + offset, |i| i.0 + from);
         let refined = Solution {
             configs: lns.configs,
             elapsed: elapsed.saturating_sub(offset),
@@ -314,6 +362,62 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
     report.reason = reason;
     report.elapsed = started.elapsed();
     Ok(report)
+}
+
+/// The scatter built after the first solution (whose search began at `search_at` and took
+/// `first`) while more than three times that is left before `deadline`, and the search run
+/// again along it for at most twice that: its solution (elapsed time counted from
+/// `search_at`), if it found one. Records the scatter in `report`.
+fn late_scatter(
+    inst: &Instance,
+    guides: &Guides,
+    options: &MapfOptions,
+    margin: u32,
+    deadline: Instant,
+    (search_at, first): (Instant, Duration),
+    report: &mut MapfReport,
+) -> Option<Solution> {
+    let at = Instant::now();
+    let spare = deadline
+        .saturating_duration_since(at)
+        .checked_sub(3 * first)?;
+    let sc = scatter::build(
+        inst,
+        guides,
+        &ScatterOptions {
+            margin,
+            deadline: Some(at + spare.mul_f64(LATE_SCATTER_SHARE)),
+            seed: options.seed,
+            whole_first_round: false,
+            ..ScatterOptions::default()
+        },
+    );
+    report.scatter_time = at.elapsed();
+    if sc.is_empty() {
+        return None;
+    }
+    report.late_scatter = true;
+    report.scatter_collisions.clone_from(&sc.collisions);
+    report.scatter_length = sc.length;
+    // The second search may take twice the first one's time (then the refiner goes on from
+    // the first plan).
+    let again = Instant::now();
+    let result = search_with(
+        inst,
+        guides,
+        Some(&sc),
+        &search_options(
+            options,
+            Some(deadline.min(again + 2 * first)),
+            inst.agents(),
+        ),
+    );
+    report.iterations += result.iterations;
+    report.nodes = report.nodes.max(result.nodes);
+    result.first.map(|mut s| {
+        s.elapsed += again.duration_since(search_at);
+        s
+    })
 }
 
 impl MapfReport {
@@ -337,6 +441,7 @@ impl MapfReport {
             scatter_time: Duration::ZERO,
             scatter_collisions: Vec::new(),
             scatter_length: 0,
+            late_scatter: false,
         }
     }
 }
