@@ -17,8 +17,6 @@
 //! Memory: the count table `V·(T + 1)` `u16` (`T` the makespan lower bound plus the margin)
 //! while building; the result, 8 bytes per (agent, path step).
 
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
 use std::time::Instant;
 
 use rand::SeedableRng;
@@ -359,31 +357,16 @@ impl Scatter {
     }
 }
 
-/// Bits of a search key for each of `f` and `h` (larger values are clamped, which only
-/// blurs the order among equal collision counts).
-const KEY_BITS: u32 = 20;
-
-/// A search entry: `(key, vertex, parent)`, the key `(collisions, f, h)` packed into 64 bits
-/// (collisions clamped to 24 bits).
-type Entry = (u64, u32, u32);
-
-/// The packed, lexicographically ordered key of `(c, f, h)`.
-#[inline]
-fn pack(c: u64, f: u32, h: u32) -> u64 {
-    let m = (1u64 << KEY_BITS) - 1;
-    (c.min((1 << (64 - 2 * KEY_BITS)) - 1) << (2 * KEY_BITS))
-        | (u64::from(f).min(m) << KEY_BITS)
-        | u64::from(h).min(m)
-}
-
 /// The reusable state of the per-agent search.
 struct AStar {
     parent: Vec<u32>,
     /// Time (steps from the start) at which each closed vertex is reached.
     time: Vec<u32>,
     touched: Vec<u32>,
-    /// Smallest first.
-    open: BinaryHeap<Reverse<Entry>>,
+    /// A monotone bucket queue of `(vertex, parent)`: bucket `c·(margin + 1) + f − f₀` holds
+    /// the entries of `c` collisions and `f` (path length bound) `f`, `f₀` the shortest;
+    /// last in, first out within a bucket (the deepest first, as the ties of `f` want).
+    buckets: Vec<Vec<(u32, u32)>>,
 }
 
 impl AStar {
@@ -392,7 +375,7 @@ impl AStar {
             parent: vec![NONE; vertices],
             time: vec![0; vertices],
             touched: Vec::new(),
-            open: BinaryHeap::new(),
+            buckets: Vec::new(),
         }
     }
 
@@ -421,12 +404,23 @@ impl AStar {
         let own_move = |u: u32, v: u32, t: usize| -> u64 {
             (t + 1 < own.len() && own[t] == u && own[t + 1] == v).into()
         };
-        self.open.clear();
-        self.open
-            .push(Reverse((pack(0, dist.get(s), dist.get(s)), s, s)));
-        // Collisions so far, recovered from the key's high bits.
+        let width = margin as usize + 1;
+        let f0 = dist.get(s);
+        let push = |buckets: &mut Vec<Vec<(u32, u32)>>, c: u64, f: u32, e: (u32, u32)| {
+            let k = c.min(1 << 24) as usize * width + (f - f0) as usize;
+            if buckets.len() <= k {
+                buckets.resize_with(k + 1, Vec::new);
+            }
+            buckets[k].push(e);
+        };
+        push(&mut self.buckets, 0, f0, (s, s));
         let mut found = false;
-        while let Some(Reverse((key, v, p))) = self.open.pop() {
+        let mut cursor = 0;
+        while cursor < self.buckets.len() {
+            let Some((v, p)) = self.buckets[cursor].pop() else {
+                cursor += 1;
+                continue;
+            };
             if self.parent[v as usize] != NONE {
                 continue;
             }
@@ -438,7 +432,7 @@ impl AStar {
                 found = true;
                 break;
             }
-            let c = key >> (2 * KEY_BITS);
+            let c = (cursor / width) as u64;
             for (k, &u) in inst.neighbors(v).iter().enumerate() {
                 let hu = dist.get(u);
                 if u == s || self.parent[u as usize] != NONE || hu == u32::MAX {
@@ -452,8 +446,12 @@ impl AStar {
                 let cost = table
                     .cost(v, k, u, t)
                     .saturating_sub(own_at(u, t + 1) + own_move(u, v, t));
-                self.open.push(Reverse((pack(c + cost, fu, hu), u, v)));
+                push(&mut self.buckets, c + cost, fu, (u, v));
             }
+        }
+        let from = cursor.min(self.buckets.len());
+        for b in &mut self.buckets[from..] {
+            b.clear();
         }
         let path = found.then(|| {
             let mut path = vec![goal];

@@ -63,7 +63,7 @@ pub const SCATTER_SHARE: f64 = 0.25;
 /// search)
 /// that a scatter built then may take; the search is then run again along its paths and the
 /// cheaper plan is refined.
-pub const LATE_SCATTER_SHARE: f64 = 0.75;
+pub const LATE_SCATTER_SHARE: f64 = 0.9;
 
 impl Default for MapfOptions {
     fn default() -> Self {
