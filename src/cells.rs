@@ -306,20 +306,21 @@ impl OpenCells {
         stop: impl Fn() -> bool,
     ) -> bool {
         dist.fill(D::UNREACHED);
-        let mut queue = VecDeque::with_capacity(64);
+        // Every vertex enters the queue at most once: a vector and a head index, sized once.
+        let mut queue: Vec<u32> = Vec::with_capacity(self.len());
         dist[source] = D::ZERO;
-        queue.push_back(source as u32);
-        let mut popped = 0u32;
-        while let Some(v) = queue.pop_front() {
-            popped = popped.wrapping_add(1);
-            if popped % 65_536 == 0 && stop() {
+        queue.push(source as u32);
+        let mut head = 0;
+        while let Some(&v) = queue.get(head) {
+            head += 1;
+            if head % 65_536 == 0 && stop() {
                 return false;
             }
             let d = dist[v as usize].next();
             for &u in self.neighbor_ids(v as usize) {
                 if dist[u as usize] == D::UNREACHED {
                     dist[u as usize] = d;
-                    queue.push_back(u);
+                    queue.push(u);
                 }
             }
         }

@@ -457,8 +457,17 @@ impl Search<'_> {
                 })
                 .collect()
         };
-        let mut order: Vec<u32> = (0..n as u32).collect();
-        order.sort_by(|&a, &b| priorities[b as usize].total_cmp(&priorities[a as usize]));
+        // Highest priority first, ties by agent index (the order a stable sort of `0..n`
+        // gives): priorities are non-negative, so their bits order as their values, and one
+        // unstable sort of packed keys does it without indirect comparisons.
+        debug_assert!(priorities.iter().all(|p| *p >= 0.0));
+        let mut keys: Vec<u64> = priorities
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (u64::from(!p.to_bits()) << 32) | i as u64)
+            .collect();
+        keys.sort_unstable();
+        let order: Vec<u32> = keys.iter().map(|&k| k as u32).collect();
         let constrain = self.constraint_order(&config, &order);
         let g = if parent == NONE {
             0

@@ -181,11 +181,38 @@ impl<'a> Pibt<'a> {
         (out, k)
     }
 
+    /// The shortcut of an agent on its goal whose cell nobody has claimed, with the distance
+    /// guide and no scatter step from there: its best candidate is to stay (every neighbour
+    /// is one step farther), which is then free, so it stays, as [`plan_agent`](Self::plan_agent)
+    /// would decide, without reading its guide. The random draws [`candidates`](Self::candidates)
+    /// would make are made all the same, so the stream and the results do not change.
+    #[inline]
+    fn stays_on_goal(&mut self, i: usize, v: u32) -> bool {
+        if v != self.inst.goals[i]
+            || self.occupied_next[v as usize] != NONE
+            || self.guides.kind() != super::guide::GuideKind::Distance
+            || self.scatter.is_some_and(|sc| sc.next(i, v).is_some())
+        {
+            return false;
+        }
+        let degree = self.inst.degree(v);
+        // One draw per candidate, and one for the rounding offset when there is a neighbour.
+        for _ in 0..degree + 1 + usize::from(degree > 0) {
+            self.rng.next_u32();
+        }
+        self.occupied_next[v as usize] = i as u32;
+        true
+    }
+
     /// PIBT for agent `i` (undecided): reserves its next cell, recursing into the agents it
     /// pushes. `false` if it had to stay although its cell was needed.
     fn plan_agent(&mut self, i: u32, from: &[u32], to: &mut [u32]) -> bool {
         let iu = i as usize;
         let v = from[iu];
+        if self.stays_on_goal(iu, v) {
+            to[iu] = v;
+            return true;
+        }
         let (mut cands, k) = self.candidates(iu, v);
         let partner = if self.swap {
             self.swap_partner(iu, from, to, cands[0])
