@@ -366,7 +366,7 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
 
 /// The scatter built after the first solution (whose search began at `search_at` and took
 /// `first`) while more than three times that is left before `deadline`, and the search run
-/// again along it for at most twice that: its solution (elapsed time counted from
+/// again along it (until `deadline` at most): its solution (elapsed time counted from
 /// `search_at`), if it found one. Records the scatter in `report`.
 fn late_scatter(
     inst: &Instance,
@@ -399,18 +399,15 @@ fn late_scatter(
     report.late_scatter = true;
     report.scatter_collisions.clone_from(&sc.collisions);
     report.scatter_length = sc.length;
-    // The second search may take twice the first one's time (then the refiner goes on from
-    // the first plan).
+    // The second search may run to the deadline: along the scatter its plan is usually far
+    // cheaper than what the refiner makes of the first in the same time (measured on 4 000
+    // agents of den520d, docs/benchmarks.md round 5).
     let again = Instant::now();
     let result = search_with(
         inst,
         guides,
         Some(&sc),
-        &search_options(
-            options,
-            Some(deadline.min(again + 2 * first)),
-            inst.agents(),
-        ),
+        &search_options(options, Some(deadline), inst.agents()),
     );
     report.iterations += result.iterations;
     report.nodes = report.nodes.max(result.nodes);
