@@ -2,19 +2,21 @@
 //! AAMAS 2024): before the search, each agent gets one path from its start to its goal, at
 //! most `margin` steps longer than its shortest, chosen to cross as few of the other agents'
 //! paths as possible; PIBT then ranks the next cell of that path first (see
-//! [`Guides::set_scatter`](super::guide::Guides::set_scatter)). Agents then spread over the
+//! [`Pibt::with_scatter`](super::pibt::Pibt::with_scatter)). Agents then spread over the
 //! map's parallel corridors instead of all crowding the same shortest routes.
 //!
-//! The paths are built in rounds, agents in a seeded random order: each agent's path is
-//! removed from a space-time count table, replanned by a best-first search that minimises,
-//! lexicographically, the collisions with the counted paths (an agent on the cell at the same
-//! time, or resting there on its goal; or one moving the other way along the same edge), then
-//! length, and put back. Rounds go on (at least two)
-//! while the total collision count falls, until [`ScatterOptions::rounds`] or the deadline.
-//! When the first round, extrapolated from its first agents, would not end before the
-//! deadline, there is no scatter at all (its time would be spent for a few agents only).
+//! The paths are built in rounds, agents in a seeded random order, a batch of
+//! [`ScatterOptions::batch`] at a time: each agent of the batch is replanned (in parallel)
+//! against a space-time count table of everyone's paths but its own, by a best-first search
+//! that minimises, lexicographically, the collisions with the counted paths (an agent on the
+//! cell at the same time, or resting there on its goal; or one moving the other way along the
+//! same edge), then length; then the batch's old paths are removed and its new ones counted,
+//! in order. Rounds go on (at least two) while the total collision count falls, until
+//! [`ScatterOptions::rounds`] or the deadline. When the first round, extrapolated from its
+//! first agents, would not end before the deadline, there is no scatter at all (its time would
+//! be spent for a few agents only), unless [`ScatterOptions::whole_first_round`] is off.
 //!
-//! Memory: the count table `V·(T + 1)` `u16` (`T` the makespan lower bound plus the margin)
+//! Memory: the table, `4·V·(T + 1)` bytes (`T` the makespan lower bound plus the margin)
 //! while building; the result, 8 bytes per (agent, path step).
 
 use std::time::Instant;
