@@ -504,3 +504,55 @@ fn to_plan(inst: &Instance, s: &Solution) -> Plan {
     plan.trim();
     plan
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::puzzle::movingai::{read_map_file, read_scen_file};
+
+    /// The scatter built after a first plan, and the search along it: a valid plan (checked by
+    /// [`validate`]), the scatter recorded as late, and nothing when too little time is left.
+    #[test]
+    fn a_late_scatter_gives_a_valid_second_plan_and_none_without_time() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/data/maps");
+        let map =
+            read_map_file(std::path::Path::new(&format!("{dir}/random-32-32-10.map"))).unwrap();
+        let scen = read_scen_file(std::path::Path::new(&format!(
+            "{dir}/scen/random-32-32-10-random-1.scen"
+        )))
+        .unwrap();
+        let agents = scen.agents(&map, 200).unwrap();
+        let inst = Instance::new(&map, &agents);
+        let guides = Guides::new(&inst, GuideKind::Distance).unwrap();
+        let options = MapfOptions::default();
+        let now = Instant::now();
+        let mut report = MapfReport::empty();
+        let s = late_scatter(
+            &inst,
+            &guides,
+            &options,
+            DEFAULT_SCATTER_MARGIN,
+            now + Duration::from_secs(60),
+            (now, Duration::from_millis(1)),
+            &mut report,
+        )
+        .expect("a plan");
+        assert!(report.late_scatter);
+        assert!(!report.scatter_collisions.is_empty());
+        let plan = to_plan(&inst, &s);
+        validate(&map, &agents.starts, &agents.goals, &plan, Rules::default()).unwrap();
+        // Less than three first searches' time left: no scatter, no plan.
+        let mut report = MapfReport::empty();
+        let none = late_scatter(
+            &inst,
+            &guides,
+            &options,
+            DEFAULT_SCATTER_MARGIN,
+            now + Duration::from_secs(1),
+            (now, Duration::from_secs(1)),
+            &mut report,
+        );
+        assert!(none.is_none());
+        assert!(!report.late_scatter);
+    }
+}
