@@ -31,6 +31,19 @@ fn plan_of(inst: &Instance, configs: &[Vec<u32>]) -> Plan {
     p
 }
 
+/// LaCAM's first plan under `rules` (seed `seed`, at most 2 s), as configurations; `None` when
+/// it finds none in that time.
+fn first_plan(inst: &Instance, guides: &Guides, seed: u64, rules: Rules) -> Option<Vec<Vec<u32>>> {
+    let so = SearchOptions {
+        seed,
+        rules,
+        deadline: Some(std::time::Instant::now() + Duration::from_secs(2)),
+        ..SearchOptions::default()
+    };
+    let first = search(inst, guides, &so);
+    (first.status == SearchStatus::Solved).then(|| first.first.unwrap().configs)
+}
+
 fn destroy(k: usize) -> Destroy {
     [
         Destroy::Random,
@@ -58,15 +71,9 @@ proptest! {
         prop_assume!(inst.disconnected_agent().is_none());
         let guides = Guides::new(&inst, GuideKind::Distance).unwrap();
         let rules = Rules { rotations };
-        let so = SearchOptions {
-            seed,
-            rules,
-            deadline: Some(std::time::Instant::now() + Duration::from_secs(2)),
-            ..SearchOptions::default()
-        };
-        let first = search(&inst, &guides, &so);
-        prop_assume!(first.status == SearchStatus::Solved);
-        let configs = first.first.unwrap().configs;
+        let configs = first_plan(&inst, &guides, seed, rules);
+        prop_assume!(configs.is_some());
+        let configs = configs.unwrap();
         let before = plan_of(&inst, &configs);
         let cost_before = validate(&m, &ag.starts, &ag.goals, &before, rules).unwrap();
         let objective = if makespan { Objective::Makespan } else { Objective::Soc };
@@ -114,15 +121,9 @@ proptest! {
         prop_assume!(inst.disconnected_agent().is_none());
         let guides = Guides::new(&inst, GuideKind::Distance).unwrap();
         let rules = Rules { rotations: false };
-        let so = SearchOptions {
-            seed,
-            rules,
-            deadline: Some(std::time::Instant::now() + Duration::from_secs(2)),
-            ..SearchOptions::default()
-        };
-        let first = search(&inst, &guides, &so);
-        prop_assume!(first.status == SearchStatus::Solved);
-        let configs = first.first.unwrap().configs;
+        let configs = first_plan(&inst, &guides, seed, rules);
+        prop_assume!(configs.is_some());
+        let configs = configs.unwrap();
         let before = plan_of(&inst, &configs);
         let cost_before = validate(&m, &ag.starts, &ag.goals, &before, rules).unwrap();
         let options = LnsOptions {

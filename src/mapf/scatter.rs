@@ -495,8 +495,13 @@ mod tests {
         let guides = Guides::new(&inst, GuideKind::Distance).unwrap();
         let sc = build(&inst, &guides, &ScatterOptions::default());
         assert_eq!(sc.collisions.last(), Some(&0));
-        // Each agent's path leaves its start cell, ends at its goal and follows map edges.
-        for i in 0..2 {
+        assert_walks(&inst, &guides, &sc);
+    }
+
+    /// Each agent's path leaves its start cell, ends at its goal, follows map edges and is at
+    /// most the default margin (10) longer than its shortest.
+    fn assert_walks(inst: &Instance, guides: &Guides, sc: &Scatter) {
+        for i in 0..inst.agents() {
             let mut v = inst.starts[i];
             let mut steps = 0;
             while let Some(u) = sc.next(i, v) {
@@ -549,17 +554,7 @@ mod tests {
                 "{:?}",
                 a.collisions
             );
-            for i in 0..inst.agents() {
-                let mut v = inst.starts[i];
-                let mut steps = 0;
-                while let Some(u) = a.next(i, v) {
-                    assert!(inst.neighbors(v).contains(&u));
-                    v = u;
-                    steps += 1;
-                }
-                assert_eq!(v, inst.goals[i]);
-                assert!(steps <= guides.distance(i, inst.starts[i]) + 10);
-            }
+            assert_walks(&inst, &guides, &a);
         }
     }
 
