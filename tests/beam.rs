@@ -7,7 +7,8 @@ use sbp::beam::{BeamError, BeamOptions, Model, one_blank_form, run, search, stag
 use sbp::generate::{instance_rng, random_walls, solved, uniform};
 use sbp::pebble::solvability;
 use sbp::puzzle::search::{SearchOutcome, bfs};
-use sbp::puzzle::{Puzzle, Verdict};
+use sbp::puzzle::symmetry::Symmetry;
+use sbp::puzzle::{Board, Cell, Dir, Move, Puzzle, Verdict};
 
 /// A random solvable board with `walls` random walls (kept connected) and `blanks` blanks.
 fn board(rows: usize, cols: usize, walls: usize, blanks: usize, seed: u64) -> Option<Puzzle> {
@@ -84,6 +85,73 @@ proptest! {
             .chain(form_moves.into_iter().filter(|m| m.tile < tiles))
             .collect();
         prop_assert!(p.verify(&moves).is_ok(), "the form's solution does not solve the board");
+    }
+}
+
+/// `count` random legal moves from `board` (a tile beside a blank slides into it), drawn
+/// with `seed`.
+fn random_walk(board: &Board, count: usize, seed: u64) -> Vec<Move> {
+    let mut b = board.clone();
+    let mut state = seed | 1;
+    let mut moves = Vec::new();
+    for _ in 0..count {
+        let options: Vec<Move> = b
+            .blanks()
+            .into_iter()
+            .flat_map(|blank| Dir::ALL.into_iter().map(move |d| (blank, d)))
+            .filter_map(
+                |(blank, d)| match b.cell(b.neighbor(blank, d.opposite())?) {
+                    Cell::Tile(tile) => Some(Move { tile, dir: d }),
+                    _ => None,
+                },
+            )
+            .collect();
+        if options.is_empty() {
+            break;
+        }
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        let mv = options[(state % options.len() as u64) as usize];
+        b.apply(mv).unwrap();
+        moves.push(mv);
+    }
+    moves
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// Moves made on a symmetric image of a board, mapped back, are legal on the board and
+    /// lead to the board whose image the image's moves lead to.
+    #[test]
+    fn moves_on_a_symmetric_image_map_back_to_the_same_motion(
+        rows in 1usize..=6, cols in 1usize..=6, walls in 0usize..=4, blanks in 1usize..=4,
+        which in 0usize..8, steps in 0usize..60, seed in any::<u64>(),
+    ) {
+        let Some(p) = board(rows, cols, walls, blanks, seed) else { return Ok(()) };
+        let sym = Symmetry::ALL[which];
+        let image = sym.puzzle(&p);
+        prop_assert_eq!(&image.goal, &sym.board(&p.goal));
+        let on_image = random_walk(&image.start, steps, seed);
+        let end_image = image.start.replay(&on_image).unwrap();
+        let back = sym.moves_back(&on_image);
+        let end = p.start.replay(&back).map_err(|e| TestCaseError::fail(format!("{e:?}")))?;
+        prop_assert_eq!(sym.board(&end), end_image);
+    }
+}
+
+#[test]
+fn staged_runs_on_every_symmetric_image_solve_the_board() {
+    // What `search` does with time no wider run fits in: a run on an image, mapped back.
+    for blanks in [1, 2] {
+        let p = board(7, 9, 0, blanks, 21).unwrap();
+        for sym in Symmetry::ALL {
+            let image = sym.puzzle(&p);
+            let moves = staged(&image, 64, 5000, None).expect("a staged solution");
+            assert!(image.verify(&moves).is_ok());
+            assert!(p.verify(&sym.moves_back(&moves)).is_ok(), "{sym:?}");
+        }
     }
 }
 

@@ -13,14 +13,18 @@
 //!
 //! [`search`] runs the beam with doubling widths while the deadline allows, each run bounded
 //! by the shortest solution found so far, and returns the best (the anytime behaviour: more
-//! time, wider beams, usually shorter solutions). Every returned solution has been replayed.
+//! time, wider beams, usually shorter solutions); time too short for a wider run goes to runs
+//! on the board's transposed, turned and flipped images, which break ties differently. Every
+//! returned solution has been replayed.
 //! The beam is not complete: it may end without a solution (the caller keeps its own).
 //!
-//! The engine sees only the lower layers: [`crate::cells`], [`crate::puzzle`].
+//! The engine sees only the lower layers: [`crate::cells`], [`crate::puzzle`] (its
+//! [`symmetry`](crate::puzzle::symmetry) for the images).
 
 use std::time::Instant;
 
 use crate::cells::OpenCells;
+use crate::puzzle::symmetry::Symmetry;
 use crate::puzzle::{Board, Cell, Dir, Move, Puzzle};
 use crate::solution::strip::tile_key;
 
@@ -86,6 +90,11 @@ pub struct BeamReport {
     pub best_width: usize,
     /// Widest run started.
     pub widest: usize,
+    /// Runs on symmetric images of the board (transposed, turned, flipped) made with the
+    /// time no wider run fitted in.
+    pub images: usize,
+    /// Which of those runs found the returned solution (0: a run on the board itself).
+    pub best_image: usize,
     /// The heuristic of the start board (a lower bound on walled boards and maps where the
     /// heuristic has no conflict term; on open rectangles Manhattan plus pairwise conflicts,
     /// which is not a proven bound).
@@ -940,7 +949,8 @@ fn staged_one_blank(
 /// [`one_blank_form`] where they have two blanks or more; whole-board runs elsewhere); the shortest replayed solution found (shorter than [`BeamOptions::max_moves`])
 /// and what was done. With a deadline, the next width is the smaller of twice the last and
 /// the width the time left allows at the last run's rate (runs take time about linear in the
-/// width); none is started when that would not widen by a fifth.
+/// width); none is started when that would not widen by a fifth, and the time then left goes
+/// to runs as wide as the last on the board's symmetric images ([`run_images`]).
 ///
 /// # Complexity
 /// The sum of the runs' (see [`run`]); the model's `O(tiles·cells)` on walled boards.
@@ -951,9 +961,8 @@ pub fn search(
     puzzle: &Puzzle,
     options: &BeamOptions,
 ) -> Result<(Option<Vec<Move>>, BeamReport), BeamError> {
-    let model = Model::new(puzzle)?;
-    let stages = puzzle.wall_count() == 0 && puzzle.rows() * puzzle.cols() > WHOLE_CELLS;
-    let form = if stages { one_blank_form(puzzle) } else { None };
+    let subject = Subject::new(puzzle)?;
+    let model = &subject.model;
     let mut report = BeamReport {
         start_heuristic: model.value(&model.start_cells).h as usize,
         ..BeamReport::default()
@@ -977,35 +986,11 @@ pub fn search(
         }
         report.runs += 1;
         report.widest = width;
-        let limit = cap.saturating_sub(1);
-        let staged_run = if let Some(form) = &form {
-            Some(staged_one_blank(
-                puzzle,
-                form,
-                width,
-                limit,
-                options.deadline,
-                max_states,
-            ))
-        } else if stages {
-            Some(staged_within(
-                puzzle,
-                width,
-                limit,
-                options.deadline,
-                max_states,
-            ))
-        } else {
-            None
-        };
-        let found = match staged_run {
-            Some(run) => run.map(|(moves, longest)| {
-                stage_depth = Some(longest);
-                moves
-            }),
-            None => run_within(&model, width, limit, options.deadline, max_states),
-        };
-        if let Some(moves) = found {
+        let found = subject.run(width, cap.saturating_sub(1), options.deadline, max_states);
+        if let Some((moves, longest)) = found {
+            if longest.is_some() {
+                stage_depth = longest;
+            }
             if puzzle.verify(&moves).is_ok() && moves.len() < cap {
                 report.solved_runs += 1;
                 report.best_width = width;
@@ -1017,13 +1002,23 @@ pub fn search(
         }
         // The next width: double, or as wide as the time left allows at the rate of this run
         // (runs take about linear time in the width), when that is less; none when it would
-        // not widen by a fifth.
+        // not widen by a fifth. Then the time left goes to the board's images.
         let mut next = width.saturating_mul(2);
         if let Some(d) = options.deadline {
             let took = began.elapsed().as_secs_f64().max(1e-6);
             let left = d.saturating_duration_since(Instant::now()).as_secs_f64();
             let fits = (width as f64 * left / (took * 1.15)) as usize;
             if fits < width + width / 5 {
+                if !options.first_only {
+                    run_images(
+                        puzzle,
+                        options,
+                        width.min(fits),
+                        took / width as f64,
+                        &mut best,
+                        &mut report,
+                    );
+                }
                 break;
             }
             next = next.min(fits);
@@ -1031,6 +1026,110 @@ pub fn search(
         width = next;
     }
     Ok((best, report))
+}
+
+/// A board beam runs are made on: the puzzle, its model, whether runs are staged (open
+/// rectangles larger than [`WHOLE_CELLS`]) and, for staged runs with two blanks or more, its
+/// [`one_blank_form`].
+struct Subject<'a> {
+    puzzle: &'a Puzzle,
+    model: Model,
+    stages: bool,
+    form: Option<(Vec<Move>, Puzzle)>,
+}
+
+impl<'a> Subject<'a> {
+    /// `O(cells)` (`O(tiles·cells)` on walled boards, the model's tables).
+    fn new(puzzle: &'a Puzzle) -> Result<Subject<'a>, BeamError> {
+        let model = Model::new(puzzle)?;
+        let stages = puzzle.wall_count() == 0 && puzzle.rows() * puzzle.cols() > WHOLE_CELLS;
+        let form = if stages { one_blank_form(puzzle) } else { None };
+        Ok(Subject {
+            puzzle,
+            model,
+            stages,
+            form,
+        })
+    }
+
+    /// One run of `width`: staged on the one-blank form, staged on the board, or whole; the
+    /// moves (at most `limit`) and, for staged runs, the length of the longest stage. The
+    /// run's complexity (see [`run`]).
+    fn run(
+        &self,
+        width: usize,
+        limit: usize,
+        deadline: Option<Instant>,
+        max_states: usize,
+    ) -> Option<(Vec<Move>, Option<usize>)> {
+        let with_longest =
+            |run: Option<(Vec<Move>, usize)>| run.map(|(moves, longest)| (moves, Some(longest)));
+        if let Some(form) = &self.form {
+            with_longest(staged_one_blank(
+                self.puzzle,
+                form,
+                width,
+                limit,
+                deadline,
+                max_states,
+            ))
+        } else if self.stages {
+            with_longest(staged_within(
+                self.puzzle,
+                width,
+                limit,
+                deadline,
+                max_states,
+            ))
+        } else {
+            run_within(&self.model, width, limit, deadline, max_states).map(|moves| (moves, None))
+        }
+    }
+}
+
+/// The time left when no wider run fits: runs of width `width` (narrowed to what the time
+/// left allows at `per_width` seconds per unit of width, none below three quarters of the
+/// best run's width) on the board's symmetric images (transposed, turned, flipped:
+/// [`Symmetry`]), each breaking ties differently; a shorter solution, mapped back and
+/// replayed, replaces `best`. Each run's complexity (see [`run`]).
+fn run_images(
+    puzzle: &Puzzle,
+    options: &BeamOptions,
+    width: usize,
+    per_width: f64,
+    best: &mut Option<Vec<Move>>,
+    report: &mut BeamReport,
+) {
+    let mut w = width;
+    for sym in &Symmetry::ALL[1..] {
+        let cap = best.as_ref().map_or(options.max_moves, Vec::len);
+        if w == 0 || w < report.best_width.max(1) * 3 / 4 || cap == 0 {
+            return;
+        }
+        let image = sym.puzzle(puzzle);
+        let Ok(subject) = Subject::new(&image) else {
+            return;
+        };
+        let max_states = options.memory.saturating_sub(subject.model.bytes(w, 0)) / STATE_BYTES;
+        report.runs += 1;
+        report.images += 1;
+        let began = Instant::now();
+        if let Some((moves, _)) =
+            subject.run(w, cap.saturating_sub(1), options.deadline, max_states)
+        {
+            let moves = sym.moves_back(&moves);
+            if puzzle.verify(&moves).is_ok() && moves.len() < cap {
+                report.solved_runs += 1;
+                report.best_width = w;
+                report.best_image = report.images;
+                *best = Some(moves);
+            }
+        }
+        let Some(d) = options.deadline else { return };
+        let per = (began.elapsed().as_secs_f64() / w as f64).max(per_width);
+        let left = d.saturating_duration_since(Instant::now()).as_secs_f64();
+        w = w.min((left / (per * 1.15)) as usize);
+    }
 }
 
 #[cfg(test)]

@@ -150,12 +150,26 @@ pub fn improve(
     let Some(end) = end_of(start, moves) else {
         return (moves.to_vec(), report);
     };
+    let cheap = Instant::now();
     let mut best = cancel_pairs(moves);
     report.cancelled = moves.len() - best.len();
     if let Some(cut) = cut_cycles(start, &best) {
         report.cycles_cut = best.len() - cut.len();
         best = cut;
     }
+    // Every round ends with the cheap steps again and the result is replayed at the end, all
+    // `O(moves)` and not interruptible: the windows stop early by what the cheap steps took
+    // and half again (the replay), so that the improver returns by its deadline on long
+    // solutions too (on the 2.6 M moves of a 100×100 board the cheap steps take about 0.3 s).
+    let reserve = cheap.elapsed().mul_f64(1.5);
+    let windows_until = options
+        .deadline
+        .map(|d| d.checked_sub(reserve).map_or(cheap, |w| w.max(cheap)));
+    let out_of_time = || windows_until.is_some_and(|d| Instant::now() >= d);
+    let options = &ImproveOptions {
+        deadline: windows_until,
+        ..*options
+    };
     let lengths = [4usize, 8, 12, 16, 24, 32, 48, 64];
     let mut idle = 0;
     let mut li = 0;

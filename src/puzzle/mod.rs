@@ -6,6 +6,7 @@ pub mod geometry;
 pub mod movingai;
 pub mod parse;
 pub mod search;
+pub mod symmetry;
 pub mod verdict;
 pub mod walk;
 
