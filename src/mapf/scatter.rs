@@ -53,6 +53,11 @@ pub struct ScatterOptions {
     /// from its first agents); `false`: keep the paths of the agents done by then (the others
     /// follow their guides alone).
     pub whole_first_round: bool,
+    /// With [`whole_first_round`](Self::whole_first_round): the instant the first round must
+    /// be extrapolated to end by (`None`: the deadline). An earlier instant keeps a scatter
+    /// that would take a large part of its time for later (the late scatter of
+    /// [`solve`](super::solve::solve)).
+    pub first_round_by: Option<Instant>,
 }
 
 impl Default for ScatterOptions {
@@ -64,6 +69,7 @@ impl Default for ScatterOptions {
             seed: 0,
             batch: DEFAULT_BATCH,
             whole_first_round: true,
+            first_round_by: None,
         }
     }
 }
@@ -281,15 +287,20 @@ pub fn build(inst: &Instance, guides: &Guides, options: &ScatterOptions) -> Scat
             if expired() {
                 break 'rounds;
             }
-            // A first round that will not finish before the deadline (extrapolated from the
-            // agents done, once there are 32) is not worth its time: no scatter at all.
+            // A first round that will not finish before the deadline (or `first_round_by`;
+            // extrapolated from the agents done, once there are 32 and an eighth of all: the
+            // first batches also pay for touching the table first) is not worth its time: no
+            // scatter at all.
             let done = b * batch;
             if round == 0
                 && options.whole_first_round
-                && done >= 32
-                && options.deadline.is_some_and(|d| {
-                    started + started.elapsed().mul_f64(n as f64 / done as f64) > d
-                })
+                && done >= 32.max(n / 8)
+                && options
+                    .first_round_by
+                    .or(options.deadline)
+                    .is_some_and(|d| {
+                        started + started.elapsed().mul_f64(n as f64 / done as f64) > d
+                    })
             {
                 return Scatter::none(n);
             }
@@ -586,5 +597,35 @@ mod tests {
             assert!(sc.is_empty());
             assert!(sc.collisions.is_empty());
         }
+    }
+
+    #[test]
+    fn a_first_round_that_cannot_end_by_its_instant_builds_nothing() {
+        // 64 agents on an open 16×16 map, from the top four rows to the bottom four.
+        let text = format!(
+            "type octile\nheight 16\nwidth 16\nmap\n{}",
+            "................\n".repeat(16)
+        );
+        let map = read_map(&text, "m").unwrap();
+        let agents = Agents {
+            starts: (0..64).collect(),
+            goals: (192..256).collect(),
+        };
+        let inst = Instance::new(&map, &agents);
+        let guides = Guides::new(&inst, GuideKind::Distance).unwrap();
+        let with = |first_round_by| {
+            build(
+                &inst,
+                &guides,
+                &ScatterOptions {
+                    first_round_by,
+                    ..ScatterOptions::default()
+                },
+            )
+        };
+        // No deadline: the scatter is built.
+        assert!(!with(None).is_empty());
+        // The first round must have ended already: given up once 32 agents are done.
+        assert!(with(Some(Instant::now())).is_empty());
     }
 }

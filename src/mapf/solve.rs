@@ -58,6 +58,16 @@ pub const DEFAULT_SCATTER_MARGIN: u32 = 10;
 /// Share of the time left after the guides that the scatter paths may take at most.
 pub const SCATTER_SHARE: f64 = 0.25;
 
+/// With [`Refine::Lns`], the share of the time left after the guides within which the
+/// scatter's first round must fit for the scatter to be built before the first solution
+/// (it may then go on to [`SCATTER_SHARE`]); a dearer scatter is built after the first plan
+/// ([`LATE_SCATTER_SHARE`]), so that the first plan is out early. Measured on den520d (10 s,
+/// quiet machine): with 4 000 agents a round takes about 0.6 s; built first, the scatter put
+/// the first plan at 3.8 s and reached SOC/LB 1.79–1.81 after 10 s, built late the first plan
+/// came at 1.2–1.5 s and reached 1.77. With 1 000 agents (a round about 0.13 s) it still
+/// comes first: its first plan is 1.03× the bound, 1.35× without it.
+pub const FIRST_ROUND_SHARE_WITH_LNS: f64 = 0.05;
+
 /// With [`Refine::Lns`], when the scatter did not fit before the first solution: the share of
 /// the time left after it (less three times the first search's time, kept for the second
 /// search)
@@ -235,6 +245,9 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
             &ScatterOptions {
                 margin,
                 deadline: left.map(|l| at + l.mul_f64(SCATTER_SHARE)),
+                first_round_by: left
+                    .filter(|_| options.refine == Refine::Lns)
+                    .map(|l| at + l.mul_f64(FIRST_ROUND_SHARE_WITH_LNS)),
                 seed: options.seed,
                 ..ScatterOptions::default()
             },
