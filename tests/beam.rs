@@ -4,11 +4,11 @@
 
 use proptest::prelude::*;
 use sbp::beam::{BeamError, BeamOptions, Model, one_blank_form, run, search, staged};
-use sbp::generate::{instance_rng, random_walls, solved, uniform};
+use sbp::generate::{instance_rng, random_walk, random_walls, solved, uniform};
 use sbp::pebble::solvability;
 use sbp::puzzle::search::{SearchOutcome, bfs};
 use sbp::puzzle::symmetry::Symmetry;
-use sbp::puzzle::{Board, Cell, Dir, Move, Puzzle, Verdict};
+use sbp::puzzle::{Puzzle, Verdict};
 
 /// A random solvable board with `walls` random walls (kept connected) and `blanks` blanks.
 fn board(rows: usize, cols: usize, walls: usize, blanks: usize, seed: u64) -> Option<Puzzle> {
@@ -88,37 +88,6 @@ proptest! {
     }
 }
 
-/// `count` random legal moves from `board` (a tile beside a blank slides into it), drawn
-/// with `seed`.
-fn random_walk(board: &Board, count: usize, seed: u64) -> Vec<Move> {
-    let mut b = board.clone();
-    let mut state = seed | 1;
-    let mut moves = Vec::new();
-    for _ in 0..count {
-        let options: Vec<Move> = b
-            .blanks()
-            .into_iter()
-            .flat_map(|blank| Dir::ALL.into_iter().map(move |d| (blank, d)))
-            .filter_map(
-                |(blank, d)| match b.cell(b.neighbor(blank, d.opposite())?) {
-                    Cell::Tile(tile) => Some(Move { tile, dir: d }),
-                    _ => None,
-                },
-            )
-            .collect();
-        if options.is_empty() {
-            break;
-        }
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        let mv = options[(state % options.len() as u64) as usize];
-        b.apply(mv).unwrap();
-        moves.push(mv);
-    }
-    moves
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
@@ -133,8 +102,8 @@ proptest! {
         let sym = Symmetry::ALL[which];
         let image = sym.puzzle(&p);
         prop_assert_eq!(&image.goal, &sym.board(&p.goal));
-        let on_image = random_walk(&image.start, steps, seed);
-        let end_image = image.start.replay(&on_image).unwrap();
+        let mut end_image = image.start.clone();
+        let on_image = random_walk(&mut end_image, steps, &mut instance_rng(seed, &[3]));
         let back = sym.moves_back(&on_image);
         let end = p.start.replay(&back).map_err(|e| TestCaseError::fail(format!("{e:?}")))?;
         prop_assert_eq!(sym.board(&end), end_image);
