@@ -490,9 +490,9 @@ mod tests {
     use crate::mapf::guide::GuideKind;
     use crate::puzzle::movingai::{Agents, read_map};
 
-    #[test]
-    fn two_agents_on_parallel_corridors_take_different_ones() {
-        // Two corridors (rows 0 and 2) joined at both ends; both agents go left to right.
+    /// Two corridors (rows 0 and 2) joined at both ends; two agents going left to right, one
+    /// in each; their distance guides.
+    fn two_corridors() -> (Instance, Guides) {
         let map = read_map(
             "type octile\nheight 3\nwidth 5\nmap\n.....\n.@@@.\n.....\n",
             "m",
@@ -504,6 +504,12 @@ mod tests {
         };
         let inst = Instance::new(&map, &agents);
         let guides = Guides::new(&inst, GuideKind::Distance).unwrap();
+        (inst, guides)
+    }
+
+    #[test]
+    fn two_agents_on_parallel_corridors_take_different_ones() {
+        let (inst, guides) = two_corridors();
         let sc = build(&inst, &guides, &ScatterOptions::default());
         assert_eq!(sc.collisions.last(), Some(&0));
         assert_walks(&inst, &guides, &sc);
@@ -571,17 +577,7 @@ mod tests {
 
     #[test]
     fn past_the_deadline_nothing_is_built_whole_round_or_not() {
-        let map = read_map(
-            "type octile\nheight 3\nwidth 5\nmap\n.....\n.@@@.\n.....\n",
-            "m",
-        )
-        .unwrap();
-        let agents = Agents {
-            starts: vec![5, 10],
-            goals: vec![9, 14],
-        };
-        let inst = Instance::new(&map, &agents);
-        let guides = Guides::new(&inst, GuideKind::Distance).unwrap();
+        let (inst, guides) = two_corridors();
         let past = Some(Instant::now());
         for whole_first_round in [true, false] {
             let sc = build(
