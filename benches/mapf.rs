@@ -12,12 +12,17 @@
 //! each, and prints the first-solution time and SOC/LB and the SOC/LB reached (reported, not
 //! sampled).
 //!
-//! `cargo bench --bench mapf` (about 3 minutes on a quiet 2-core machine)
+//! The `mapf_guides` group times the distance guides of 1 000 agents on the 256×257 map
+//! `den520d` (one breadth-first search per agent on both cores, into huge-page rows): the
+//! part of a first plan that grows with agents × cells (at 10 000 agents about a third of it).
+//!
+//! `cargo bench --bench mapf` (about 3 minutes on a quiet 2-core machine;
+//! `cargo bench --bench mapf -- mapf_guides` for the guides alone)
 
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use sbp::mapf::{GuideKind, MapfOptions, MapfStatus, Refine, solve};
+use sbp::mapf::{GuideKind, Guides, Instance, MapfOptions, MapfStatus, Refine, solve};
 use sbp::puzzle::Board;
 use sbp::puzzle::movingai::{Agents, read_map_file, read_scen_file};
 
@@ -136,6 +141,21 @@ fn refined(_: &mut Criterion) {
     }
 }
 
+fn guides(c: &mut Criterion) {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/data/maps/large");
+    let map = read_map_file(format!("{dir}/den520d.map").as_ref()).expect("map");
+    let scen = read_scen_file(format!("{dir}/scen/den520d-seeded-1.scen").as_ref()).expect("scen");
+    let agents = scen.agents(&map, 1000).expect("agents");
+    let inst = Instance::new(&map, &agents);
+    let mut group = c.benchmark_group("mapf_guides");
+    group.sample_size(10);
+    group.bench_function("den520d-1000-distance", |b| {
+        b.iter(|| Guides::new(&inst, GuideKind::Distance).expect("guides"));
+    });
+    group.finish();
+}
+
 criterion_group!(lns, refined);
+criterion_group!(guide_tables, guides);
 criterion_group!(benches, first_solution);
-criterion_main!(benches, lns);
+criterion_main!(benches, lns, guide_tables);

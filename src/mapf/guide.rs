@@ -232,11 +232,11 @@ impl Guides {
             });
         }
         let (dist, complete) = if short {
-            let mut d = vec![0u16; n * v];
+            let mut d = crate::memory::filled_table(n * v, 0u16);
             let ok = fill_rows(inst, &mut d, v, &expired);
             (DistTable::Short(d), ok)
         } else {
-            let mut d = vec![0u32; n * v];
+            let mut d = crate::memory::filled_table(n * v, 0u32);
             let ok = fill_rows(inst, &mut d, v, &expired);
             (DistTable::Wide(d), ok)
         };
@@ -315,6 +315,33 @@ impl Guides {
             DistTable::Short(d) => d[k].widen(),
             DistTable::Wide(d) => d[k],
         }
+    }
+
+    /// Asks the processor to bring the cache line of agent `i`'s guide at `v` (its distance,
+    /// and its value for a harmonic guide) closer, without waiting for it: PIBT calls this a
+    /// few agents ahead of the one it plans, so that the reads of `key` hit the cache (each
+    /// agent's row lies in another page; at 10 000 agents the rows take about 1 GB). A no-op
+    /// off x86-64. `O(1)`.
+    #[inline]
+    pub fn prefetch(&self, i: usize, v: u32) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+            let k = i * self.vertices + v as usize;
+            let line = match &self.dist {
+                DistTable::Short(d) => d[k..].as_ptr().cast::<i8>(),
+                DistTable::Wide(d) => d[k..].as_ptr().cast::<i8>(),
+            };
+            // SAFETY: a prefetch is a hint: it never faults, writes nothing and changes no
+            // value the program reads; the address lies inside the table all the same.
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(line) };
+            if let Some(x) = self.value.get(k) {
+                // SAFETY: as above.
+                unsafe { _mm_prefetch::<_MM_HINT_T0>(std::ptr::from_ref(x).cast::<i8>()) };
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = (i, v);
     }
 
     /// Breadth-first distances of every vertex to agent `i`'s goal (`u32::MAX` if unreachable).

@@ -342,7 +342,7 @@ impl Search<'_> {
                     let mut cand = base.clone();
                     p.step(from_slice, &mut cand, order_slice).then(|| {
                         let f = edge_cost(inst, objective, from_slice, &cand)
-                            + heuristic(guides, objective, &cand);
+                            + heuristic(inst, guides, objective, &cand);
                         (f, k, cand)
                     })
                 })
@@ -435,7 +435,7 @@ impl Search<'_> {
     }
 
     fn heuristic(&self, q: &[u32]) -> u64 {
-        heuristic(self.guides, self.options.objective, q)
+        heuristic(self.inst, self.guides, self.options.objective, q)
     }
 
     /// Adds a node for `config` reached from `parent` (`NONE` for the root).
@@ -502,20 +502,23 @@ impl Search<'_> {
         for (i, &v) in config.iter().enumerate() {
             self.holder[v as usize] = i as u32;
         }
-        let class = |i: u32| -> u8 {
-            let i = i as usize;
-            if config[i] != goals[i] {
-                return 0;
-            }
-            let blocking = self.inst.neighbors(config[i]).iter().any(|&u| {
-                let j = self.holder[u as usize];
-                j != NONE && config[j as usize] != goals[j as usize]
-            });
-            if blocking { 1 } else { 2 }
-        };
+        // One class per agent, in agent order (the configuration is read in sequence), then
+        // three passes over the priority order that read only the classes.
+        let class: Vec<u8> = (0..config.len())
+            .map(|i| {
+                if config[i] != goals[i] {
+                    return 0;
+                }
+                let blocking = self.inst.neighbors(config[i]).iter().any(|&u| {
+                    let j = self.holder[u as usize];
+                    j != NONE && config[j as usize] != goals[j as usize]
+                });
+                if blocking { 1 } else { 2 }
+            })
+            .collect();
         let mut out = Vec::with_capacity(order.len());
         for c in 0..3 {
-            out.extend(order.iter().copied().filter(|&i| class(i) == c));
+            out.extend(order.iter().copied().filter(|&i| class[i as usize] == c));
         }
         for &v in config {
             self.holder[v as usize] = NONE;
@@ -625,11 +628,24 @@ fn edge_cost(inst: &Instance, objective: Objective, a: &[u32], b: &[u32]) -> u64
 
 /// The search's heuristic of `q`: the sum (or the largest) of the agents' distances to their
 /// goals. `O(N)`.
-fn heuristic(guides: &Guides, objective: Objective, q: &[u32]) -> u64 {
-    let d = q
-        .iter()
-        .enumerate()
-        .map(|(i, &v)| u64::from(guides.distance(i, v)));
+fn heuristic(inst: &Instance, guides: &Guides, objective: Objective, q: &[u32]) -> u64 {
+    // Each agent's distance lies in its own row (another page for every agent): an agent on
+    // its goal is at distance 0 unread, and the rows a few agents ahead are prefetched so
+    // that the other reads overlap.
+    const AHEAD: usize = 16;
+    let goals = &inst.goals;
+    let d = q.iter().enumerate().map(|(i, &v)| {
+        if let Some(&w) = q.get(i + AHEAD)
+            && w != goals[i + AHEAD]
+        {
+            guides.prefetch(i + AHEAD, w);
+        }
+        if v == goals[i] {
+            0
+        } else {
+            u64::from(guides.distance(i, v))
+        }
+    });
     match objective {
         Objective::Soc => d.sum(),
         Objective::Makespan => d.max().unwrap_or(0),

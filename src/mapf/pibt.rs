@@ -16,6 +16,11 @@ use super::instance::{Instance, NONE};
 use super::plan::Rules;
 use super::scatter::Scatter;
 
+/// How many agents ahead (in priority order) a step prefetches the guide rows of: enough to
+/// cover a memory latency (an agent's choice takes a few tens of nanoseconds when its row is
+/// in the cache), few enough that the lines are still there when the agent's turn comes.
+const PREFETCH_AHEAD: usize = 8;
+
 /// Reusable PIBT state for one instance: occupancy tables (`O(V)`) and a random stream for
 /// tie-breaking.
 #[derive(Debug, Clone)]
@@ -95,7 +100,10 @@ impl<'a> Pibt<'a> {
             self.occupied_next[u as usize] = i as u32;
         }
         if ok {
-            for &i in order {
+            for (p, &i) in order.iter().enumerate() {
+                if let Some(&ahead) = order.get(p + PREFETCH_AHEAD) {
+                    self.prefetch(ahead as usize, from, to);
+                }
                 if to[i as usize] == NONE && !self.plan_agent(i, from, to) {
                     ok = false;
                     break;
@@ -110,6 +118,27 @@ impl<'a> Pibt<'a> {
         }
         debug_assert!(self.occupied_next.iter().all(|&a| a == NONE));
         ok
+    }
+
+    /// Prefetches what [`candidates`](Self::candidates) will read for agent `i`: its guide at
+    /// its cell and at the cell's neighbours (nothing for an agent already decided, nor for one
+    /// resting on its goal, which [`stays_on_goal`](Self::stays_on_goal) decides unread); and
+    /// the rows, at their cells, of the undecided agents on those neighbours, which `i` may
+    /// push (most agents PIBT plans at 10 000 agents are planned by a push, not in order).
+    #[inline]
+    fn prefetch(&self, i: usize, from: &[u32], to: &[u32]) {
+        let v = from[i];
+        if to[i] != NONE || v == self.inst.goals[i] {
+            return;
+        }
+        self.guides.prefetch(i, v);
+        for &u in self.inst.neighbors(v) {
+            self.guides.prefetch(i, u);
+            let j = self.occupied_now[u as usize];
+            if j != NONE && to[j as usize] == NONE {
+                self.guides.prefetch(j as usize, u);
+            }
+        }
     }
 
     /// Whether agent `mover` moving into `u` closes a cycle of agents each moving into the next
@@ -143,6 +172,11 @@ impl<'a> Pibt<'a> {
     /// distance guide (`Δ ∈ {−1, 0, 1}`, `s = 1`) this is exactly LaCAM's ranking: distance
     /// first, ties at random.
     fn candidates(&mut self, i: usize, v: u32) -> ([u32; 5], usize) {
+        if self.guides.kind() == super::guide::GuideKind::Distance
+            && let Some(ranked) = self.distance_candidates(i, v)
+        {
+            return ranked;
+        }
         let inst = self.inst;
         let nb = inst.neighbors(v);
         let k = nb.len() + 1;
@@ -179,6 +213,47 @@ impl<'a> Pibt<'a> {
             *o = c.3;
         }
         (out, k)
+    }
+
+    /// [`candidates`](Self::candidates) for the distance guide in integers, when every
+    /// candidate's distance differs from the current cell's by at most one (always on a grid):
+    /// the step is then 1 and a candidate's level is its difference, so the rounding offset
+    /// (still drawn, to keep the random stream) changes nothing, and one packed key per
+    /// candidate (level, then the random draw) sorts them as the general path does. `None`
+    /// where a difference exceeds one (the general path decides).
+    fn distance_candidates(&mut self, i: usize, v: u32) -> Option<([u32; 5], usize)> {
+        let nb = self.inst.neighbors(v);
+        let k = nb.len() + 1;
+        let here = i64::from(self.guides.distance(i, v));
+        let mut keyed = [(0u64, NONE); 5];
+        for (slot, &u) in keyed.iter_mut().zip(nb.iter().chain(std::iter::once(&v))) {
+            let delta = i64::from(self.guides.distance(i, u)) - here;
+            if delta.abs() > 1 {
+                return None;
+            }
+            // Levels −1, 0, 1 as 1, 2, 3 above the draw; 0 is the scatter's cell.
+            *slot = (((delta + 2) as u64) << 32, u);
+        }
+        let mut moves = false;
+        for slot in &mut keyed[..k] {
+            moves |= slot.0 >> 32 != 2;
+            slot.0 |= u64::from(self.rng.next_u32());
+        }
+        if moves {
+            self.rng.next_u32();
+        }
+        let cands = &mut keyed[..k];
+        if let Some(p) = self.scatter.and_then(|sc| sc.next(i, v))
+            && let Some(c) = cands.iter_mut().find(|c| c.1 == p)
+        {
+            c.0 &= u64::from(u32::MAX);
+        }
+        cands.sort_unstable_by_key(|c| c.0);
+        let mut out = [NONE; 5];
+        for (o, c) in out.iter_mut().zip(cands.iter()) {
+            *o = c.1;
+        }
+        Some((out, k))
     }
 
     /// The shortcut of an agent on its goal whose cell nobody has claimed, with the distance
@@ -221,6 +296,13 @@ impl<'a> Pibt<'a> {
         };
         if partner != NONE {
             cands[..k].reverse();
+        }
+        // The undecided agents on the candidate cells may be pushed next: their rows too.
+        for &u in &cands[..k] {
+            let j = self.occupied_now[u as usize];
+            if j != NONE && j != i && to[j as usize] == NONE {
+                self.guides.prefetch(j as usize, u);
+            }
         }
         for (idx, &u) in cands[..k].iter().enumerate() {
             if self.occupied_next[u as usize] != NONE {
@@ -302,16 +384,23 @@ impl<'a> Pibt<'a> {
     /// Whether `pusher` (on `v_pusher`, wanting `v_puller`) and `puller` (on `v_puller`,
     /// wanting `v_pusher`) meet in a corridor too narrow to pass: walking ahead while the
     /// pusher keeps improving finds no branch. `O(corridor length)`.
+    ///
+    /// The walk stops where the pusher no longer improves, or at a branch (then no swap unless
+    /// the pusher stopped improving there with the puller wanting back and the pusher on its
+    /// goal). The passages, which read only the shared occupancy, are counted before the
+    /// guides are read, and at a branch the guide of the pusher (another agent's row, most
+    /// likely a cache miss) is read last: the answer is the same as reading it first.
     fn swap_required(&self, pusher: usize, puller: usize, v_pusher: u32, v_puller: u32) -> bool {
         let g = self.guides;
+        let goal = self.inst.goals[pusher];
         let (mut a, mut b) = (v_pusher, v_puller);
         for _ in 0..self.inst.vertex_count() {
-            if !g.prefers(pusher, b, a) {
-                break;
-            }
             let (n, next) = self.passages(b, a);
             if n >= 2 {
-                return false;
+                return a == goal && g.prefers(puller, a, b) && !g.prefers(pusher, b, a);
+            }
+            if !g.prefers(pusher, b, a) {
+                break;
             }
             if n == 0 {
                 break;
@@ -319,7 +408,7 @@ impl<'a> Pibt<'a> {
             a = b;
             b = next;
         }
-        g.prefers(puller, a, b) && (a == self.inst.goals[pusher] || g.prefers(pusher, b, a))
+        g.prefers(puller, a, b) && (a == goal || g.prefers(pusher, b, a))
     }
 
     /// Whether backing off from `v_puller` away from `v_pusher` reaches a branch where the two
