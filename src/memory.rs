@@ -4,10 +4,6 @@
 //! With 4 KiB pages nearly every such read also misses the TLB (10 000 agents' rows on a
 //! 256×257 map take 0.9 GB, 230 000 pages); with 2 MiB pages the TLB covers the table.
 
-use std::mem::MaybeUninit;
-
-use rayon::prelude::*;
-
 /// An empty vector with room for `len` elements, whose memory the kernel is asked to back
 /// with huge pages (Linux transparent huge pages, `madvise(MADV_HUGEPAGE)`; elsewhere a plain
 /// allocation). `O(1)`: nothing is touched.
@@ -18,18 +14,41 @@ pub fn table_vec<T>(len: usize) -> Vec<T> {
     v
 }
 
-/// A vector of `len` copies of `value` over memory advised as [`table_vec`]'s, written in
-/// parallel (rayon; the page faults, which zero the pages, are taken by both cores rather
-/// than by the caller alone). `O(len)` work.
-pub fn filled_table<T: Copy + Send + Sync>(len: usize, value: T) -> Vec<T> {
-    let mut v = table_vec(len);
-    let per_task = ((2usize << 20) / std::mem::size_of::<T>().max(1)).max(1);
-    v.spare_capacity_mut()[..len]
-        .par_chunks_mut(per_task)
-        .for_each(|chunk| chunk.fill(MaybeUninit::new(value)));
-    // SAFETY: the capacity is at least `len`, and the first `len` elements were written above.
-    unsafe { v.set_len(len) };
-    v
+/// A type whose all-zero bit pattern is a valid value (the unsigned integers a table holds).
+///
+/// # Safety
+/// Implementors promise that zeroed memory is a valid value of the type.
+pub unsafe trait ZeroBits: Copy {}
+
+// SAFETY: zero bits are the integer 0.
+unsafe impl ZeroBits for u16 {}
+// SAFETY: as above.
+unsafe impl ZeroBits for u32 {}
+
+/// A vector of `len` zeros over memory advised as [`table_vec`]'s, nothing written by the
+/// caller: the allocator hands large blocks over as fresh zero pages, and the kernel zeroes
+/// each (huge) page when the table's user first writes it. So the user's first pass over the
+/// table (one breadth-first search per row) is the only one; a table written with zeros
+/// first is passed over twice more, which at 10 000 agents' rows (0.9 GB) cost 0.3 s.
+/// `O(1)` here; the pages' cost is paid on their first touch.
+///
+/// # Panics
+/// When `len` values of `T` exceed `isize::MAX` bytes (the allocator's limit).
+pub fn zeroed_table<T: ZeroBits>(len: usize) -> Vec<T> {
+    let layout = std::alloc::Layout::array::<T>(len).expect("table size overflows");
+    if layout.size() == 0 {
+        return Vec::new();
+    }
+    // SAFETY: the layout has a non-zero size.
+    let ptr = unsafe { std::alloc::alloc_zeroed(layout) }.cast::<T>();
+    if ptr.is_null() {
+        std::alloc::handle_alloc_error(layout);
+    }
+    #[cfg(target_os = "linux")]
+    advise_huge_pages(ptr as usize, layout.size());
+    // SAFETY: `ptr` comes from the global allocator with the layout of `[T; len]`, and every
+    // value is zero bits, a valid `T` by `ZeroBits`.
+    unsafe { Box::from_raw(std::ptr::slice_from_raw_parts_mut(ptr, len)) }.into_vec()
 }
 
 #[cfg(target_os = "linux")]
@@ -57,12 +76,18 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_filled_table_holds_the_value_everywhere() {
+    fn a_zeroed_table_is_zero_everywhere_and_writable() {
         for len in [0, 1, 5, (2 << 20) + 3, 3 << 20] {
-            let t = filled_table(len, 0xbeef_u16);
+            let mut t = zeroed_table::<u16>(len);
             assert_eq!(t.len(), len);
-            assert!(t.iter().all(|&x| x == 0xbeef));
+            assert!(t.iter().all(|&x| x == 0));
+            t.fill(7);
+            t.push(9);
+            assert_eq!(t.len(), len + 1);
+            assert!(t[..len].iter().all(|&x| x == 7));
         }
+        let wide = zeroed_table::<u32>(1 << 21);
+        assert!(wide.iter().all(|&x| x == 0));
     }
 
     #[test]
