@@ -13,7 +13,7 @@
 //! sampled).
 //!
 //! The `mapf_guides` group times the distance guides of 1 000 agents on the 256×257 map
-//! `den520d` (one breadth-first search per agent on both cores, into huge-page rows): the
+//! `den520d` (one breadth-first search per agent on both cores): the
 //! part of a first plan that grows with agents × cells (at 10 000 agents about a third of it).
 //!
 //! `cargo bench --bench mapf` (about 3 minutes on a quiet 2-core machine;

@@ -30,7 +30,6 @@
 //! - [`improve`]: shortening any sequential solution (inverse pairs, cycles, windowed
 //!   re-planning).
 //! - [`text`]: located parse errors shared by the readers.
-//! - [`memory`]: large tables backed by huge pages (pattern databases, MAPF distance rows).
 //! - [`tui`]: terminal animation of solutions (pure renderer, playback, crossterm loop) and
 //!   its asciicast recording.
 //! - [`draw`]: pictures as SVG: experiment charts, field images, animated solutions.
@@ -70,7 +69,6 @@ pub mod generate;
 pub mod graph;
 pub mod improve;
 pub mod mapf;
-pub mod memory;
 pub mod optimal;
 pub mod pebble;
 pub mod plan;

@@ -232,11 +232,11 @@ impl Guides {
             });
         }
         let (dist, complete) = if short {
-            let mut d = crate::memory::zeroed_table::<u16>(n * v);
+            let mut d = vec![0u16; n * v];
             let ok = fill_rows(inst, &mut d, v, &expired);
             (DistTable::Short(d), ok)
         } else {
-            let mut d = crate::memory::zeroed_table::<u32>(n * v);
+            let mut d = vec![0u32; n * v];
             let ok = fill_rows(inst, &mut d, v, &expired);
             (DistTable::Wide(d), ok)
         };

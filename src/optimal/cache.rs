@@ -128,7 +128,7 @@ pub fn read(
         return Err("header does not match this board, goal and pattern".into());
     }
     // Straight into its final (huge-page) buffer: no copy of a large table.
-    let mut table = crate::memory::table_vec(entries as usize);
+    let mut table = super::pdb::table_vec(entries as usize);
     (&mut file)
         .take(entries)
         .read_to_end(&mut table)

@@ -18,7 +18,6 @@
 //! `cᵢ = posᵢ − #{j < i : posⱼ < posᵢ}` and `multᵢ = Π_{j>i} (n − j)`, a bijection onto
 //! `0..n!/(n−k)!`.
 
-use crate::memory::table_vec;
 use std::sync::atomic::{AtomicBool, AtomicU8, AtomicU64, Ordering};
 use std::time::Instant;
 
@@ -92,6 +91,37 @@ pub enum PdbError {
     /// Goal cells repeat or lie outside the board.
     #[error("the pattern's goal cells must be distinct open cells")]
     Goal,
+}
+
+/// An empty vector with room for `len` elements, whose memory the kernel is asked to back
+/// with huge pages (Linux transparent huge pages, `madvise(MADV_HUGEPAGE)`; elsewhere a plain
+/// allocation). Search reads large tables at random, one read per node: with 4 KiB pages
+/// nearly every read also misses the TLB, with 2 MiB pages the TLB covers the table.
+pub fn table_vec<T>(len: usize) -> Vec<T> {
+    let v = Vec::with_capacity(len);
+    #[cfg(target_os = "linux")]
+    advise_huge_pages(v.as_ptr() as usize, len * std::mem::size_of::<T>());
+    v
+}
+
+#[cfg(target_os = "linux")]
+fn advise_huge_pages(addr: usize, bytes: usize) {
+    const PAGE: usize = 4096;
+    const HUGE: usize = 2 << 20;
+    const MADV_HUGEPAGE: i32 = 14;
+    unsafe extern "C" {
+        fn madvise(addr: *mut std::ffi::c_void, len: usize, advice: i32) -> i32;
+    }
+    if bytes < 2 * HUGE {
+        return;
+    }
+    let start = addr.next_multiple_of(PAGE);
+    let end = (addr + bytes) & !(PAGE - 1);
+    // SAFETY: the range lies inside an allocation this process owns and has not touched yet;
+    // MADV_HUGEPAGE only advises the kernel how to back it (a failure changes nothing).
+    unsafe {
+        madvise(start as *mut std::ffi::c_void, end - start, MADV_HUGEPAGE);
+    }
 }
 
 /// Gives an unreached table entry its distance; true when this call did (an entry is settled
