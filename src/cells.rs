@@ -328,6 +328,109 @@ impl OpenCells {
     }
 }
 
+/// Breadth-first distances from many sources over one [`OpenCells`], searched on the board's
+/// cell grid rather than through the neighbour lists: a grid one cell wider on every side,
+/// closed cells and the border marked as settled, so that a search step reads the four cells
+/// at fixed offsets of the current one (no neighbour table, no degree) and the grid, smaller
+/// than a row of the table plus the neighbour lists, stays in the core's cache. The result
+/// is gathered into vertex order at the end. For the per-agent tables of MAPF (one search
+/// per agent on the same map).
+///
+/// Memory: the template grid and a vertex → grid-cell table, `(rows + 2)·(cols + 2)` slots of
+/// `D` and `4·V` bytes, shared; each worker's [`GridBfsWork`] holds one grid and a queue.
+#[derive(Debug, Clone)]
+pub struct GridBfs<D> {
+    width: usize,
+    template: Vec<D>,
+    grid_cell: Vec<u32>,
+}
+
+/// One worker's scratch for [`GridBfs::fill`]: a grid and a queue, sized on first use.
+#[derive(Debug, Clone)]
+pub struct GridBfsWork<D> {
+    grid: Vec<D>,
+    queue: Vec<u32>,
+}
+
+impl<D> Default for GridBfsWork<D> {
+    fn default() -> Self {
+        GridBfsWork {
+            grid: Vec::new(),
+            queue: Vec::new(),
+        }
+    }
+}
+
+impl<D: BfsDistance> GridBfs<D> {
+    /// The grid of `cells`: open cells unreached, the rest settled. `O(rows·cols)`.
+    ///
+    /// # Panics
+    /// If the padded grid has `u32::MAX` cells or more.
+    pub fn new(cells: &OpenCells) -> GridBfs<D> {
+        let width = cells.cols + 2;
+        let size = (cells.rows + 2) * width;
+        assert!(size < NONE as usize, "grid too large for u32 cell ids");
+        let mut template = vec![D::ZERO; size];
+        let grid_cell: Vec<u32> = cells
+            .cell_of_vertex
+            .iter()
+            .map(|&c| ((c / cells.cols + 1) * width + c % cells.cols + 1) as u32)
+            .collect();
+        for &g in &grid_cell {
+            template[g as usize] = D::UNREACHED;
+        }
+        GridBfs {
+            width,
+            template,
+            grid_cell,
+        }
+    }
+
+    /// Writes into `dist` the breadth-first distances from vertex `source`, as
+    /// [`OpenCells::fill_distances_in`] does (the same values), giving up (`false`) when
+    /// `stop()` returns true; it is asked every 65 536 cells. `O(rows·cols)` for the grid's
+    /// copy, then `O(V)`.
+    ///
+    /// # Panics
+    /// If `dist` has fewer slots than vertices, or a distance does not fit `D`.
+    pub fn fill(
+        &self,
+        source: usize,
+        dist: &mut [D],
+        work: &mut GridBfsWork<D>,
+        stop: impl Fn() -> bool,
+    ) -> bool {
+        let GridBfsWork { grid, queue } = work;
+        grid.clear();
+        grid.extend_from_slice(&self.template);
+        queue.clear();
+        queue.reserve(self.grid_cell.len());
+        let w = self.width;
+        let start = self.grid_cell[source] as usize;
+        grid[start] = D::ZERO;
+        queue.push(start as u32);
+        let mut head = 0;
+        while let Some(&c) = queue.get(head) {
+            head += 1;
+            if head % 65_536 == 0 && stop() {
+                return false;
+            }
+            let c = c as usize;
+            let d = grid[c].next();
+            for n in [c - w, c - 1, c + 1, c + w] {
+                if grid[n] == D::UNREACHED {
+                    grid[n] = d;
+                    queue.push(n as u32);
+                }
+            }
+        }
+        for (slot, &g) in dist.iter_mut().zip(&self.grid_cell) {
+            *slot = grid[g as usize];
+        }
+        true
+    }
+}
+
 /// An unsigned integer a breadth-first distance is stored in (`u16` or `u32`); its largest
 /// value marks "unreachable".
 pub trait BfsDistance: Copy + Eq + Send + Sync + std::fmt::Debug {

@@ -29,6 +29,31 @@ fn kind(k: usize) -> GuideKind {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(common::cases(40, 150)))]
 
+    /// Every guide's distances (searched on the padded cell grid, `cells::GridBfs`) are the
+    /// breadth-first distances of a plain search over the map's open cells from each goal, on
+    /// maps with walls (unreachable cells included: `u32::MAX`).
+    #[test]
+    fn guide_distances_are_breadth_first_distances_from_the_goal((m, ag, _) in instance()) {
+        let inst = Instance::new(&m, &ag);
+        let guides = Guides::new(&inst, GuideKind::Distance).unwrap();
+        for (i, &goal) in ag.goals.iter().enumerate() {
+            let mut dist = vec![u32::MAX; m.rows() * m.cols()];
+            let mut queue = std::collections::VecDeque::from([goal]);
+            dist[goal] = 0;
+            while let Some(c) = queue.pop_front() {
+                for u in mapf_check::open_neighbours(&m, c) {
+                    if dist[u] == u32::MAX {
+                        dist[u] = dist[c] + 1;
+                        queue.push_back(u);
+                    }
+                }
+            }
+            for v in 0..inst.vertex_count() as u32 {
+                prop_assert_eq!(guides.distance(i, v), dist[inst.cell(v)], "agent {} vertex {}", i, v);
+            }
+        }
+    }
+
     /// A PIBT step that succeeds is a legal joint move (no vertex or swap conflict, no rotation
     /// when forbidden) and keeps every constraint.
     #[test]

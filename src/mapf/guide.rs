@@ -58,10 +58,14 @@ fn fill_rows<D: crate::cells::BfsDistance>(
     v: usize,
     expired: &(impl Fn() -> bool + Sync),
 ) -> bool {
-    rows.par_chunks_mut(v.max(1)).enumerate().all(|(i, row)| {
-        inst.cells()
-            .fill_distances_in(inst.goals[i] as usize, row, expired)
-    })
+    let bfs = crate::cells::GridBfs::new(inst.cells());
+    rows.par_chunks_mut(v.max(1))
+        .enumerate()
+        .try_for_each_init(crate::cells::GridBfsWork::default, |work, (i, row)| {
+            bfs.fill(inst.goals[i] as usize, row, work, expired)
+                .then_some(())
+        })
+        .is_some()
 }
 
 /// Bytes per (agent, vertex) of the distance table on a map of `vertices` open cells.
