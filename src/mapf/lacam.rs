@@ -468,7 +468,6 @@ impl Search<'_> {
             .collect();
         keys.sort_unstable();
         let order: Vec<u32> = keys.iter().map(|&k| k as u32).collect();
-        let constrain = self.constraint_order(&config, &order);
         let g = if parent == NONE {
             0
         } else {
@@ -487,7 +486,7 @@ impl Search<'_> {
             h,
             priorities,
             order,
-            constrain,
+            constrain: Vec::new(),
             pending: VecDeque::from([0]),
         });
         id
@@ -538,6 +537,34 @@ impl Search<'_> {
         }
     }
 
+    /// The agent the constraints of depth `depth + 1` of node `id` fix: entry `depth` of the
+    /// node's [`constraint_order`](Self::constraint_order), computed when first needed beyond
+    /// its first entry. The first entry, all that most nodes of a first search ever need, is
+    /// the first agent off its goal in priority order (the order's first class), found
+    /// without classifying the others. `O(N)`.
+    fn constrained_agent(&mut self, id: u32, depth: usize) -> u32 {
+        let node = &self.nodes[id as usize];
+        if let Some(&a) = node.constrain.get(depth) {
+            return a;
+        }
+        let goals = &self.inst.goals;
+        if depth == 0
+            && let Some(&a) = node
+                .order
+                .iter()
+                .find(|&&i| node.config[i as usize] != goals[i as usize])
+        {
+            return a;
+        }
+        let config = node.config.clone();
+        let order = std::mem::take(&mut self.nodes[id as usize].order);
+        let constrain = self.constraint_order(&config, &order);
+        let node = &mut self.nodes[id as usize];
+        node.order = order;
+        node.constrain = constrain;
+        node.constrain[depth]
+    }
+
     /// Queues the children of constraint `l` of node `id`: the next agent in the node's order
     /// at each of its candidate cells, in random order.
     fn expand_constraint(&mut self, id: u32, l: u32) {
@@ -546,7 +573,8 @@ impl Search<'_> {
         if depth as usize >= node.config.len() {
             return;
         }
-        let agent = node.constrain[depth as usize];
+        let agent = self.constrained_agent(id, depth as usize);
+        let node = &self.nodes[id as usize];
         let v = node.config[agent as usize];
         let mut cands: Vec<u32> = self.inst.neighbors(v).to_vec();
         cands.push(v);
