@@ -112,6 +112,13 @@ pub const STAGE_WEIGHT: u32 = 4;
 /// bring them closer; measured on two 10×10 boards: weight 0 gave 7–16 % longer solutions).
 const OTHER_WEIGHT: u32 = 1;
 
+/// Weights of the tiles of the lines peeled after a stage's, in order (the next line as much
+/// as the stage's own, the one after it half): a stage's moves then also bring the next tiles
+/// closer, and do not scatter them. Measured under the auto planner (`sbp batch --planner auto
+/// --seed 5151`, 8 boards each, docs/experiments.md): 10×10 1.813 → 1.751× Manhattan, 20×20
+/// with one blank 2.214 → 2.110, with two 2.190 → 2.177 against no look-ahead.
+pub const LOOKAHEAD_WEIGHTS: [u32; 2] = [STAGE_WEIGHT, STAGE_WEIGHT / 2];
+
 /// Open rectangles of at most this many cells are searched whole; larger ones are peeled a
 /// row or a column at a time (see [`staged`]).
 pub const WHOLE_CELLS: usize = 30;
@@ -151,6 +158,8 @@ pub struct Model {
     /// Tiles of the current stage (weight [`Model::k`]; a run ends when they are all home).
     stage: Vec<bool>,
     k: u32,
+    /// Weights of the tiles of the lines after this stage's (0: the weight of the other tiles).
+    next: Vec<u32>,
     /// Weight of the other tiles.
     other: u32,
     /// Linear conflicts on (open rectangles only).
@@ -306,6 +315,7 @@ impl Model {
         width: usize,
     ) -> Result<Model, BeamError> {
         let n = graph.len();
+        let tiles = stage.len();
         let mut start_cells = vec![EMPTY; n];
         let mut start_blanks = Vec::new();
         for (v, slot) in start_cells.iter_mut().enumerate() {
@@ -323,6 +333,7 @@ impl Model {
             dist,
             stage,
             k,
+            next: vec![0; tiles],
             other: OTHER_WEIGHT,
             conflicts,
             start_cells,
@@ -336,6 +347,28 @@ impl Model {
             }
         }
         Ok(model)
+    }
+
+    /// The model with the tiles whose goals lie on row `line.0` (`line.1` false) or column
+    /// `line.0` (true) of `goal`, outside the stage and not weighted yet, weighted `w`: the
+    /// look-ahead of a staged run ([`LOOKAHEAD_WEIGHTS`]). `O(tiles)`.
+    fn with_next(mut self, goal: &Board, line: (usize, bool), w: u32) -> Model {
+        let cols = goal.cols();
+        for (t, slot) in self.next.iter_mut().enumerate() {
+            if !self.stage[t]
+                && *slot == 0
+                && goal.position(t as u32).is_some_and(|g| {
+                    if line.1 {
+                        g % cols == line.0
+                    } else {
+                        g / cols == line.0
+                    }
+                })
+            {
+                *slot = w;
+            }
+        }
+        self
     }
 
     /// Distance of tile `t` on vertex `v` to its goal. `O(1)`.
@@ -368,6 +401,8 @@ impl Model {
     fn weight(&self, t: u16) -> u32 {
         if self.stage[usize::from(t)] {
             self.k
+        } else if self.next[usize::from(t)] > 0 {
+            self.next[usize::from(t)]
         } else {
             self.other
         }
@@ -790,9 +825,21 @@ fn next_line(goal: &Board, region: Region) -> Option<(usize, bool)> {
     }
 }
 
+/// `region` without `line` (on its edge). `O(1)`.
+fn peeled(mut region: Region, line: (usize, bool)) -> Region {
+    match line {
+        (l, false) if l == region.r0 => region.r0 += 1,
+        (_, false) => region.r1 -= 1,
+        (l, true) if l == region.c0 => region.c0 += 1,
+        (_, true) => region.c1 -= 1,
+    }
+    region
+}
+
 /// A staged beam run on an open rectangle (no walls): while the region left is larger than
 /// [`WHOLE_CELLS`], a beam of `width` brings home the tiles of one row or column on its edge
-/// ([`STAGE_WEIGHT`] on them, the other tiles ranked too), which then stay; the rest is
+/// ([`STAGE_WEIGHT`] on them, [`LOOKAHEAD_WEIGHTS`] on the tiles of the next two lines, the
+/// other tiles ranked too), which then stay; the rest is
 /// searched whole. The moves, at most `max_moves` in all, or `None` when a stage fails or the
 /// deadline passes.
 ///
@@ -831,7 +878,21 @@ fn staged_within(
         } else {
             None
         };
-        let model = Model::region(&board, &puzzle.goal, region, line, STAGE_WEIGHT).ok()?;
+        let mut model = Model::region(&board, &puzzle.goal, region, line, STAGE_WEIGHT).ok()?;
+        if let Some(mut l) = line {
+            let mut after = region;
+            for w in LOOKAHEAD_WEIGHTS {
+                after = peeled(after, l);
+                if after.rows() * after.cols() <= WHOLE_CELLS {
+                    break;
+                }
+                let Some(n) = next_line(&puzzle.goal, after) else {
+                    break;
+                };
+                model = model.with_next(&puzzle.goal, n, w);
+                l = n;
+            }
+        }
         let left = max_moves.checked_sub(moves.len())?;
         let found = run_within(&model, width, left, deadline, max_states)?;
         for &mv in &found {
@@ -841,10 +902,7 @@ fn staged_within(
         moves.extend(found);
         match line {
             None => return Some((moves, longest)),
-            Some((l, false)) if l == region.r0 => region.r0 += 1,
-            Some((_, false)) => region.r1 -= 1,
-            Some((l, true)) if l == region.c0 => region.c0 += 1,
-            Some((_, true)) => region.c1 -= 1,
+            Some(l) => region = peeled(region, l),
         }
     }
 }
@@ -1173,5 +1231,12 @@ mod tests {
         };
         walk_matches(&Model::region(&p.start, &p.goal, region, Some((1, false)), 4).unwrap());
         walk_matches(&Model::region(&p.start, &p.goal, region, Some((0, true)), 4).unwrap());
+        // With the look-ahead: the next two lines weighted 4 and 2.
+        let ahead = Model::region(&p.start, &p.goal, region, Some((1, false)), 4)
+            .unwrap()
+            .with_next(&p.goal, (2, false), 4)
+            .with_next(&p.goal, (0, true), 2);
+        assert!(ahead.next.iter().any(|&w| w == 4) && ahead.next.iter().any(|&w| w == 2));
+        walk_matches(&ahead);
     }
 }
