@@ -1236,7 +1236,7 @@ mod tests {
             .unwrap()
             .with_next(&p.goal, (2, false), 4)
             .with_next(&p.goal, (0, true), 2);
-        assert!(ahead.next.iter().any(|&w| w == 4) && ahead.next.iter().any(|&w| w == 2));
+        assert!(ahead.next.contains(&4) && ahead.next.contains(&2));
         walk_matches(&ahead);
     }
 }

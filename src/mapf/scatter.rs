@@ -75,26 +75,55 @@ impl Default for ScatterOptions {
 }
 
 /// Each agent's preferred next vertex at each vertex of its scatter path.
+///
+/// Stored as one small open-addressing hash table per agent (a power of two of slots, at
+/// least twice its path's vertices, linear probing): PIBT looks an agent's vertex up at
+/// every step, and one probe mostly touches one cache line, where a binary search over the
+/// agent's sorted path touched several (at 10 000 agents it was a quarter of the search's time).
 #[derive(Debug, Clone, Default)]
 pub struct Scatter {
-    /// Agent `i`'s entries are `entries[offsets[i]..offsets[i + 1]]`, sorted by vertex.
+    /// Agent `i`'s slots are `slots[offsets[i]..offsets[i + 1]]` (a power of two, or none).
     offsets: Vec<u32>,
-    /// `(vertex, next vertex)` pairs.
-    entries: Vec<(u32, u32)>,
+    /// `(vertex, next vertex)` pairs; [`NONE`] as the vertex of an empty slot.
+    slots: Vec<(u32, u32)>,
     /// Collisions counted in each finished round.
     pub collisions: Vec<u64>,
     /// Sum of the paths' lengths.
     pub length: u64,
 }
 
+/// The first slot of vertex `v` in a table of `2^bits` slots. `O(1)`.
+#[inline]
+fn slot_of(v: u32, bits: u32) -> usize {
+    if bits == 0 {
+        0
+    } else {
+        (v.wrapping_mul(0x9E37_79B1) >> (32 - bits)) as usize
+    }
+}
+
 impl Scatter {
     /// The next vertex of agent `i`'s path after `v`, if `v` is on it (and not its goal).
-    /// `O(log path length)`.
+    /// `O(1)` expected (the table is at most half full).
     #[inline]
     pub fn next(&self, i: usize, v: u32) -> Option<u32> {
         let (a, b) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
-        let row = &self.entries[a..b];
-        row.binary_search_by_key(&v, |e| e.0).ok().map(|k| row[k].1)
+        let table = &self.slots[a..b];
+        if table.is_empty() {
+            return None;
+        }
+        let mask = table.len() - 1;
+        let mut k = slot_of(v, table.len().trailing_zeros());
+        loop {
+            let (u, next) = table[k];
+            if u == v {
+                return Some(next);
+            }
+            if u == NONE {
+                return None;
+            }
+            k = (k + 1) & mask;
+        }
     }
 
     /// No path for any of `n` agents (PIBT follows the guide alone).
@@ -107,12 +136,12 @@ impl Scatter {
 
     /// Whether no agent has a path.
     pub fn is_empty(&self) -> bool {
-        self.entries.is_empty()
+        self.slots.is_empty()
     }
 
     /// Bytes the lookup takes.
     pub fn bytes(&self) -> usize {
-        4 * self.offsets.len() + 8 * self.entries.len()
+        4 * self.offsets.len() + 8 * self.slots.len()
     }
 }
 
@@ -348,22 +377,44 @@ impl Scatter {
     /// The lookup of `paths` (each from its start to its goal; empty: none).
     ///
     /// # Panics
-    /// If the paths have `2^32` steps or more together.
+    /// If the tables have `2^32` slots or more together.
     fn of_paths(paths: &[Vec<u32>], collisions: Vec<u64>) -> Scatter {
         let mut offsets = Vec::with_capacity(paths.len() + 1);
-        let mut entries = Vec::new();
+        let mut slots = Vec::new();
         let mut length = 0u64;
+        let mut row: Vec<(u32, u32)> = Vec::new();
         offsets.push(0u32);
         for p in paths {
-            let start = entries.len();
-            entries.extend(p.windows(2).map(|w| (w[0], w[1])));
-            entries[start..].sort_unstable_by_key(|e| e.0);
+            // A path may pass a vertex twice: the entry kept is the one a binary search of the
+            // path's steps sorted by vertex finds (the lookup of earlier rounds), so that the
+            // plans do not change.
+            row.clear();
+            row.extend(p.windows(2).map(|w| (w[0], w[1])));
+            row.sort_unstable_by_key(|e| e.0);
             length += p.len().saturating_sub(1) as u64;
-            offsets.push(u32::try_from(entries.len()).expect("fewer than 2^32 path steps"));
+            if !row.is_empty() {
+                let size = (2 * row.len()).next_power_of_two();
+                let bits = size.trailing_zeros();
+                let start = slots.len();
+                slots.resize(start + size, (NONE, NONE));
+                let table = &mut slots[start..];
+                for (k, &(v, _)) in row.iter().enumerate() {
+                    if k > 0 && row[k - 1].0 == v {
+                        continue;
+                    }
+                    let found = row.binary_search_by_key(&v, |e| e.0).expect("on the path");
+                    let mut at = slot_of(v, bits);
+                    while table[at].0 != NONE {
+                        at = (at + 1) & (size - 1);
+                    }
+                    table[at] = (v, row[found].1);
+                }
+            }
+            offsets.push(u32::try_from(slots.len()).expect("fewer than 2^32 path slots"));
         }
         Scatter {
             offsets,
-            entries,
+            slots,
             collisions,
             length,
         }
@@ -487,6 +538,27 @@ impl AStar {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The hashed lookup answers as a binary search over each path's steps sorted by
+        /// vertex (the lookup it replaced), paths passing vertices twice included.
+        #[test]
+        fn lookup_matches_a_binary_search_of_the_sorted_steps(
+            paths in prop::collection::vec(prop::collection::vec(0u32..40, 0..60), 1..8),
+        ) {
+            let sc = Scatter::of_paths(&paths, Vec::new());
+            for (i, p) in paths.iter().enumerate() {
+                let mut row: Vec<(u32, u32)> = p.windows(2).map(|w| (w[0], w[1])).collect();
+                row.sort_unstable_by_key(|e| e.0);
+                for v in 0..41 {
+                    let want = row.binary_search_by_key(&v, |e| e.0).ok().map(|k| row[k].1);
+                    prop_assert_eq!(sc.next(i, v), want);
+                }
+            }
+            prop_assert_eq!(sc.is_empty(), paths.iter().all(|p| p.len() < 2));
+        }
+    }
     use crate::mapf::guide::GuideKind;
     use crate::puzzle::movingai::{Agents, read_map};
 
@@ -564,7 +636,7 @@ mod tests {
         for batch in [1, 7, 32] {
             let (a, b) = (run(1, batch), run(2, batch));
             assert_eq!(a.collisions, b.collisions, "batch {batch}");
-            assert_eq!(a.entries, b.entries, "batch {batch}");
+            assert_eq!(a.slots, b.slots, "batch {batch}");
             // Later rounds lower the collisions of the first.
             assert!(
                 a.collisions.last() <= a.collisions.first(),
