@@ -152,13 +152,57 @@ pub struct LnsResult {
 type Paths = Vec<Vec<u32>>;
 
 /// The reservation table: who is on each vertex at each time up to its horizon, and beyond it
-/// each goal's owner (everyone rests).
+/// each goal's owner (everyone rests). Slots are `u16` below 65 535 agents (half the memory:
+/// at 10 000 agents on a 47 000-cell map with a makespan of 1 500, 140 MB instead of 280 MB),
+/// else `u32`; [`NONE`] (or `u16::MAX`) marks a free slot.
 #[derive(Debug, Clone)]
 struct Table {
     vertices: usize,
     horizon: usize,
-    occ: Vec<u32>,
+    occ: Slots,
     goal_owner: Vec<u32>,
+}
+
+/// The slots of a [`Table`], time-major.
+#[derive(Debug, Clone)]
+enum Slots {
+    Narrow(Vec<u16>),
+    Wide(Vec<u32>),
+}
+
+impl Slots {
+    #[inline]
+    fn get(&self, k: usize) -> u32 {
+        match self {
+            Slots::Narrow(s) => match s[k] {
+                u16::MAX => NONE,
+                a => u32::from(a),
+            },
+            Slots::Wide(s) => s[k],
+        }
+    }
+
+    /// Sets slot `k` to agent `a` (or [`NONE`]); `a` fits: narrow slots are only made for
+    /// fewer than 65 535 agents.
+    #[inline]
+    fn set(&mut self, k: usize, a: u32) {
+        match self {
+            Slots::Narrow(s) => s[k] = if a == NONE { u16::MAX } else { a as u16 },
+            Slots::Wide(s) => s[k] = a,
+        }
+    }
+
+    /// Appends `owners` (agents or [`NONE`]).
+    fn extend(&mut self, owners: &[u32]) {
+        match self {
+            Slots::Narrow(s) => s.extend(
+                owners
+                    .iter()
+                    .map(|&a| if a == NONE { u16::MAX } else { a as u16 }),
+            ),
+            Slots::Wide(s) => s.extend_from_slice(owners),
+        }
+    }
 }
 
 impl Table {
@@ -169,10 +213,15 @@ impl Table {
             goal_owner[g as usize] = i as u32;
         }
         let horizon = paths.iter().map(Vec::len).max().unwrap_or(1);
+        let occ = if inst.agents() < usize::from(u16::MAX) {
+            Slots::Narrow(vec![u16::MAX; vertices * horizon])
+        } else {
+            Slots::Wide(vec![NONE; vertices * horizon])
+        };
         let mut t = Table {
             vertices,
             horizon,
-            occ: vec![NONE; vertices * horizon],
+            occ,
             goal_owner,
         };
         for (i, p) in paths.iter().enumerate() {
@@ -185,7 +234,7 @@ impl Table {
     fn at(&self, v: u32, t: u32) -> u32 {
         let t = t as usize;
         if t < self.horizon {
-            self.occ[t * self.vertices + v as usize]
+            self.occ.get(t * self.vertices + v as usize)
         } else {
             self.goal_owner[v as usize]
         }
@@ -196,7 +245,7 @@ impl Table {
         let last = *path.last().expect("non-empty path");
         for t in 0..self.horizon {
             let v = path.get(t).copied().unwrap_or(last);
-            self.occ[t * self.vertices + v as usize] = value;
+            self.occ.set(t * self.vertices + v as usize, value);
         }
     }
 
@@ -208,11 +257,12 @@ impl Table {
         }
         let old = self.horizon;
         for _ in old..h {
-            self.occ.extend_from_slice(&self.goal_owner);
+            self.occ.extend(&self.goal_owner);
         }
         for t in old..h {
             for &a in moving {
-                self.occ[t * self.vertices + goals[a as usize] as usize] = NONE;
+                self.occ
+                    .set(t * self.vertices + goals[a as usize] as usize, NONE);
             }
         }
         self.horizon = h;

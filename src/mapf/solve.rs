@@ -294,6 +294,10 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
     };
     report.first = result.first.as_ref().map(check).transpose()?;
     report.best = result.best.as_ref().map(check).transpose()?;
+    // The search's best configurations are in `report.best` now: at 10 000 agents each copy
+    // is tens of megabytes, so it goes before the refiner allocates its own.
+    let mut result = result;
+    result.best = None;
     if options.refine == Refine::Lns
         && let Some(first) = &result.first
     {
@@ -313,10 +317,10 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
             Objective::Soc => (a.soc, a.makespan) < (b.soc, b.makespan),
             Objective::Makespan => (a.makespan, a.soc) < (b.makespan, b.soc),
         };
-        let mut start = first;
-        let late = late.map(|s| (check(&s), s)).map(|(c, s)| c.map(|c| (c, s)));
-        let late = late.transpose()?;
-        if let Some((found, s)) = &late
+        let late = late.map(|s| check(&s).map(|c| (c, s))).transpose()?;
+        // A late plan no cheaper than the first is dropped at once (its memory too).
+        let mut late_start = None;
+        if let Some((found, s)) = late
             && report
                 .first
                 .as_ref()
@@ -329,9 +333,10 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
                     Objective::Makespan => found.costs.makespan,
                 } as u64,
             ));
-            report.best = Some(found.clone());
-            start = s;
+            report.best = Some(found);
+            late_start = Some(s);
         }
+        let start = late_start.as_ref().unwrap_or(first);
         let from = started.elapsed();
         let lns = refine(
             &inst,
