@@ -23,7 +23,6 @@ use std::collections::VecDeque;
 use std::rc::Rc;
 use std::time::{Duration, Instant};
 
-use ahash::AHashMap;
 use rand::seq::SliceRandom;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -175,7 +174,9 @@ struct Search<'a> {
     options: &'a SearchOptions,
     nodes: Vec<Node>,
     constraints: Vec<Constraint>,
-    explored: AHashMap<Rc<[u32]>, u32>,
+    /// Every node by its configuration: `(hash, node)`, the hash computed once per
+    /// configuration ([`config_hash`]; at 10 000 agents a configuration is 40 KB to hash).
+    explored: hashbrown::HashTable<(u64, u32)>,
     open: Vec<u32>,
     goal: Option<u32>,
     rng: ChaCha8Rng,
@@ -298,7 +299,7 @@ impl<'a> Search<'a> {
                 vertex: NONE,
                 depth: 0,
             }],
-            explored: AHashMap::new(),
+            explored: hashbrown::HashTable::new(),
             open: Vec::new(),
             goal: None,
             rng: ChaCha8Rng::seed_from_u64(options.seed ^ 0x1a_ca_3d),
@@ -371,7 +372,14 @@ impl Search<'_> {
         started: Instant,
         result: &mut SearchResult,
     ) {
-        let known = self.explored.get(to).copied();
+        let hash = config_hash(to);
+        let nodes = &self.nodes;
+        let known = self
+            .explored
+            .find(hash, |&(h, id)| {
+                h == hash && *nodes[id as usize].config == *to
+            })
+            .map(|&(_, id)| id);
         if let Some(existing) = known {
             let before = self.goal.map(|g| self.nodes[g as usize].g);
             self.rewrite(top, existing);
@@ -394,7 +402,7 @@ impl Search<'_> {
                 self.open.push(insert);
             }
         } else {
-            let new = self.add_node(to.into(), top);
+            let new = self.add_node_hashed(to.into(), top, hash);
             self.nodes[top as usize].successors.push(new);
             if self
                 .goal
@@ -440,6 +448,12 @@ impl Search<'_> {
 
     /// Adds a node for `config` reached from `parent` (`NONE` for the root).
     fn add_node(&mut self, config: Rc<[u32]>, parent: u32) -> u32 {
+        let hash = config_hash(&config);
+        self.add_node_hashed(config, parent, hash)
+    }
+
+    /// [`add_node`](Self::add_node) with the configuration's [`config_hash`] known.
+    fn add_node_hashed(&mut self, config: Rc<[u32]>, parent: u32, hash: u64) -> u32 {
         let n = config.len();
         let priorities: Vec<f32> = if parent == NONE {
             (0..n)
@@ -457,17 +471,14 @@ impl Search<'_> {
                 })
                 .collect()
         };
-        // Highest priority first, ties by agent index (the order a stable sort of `0..n`
-        // gives): priorities are non-negative, so their bits order as their values, and one
-        // unstable sort of packed keys does it without indirect comparisons.
         debug_assert!(priorities.iter().all(|p| *p >= 0.0));
-        let mut keys: Vec<u64> = priorities
-            .iter()
-            .enumerate()
-            .map(|(i, p)| (u64::from(!p.to_bits()) << 32) | i as u64)
-            .collect();
-        keys.sort_unstable();
-        let order: Vec<u32> = keys.iter().map(|&k| k as u32).collect();
+        let order = if parent == NONE {
+            priority_order(&priorities)
+        } else {
+            let p = &self.nodes[parent as usize];
+            child_order(&p.order, &p.priorities, &priorities)
+        };
+        debug_assert_eq!(order, priority_order(&priorities));
         let g = if parent == NONE {
             0
         } else {
@@ -476,7 +487,7 @@ impl Search<'_> {
         };
         let h = self.heuristic(&config);
         let id = self.nodes.len() as u32;
-        self.explored.insert(config.clone(), id);
+        self.explored.insert_unique(hash, (hash, id), |&(h, _)| h);
         self.bytes += 20 * n + 160;
         self.nodes.push(Node {
             config,
@@ -654,6 +665,92 @@ fn edge_cost(inst: &Instance, objective: Objective, a: &[u32], b: &[u32]) -> u64
     }
 }
 
+/// The hash of a configuration in the search's node table (fixed seeds: the same on every
+/// run). `O(N)`.
+fn config_hash(q: &[u32]) -> u64 {
+    static STATE: std::sync::LazyLock<ahash::RandomState> =
+        std::sync::LazyLock::new(|| ahash::RandomState::with_seeds(7, 11, 13, 17));
+    STATE.hash_one(q)
+}
+
+/// The sort key of agent `i` of priority `p`: highest priority first, ties by agent index
+/// (the order a stable sort of `0..n` gives); priorities are non-negative, so their bits
+/// order as their values.
+#[inline]
+fn priority_key(i: usize, p: f32) -> u64 {
+    (u64::from(!p.to_bits()) << 32) | i as u64
+}
+
+/// The agents in priority order ([`priority_key`]), by one unstable sort of packed keys.
+/// `O(N log N)`.
+fn priority_order(priorities: &[f32]) -> Vec<u32> {
+    let mut keys: Vec<u64> = priorities
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| priority_key(i, p))
+        .collect();
+    keys.sort_unstable();
+    keys.iter().map(|&k| k as u32).collect()
+}
+
+/// [`priority_order`] of a child's `priorities`, from its parent's `order` and
+/// `parent_priorities`, in `O(N)` plus a sort of the agents that just reached their goals.
+/// A child's priority is the parent's plus one (an agent off its goal), the parent's itself
+/// (on its goal, already below one), or its fractional part (just arrived): the first two
+/// keep the parent's order (`p + 1` only weakly: rounding may tie two priorities, which the
+/// agent index then orders, so that run is insertion-sorted, `O(N)` when nearly sorted), the
+/// few of the third are sorted, and the three runs are merged.
+fn child_order(order: &[u32], parent_priorities: &[f32], priorities: &[f32]) -> Vec<u32> {
+    let n = order.len();
+    let mut raised: Vec<u64> = Vec::with_capacity(n);
+    let mut kept: Vec<u64> = Vec::new();
+    let mut arrived: Vec<u64> = Vec::new();
+    for &i in order {
+        let (old, new) = (parent_priorities[i as usize], priorities[i as usize]);
+        let key = priority_key(i as usize, new);
+        if new.to_bits() == old.to_bits() {
+            kept.push(key);
+        } else if new >= old {
+            raised.push(key);
+        } else {
+            arrived.push(key);
+        }
+    }
+    for k in 1..raised.len() {
+        let mut j = k;
+        while j > 0 && raised[j - 1] > raised[j] {
+            raised.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+    arrived.sort_unstable();
+    merge3(&raised, &kept, &arrived)
+}
+
+/// The agents of three sorted key runs, merged in key order. `O(total)`.
+fn merge3(a: &[u64], b: &[u64], c: &[u64]) -> Vec<u32> {
+    let mut out = Vec::with_capacity(a.len() + b.len() + c.len());
+    let (mut i, mut j, mut k) = (0, 0, 0);
+    loop {
+        let x = a.get(i).copied().unwrap_or(u64::MAX);
+        let y = b.get(j).copied().unwrap_or(u64::MAX);
+        let z = c.get(k).copied().unwrap_or(u64::MAX);
+        let m = x.min(y).min(z);
+        if m == u64::MAX {
+            break;
+        }
+        out.push(m as u32);
+        if m == x {
+            i += 1;
+        } else if m == y {
+            j += 1;
+        } else {
+            k += 1;
+        }
+    }
+    out
+}
+
 /// The search's heuristic of `q`: the sum (or the largest) of the agents' distances to their
 /// goals. `O(N)`.
 fn heuristic(inst: &Instance, guides: &Guides, objective: Objective, q: &[u32]) -> u64 {
@@ -677,5 +774,36 @@ fn heuristic(inst: &Instance, guides: &Guides, objective: Objective, q: &[u32]) 
     match objective {
         Objective::Soc => d.sum(),
         Objective::Makespan => d.max().unwrap_or(0),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The child's order built from the parent's is the order a full sort gives, with
+        /// priorities grown as the search grows them (off the goal +1, on it the fractional
+        /// part), rounding ties of large priorities included.
+        #[test]
+        fn child_order_is_the_sorted_order(
+            start in prop::collection::vec(0u32..2000, 1..300),
+            steps in prop::collection::vec(prop::collection::vec(any::<bool>(), 300), 1..6),
+            scale in prop_oneof![Just(1.0f32), Just(1000.0), Just(3.0e6)],
+        ) {
+            let n = start.len();
+            let mut p: Vec<f32> = start.iter().map(|&d| d as f32 / n as f32 * scale).collect();
+            let mut order = priority_order(&p);
+            for on_goal in &steps {
+                let next: Vec<f32> = (0..n)
+                    .map(|i| if on_goal[i] { p[i] - p[i].floor() } else { p[i] + 1.0 })
+                    .collect();
+                let built = child_order(&order, &p, &next);
+                prop_assert_eq!(&built, &priority_order(&next));
+                order = built;
+                p = next;
+            }
+        }
     }
 }
