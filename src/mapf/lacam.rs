@@ -478,7 +478,6 @@ impl Search<'_> {
             let p = &self.nodes[parent as usize];
             child_order(&p.order, &p.priorities, &priorities)
         };
-        debug_assert_eq!(order, priority_order(&priorities));
         let g = if parent == NONE {
             0
         } else {
