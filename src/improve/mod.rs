@@ -196,6 +196,12 @@ pub fn improve(
         }
         report.windows += tried;
         report.windows_improved += improved;
+        if improved == 0 {
+            // Nothing replaced: the moves are as the cheap steps left them, which would only
+            // cost `O(moves)` again.
+            idle += 1;
+            continue;
+        }
         let mut next = cancel_pairs(&next);
         if let Some(cut) = cut_cycles(start, &next) {
             next = cut;

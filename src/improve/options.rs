@@ -17,8 +17,13 @@ pub struct ImproveOptions {
     pub max_moves: usize,
 }
 
-/// The default of [`ImproveOptions::max_moves`]: 2²² moves (32 MB a copy).
-pub const MAX_IMPROVE_MOVES: usize = 1 << 22;
+/// The default of [`ImproveOptions::max_moves`]: 2²⁰ moves (8 MB a copy). Above it the
+/// windows a budget of seconds allows gain next to nothing while the copies and the cycle
+/// index hold over 100 MB: measured on open rectangles with the default 5 s (2026-12-22), the
+/// improver shortened the hybrid's solution by 0.19 % on 32×32 (83 k moves), 0.09 % on 50×50
+/// (319 k), 0.016 % on 70×70 (895 k) and not at all on 100×100 (2.6 M moves, 4.7 s and
+/// 158 MB against the hybrid's 1.2 s and 33 MB).
+pub const MAX_IMPROVE_MOVES: usize = 1 << 20;
 
 impl Default for ImproveOptions {
     fn default() -> Self {
