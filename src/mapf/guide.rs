@@ -43,11 +43,48 @@ pub const DISTANCE_WEIGHT: f64 = 1e-9;
 /// `/ V²` the current was so small that rounding failed that check's relative tolerance).
 pub const RESERVOIR_CONDUCTANCE: f64 = 1e-2;
 
-/// The agents' distance tables, agent-major: `u16` slots where every distance fits.
+/// The agents' distance tables, agent-major: 12-bit slots ([`super::packed`], rows of
+/// `stride` bytes) where every distance fits, else `u16` slots where every distance fits.
 #[derive(Debug, Clone)]
 enum DistTable {
+    Packed { bytes: Vec<u8>, stride: usize },
     Short(Vec<u16>),
     Wide(Vec<u32>),
+}
+
+/// Why a packed fill stopped.
+enum PackedFill {
+    /// The deadline passed.
+    Expired,
+    /// A distance does not fit 12 bits.
+    TooFar,
+}
+
+/// Fills packed rows (one per agent, `stride` bytes each) in parallel, each searched into a
+/// `u16` scratch row and packed ([`super::packed::pack_row`]).
+fn fill_packed(
+    inst: &Instance,
+    bytes: &mut [u8],
+    stride: usize,
+    expired: &(impl Fn() -> bool + Sync),
+) -> Result<(), PackedFill> {
+    let bfs = crate::cells::GridBfs::<u16>::new(inst.cells());
+    let v = inst.vertex_count();
+    bytes
+        .par_chunks_mut(stride.max(1))
+        .enumerate()
+        .try_for_each_init(
+            || (crate::cells::GridBfsWork::default(), vec![0u16; v]),
+            |(work, scratch), (i, row)| {
+                if !bfs.fill(inst.goals[i] as usize, scratch, work, expired) {
+                    Err(PackedFill::Expired)
+                } else if !super::packed::pack_row(scratch, row) {
+                    Err(PackedFill::TooFar)
+                } else {
+                    Ok(())
+                }
+            },
+        )
 }
 
 /// Fills agent-major distance rows (one per agent, `v` slots each) in parallel; `false` when
@@ -68,6 +105,41 @@ fn fill_rows<D: crate::cells::BfsDistance>(
         .is_some()
 }
 
+/// Every agent's distance row: packed where the `u16` table would take more than
+/// `pack_above` bytes and every distance fits 12 bits, else `u16` slots (`short`) or `u32`.
+fn distance_table(
+    inst: &Instance,
+    short: bool,
+    pack_above: usize,
+    expired: &(impl Fn() -> bool + Sync),
+) -> Result<DistTable, GuideError> {
+    let (n, v) = (inst.agents(), inst.vertex_count());
+    if short && n.saturating_mul(v).saturating_mul(2) > pack_above {
+        let stride = super::packed::row_bytes(v);
+        let mut bytes = vec![0u8; n * stride];
+        match fill_packed(inst, &mut bytes, stride, expired) {
+            Ok(()) => return Ok(DistTable::Packed { bytes, stride }),
+            Err(PackedFill::Expired) => return Err(GuideError::TimedOut),
+            // A path longer than 4 094 cells: searched again into `u16` slots.
+            Err(PackedFill::TooFar) => {}
+        }
+    }
+    let (table, complete) = if short {
+        let mut d = vec![0u16; n * v];
+        let ok = fill_rows(inst, &mut d, v, expired);
+        (DistTable::Short(d), ok)
+    } else {
+        let mut d = vec![0u32; n * v];
+        let ok = fill_rows(inst, &mut d, v, expired);
+        (DistTable::Wide(d), ok)
+    };
+    if complete {
+        Ok(table)
+    } else {
+        Err(GuideError::TimedOut)
+    }
+}
+
 /// Bytes per (agent, vertex) of the distance table on a map of `vertices` open cells.
 pub fn distance_bytes(vertices: usize) -> usize {
     if vertices < usize::from(u16::MAX) {
@@ -79,6 +151,13 @@ pub fn distance_bytes(vertices: usize) -> usize {
 
 /// Largest memory the per-agent tables may take (bytes).
 pub const MAX_GUIDE_BYTES: usize = 8 << 30;
+
+/// Distance tables whose `u16` form would take more than this many bytes (768 MiB) are packed
+/// in 12 bits a vertex ([`super::packed`]) where every distance fits: a quarter less memory
+/// (10 000 agents on `Berlin_1_256`, 47 000 open cells: 940 → 705 MB) for a search measured
+/// 0–7 % slower (den520d, 10 000 agents, 14 interleaved pairs, 2026-12-22; the same plans).
+/// Below it, `u16` slots (den520d at 10 000 agents, 560 MB, stays there).
+pub const PACK_ABOVE_BYTES: usize = 768 << 20;
 
 /// Which guide the agents follow.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
@@ -172,8 +251,9 @@ pub enum GuideError {
 
 /// Every agent's guide over every vertex: breadth-first distances to the goal (always; they
 /// also give the lower bounds and the search heuristic) and, for the field and Ceq guides, the
-/// guide values. Memory `N·V·2` bytes on maps of fewer than 65 535 open cells (`u16`
-/// distances; `N·V·4` above), plus `N·V·8` for field and Ceq.
+/// guide values. Memory `N·V·1.5` bytes on maps of fewer than 65 535 open cells where every
+/// distance fits 12 bits ([`super::packed`]; `N·V·2` in `u16` slots where one does not,
+/// `N·V·4` on larger maps), plus `N·V·8` for field and Ceq.
 #[derive(Debug, Clone)]
 pub struct Guides {
     kind: GuideKind,
@@ -217,6 +297,18 @@ impl Guides {
         ties: Ties,
         deadline: Option<std::time::Instant>,
     ) -> Result<Guides, GuideError> {
+        Guides::build(inst, kind, ties, deadline, PACK_ABOVE_BYTES)
+    }
+
+    /// [`until`](Self::until) with the distance rows packed ([`super::packed`]) when their
+    /// `u16` form would take more than `pack_above` bytes.
+    fn build(
+        inst: &Instance,
+        kind: GuideKind,
+        ties: Ties,
+        deadline: Option<std::time::Instant>,
+        pack_above: usize,
+    ) -> Result<Guides, GuideError> {
         let expired = || deadline.is_some_and(|d| std::time::Instant::now() >= d);
         // Past the deadline already (building the instance of a huge map can take that
         // long): nothing is allocated.
@@ -235,16 +327,8 @@ impl Guides {
                 limit: MAX_GUIDE_BYTES,
             });
         }
-        let (dist, complete) = if short {
-            let mut d = vec![0u16; n * v];
-            let ok = fill_rows(inst, &mut d, v, &expired);
-            (DistTable::Short(d), ok)
-        } else {
-            let mut d = vec![0u32; n * v];
-            let ok = fill_rows(inst, &mut d, v, &expired);
-            (DistTable::Wide(d), ok)
-        };
-        if !complete || expired() {
+        let dist = distance_table(inst, short, pack_above, &expired)?;
+        if expired() {
             return Err(GuideError::TimedOut);
         }
         let mut guides = Guides {
@@ -294,6 +378,7 @@ impl Guides {
     /// Bytes the guide tables take (distances, values, tolerances).
     pub fn bytes(&self) -> usize {
         let dist = match &self.dist {
+            DistTable::Packed { bytes, .. } => bytes.len(),
             DistTable::Short(d) => 2 * d.len(),
             DistTable::Wide(d) => 4 * d.len(),
         };
@@ -316,6 +401,9 @@ impl Guides {
         use crate::cells::BfsDistance;
         let k = i * self.vertices + v as usize;
         match &self.dist {
+            DistTable::Packed { bytes, stride } => {
+                super::packed::get_at(bytes, i * stride, v as usize)
+            }
             DistTable::Short(d) => d[k].widen(),
             DistTable::Wide(d) => d[k],
         }
@@ -333,6 +421,10 @@ impl Guides {
             use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
             let k = i * self.vertices + v as usize;
             let line = match &self.dist {
+                DistTable::Packed { bytes, stride } => bytes
+                    [i * stride + super::packed::byte_of(v as usize)..]
+                    .as_ptr()
+                    .cast::<i8>(),
                 DistTable::Short(d) => d[k..].as_ptr().cast::<i8>(),
                 DistTable::Wide(d) => d[k..].as_ptr().cast::<i8>(),
             };
@@ -353,6 +445,10 @@ impl Guides {
     pub fn distances(&self, i: usize) -> DistRow<'_> {
         let r = i * self.vertices..(i + 1) * self.vertices;
         match &self.dist {
+            DistTable::Packed { bytes, stride } => DistRow::Packed {
+                bytes: &bytes[i * stride..(i + 1) * stride],
+                len: self.vertices,
+            },
             DistTable::Short(d) => DistRow::Short(&d[r]),
             DistTable::Wide(d) => DistRow::Wide(&d[r]),
         }
@@ -628,6 +724,65 @@ fn agent_values(
 mod tests {
     use super::*;
     use crate::puzzle::movingai::{Agents, read_map};
+    use proptest::prelude::*;
+
+    fn map_text(rows: usize, cols: usize, open: &[bool]) -> String {
+        let mut text = format!("type octile\nheight {rows}\nwidth {cols}\nmap\n");
+        for r in 0..rows {
+            for c in 0..cols {
+                text.push(if open[r * cols + c] { '.' } else { '@' });
+            }
+            text.push('\n');
+        }
+        text
+    }
+
+    proptest! {
+        #[test]
+        fn packed_rows_hold_the_same_distances_as_u16_rows(
+            rows in 1usize..9, cols in 1usize..9,
+            open in proptest::collection::vec(proptest::bool::weighted(0.75), 64),
+            picks in proptest::collection::vec(0usize..64, 1..6),
+        ) {
+            let open = &open[..rows * cols];
+            let cells: Vec<usize> = (0..rows * cols).filter(|&c| open[c]).collect();
+            prop_assume!(!cells.is_empty());
+            let map = read_map(&map_text(rows, cols, open), "m").unwrap();
+            // Agents on distinct open cells (goals anywhere open: unreachable cells too).
+            let mut goals: Vec<usize> = picks.iter().map(|&k| cells[k % cells.len()]).collect();
+            goals.sort_unstable();
+            goals.dedup();
+            let agents = Agents { starts: goals.clone(), goals };
+            let inst = Instance::new(&map, &agents);
+            let packed = Guides::build(&inst, GuideKind::Distance, Ties::Additive, None, 0).unwrap();
+            let short =
+                Guides::build(&inst, GuideKind::Distance, Ties::Additive, None, usize::MAX).unwrap();
+            let is_packed = matches!(packed.dist, DistTable::Packed { .. });
+            prop_assert!(is_packed);
+            prop_assert!(matches!(short.dist, DistTable::Short(_)));
+            for i in 0..inst.agents() {
+                for v in 0..inst.vertex_count() as u32 {
+                    prop_assert_eq!(packed.distance(i, v), short.distance(i, v));
+                    prop_assert_eq!(packed.distances(i).get(v), short.distance(i, v));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn distances_beyond_twelve_bits_stay_in_u16_slots() {
+        // A corridor of 5 000 cells: the far end is 4 999 steps from the goal.
+        let open = vec![true; 5000];
+        let map = read_map(&map_text(1, 5000, &open), "m").unwrap();
+        let agents = Agents {
+            starts: vec![4999],
+            goals: vec![0],
+        };
+        let inst = Instance::new(&map, &agents);
+        let g = Guides::build(&inst, GuideKind::Distance, Ties::Additive, None, 0).unwrap();
+        assert!(matches!(g.dist, DistTable::Short(_)));
+        assert_eq!(g.distance(0, inst.vertex(4999).unwrap()), 4999);
+    }
 
     fn corridor_with_pocket() -> (crate::puzzle::Board, Agents) {
         // Row 0: a corridor; row 1: a pocket below column 2.

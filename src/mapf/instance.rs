@@ -127,10 +127,18 @@ impl Instance {
 }
 
 /// One agent's breadth-first distances to a vertex (its goal), as the guides store them:
-/// `u16` slots on maps of fewer than 65 535 open cells, else `u32`. [`get`](Self::get) reads
-/// either as `u32` (`u32::MAX`: unreachable).
+/// 12-bit slots where every distance fits ([`super::packed`]), else `u16` slots on maps of
+/// fewer than 65 535 open cells, else `u32`. [`get`](Self::get) reads each as `u32`
+/// (`u32::MAX`: unreachable).
 #[derive(Debug, Clone, Copy)]
 pub enum DistRow<'a> {
+    /// Three bytes a pair of vertices ([`super::packed`]); `len` vertices.
+    Packed {
+        /// The packed row.
+        bytes: &'a [u8],
+        /// Number of vertices.
+        len: usize,
+    },
     /// Two bytes a vertex (`u16::MAX`: unreachable).
     Short(&'a [u16]),
     /// Four bytes a vertex (`u32::MAX`: unreachable).
@@ -143,6 +151,7 @@ impl DistRow<'_> {
     pub fn get(self, v: u32) -> u32 {
         use crate::cells::BfsDistance;
         match self {
+            DistRow::Packed { bytes, .. } => super::packed::get(bytes, v as usize),
             DistRow::Short(r) => r[v as usize].widen(),
             DistRow::Wide(r) => r[v as usize],
         }
@@ -151,6 +160,7 @@ impl DistRow<'_> {
     /// Number of vertices.
     pub fn len(self) -> usize {
         match self {
+            DistRow::Packed { len, .. } => len,
             DistRow::Short(r) => r.len(),
             DistRow::Wide(r) => r.len(),
         }

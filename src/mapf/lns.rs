@@ -346,19 +346,42 @@ struct Refiner<'a> {
 ///
 /// # Panics
 /// If `configs` is empty or does not list every agent of `inst` at each step.
-#[expect(
-    clippy::too_many_lines,
-    reason = "the LNS loop: destroy, repair, accept, with its deadline and statistics in one place"
-)]
 pub fn refine(
     inst: &Instance,
     guides: &Guides,
     configs: &[Vec<u32>],
     options: &LnsOptions,
 ) -> LnsResult {
+    refine_paths(inst, guides, paths_of(configs, &inst.goals), options)
+}
+
+/// [`refine`] taking the plan by value: its configurations are dropped as soon as they are
+/// turned into the agents' paths, before the refiner's tables are allocated (at 10 000 agents
+/// and makespan 1 540 the configurations take 62 MB).
+///
+/// # Complexity
+/// As [`refine`].
+///
+/// # Panics
+/// As [`refine`].
+pub fn refine_owned(
+    inst: &Instance,
+    guides: &Guides,
+    configs: Vec<Vec<u32>>,
+    options: &LnsOptions,
+) -> LnsResult {
+    let paths = paths_of(&configs, &inst.goals);
+    drop(configs);
+    refine_paths(inst, guides, paths, options)
+}
+
+#[expect(
+    clippy::too_many_lines,
+    reason = "the LNS loop: destroy, repair, accept, with its deadline and statistics in one place"
+)]
+fn refine_paths(inst: &Instance, guides: &Guides, paths: Paths, options: &LnsOptions) -> LnsResult {
     let started = Instant::now();
     let n = inst.agents();
-    let paths = paths_of(configs, &inst.goals);
     let table = Table::new(inst, &paths);
     let mut usage = vec![0u32; inst.vertex_count()];
     for p in &paths {

@@ -3,6 +3,7 @@
 //! - [`plan`]: parallel plans, their validity rules and costs, and the lacam plan file.
 //! - [`instance`]: the open cells of a map as vertices, with the agents' starts and goals.
 //! - [`guide`]: per-agent guides (harmonic field, equivalent cost, breadth-first distance).
+//! - [`packed`]: the guides' distance rows in 12 bits a vertex.
 //! - [`scatter`]: space-utilisation paths PIBT follows first (LaCAM3's "scatter").
 //! - [`pibt`]: one step of all agents by priority inheritance with backtracking.
 //! - [`lacam`]: the complete search over configurations (LaCAM, LaCAM*).
@@ -30,6 +31,7 @@ pub mod guide;
 pub mod instance;
 pub mod lacam;
 pub mod lns;
+pub mod packed;
 pub mod pibt;
 pub mod plan;
 pub mod scatter;

@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 use super::guide::{GuideError, GuideKind, Guides, Ties};
 use super::instance::Instance;
 use super::lacam::{Objective, SearchOptions, SearchStatus, Solution, search_with};
-use super::lns::{Destroy, LnsOptions, LnsStats, refine};
+use super::lns::{Destroy, LnsOptions, LnsStats, refine_owned};
 use super::plan::{Plan, PlanCosts, PlanError, Rules, validate};
 use super::scatter::{self, ScatterOptions};
 use crate::puzzle::Board;
@@ -273,6 +273,7 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
         sc.as_ref(),
         &search_options(options, deadline, inst.agents()),
     );
+    release_freed_memory();
     report.flat_share = guides.flat_share(&inst);
     report.iterations = result.iterations;
     report.nodes = result.nodes;
@@ -299,7 +300,7 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
     let mut result = result;
     result.best = None;
     if options.refine == Refine::Lns
-        && let Some(first) = &result.first
+        && let Some(first) = result.first.take()
     {
         let late = match (dropped, scatter_margin, deadline) {
             (true, Some(margin), Some(d)) => late_scatter(
@@ -336,14 +337,7 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
             report.best = Some(found);
             late_start = Some(s);
         }
-        let start = late_start.as_ref().unwrap_or(first);
-        let from = started.elapsed();
-        let lns = refine(
-            &inst,
-            &guides,
-            &start.configs,
-            &lns_options(options, deadline),
-        );
+        let start = late_start.unwrap_or(first);
         // The refiner logs every change of (soc, makespan); the report lists the objective's
         // strict gains.
         let mut floor = report
@@ -353,6 +347,18 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
                 Objective::Soc => f.costs.soc,
                 Objective::Makespan => f.costs.makespan,
             } as u64);
+        // The refiner's plan replaces the best one (never costlier: it starts from it), so
+        // the copy goes before the refiner allocates its tables (62 MB at 10 000 agents and
+        // makespan 1 540).
+        report.best = None;
+        let from = started.elapsed();
+        let start_elapsed = start.elapsed;
+        let lns = refine_owned(
+            &inst,
+            &guides,
+            start.configs,
+            &lns_options(options, deadline),
+        );
         for &(t, soc, makespan) in &lns.improvements {
             let c = match options.objective {
                 Objective::Soc => soc,
@@ -366,7 +372,7 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
         let elapsed = lns
             .improvements
             .last()
-            .map_or(start.elapsed + offset, |i| i.0 + from);
+            .map_or(start_elapsed + offset, |i| i.0 + from);
         let refined = Solution {
             configs: lns.configs,
             elapsed: elapsed.saturating_sub(offset),
@@ -515,6 +521,27 @@ fn outcome(status: SearchStatus) -> (MapfStatus, Option<String>) {
 }
 
 /// The plan of a solution: vertices back to row-major cells, trailing idle steps dropped.
+/// Hands the heap pages freed by the search back to the operating system. The search's nodes
+/// (a configuration, priorities and an order per node: 120 KB each at 10 000 agents, 185 MB
+/// in all on a plan of makespan 1 540) are allocations too small for the allocator to map
+/// them on their own, so after they are freed their pages stay resident, and the refiner's
+/// tables come on top: on `Berlin_1_256` with 10 000 agents the peak was 1.22 GB with them
+/// kept, 1.08 GB with them released. On glibc only (`malloc_trim`); elsewhere a no-op.
+/// `O(heap)`.
+fn release_freed_memory() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        unsafe extern "C" {
+            fn malloc_trim(pad: usize) -> std::ffi::c_int;
+        }
+        // SAFETY: malloc_trim only returns free heap pages to the kernel; it changes no
+        // allocation the program holds and is safe to call from any thread at any time.
+        unsafe {
+            malloc_trim(0);
+        }
+    }
+}
+
 fn to_plan(inst: &Instance, s: &Solution) -> Plan {
     let mut plan = Plan {
         steps: s.configs.iter().map(|q| inst.cells_of(q)).collect(),
