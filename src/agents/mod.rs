@@ -9,7 +9,7 @@
 //!   ([`crate::cell_field`]).
 //! - [`complete_rectangle`]: lines exactly, 2×2 by search, larger rectangles by serialization.
 //!
-//! Which engine runs, and the replay check behind "solved", are [`crate::solve`]'s.
+//! Which engine runs, and the replay check behind "solved", are [`crate::solve`](mod@crate::solve)'s.
 //!
 //! # Example
 //!

@@ -1008,7 +1008,7 @@ fn staged_one_blank(
 /// and what was done. With a deadline, the next width is the smaller of twice the last and
 /// the width the time left allows at the last run's rate (runs take time about linear in the
 /// width); none is started when that would not widen by a fifth, and the time then left goes
-/// to runs as wide as the last on the board's symmetric images ([`run_images`]).
+/// to runs as wide as the last on the board's symmetric images (`run_images`).
 ///
 /// # Complexity
 /// The sum of the runs' (see [`run`]); the model's `O(tiles·cells)` on walled boards.

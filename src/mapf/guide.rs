@@ -251,9 +251,9 @@ pub enum GuideError {
 
 /// Every agent's guide over every vertex: breadth-first distances to the goal (always; they
 /// also give the lower bounds and the search heuristic) and, for the field and Ceq guides, the
-/// guide values. Memory `N·V·1.5` bytes on maps of fewer than 65 535 open cells where every
-/// distance fits 12 bits ([`super::packed`]; `N·V·2` in `u16` slots where one does not,
-/// `N·V·4` on larger maps), plus `N·V·8` for field and Ceq.
+/// guide values. Memory `N·V·2` bytes on maps of fewer than 65 535 open cells (`u16`
+/// distances; `N·V·1.5` where that would pass [`PACK_ABOVE_BYTES`] and every distance fits 12
+/// bits, [`super::packed`]; `N·V·4` on larger maps), plus `N·V·8` for field and Ceq.
 #[derive(Debug, Clone)]
 pub struct Guides {
     kind: GuideKind,

@@ -40,7 +40,7 @@ pub struct MapfOptions {
     /// PIBT draws per successor (the best by edge cost plus heuristic is kept; drawn in
     /// parallel). `0`: [`AUTO_SAMPLES`] for at most [`AUTO_SAMPLES_AGENTS`] agents, else 1.
     pub samples: usize,
-    /// Space-utilisation paths PIBT follows first ([`scatter`](super::scatter)): their
+    /// Space-utilisation paths PIBT follows first ([`super::scatter`]): their
     /// margin over the shortest path, `None` for none. Used with [`GuideKind::Distance`] only.
     pub scatter: Option<u32>,
 }

@@ -9,7 +9,7 @@
 //! - `bibfs`: exhaustive bidirectional breadth-first search for small state spaces.
 //! - `ida`: IDA*; `wastar`: weighted (and anytime) A*.
 //! - [`search`] picks the engine for a puzzle and reports its [`Outcome`]; the dispatcher
-//!   ([`crate::solve`]) turns that into a solution, falling back on the complete planner for
+//!   ([`crate::solve`](mod@crate::solve)) turns that into a solution, falling back on the complete planner for
 //!   the best solution when a limit stops the search.
 //!
 //! # Example

@@ -51,7 +51,7 @@ pub const ONE_BLANK_BUILD_BYTES: u64 = 1 << 30;
 impl Abstraction {
     /// The strongest abstraction a pattern of `k` tiles on `n` open cells can use on a board
     /// with `blanks` blanks: one-blank tables when there is one blank, at most 64 open cells
-    /// and the build fits [`ONE_BLANK_BUILD_BYTES`]; free-cell tables otherwise.
+    /// and the build fits `ONE_BLANK_BUILD_BYTES`; free-cell tables otherwise.
     pub fn choose(n: usize, k: usize, blanks: usize) -> Abstraction {
         let fits = n <= 64
             && placements(n, k).is_some_and(|p| p.saturating_mul(8) <= ONE_BLANK_BUILD_BYTES);

@@ -13,7 +13,7 @@
 //! - `gadget`: swaps and 3-cycles by conjugation in small windows.
 //! - `rotation`: 3-cycles from the blank's closed walks in any 2-connected block (fallback).
 //! - `peel`: field-guided serialization on any region (the fast first pass).
-//! - [`plan`]: the complete planner, region by region.
+//! - [`planner`]: the complete planner, region by region.
 //!
 //! # Example
 //!

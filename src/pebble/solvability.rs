@@ -67,7 +67,7 @@ pub fn solvability(p: &Puzzle) -> Solvability {
 }
 
 /// [`solvability`], and for solvable walled boards (not open rectangles) with at most
-/// [`SEARCH_LIMIT`](crate::puzzle::SEARCH_LIMIT) arrangements, a shortest solution by exhaustive search (so that a planner
+/// [`crate::puzzle::SEARCH_LIMIT`] arrangements, a shortest solution by exhaustive search (so that a planner
 /// need not search again).
 pub fn solvability_and_search(p: &Puzzle) -> (Solvability, Option<Vec<Move>>) {
     let verdict = solvability(p);

@@ -1,6 +1,6 @@
-//! The verdict on whether a goal is reachable (decided by [`crate::pebble::solvability`]).
+//! The verdict on whether a goal is reachable (decided by [`crate::pebble::solvability()`]).
 
-/// The verdict of [`crate::pebble::solvability`].
+/// The verdict of [`crate::pebble::solvability()`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Verdict {

@@ -1,7 +1,7 @@
 //! The default planner: the shortest solution a time budget allows, on every board.
 //!
-//! [`solve`] always runs the complete hybrid planner first (so the answer is never longer than
-//! its), and then, by board:
+//! The auto planner (reached through [`super::solve()`]) always runs the complete hybrid
+//! planner first (so the answer is never longer than its), and then, by board:
 //! - small state spaces (walled boards the solvability check searched, boards with at most
 //!   [`OptimalOptions::exhaustive_limit`] arrangements) and boards of at most
 //!   [`OPTIMAL_CELLS`] open cells (the 15-puzzle with any number of blanks): a proven

@@ -8,7 +8,7 @@ use crate::solution::Planner;
 /// up to this long are cut.
 pub const STRIP_WINDOW: usize = 1 << 12;
 
-/// Options for [`solve`].
+/// Options for [`super::solve()`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub struct SolveOptions {
