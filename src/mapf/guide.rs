@@ -106,14 +106,15 @@ fn fill_rows<D: crate::cells::BfsDistance>(
 }
 
 /// Every agent's distance row: packed where the `u16` table would take more than
-/// `pack_above` bytes and every distance fits 12 bits, else `u16` slots (`short`) or `u32`.
+/// `pack_above` bytes and every distance fits 12 bits, else `u16` slots where
+/// [`distance_bytes`] allows them, else `u32`.
 fn distance_table(
     inst: &Instance,
-    short: bool,
     pack_above: usize,
     expired: &(impl Fn() -> bool + Sync),
 ) -> Result<DistTable, GuideError> {
     let (n, v) = (inst.agents(), inst.vertex_count());
+    let short = distance_bytes(v) == 2;
     if short && n.saturating_mul(v).saturating_mul(2) > pack_above {
         let stride = super::packed::row_bytes(v);
         let mut bytes = vec![0u8; n * stride];
@@ -316,7 +317,6 @@ impl Guides {
             return Err(GuideError::TimedOut);
         }
         let (n, v) = (inst.agents(), inst.vertex_count());
-        let short = distance_bytes(v) == 2;
         let per_cell = distance_bytes(v) + if kind == GuideKind::Distance { 0 } else { 8 };
         let bytes = n.saturating_mul(v).saturating_mul(per_cell);
         if bytes > MAX_GUIDE_BYTES {
@@ -327,7 +327,7 @@ impl Guides {
                 limit: MAX_GUIDE_BYTES,
             });
         }
-        let dist = distance_table(inst, short, pack_above, &expired)?;
+        let dist = distance_table(inst, pack_above, &expired)?;
         if expired() {
             return Err(GuideError::TimedOut);
         }

@@ -66,7 +66,7 @@ pub fn get(bytes: &[u8], v: usize) -> u32 {
 /// If `v` lies beyond `bytes`.
 #[inline]
 pub fn get_at(bytes: &[u8], row: usize, v: usize) -> u32 {
-    let at = row + 3 * v / 2;
+    let at = row + byte_of(v);
     let Some(&[lo, hi]) = bytes.get(at..at + 2) else {
         panic!("vertex {v} beyond the packed table");
     };
