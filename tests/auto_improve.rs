@@ -121,6 +121,27 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(8))]
+
+    /// Walled boards above the bounded tier (more than 64 open cells), where exact placement's
+    /// restarts run: never longer than the hybrid, and the answer replays.
+    #[test]
+    fn auto_on_larger_walled_boards_is_never_longer_than_hybrid(
+        rows in 9usize..=12, cols in 9usize..=12, walls in 4usize..=14, blanks in 1usize..=2,
+        seed in any::<u64>(),
+    ) {
+        let Some(p) = walled(rows, cols, walls, blanks, seed) else { return Ok(()) };
+        prop_assume!(sbp::solve::auto::settle_fits(&p, sbp::solve::auto::tier(&p, &OptimalOptions::default())));
+        let h = solve(&p, &hybrid());
+        let a = solve(&p, &auto(400));
+        prop_assert_eq!(h.status, Status::Solved);
+        prop_assert_eq!(a.status, Status::Solved, "{:?}", a.failure);
+        prop_assert!(a.moves.len() <= h.moves.len(), "auto {} > hybrid {}", a.moves.len(), h.moves.len());
+        prop_assert!(p.verify(&a.moves).is_ok());
+    }
+}
+
 #[test]
 fn every_length_auto_calls_optimal_is_the_bfs_optimum() {
     let mut claimed = 0;

@@ -7,7 +7,7 @@ use crate::common;
 use proptest::prelude::*;
 use rand::SeedableRng;
 use sbp::generate::{instance_rng, random_walk, random_walls, solved, uniform};
-use sbp::pebble::planner::complete;
+use sbp::pebble::planner::{FirstPass, PeelOrder, complete, complete_with};
 use sbp::pebble::verdict::decide;
 use sbp::puzzle::{Board, Cell, Move, Puzzle, Verdict};
 use sbp::solution::Status;
@@ -193,8 +193,66 @@ fn generated_walled_boards_are_all_solved() {
     }
 }
 
+/// Exact placement as the first pass, in every line order: walled boards as `sbp gen` draws
+/// them (a random walk from the goal), up to 16×16, all solved and replayed.
+#[test]
+fn exact_first_pass_solves_generated_walled_boards_in_every_order() {
+    let mut rng = instance_rng(20_261_222, &[]);
+    for i in 0..24u64 {
+        let rows = rand::RngExt::random_range(&mut rng, 4..=16usize);
+        let cols = rand::RngExt::random_range(&mut rng, 4..=16usize);
+        let mut r = instance_rng(i, &[rows as u64, cols as u64]);
+        let walls = random_walls(rows, cols, rows * cols / 10, &mut r);
+        let blanks = 1 + (i as usize % 3);
+        let goal = solved(rows, cols, blanks, &walls);
+        let mut start = goal.goal.clone();
+        random_walk(&mut start, 50 * rows * cols, &mut r);
+        let p = Puzzle {
+            labels: goal.labels.clone(),
+            start,
+            goal: goal.goal.clone(),
+        };
+        for order in PeelOrder::ALL.into_iter().chain([PeelOrder::Mixed(i)]) {
+            let (moves, _) = complete_with(
+                &p,
+                &p.start,
+                2.0,
+                None,
+                &sbp::agents::complete_rectangle,
+                FirstPass::Exact(order),
+            )
+            .unwrap_or_else(|e| panic!("{order:?}: {e}\n{}", p.to_text(false)));
+            let plain: Vec<Move> = moves.into_iter().map(|(m, _)| m).collect();
+            p.verify(&plain)
+                .unwrap_or_else(|e| panic!("{order:?}: {e}\n{}", p.to_text(false)));
+        }
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(common::cases(12, 48)))]
+
+    /// Exact placement as the first pass agrees with the verdict as the field pass does, in a
+    /// random line order.
+    #[test]
+    fn exact_first_pass_agrees_with_the_verdict(rows in 3usize..=7, cols in 3usize..=7, density in 0usize..30,
+                                                blanks in 1usize..=4, seed in 0u64..10_000) {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let cells = rows * cols;
+        let walls: Vec<usize> = (0..cells)
+            .filter(|_| rand::RngExt::random_range(&mut rng, 0..100) < density)
+            .collect();
+        prop_assume!(cells - walls.len() > blanks);
+        let goal = solved(rows, cols, blanks, &walls);
+        let mut start = goal.goal.clone();
+        random_walk(&mut start, 40 * cells, &mut rng);
+        let p = Puzzle { labels: goal.labels.clone(), start, goal: goal.goal.clone() };
+        let order = [PeelOrder::Longer, PeelOrder::RowsFirst, PeelOrder::ColumnsFirst, PeelOrder::Mixed(seed)][seed as usize % 4];
+        let planned = complete_with(&p, &p.start, 2.0, None, &sbp::agents::complete_rectangle, FirstPass::Exact(order));
+        prop_assert!(planned.is_ok(), "{order:?} {:?}\n{}", planned.err(), p.to_text(false));
+        let plain: Vec<Move> = planned.unwrap().0.into_iter().map(|(m, _)| m).collect();
+        prop_assert!(p.verify(&plain).is_ok(), "{}", p.to_text(false));
+    }
 
     /// Random walls (several regions allowed) and a uniformly random arrangement: whenever the
     /// verdict says solvable, the planner solves it.

@@ -13,6 +13,7 @@
 //! - `gadget`: swaps and 3-cycles by conjugation in small windows.
 //! - `rotation`: 3-cycles from the blank's closed walks in any 2-connected block (fallback).
 //! - `peel`: field-guided serialization on any region (the fast first pass).
+//! - `settle`: exact placement, a shortest walk of one blank per tile (the short first pass).
 //! - [`planner`]: the complete planner, region by region.
 //!
 //! # Example
@@ -34,6 +35,7 @@ pub(crate) mod peel;
 pub mod planner;
 pub(crate) mod reach;
 pub(crate) mod rotation;
+pub(crate) mod settle;
 pub mod solvability;
 pub mod structure;
 pub(crate) mod transport;

@@ -51,11 +51,7 @@ impl Peel<'_> {
 
     /// True when freezing `v` leaves the other open vertices connected.
     fn may_freeze(&self, v: usize) -> bool {
-        let Some(start) = (0..self.g.len()).find(|&u| u != v && self.open(u)) else {
-            return true;
-        };
-        let dist = self.g.distances(start, |u| u != v && self.open(u));
-        (0..self.g.len()).all(|u| u == v || !self.open(u) || dist[u] != usize::MAX)
+        still_connected(self.g, &self.frozen, v)
     }
 
     /// A harmonic field from `source` to `sink` on the allowed vertices of the smallest window
@@ -189,6 +185,27 @@ fn root(g: &OpenCells) -> usize {
         .unwrap_or(0)
 }
 
+/// True when freezing vertex `v` of `g` leaves the vertices not `frozen` (but `v`) connected.
+/// `O(V)`.
+pub fn still_connected(g: &OpenCells, frozen: &[bool], v: usize) -> bool {
+    let open = |u: usize| u != v && !frozen[u];
+    let Some(start) = (0..g.len()).find(|&u| open(u)) else {
+        return true;
+    };
+    let dist = g.distances(start, open);
+    (0..g.len()).all(|u| !open(u) || dist[u] != usize::MAX)
+}
+
+/// The order in which goal cells are filled: deepest first, in decreasing breadth-first
+/// distance from the [`root`], so that the open cells are always those nearer the root (plus
+/// any skipped) and stay connected. `O(V log V)`.
+pub fn peel_order(g: &OpenCells) -> Vec<usize> {
+    let dist = g.distances(root(g), |_| true);
+    let mut order: Vec<usize> = (0..g.len()).collect();
+    order.sort_by_key(|&v| (std::cmp::Reverse(dist[v]), v));
+    order
+}
+
 /// Runs the serialization pass on region `g` towards `goal` (contents by vertex) and returns
 /// which vertices it froze (each holding its goal tile or blank). Moves are recorded with
 /// [`Phase::Serial`].
@@ -209,11 +226,7 @@ pub fn peel(work: &mut Work, g: &OpenCells, goal: &[Cell], crf: f64) -> Vec<bool
         crf,
         bounds,
     };
-    let dist = g.distances(root(g), |_| true);
-    // Every goal cell, deepest first: the open cells are always those nearer the root (plus
-    // any skipped), so they stay connected.
-    let mut order: Vec<usize> = (0..g.len()).collect();
-    order.sort_by_key(|&v| (std::cmp::Reverse(dist[v]), v));
+    let order = peel_order(g);
     let phase = work.phase;
     work.phase = Phase::Serial;
     let is_blank = |work: &Work, v: usize| work.board.cell(g.cell(v)) == Cell::Blank;

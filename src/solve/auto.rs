@@ -29,7 +29,8 @@
 use std::time::{Duration, Instant};
 
 use super::hybrid;
-use super::options::SolveOptions;
+use super::options::{STRIP_WINDOW, SolveOptions};
+use crate::agents::complete_rectangle;
 use crate::beam::{self, BeamOptions};
 use crate::improve::{ImproveOptions, improve};
 use crate::mapf::{self, MapfOptions, Refine, Rules};
@@ -37,9 +38,11 @@ use crate::optimal::{
     BuildProgress, Goal, OptimalOptions, Outcome, PartitionSpec, heuristic, search_with,
     table_plan, tables_with,
 };
+use crate::pebble::planner::{FirstPass, PeelOrder, complete_with};
 use crate::puzzle::movingai::Agents;
 use crate::puzzle::search::arrangement_count;
 use crate::puzzle::{Board, Cell, Move, Puzzle, Solvability};
+use crate::solution::strip::Stripper;
 use crate::solution::{
     Failure, OptimalError, Phase, Planner, SearchReport, Solution, Stats, Status,
 };
@@ -100,6 +103,24 @@ pub fn mapf_fits(puzzle: &Puzzle, tier: Tier) -> bool {
         && !beam_fits(puzzle, tier)
         && puzzle.blank_count() as f64 >= MAPF_BLANK_SHARE * open as f64
 }
+
+/// True when the auto planner runs the complete planner again with exact placement as its
+/// first pass ([`FirstPass::Exact`], restarted with other orders): walled boards of the
+/// improver's tier (the bounded tier has its search) without MAPF ([`mapf_fits`]) and with at most 1 024 open cells (the pass's limit). `O(1)`.
+pub fn settle_fits(puzzle: &Puzzle, tier: Tier) -> bool {
+    let open = puzzle.rows() * puzzle.cols() - puzzle.wall_count();
+    tier == Tier::Improve
+        && puzzle.wall_count() > 0
+        && !mapf_fits(puzzle, tier)
+        && open <= SETTLE_CELLS
+}
+
+/// The share of the budget left after the hybrid planner that exact placement's restarts get
+/// where they run (the improver has the rest): restarts gained more than the improver there.
+pub const SETTLE_SHARE: f64 = 0.8;
+
+/// The most open cells [`settle_fits`] admits.
+pub const SETTLE_CELLS: usize = 1024;
 
 /// Estimated build time of a table entry, in nanoseconds on two cores (measured: the 6-6-3
 /// free-cell tables of the 15-puzzle, 11.4 M entries, take about 5 s).
@@ -220,16 +241,7 @@ pub(super) fn solve_checked(
     // that search did not prove its answer (IDA* on cached tables takes about 0.1 s on the
     // 15-puzzle, less than the pass would).
     let improve_pass = |best: &mut Best, until: Instant| improve_best(puzzle, best, until);
-    if beam_fits(puzzle, tier) {
-        let now = Instant::now();
-        let until = now + deadline.saturating_duration_since(now).mul_f64(BEAM_SHARE);
-        beam_best(puzzle, &mut best, until);
-    }
-    if mapf_fits(puzzle, tier) {
-        let now = Instant::now();
-        let until = now + deadline.saturating_duration_since(now).mul_f64(MAPF_SHARE);
-        mapf_best(puzzle, &mut best, until, options.seed);
-    }
+    shorten_by_board(puzzle, options, tier, &mut best, deadline);
     match tier {
         Tier::Improve => improve_pass(&mut best, deadline),
         Tier::Bounded => improve_pass(&mut best, (Instant::now() + budget / 20).min(deadline)),
@@ -267,6 +279,32 @@ pub(super) fn solve_checked(
     finish(puzzle, verdict, best, lower_bound, report, started, reason)
 }
 
+/// The engines that run after the hybrid planner by board, each for its share of the budget
+/// left: beam search ([`beam_fits`]), exact placement's restarts ([`settle_fits`]),
+/// rotation-free MAPF ([`mapf_fits`]). At most one of them fits a board.
+fn shorten_by_board(
+    puzzle: &Puzzle,
+    options: &SolveOptions,
+    tier: Tier,
+    best: &mut Best,
+    deadline: Instant,
+) {
+    let until = |share: f64| {
+        let now = Instant::now();
+        now + deadline.saturating_duration_since(now).mul_f64(share)
+    };
+    if beam_fits(puzzle, tier) {
+        beam_best(puzzle, best, until(BEAM_SHARE));
+    }
+    if settle_fits(puzzle, tier) {
+        let (crf, seed) = (options.crf_weight, options.seed);
+        settle_best(puzzle, best, until(SETTLE_SHARE), crf, seed);
+    }
+    if mapf_fits(puzzle, tier) {
+        mapf_best(puzzle, best, until(MAPF_SHARE), options.seed);
+    }
+}
+
 /// Shortens `best` with the improver until `until`, naming the engine "... + improver" when
 /// it gains. The improver's complexity (see [`improve`]).
 fn improve_best(puzzle: &Puzzle, best: &mut Best, until: Instant) {
@@ -285,10 +323,62 @@ fn improve_best(puzzle: &Puzzle, best: &mut Best, until: Instant) {
         "restarting weighted a*" => "restarting weighted a* + improver",
         "beam" => "beam + improver",
         MAPF_ENGINE => "rotation-free lacam + lns + improver",
+        SETTLE_ENGINE => "exact placement + improver",
         other => other,
     };
     best.offer(improved, engine);
 }
+
+/// The complete planner with exact placement as its first pass ([`FirstPass::Exact`]),
+/// restarted with other line orders until `until`: the three fixed [`PeelOrder`]s, then
+/// [`PeelOrder::Mixed`] orders drawn from `seed`, two at a time on the rayon pool (one per
+/// core here). Each solution's waste is stripped; the shortest that replays replaces `best`
+/// if it is shorter (engine "exact placement"). On walled 16×16 boards with 10 % walls a run
+/// takes about 45 ms, and the best of 30 orders was 35 % shorter than the hybrid's field pass
+/// (eight boards, docs/experiments.md).
+///
+/// # Complexity
+/// Per run the complete planner's, with `O(n²)` per placement (`n` open cells); as many runs
+/// as the budget allows.
+fn settle_best(puzzle: &Puzzle, best: &mut Best, until: Instant, crf: f64, seed: u64) {
+    use rayon::prelude::*;
+    let run = |order: PeelOrder| -> Option<Vec<Move>> {
+        let (moves, _) = complete_with(
+            puzzle,
+            &puzzle.start,
+            crf,
+            Some(until),
+            &complete_rectangle,
+            FirstPass::Exact(order),
+        )
+        .ok()?;
+        let mut kept = Vec::with_capacity(moves.len());
+        let mut stripper = Stripper::new(&puzzle.start, STRIP_WINDOW, |mv, ()| kept.push(mv));
+        for (mv, _) in moves {
+            stripper.push(mv, ());
+        }
+        stripper.finish();
+        puzzle
+            .start
+            .replay(&kept)
+            .is_ok_and(|b| b == puzzle.goal)
+            .then_some(kept)
+    };
+    let batch = rayon::current_num_threads().max(2);
+    let mut orders = PeelOrder::ALL
+        .into_iter()
+        .chain((0u64..).map(|k| PeelOrder::Mixed(seed.wrapping_mul(0x9E37_79B9).wrapping_add(k))));
+    while Instant::now() < until {
+        let round: Vec<PeelOrder> = orders.by_ref().take(batch).collect();
+        let found: Vec<Vec<Move>> = round.into_par_iter().filter_map(run).collect();
+        for moves in found {
+            best.offer(moves, SETTLE_ENGINE);
+        }
+    }
+}
+
+/// The engine name of a solution from the complete planner with exact placement.
+const SETTLE_ENGINE: &str = "exact placement";
 
 /// Beam search on `puzzle` until `until`, for solutions shorter than `best`'s; the best
 /// replayed one found replaces it (engine "beam"). The beam's complexity (see

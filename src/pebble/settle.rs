@@ -1,0 +1,514 @@
+//! Exact placement: the short first pass of the pebble planner (`FirstPass::Exact`).
+//!
+//! Goal cells are filled line by line, as on an open rectangle: of the bounding box still to
+//! fill, a row or a column on a side away from the goal's blanks ([`PeelOrder`] says which
+//! first), walls skipped, until a 2×2 box is left. Each tile goes home by a shortest sequence
+//! of moves of one blank: a breadth-first search over the pairs (tile's vertex, blank's
+//! vertex) on the unfrozen cells, the other tiles unlabelled, started from every blank at
+//! once. Where that search finds nothing (a goal cell at a dead end, which needs a second
+//! blank in it first), the exact mover ([`super::mover::move_tile`]) decides. A placed tile is
+//! frozen, and a cell is only filled when freezing it leaves the open cells connected and
+//! makes no dead-end corridor as long as the blanks are many (its tip could not be filled: a
+//! tile reaches the tip of a corridor of `k` cells only with `k + 1` blanks in it). A line is
+//! retried until a round places nothing, and then the next line starts. What is left is
+//! finished by the planner's exchanges, as after the field pass.
+//!
+//! The field pass routes a leader along its harmonic field and each blank along its own, in
+//! rings around the region's deepest cell: on walled 16×16 boards it places about 150 of 230
+//! cells and leaves the rest, scattered, to exchanges at 70–100 moves a tile. Filled in lines,
+//! the open cells stay one block near the blanks' goal longer, and fewer are left.
+
+use std::collections::VecDeque;
+
+use super::mover::move_tile;
+use super::peel::still_connected;
+use super::work::Work;
+use crate::cells::OpenCells;
+use crate::puzzle::{Cell, TileId};
+use crate::solution::{Phase, Stuck};
+
+/// Regions with more open cells than this get the field pass instead: one placement's search
+/// may visit every pair of open cells.
+pub const MAX_CELLS: usize = 1024;
+
+/// Which lines exact placement fills first ([`line_order`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PeelOrder {
+    /// The longer side of the box left, as the rectangle engine does (rows on a tie).
+    Longer,
+    /// Rows until two are left, then columns.
+    RowsFirst,
+    /// Columns until two are left, then rows.
+    ColumnsFirst,
+    /// Row or column drawn at random for each line, and each line's direction too (seeded:
+    /// the same seed gives the same order).
+    Mixed(u64),
+}
+
+impl PeelOrder {
+    /// Every order, the default first.
+    pub const ALL: [PeelOrder; 3] = [
+        PeelOrder::Longer,
+        PeelOrder::RowsFirst,
+        PeelOrder::ColumnsFirst,
+    ];
+}
+
+/// The breadth-first search over (tile, blank) pairs, its tables kept between placements.
+struct PairSearch {
+    n: usize,
+    /// The stamp of the search that reached a state (`tile · n + blank`).
+    seen: Vec<u32>,
+    parent: Vec<u32>,
+    stamp: u32,
+    queue: VecDeque<u32>,
+}
+
+impl PairSearch {
+    fn new(n: usize) -> PairSearch {
+        PairSearch {
+            n,
+            seen: vec![0; n * n],
+            parent: vec![0; n * n],
+            stamp: 0,
+            queue: VecDeque::new(),
+        }
+    }
+
+    /// The blank's vertices along a shortest walk (one active blank, the others counted as
+    /// tiles) that brings the tile on `from` to `target` through vertices where `open` holds,
+    /// starting from any of `blanks`; `None` when one blank cannot do it. `O(n²)`.
+    fn walk(
+        &mut self,
+        g: &OpenCells,
+        open: &[bool],
+        from: usize,
+        blanks: &[usize],
+        target: usize,
+    ) -> Option<Vec<usize>> {
+        let n = self.n;
+        self.stamp += 1;
+        let stamp = self.stamp;
+        self.queue.clear();
+        for &b in blanks {
+            let s = from * n + b;
+            if self.seen[s] != stamp {
+                self.seen[s] = stamp;
+                self.parent[s] = s as u32;
+                self.queue.push_back(s as u32);
+            }
+        }
+        while let Some(s) = self.queue.pop_front() {
+            let (t, b) = (s as usize / n, s as usize % n);
+            for w in g.neighbors(b) {
+                if !open[w] {
+                    continue;
+                }
+                let next = if w == t { b * n + w } else { t * n + w };
+                if self.seen[next] == stamp {
+                    continue;
+                }
+                self.seen[next] = stamp;
+                self.parent[next] = s;
+                if next / n == target {
+                    return Some(self.blank_walk(next));
+                }
+                self.queue.push_back(next as u32);
+            }
+        }
+        None
+    }
+
+    /// The blank's vertices from the start state to `end`.
+    fn blank_walk(&self, end: usize) -> Vec<usize> {
+        let mut walk = vec![end % self.n];
+        let mut s = end;
+        while self.parent[s] as usize != s {
+            s = self.parent[s] as usize;
+            walk.push(s % self.n);
+        }
+        walk.reverse();
+        walk
+    }
+}
+
+/// Moves the blank on `walk[0]` along `walk`: each step slides the tile on the next vertex
+/// into it (none when that vertex is blank too: the active blank changes).
+fn follow(work: &mut Work, g: &OpenCells, walk: &[usize]) -> Result<(), Stuck> {
+    for step in walk.windows(2) {
+        let (b, w) = (g.cell(step[0]), g.cell(step[1]));
+        if work.board.cell(w) != Cell::Blank {
+            work.slide(w, b)?;
+        }
+    }
+    Ok(())
+}
+
+/// Brings `tile` to vertex `target`: a shortest walk of one blank when there is one, else the
+/// exact mover on the open cells.
+fn place(
+    work: &mut Work,
+    g: &OpenCells,
+    search: &mut PairSearch,
+    frozen: &[bool],
+    tile: TileId,
+    target: usize,
+) -> Result<(), Stuck> {
+    let at = work
+        .board
+        .position(tile)
+        .and_then(|c| g.vertex(c))
+        .ok_or_else(|| Stuck::Internal(format!("tile {tile} left its region")))?;
+    if at == target {
+        return Ok(());
+    }
+    let open: Vec<bool> = frozen.iter().map(|&f| !f).collect();
+    let blanks: Vec<usize> = (0..g.len())
+        .filter(|&v| open[v] && work.board.cell(g.cell(v)) == Cell::Blank)
+        .collect();
+    if let Some(walk) = search.walk(g, &open, at, &blanks, target) {
+        return follow(work, g, &walk);
+    }
+    let part = OpenCells::new(
+        work.board.rows(),
+        work.board.cols(),
+        (0..g.len())
+            .filter(|&u| open[u])
+            .map(|u| g.cell(u))
+            .collect(),
+    );
+    let local = part.vertex(g.cell(target)).expect("the target is open");
+    move_tile(work, &part, tile, local)
+}
+
+/// The bounding box of the cells still to fill, in board rows and columns (inclusive).
+struct Bounds {
+    r0: usize,
+    r1: usize,
+    c0: usize,
+    c1: usize,
+}
+
+/// A line to fill next: a row (else a column) of the box, from its start (else its end).
+#[derive(Clone, Copy)]
+struct Line {
+    row: bool,
+    forward: bool,
+}
+
+/// One bit of a seeded sequence (splitmix64), for [`PeelOrder::Mixed`].
+fn coin(state: &mut u64) -> bool {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    (z ^ (z >> 31)) & 1 == 1
+}
+
+impl PeelOrder {
+    /// The next line of a box of `rows × width` cells (both at least 2, not both 2).
+    fn next(self, rows: usize, width: usize, state: &mut u64) -> Line {
+        let (row, forward) = match self {
+            PeelOrder::Longer => (rows >= width, true),
+            PeelOrder::RowsFirst => (rows > 2, true),
+            PeelOrder::ColumnsFirst => (width <= 2, true),
+            PeelOrder::Mixed(_) => {
+                let row = if rows <= 2 {
+                    false
+                } else {
+                    width <= 2 || coin(state)
+                };
+                (row, coin(state))
+            }
+        };
+        Line { row, forward }
+    }
+}
+
+/// The region's cells as lines to fill in turn (see the module documentation): rows from
+/// the top when the goal's blanks lie in the lower half (else from the bottom), columns from
+/// the left when they lie in the right half (else from the right); the last line is the 2×2
+/// box left. Walls are skipped. `O(box)`.
+pub fn line_order(g: &OpenCells, goal: &[Cell], order: PeelOrder) -> Vec<Vec<usize>> {
+    if g.is_empty() {
+        return Vec::new();
+    }
+    let cols = g.board_cols();
+    let mut b = Bounds {
+        r0: usize::MAX,
+        r1: 0,
+        c0: usize::MAX,
+        c1: 0,
+    };
+    for &c in g.cells() {
+        (b.r0, b.r1) = (b.r0.min(c / cols), b.r1.max(c / cols));
+        (b.c0, b.c1) = (b.c0.min(c % cols), b.c1.max(c % cols));
+    }
+    let blanks: Vec<usize> = (0..g.len())
+        .filter(|&v| goal[v] == Cell::Blank)
+        .map(|v| g.cell(v))
+        .collect();
+    // Twice the blanks' mean row and column (the box's far side when there are none).
+    let twice = |f: &dyn Fn(usize) -> usize, far: usize| {
+        if blanks.is_empty() {
+            2 * far
+        } else {
+            2 * blanks.iter().map(|&c| f(c)).sum::<usize>() / blanks.len()
+        }
+    };
+    let down = twice(&|c| c / cols, b.r1) >= b.r0 + b.r1;
+    let right = twice(&|c| c % cols, b.c1) >= b.c0 + b.c1;
+    let at = |r: usize, c: usize| g.vertex(r * cols + c);
+    let mut state = match order {
+        PeelOrder::Mixed(seed) => seed,
+        _ => 0,
+    };
+    let mut lines = Vec::new();
+    while b.r1 - b.r0 >= 2 || b.c1 - b.c0 >= 2 {
+        let (rows, width) = (b.r1 - b.r0 + 1, b.c1 - b.c0 + 1);
+        let line = order.next(rows, width, &mut state);
+        lines.push(if line.row {
+            let r = if down { b.r0 } else { b.r1 };
+            if down {
+                b.r0 += 1;
+            } else {
+                b.r1 -= 1;
+            }
+            let ahead = right == line.forward;
+            (0..width)
+                .filter_map(|k| at(r, if ahead { b.c0 + k } else { b.c1 - k }))
+                .collect()
+        } else {
+            let c = if right { b.c0 } else { b.c1 };
+            if right {
+                b.c0 += 1;
+            } else {
+                b.c1 -= 1;
+            }
+            let ahead = down == line.forward;
+            (0..rows)
+                .filter_map(|k| at(if ahead { b.r0 + k } else { b.r1 - k }, c))
+                .collect()
+        });
+    }
+    lines.push(
+        (b.r0..=b.r1)
+            .flat_map(|r| (b.c0..=b.c1).map(move |c| (r, c)))
+            .filter_map(|(r, c)| at(r, c))
+            .collect(),
+    );
+    lines
+}
+
+/// True when freezing `v` leaves a dead-end corridor of open cells, one with a tile's goal
+/// on it, at least as long as the blanks are many: its tip can then no longer be filled (a
+/// tile reaches the tip of a corridor of `k` cells only with `k + 1` blanks in it).
+/// `O(corridor)`.
+fn traps(g: &OpenCells, frozen: &[bool], goal: &[Cell], v: usize, holes: usize) -> bool {
+    let open = |u: usize| u != v && !frozen[u];
+    let degree = |u: usize| g.neighbors(u).filter(|&w| open(w)).count();
+    g.neighbors(v).filter(|&w| open(w)).any(|w| {
+        if degree(w) > 2 {
+            return false;
+        }
+        // Walk both ways along cells of degree ≤ 2 from w.
+        let mut len = 1;
+        let mut tip = degree(w) <= 1;
+        let mut tile = matches!(goal[w], Cell::Tile(_));
+        for first in g.neighbors(w).filter(|&u| open(u)) {
+            let (mut prev, mut at) = (w, first);
+            loop {
+                let d = degree(at);
+                if d > 2 {
+                    break;
+                }
+                len += 1;
+                tile |= matches!(goal[at], Cell::Tile(_));
+                if d <= 1 {
+                    tip = true;
+                    break;
+                }
+                let Some(next) = g.neighbors(at).find(|&u| open(u) && u != prev) else {
+                    break;
+                };
+                if next == w {
+                    break;
+                }
+                (prev, at) = (at, next);
+            }
+        }
+        tip && tile && len >= holes
+    })
+}
+
+/// How far from a cell that cannot be filled frozen cells are thawed to let its tile in.
+const THAW_RADIUS: usize = 2;
+
+/// Fills `v` with `tile` after thawing the frozen cells within [`THAW_RADIUS`] of it, then
+/// fills the thawed cells again in their order; true when all of it worked (else every move
+/// is taken back and the frozen cells are as they were).
+#[allow(clippy::too_many_arguments)]
+fn place_thawing(
+    work: &mut Work,
+    g: &OpenCells,
+    search: &mut PairSearch,
+    frozen: &mut [bool],
+    goal: &[Cell],
+    rank: &[usize],
+    tile: TileId,
+    v: usize,
+) -> bool {
+    let near = g.distances(v, |_| true);
+    let mut thawed: Vec<usize> = (0..g.len())
+        .filter(|&u| frozen[u] && near[u] <= THAW_RADIUS)
+        .collect();
+    if thawed.is_empty() {
+        return false;
+    }
+    thawed.sort_by_key(|&u| rank[u]);
+    let mark = work.mark();
+    for &u in &thawed {
+        frozen[u] = false;
+    }
+    let mut ok = place(work, g, search, frozen, tile, v).is_ok();
+    if ok {
+        frozen[v] = true;
+        for &u in &thawed {
+            let Cell::Tile(t) = goal[u] else { continue };
+            if !still_connected(g, frozen, u) || place(work, g, search, frozen, t, u).is_err() {
+                ok = false;
+                break;
+            }
+            frozen[u] = true;
+        }
+    }
+    if !ok {
+        work.undo_since(mark);
+        frozen[v] = false;
+        for &u in &thawed {
+            frozen[u] = true;
+        }
+    }
+    ok
+}
+
+/// Runs the exact placement pass on region `g` (at most [`MAX_CELLS`] vertices) towards
+/// `goal` (contents by vertex), its lines in `order`, and returns which vertices it froze,
+/// each holding its goal tile. Goal blanks are left open. Moves are recorded with
+/// [`Phase::Serial`]; the pass stops at the work's deadline.
+///
+/// # Complexity
+/// Per placement one search of `O(n²)` states at most (`n` open cells), usually far fewer:
+/// it stops at the first state with the tile home; `O(n)` per cell and round for the
+/// connectivity check.
+pub fn settle(work: &mut Work, g: &OpenCells, goal: &[Cell], order: PeelOrder) -> Vec<bool> {
+    let n = g.len();
+    let mut frozen = vec![false; n];
+    let mut search = PairSearch::new(n);
+    let holes = (0..n)
+        .filter(|&v| work.board.cell(g.cell(v)) == Cell::Blank)
+        .count();
+    let phase = work.phase;
+    work.phase = Phase::Serial;
+    let lines = line_order(g, goal, order);
+    let mut rank = vec![usize::MAX; n];
+    for (k, &v) in lines.iter().flatten().enumerate() {
+        rank[v] = k;
+    }
+    'lines: for line in &lines {
+        loop {
+            let mut placed = 0;
+            for &v in line {
+                let Cell::Tile(t) = goal[v] else { continue };
+                if frozen[v] || !still_connected(g, &frozen, v) || traps(g, &frozen, goal, v, holes)
+                {
+                    continue;
+                }
+                let mark = work.mark();
+                match place(work, g, &mut search, &frozen, t, v) {
+                    Ok(()) => {
+                        frozen[v] = true;
+                        placed += 1;
+                    }
+                    Err(Stuck::TimeLimit) => {
+                        work.undo_since(mark);
+                        break 'lines;
+                    }
+                    Err(_) => {
+                        work.undo_since(mark);
+                        if place_thawing(work, g, &mut search, &mut frozen, goal, &rank, t, v) {
+                            placed += 1;
+                        }
+                    }
+                }
+            }
+            if placed == 0 {
+                break;
+            }
+        }
+    }
+    work.phase = phase;
+    frozen
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate::{instance_rng, random_walk, random_walls, solved};
+
+    /// A walled board as `sbp gen` draws one: random walls, a random walk from the goal.
+    fn board(
+        rows: usize,
+        cols: usize,
+        blanks: usize,
+        seed: u64,
+    ) -> (crate::puzzle::Puzzle, OpenCells) {
+        let mut rng = instance_rng(seed, &[rows as u64, cols as u64]);
+        let walls = random_walls(rows, cols, rows * cols / 10, &mut rng);
+        let mut p = solved(rows, cols, blanks, &walls);
+        random_walk(&mut p.start, 50 * rows * cols, &mut rng);
+        let g = OpenCells::of_open(&p.goal);
+        (p, g)
+    }
+
+    #[test]
+    fn every_order_lists_every_open_cell_once() {
+        for seed in 0..6 {
+            let (p, g) = board(7 + seed as usize, 12 - seed as usize, 2, seed);
+            let goal: Vec<Cell> = g.cells().iter().map(|&c| p.goal.cell(c)).collect();
+            for order in PeelOrder::ALL.into_iter().chain([PeelOrder::Mixed(seed)]) {
+                let mut seen = vec![0; g.len()];
+                for v in line_order(&g, &goal, order).into_iter().flatten() {
+                    seen[v] += 1;
+                }
+                assert!(seen.iter().all(|&k| k == 1), "{order:?}: {seen:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn frozen_cells_hold_their_tiles_and_the_rest_stays_connected() {
+        for seed in 0..6 {
+            let (p, g) = board(12, 12, 1 + seed as usize % 2, seed);
+            let goal: Vec<Cell> = g.cells().iter().map(|&c| p.goal.cell(c)).collect();
+            let order = PeelOrder::Mixed(seed);
+            let mut work = Work::new(p.start.clone(), Phase::Transport);
+            let frozen = settle(&mut work, &g, &goal, order);
+            let placed = frozen.iter().filter(|&&f| f).count();
+            // Measured 57–91 of 130 on these six boards: a guard against a pass that stalls.
+            assert!(placed >= g.len() / 3, "only {placed} of {}", g.len());
+            for v in (0..g.len()).filter(|&v| frozen[v]) {
+                assert_eq!(work.board.cell(g.cell(v)), goal[v]);
+            }
+            let open: Vec<usize> = (0..g.len())
+                .filter(|&v| !frozen[v])
+                .map(|v| g.cell(v))
+                .collect();
+            let part = OpenCells::new(12, 12, open);
+            assert_eq!(part.components().1, 1);
+            // The moves made replay from the start to the board the pass left.
+            let moves: Vec<_> = work.moves.iter().map(|&(m, _)| m).collect();
+            assert_eq!(p.start.replay(&moves).unwrap(), work.board);
+        }
+    }
+}
