@@ -18,8 +18,6 @@
 //! cells and leaves the rest, scattered, to exchanges at 70–100 moves a tile. Filled in lines,
 //! the open cells stay one block near the blanks' goal longer, and fewer are left.
 
-use std::collections::VecDeque;
-
 use super::mover::move_tile;
 use super::peel::still_connected;
 use super::work::Work;
@@ -54,14 +52,80 @@ impl PeelOrder {
     ];
 }
 
+/// The price of one move in a placement's search: [`STEP`], plus [`AWAY`] when the tile
+/// the blank displaces is pushed farther from its goal (on the board before the walk), so
+/// that a walk several moves longer that scatters fewer tiles wins; stepping onto another
+/// blank costs 1 (no move is made).
+const STEP: u32 = 4;
+
+/// See [`STEP`]. Chosen on eight walled 16×16 boards (`--seed 3..10`), best of 10 line
+/// orders each, total moves: `AWAY` 0 (shortest walks only) 65 600, 2: 59 916, 8: 58 620,
+/// 16: 56 382, 40: 55 032; best of 30 orders: 16: 53 566, 32: 52 224 (before: 62 758). A
+/// run takes about twice as long as with shortest walks.
+const AWAY: u32 = 32;
+
+/// What a placement's step costs: the goal vertex of every tile and the breadth-first
+/// distances between vertices (`n²` entries).
+struct Costs {
+    n: usize,
+    home: Vec<u32>,
+    dist: Vec<u16>,
+    away: u32,
+}
+
+impl Costs {
+    fn new(g: &OpenCells, goal: &[Cell]) -> Costs {
+        let n = g.len();
+        let mut home = Vec::new();
+        for (v, &c) in goal.iter().enumerate() {
+            if let Cell::Tile(t) = c {
+                let t = t as usize;
+                if home.len() <= t {
+                    home.resize(t + 1, u32::MAX);
+                }
+                home[t] = v as u32;
+            }
+        }
+        let mut dist = Vec::with_capacity(n * n);
+        for v in 0..n {
+            dist.extend(
+                g.distances_from(v)
+                    .iter()
+                    .map(|&d| d.min(u32::from(u16::MAX)) as u16),
+            );
+        }
+        Costs {
+            n,
+            home,
+            dist,
+            away: AWAY,
+        }
+    }
+
+    /// The cost of the blank's step from `b` to `w`, where tile `x` stands.
+    fn step(&self, b: usize, w: usize, x: TileId) -> u32 {
+        let h = self.home.get(x as usize).copied().unwrap_or(u32::MAX);
+        if h == u32::MAX {
+            return STEP;
+        }
+        let h = h as usize;
+        if self.dist[b * self.n + h] > self.dist[w * self.n + h] {
+            STEP + self.away
+        } else {
+            STEP
+        }
+    }
+}
+
 /// The breadth-first search over (tile, blank) pairs, its tables kept between placements.
 struct PairSearch {
     n: usize,
     /// The stamp of the search that reached a state (`tile · n + blank`).
     seen: Vec<u32>,
+    dist: Vec<u32>,
     parent: Vec<u32>,
     stamp: u32,
-    queue: VecDeque<u32>,
+    buckets: Vec<Vec<u32>>,
 }
 
 impl PairSearch {
@@ -69,15 +133,20 @@ impl PairSearch {
         PairSearch {
             n,
             seen: vec![0; n * n],
+            dist: vec![0; n * n],
             parent: vec![0; n * n],
             stamp: 0,
-            queue: VecDeque::new(),
+            buckets: Vec::new(),
         }
     }
 
-    /// The blank's vertices along a shortest walk (one active blank, the others counted as
+    /// The blank's vertices along the cheapest walk (one active blank, the others counted as
     /// tiles) that brings the tile on `from` to `target` through vertices where `open` holds,
-    /// starting from any of `blanks`; `None` when one blank cannot do it. `O(n²)`.
+    /// starting from any of `blanks`; `None` when one blank cannot do it. A step of the
+    /// blank from `b` to `w` with the tile on `t` costs `cost(t, b, w)`, at least 1 and at
+    /// most `max_cost` (Dial's buckets; all costs equal make it breadth first).
+    /// `O(n² · max_cost)`.
+    #[allow(clippy::too_many_arguments)]
     fn walk(
         &mut self,
         g: &OpenCells,
@@ -85,36 +154,58 @@ impl PairSearch {
         from: usize,
         blanks: &[usize],
         target: usize,
+        cost: impl Fn(usize, usize, usize) -> u32,
+        max_cost: u32,
     ) -> Option<Vec<usize>> {
         let n = self.n;
         self.stamp += 1;
         let stamp = self.stamp;
-        self.queue.clear();
+        let k = max_cost as usize + 1;
+        self.buckets.resize_with(k, Vec::new);
+        for b in &mut self.buckets {
+            b.clear();
+        }
+        let mut pending = 0usize;
         for &b in blanks {
             let s = from * n + b;
             if self.seen[s] != stamp {
                 self.seen[s] = stamp;
+                self.dist[s] = 0;
                 self.parent[s] = s as u32;
-                self.queue.push_back(s as u32);
+                self.buckets[0].push(s as u32);
+                pending += 1;
             }
         }
-        while let Some(s) = self.queue.pop_front() {
-            let (t, b) = (s as usize / n, s as usize % n);
-            for w in g.neighbors(b) {
-                if !open[w] {
+        let mut d = 0u32;
+        while pending > 0 {
+            let slot = d as usize % k;
+            while let Some(s) = self.buckets[slot].pop() {
+                pending -= 1;
+                let s = s as usize;
+                if self.dist[s] != d {
                     continue;
                 }
-                let next = if w == t { b * n + w } else { t * n + w };
-                if self.seen[next] == stamp {
-                    continue;
+                let (t, b) = (s / n, s % n);
+                if t == target {
+                    return Some(self.blank_walk(s));
                 }
-                self.seen[next] = stamp;
-                self.parent[next] = s;
-                if next / n == target {
-                    return Some(self.blank_walk(next));
+                for w in g.neighbors(b) {
+                    if !open[w] {
+                        continue;
+                    }
+                    let next = if w == t { b * n + w } else { t * n + w };
+                    let nd = d + cost(t, b, w);
+                    if self.seen[next] == stamp && self.dist[next] <= nd {
+                        continue;
+                    }
+                    self.seen[next] = stamp;
+                    self.dist[next] = nd;
+                    self.parent[next] = s as u32;
+                    self.buckets[nd as usize % k].push(next as u32);
+                    pending += 1;
                 }
-                self.queue.push_back(next as u32);
             }
+            d += 1;
         }
         None
     }
@@ -150,6 +241,7 @@ fn place(
     work: &mut Work,
     g: &OpenCells,
     search: &mut PairSearch,
+    costs: &Costs,
     frozen: &[bool],
     tile: TileId,
     target: usize,
@@ -166,7 +258,14 @@ fn place(
     let blanks: Vec<usize> = (0..g.len())
         .filter(|&v| open[v] && work.board.cell(g.cell(v)) == Cell::Blank)
         .collect();
-    if let Some(walk) = search.walk(g, &open, at, &blanks, target) {
+    let board = &work.board;
+    let step = |t: usize, b: usize, w: usize| match board.cell(g.cell(w)) {
+        Cell::Tile(x) if w != t => costs.step(b, w, x),
+        Cell::Tile(_) => STEP,
+        _ => 1,
+    };
+    let found = search.walk(g, &open, at, &blanks, target, step, STEP + costs.away);
+    if let Some(walk) = found {
         return follow(work, g, &walk);
     }
     let part = OpenCells::new(
@@ -352,6 +451,7 @@ fn place_thawing(
     work: &mut Work,
     g: &OpenCells,
     search: &mut PairSearch,
+    costs: &Costs,
     frozen: &mut [bool],
     goal: &[Cell],
     rank: &[usize],
@@ -370,12 +470,14 @@ fn place_thawing(
     for &u in &thawed {
         frozen[u] = false;
     }
-    let mut ok = place(work, g, search, frozen, tile, v).is_ok();
+    let mut ok = place(work, g, search, costs, frozen, tile, v).is_ok();
     if ok {
         frozen[v] = true;
         for &u in &thawed {
             let Cell::Tile(t) = goal[u] else { continue };
-            if !still_connected(g, frozen, u) || place(work, g, search, frozen, t, u).is_err() {
+            if !still_connected(g, frozen, u)
+                || place(work, g, search, costs, frozen, t, u).is_err()
+            {
                 ok = false;
                 break;
             }
@@ -405,6 +507,7 @@ pub fn settle(work: &mut Work, g: &OpenCells, goal: &[Cell], order: PeelOrder) -
     let n = g.len();
     let mut frozen = vec![false; n];
     let mut search = PairSearch::new(n);
+    let costs = Costs::new(g, goal);
     let holes = (0..n)
         .filter(|&v| work.board.cell(g.cell(v)) == Cell::Blank)
         .count();
@@ -425,7 +528,7 @@ pub fn settle(work: &mut Work, g: &OpenCells, goal: &[Cell], order: PeelOrder) -
                     continue;
                 }
                 let mark = work.mark();
-                match place(work, g, &mut search, &frozen, t, v) {
+                match place(work, g, &mut search, &costs, &frozen, t, v) {
                     Ok(()) => {
                         frozen[v] = true;
                         placed += 1;
@@ -436,7 +539,17 @@ pub fn settle(work: &mut Work, g: &OpenCells, goal: &[Cell], order: PeelOrder) -
                     }
                     Err(_) => {
                         work.undo_since(mark);
-                        if place_thawing(work, g, &mut search, &mut frozen, goal, &rank, t, v) {
+                        if place_thawing(
+                            work,
+                            g,
+                            &mut search,
+                            &costs,
+                            &mut frozen,
+                            goal,
+                            &rank,
+                            t,
+                            v,
+                        ) {
                             placed += 1;
                         }
                     }
