@@ -23,7 +23,7 @@ use super::peel::still_connected;
 use super::work::Work;
 use crate::cells::OpenCells;
 use crate::puzzle::{Cell, TileId};
-use crate::solution::{Phase, Stuck};
+use crate::solution::{Blocked, Phase, Stuck};
 
 /// Regions with more open cells than this get the field pass instead: one placement's search
 /// may visit every pair of open cells.
@@ -276,6 +276,14 @@ fn place(
             .map(|u| g.cell(u))
             .collect(),
     );
+    // The exact mover needs a connected graph: the open cells are not always one piece
+    // while thawed cells are refilled.
+    if part.components().1 != 1 {
+        return Err(Stuck::Blocked(Blocked::CannotReach {
+            tile,
+            vertex: target,
+        }));
+    }
     let local = part.vertex(g.cell(target)).expect("the target is open");
     move_tile(work, &part, tile, local)
 }
