@@ -29,6 +29,7 @@ fn main() {
         let p = Puzzle::parse(&text, &path).unwrap();
         let fixed: Vec<usize> = std::iter::once(FirstPass::Field)
             .chain(PeelOrder::ALL.map(FirstPass::Exact))
+            .chain([FirstPass::Exact(PeelOrder::Greedy)])
             .map(|pass| run(&p, pass).len())
             .collect();
         let t = std::time::Instant::now();

@@ -212,7 +212,10 @@ fn exact_first_pass_solves_generated_walled_boards_in_every_order() {
             start,
             goal: goal.goal.clone(),
         };
-        for order in PeelOrder::ALL.into_iter().chain([PeelOrder::Mixed(i)]) {
+        for order in PeelOrder::ALL
+            .into_iter()
+            .chain([PeelOrder::Mixed(i), PeelOrder::Greedy])
+        {
             let (moves, _) = complete_with(
                 &p,
                 &p.start,
@@ -247,7 +250,7 @@ proptest! {
         let mut start = goal.goal.clone();
         random_walk(&mut start, 40 * cells, &mut rng);
         let p = Puzzle { labels: goal.labels.clone(), start, goal: goal.goal.clone() };
-        let order = [PeelOrder::Longer, PeelOrder::RowsFirst, PeelOrder::ColumnsFirst, PeelOrder::Mixed(seed)][seed as usize % 4];
+        let order = [PeelOrder::Longer, PeelOrder::RowsFirst, PeelOrder::ColumnsFirst, PeelOrder::Mixed(seed), PeelOrder::Greedy][seed as usize % 5];
         let planned = complete_with(&p, &p.start, 2.0, None, &sbp::agents::complete_rectangle, FirstPass::Exact(order));
         prop_assert!(planned.is_ok(), "{order:?} {:?}\n{}", planned.err(), p.to_text(false));
         let plain: Vec<Move> = planned.unwrap().0.into_iter().map(|(m, _)| m).collect();

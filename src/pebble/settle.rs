@@ -41,10 +41,15 @@ pub enum PeelOrder {
     /// Row or column drawn at random for each line, and each line's direction too (seeded:
     /// the same seed gives the same order).
     Mixed(u64),
+    /// Each line chosen by trying every row and column that may come next, either way, and
+    /// keeping the one that cost the fewest moves, a cell it could not fill counted as
+    /// [`LEFT_COST`] moves (five fills per line).
+    Greedy,
 }
 
 impl PeelOrder {
-    /// Every order, the default first.
+    /// The fixed orders, the default first ([`PeelOrder::Greedy`] is not among them: it
+    /// costs five runs).
     pub const ALL: [PeelOrder; 3] = [
         PeelOrder::Longer,
         PeelOrder::RowsFirst,
@@ -288,19 +293,123 @@ fn place(
     move_tile(work, &part, tile, local)
 }
 
-/// The bounding box of the cells still to fill, in board rows and columns (inclusive).
+/// The bounding box of the cells still to fill, in board rows and columns (inclusive), and
+/// the sides the peel moves towards (where the goal's blanks are).
+#[derive(Debug, Clone, Copy)]
 struct Bounds {
     r0: usize,
     r1: usize,
     c0: usize,
     c1: usize,
+    down: bool,
+    right: bool,
 }
 
 /// A line to fill next: a row (else a column) of the box, from its start (else its end).
-#[derive(Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 struct Line {
     row: bool,
     forward: bool,
+}
+
+impl Bounds {
+    /// The box of `g`'s cells; rows are peeled from the top when the goal's blanks lie in the
+    /// lower half (else from the bottom), columns from the left when they lie in the right
+    /// half (else from the right). `None` for an empty region. `O(V)`.
+    fn of(g: &OpenCells, goal: &[Cell]) -> Option<Bounds> {
+        let cols = g.board_cols();
+        let rows = g.cells().iter().map(|&c| c / cols);
+        let cs = g.cells().iter().map(|&c| c % cols);
+        let (r0, r1) = (rows.clone().min()?, rows.max()?);
+        let (c0, c1) = (cs.clone().min()?, cs.max()?);
+        let blanks: Vec<usize> = (0..g.len())
+            .filter(|&v| goal[v] == Cell::Blank)
+            .map(|v| g.cell(v))
+            .collect();
+        // Twice the blanks' mean row and column (the box's far side when there are none).
+        let twice = |f: &dyn Fn(usize) -> usize, far: usize| {
+            if blanks.is_empty() {
+                2 * far
+            } else {
+                2 * blanks.iter().map(|&c| f(c)).sum::<usize>() / blanks.len()
+            }
+        };
+        Some(Bounds {
+            r0,
+            r1,
+            c0,
+            c1,
+            down: twice(&|c| c / cols, r1) >= r0 + r1,
+            right: twice(&|c| c % cols, c1) >= c0 + c1,
+        })
+    }
+
+    fn rows(&self) -> usize {
+        self.r1 - self.r0 + 1
+    }
+
+    fn width(&self) -> usize {
+        self.c1 - self.c0 + 1
+    }
+
+    /// True once a 2×2 box (or a smaller one) is left.
+    fn last(&self) -> bool {
+        self.rows() <= 2 && self.width() <= 2
+    }
+
+    /// The lines that may come next: rows only while more than two are left, columns
+    /// likewise, each either way.
+    fn options(&self) -> Vec<Line> {
+        let mut out = Vec::with_capacity(4);
+        for row in [true, false] {
+            if (row && self.rows() > 2) || (!row && self.width() > 2) {
+                for forward in [true, false] {
+                    out.push(Line { row, forward });
+                }
+            }
+        }
+        out
+    }
+
+    /// The cells of `line` (walls skipped), and the box without it.
+    fn take(&self, g: &OpenCells, line: Line) -> (Vec<usize>, Bounds) {
+        let cols = g.board_cols();
+        let at = |r: usize, c: usize| g.vertex(r * cols + c);
+        let mut rest = *self;
+        let cells = if line.row {
+            let r = if self.down { self.r0 } else { self.r1 };
+            if self.down {
+                rest.r0 += 1;
+            } else {
+                rest.r1 -= 1;
+            }
+            let ahead = self.right == line.forward;
+            (0..self.width())
+                .filter_map(|k| at(r, if ahead { self.c0 + k } else { self.c1 - k }))
+                .collect()
+        } else {
+            let c = if self.right { self.c0 } else { self.c1 };
+            if self.right {
+                rest.c0 += 1;
+            } else {
+                rest.c1 -= 1;
+            }
+            let ahead = self.down == line.forward;
+            (0..self.rows())
+                .filter_map(|k| at(if ahead { self.r0 + k } else { self.r1 - k }, c))
+                .collect()
+        };
+        (cells, rest)
+    }
+
+    /// The cells of the box, row by row.
+    fn cells(&self, g: &OpenCells) -> Vec<usize> {
+        let cols = g.board_cols();
+        (self.r0..=self.r1)
+            .flat_map(|r| (self.c0..=self.c1).map(move |c| r * cols + c))
+            .filter_map(|c| g.vertex(c))
+            .collect()
+    }
 }
 
 /// One bit of a seeded sequence (splitmix64), for [`PeelOrder::Mixed`].
@@ -313,8 +422,9 @@ fn coin(state: &mut u64) -> bool {
 }
 
 impl PeelOrder {
-    /// The next line of a box of `rows × width` cells (both at least 2, not both 2).
-    fn next(self, rows: usize, width: usize, state: &mut u64) -> Line {
+    /// The next line of a box of `rows × width` cells (not both 2 or less); `None` for
+    /// [`PeelOrder::Greedy`], which chooses by trying.
+    fn next(self, rows: usize, width: usize, state: &mut u64) -> Option<Line> {
         let (row, forward) = match self {
             PeelOrder::Longer => (rows >= width, true),
             PeelOrder::RowsFirst => (rows > 2, true),
@@ -327,83 +437,35 @@ impl PeelOrder {
                 };
                 (row, coin(state))
             }
+            PeelOrder::Greedy => return None,
         };
-        Line { row, forward }
+        Some(Line { row, forward })
     }
 }
 
-/// The region's cells as lines to fill in turn (see the module documentation): rows from
-/// the top when the goal's blanks lie in the lower half (else from the bottom), columns from
-/// the left when they lie in the right half (else from the right); the last line is the 2×2
+/// The region's cells as lines to fill in turn (see the module documentation) in a fixed
+/// `order` (for [`PeelOrder::Greedy`], as [`PeelOrder::Longer`]); the last line is the 2×2
 /// box left. Walls are skipped. `O(box)`.
-pub fn line_order(g: &OpenCells, goal: &[Cell], order: PeelOrder) -> Vec<Vec<usize>> {
-    if g.is_empty() {
+#[cfg(test)]
+fn line_order(g: &OpenCells, goal: &[Cell], order: PeelOrder) -> Vec<Vec<usize>> {
+    let Some(mut b) = Bounds::of(g, goal) else {
         return Vec::new();
-    }
-    let cols = g.board_cols();
-    let mut b = Bounds {
-        r0: usize::MAX,
-        r1: 0,
-        c0: usize::MAX,
-        c1: 0,
     };
-    for &c in g.cells() {
-        (b.r0, b.r1) = (b.r0.min(c / cols), b.r1.max(c / cols));
-        (b.c0, b.c1) = (b.c0.min(c % cols), b.c1.max(c % cols));
-    }
-    let blanks: Vec<usize> = (0..g.len())
-        .filter(|&v| goal[v] == Cell::Blank)
-        .map(|v| g.cell(v))
-        .collect();
-    // Twice the blanks' mean row and column (the box's far side when there are none).
-    let twice = |f: &dyn Fn(usize) -> usize, far: usize| {
-        if blanks.is_empty() {
-            2 * far
-        } else {
-            2 * blanks.iter().map(|&c| f(c)).sum::<usize>() / blanks.len()
-        }
-    };
-    let down = twice(&|c| c / cols, b.r1) >= b.r0 + b.r1;
-    let right = twice(&|c| c % cols, b.c1) >= b.c0 + b.c1;
-    let at = |r: usize, c: usize| g.vertex(r * cols + c);
     let mut state = match order {
         PeelOrder::Mixed(seed) => seed,
         _ => 0,
     };
     let mut lines = Vec::new();
-    while b.r1 - b.r0 >= 2 || b.c1 - b.c0 >= 2 {
-        let (rows, width) = (b.r1 - b.r0 + 1, b.c1 - b.c0 + 1);
-        let line = order.next(rows, width, &mut state);
-        lines.push(if line.row {
-            let r = if down { b.r0 } else { b.r1 };
-            if down {
-                b.r0 += 1;
-            } else {
-                b.r1 -= 1;
-            }
-            let ahead = right == line.forward;
-            (0..width)
-                .filter_map(|k| at(r, if ahead { b.c0 + k } else { b.c1 - k }))
-                .collect()
-        } else {
-            let c = if right { b.c0 } else { b.c1 };
-            if right {
-                b.c0 += 1;
-            } else {
-                b.c1 -= 1;
-            }
-            let ahead = down == line.forward;
-            (0..rows)
-                .filter_map(|k| at(if ahead { b.r0 + k } else { b.r1 - k }, c))
-                .collect()
-        });
+    while !b.last() {
+        let line = order
+            .next(b.rows(), b.width(), &mut state)
+            .or_else(|| PeelOrder::Longer.next(b.rows(), b.width(), &mut state))
+            .expect("fixed orders always name a line");
+        let (cells, rest) = b.take(g, line);
+        lines.push(cells);
+        b = rest;
     }
-    lines.push(
-        (b.r0..=b.r1)
-            .flat_map(|r| (b.c0..=b.c1).map(move |c| (r, c)))
-            .filter_map(|(r, c)| at(r, c))
-            .collect(),
-    );
+    lines.push(b.cells(g));
     lines
 }
 
@@ -451,55 +513,143 @@ fn traps(g: &OpenCells, frozen: &[bool], goal: &[Cell], v: usize, holes: usize) 
 /// How far from a cell that cannot be filled frozen cells are thawed to let its tile in.
 const THAW_RADIUS: usize = 2;
 
-/// Fills `v` with `tile` after thawing the frozen cells within [`THAW_RADIUS`] of it, then
-/// fills the thawed cells again in their order; true when all of it worked (else every move
-/// is taken back and the frozen cells are as they were).
-#[allow(clippy::too_many_arguments)]
-fn place_thawing(
-    work: &mut Work,
-    g: &OpenCells,
-    search: &mut PairSearch,
-    costs: &Costs,
-    frozen: &mut [bool],
-    goal: &[Cell],
-    rank: &[usize],
-    tile: TileId,
-    v: usize,
-) -> bool {
-    let near = g.distances(v, |_| true);
-    let mut thawed: Vec<usize> = (0..g.len())
-        .filter(|&u| frozen[u] && near[u] <= THAW_RADIUS)
-        .collect();
-    if thawed.is_empty() {
-        return false;
+/// What a cell [`PeelOrder::Greedy`] leaves unfilled counts as, in moves: far more than the
+/// exchange that finishes it (70–100 moves), since the open cells it holds on to split the
+/// lines after it. On eight walled 16×16 boards (one run each): 20 → 66 706 moves in all, 80
+/// → 61 876, 300 and above → 56 980.
+pub const LEFT_COST: usize = 400;
+
+/// The state of one exact placement pass over a region.
+struct Filler<'a> {
+    g: &'a OpenCells,
+    goal: &'a [Cell],
+    holes: usize,
+    search: PairSearch,
+    costs: Costs,
+    frozen: Vec<bool>,
+    /// When each frozen cell was frozen: thawed cells are refilled in this order.
+    rank: Vec<usize>,
+    clock: usize,
+}
+
+impl Filler<'_> {
+    fn freeze(&mut self, v: usize) {
+        self.frozen[v] = true;
+        self.rank[v] = self.clock;
+        self.clock += 1;
     }
-    thawed.sort_by_key(|&u| rank[u]);
-    let mark = work.mark();
-    for &u in &thawed {
-        frozen[u] = false;
-    }
-    let mut ok = place(work, g, search, costs, frozen, tile, v).is_ok();
-    if ok {
-        frozen[v] = true;
-        for &u in &thawed {
-            let Cell::Tile(t) = goal[u] else { continue };
-            if !still_connected(g, frozen, u)
-                || place(work, g, search, costs, frozen, t, u).is_err()
-            {
-                ok = false;
+
+    /// Fills what it can of `line`, in rounds until one places nothing; returns how many of
+    /// its tiles' cells are left open.
+    ///
+    /// # Errors
+    /// [`Stuck::TimeLimit`] past the work's deadline (the last placement taken back).
+    fn fill(&mut self, work: &mut Work, line: &[usize]) -> Result<usize, Stuck> {
+        let (g, goal) = (self.g, self.goal);
+        loop {
+            let mut placed = 0;
+            for &v in line {
+                let Cell::Tile(t) = goal[v] else { continue };
+                if self.frozen[v]
+                    || !still_connected(g, &self.frozen, v)
+                    || traps(g, &self.frozen, goal, v, self.holes)
+                {
+                    continue;
+                }
+                let mark = work.mark();
+                match place(work, g, &mut self.search, &self.costs, &self.frozen, t, v) {
+                    Ok(()) => {
+                        self.freeze(v);
+                        placed += 1;
+                    }
+                    Err(Stuck::TimeLimit) => {
+                        work.undo_since(mark);
+                        return Err(Stuck::TimeLimit);
+                    }
+                    Err(_) => {
+                        work.undo_since(mark);
+                        if self.place_thawing(work, t, v) {
+                            placed += 1;
+                        }
+                    }
+                }
+            }
+            if placed == 0 {
                 break;
             }
-            frozen[u] = true;
         }
+        Ok(line
+            .iter()
+            .filter(|&&v| !self.frozen[v] && matches!(goal[v], Cell::Tile(_)))
+            .count())
     }
-    if !ok {
-        work.undo_since(mark);
-        frozen[v] = false;
+
+    /// Fills `v` with `tile` after thawing the frozen cells within [`THAW_RADIUS`] of it,
+    /// then fills the thawed cells again in the order they were first filled; true when all
+    /// of it worked (else every move is taken back and the frozen cells are as they were).
+    fn place_thawing(&mut self, work: &mut Work, tile: TileId, v: usize) -> bool {
+        let g = self.g;
+        let near = g.distances(v, |_| true);
+        let mut thawed: Vec<usize> = (0..g.len())
+            .filter(|&u| self.frozen[u] && near[u] <= THAW_RADIUS)
+            .collect();
+        if thawed.is_empty() {
+            return false;
+        }
+        thawed.sort_by_key(|&u| self.rank[u]);
+        let mark = work.mark();
         for &u in &thawed {
-            frozen[u] = true;
+            self.frozen[u] = false;
         }
+        let (search, costs) = (&mut self.search, &self.costs);
+        let mut ok = place(work, g, search, costs, &self.frozen, tile, v).is_ok();
+        if ok {
+            self.frozen[v] = true;
+            for &u in &thawed {
+                let Cell::Tile(t) = self.goal[u] else {
+                    continue;
+                };
+                if !still_connected(g, &self.frozen, u)
+                    || place(work, g, search, costs, &self.frozen, t, u).is_err()
+                {
+                    ok = false;
+                    break;
+                }
+                self.frozen[u] = true;
+            }
+        }
+        if ok {
+            self.frozen[v] = false;
+            self.freeze(v);
+        } else {
+            work.undo_since(mark);
+            self.frozen[v] = false;
+            for &u in &thawed {
+                self.frozen[u] = true;
+            }
+        }
+        ok
     }
-    ok
+
+    /// Tries every line that may come next from box `b` and returns the cheapest (moves, a
+    /// cell left counted as [`LEFT_COST`]), everything taken back.
+    fn cheapest_line(&mut self, work: &mut Work, b: &Bounds) -> Result<Line, Stuck> {
+        let mut best: Option<(usize, Line)> = None;
+        for line in b.options() {
+            let (cells, _) = b.take(self.g, line);
+            let mark = work.mark();
+            let saved = (self.frozen.clone(), self.rank.clone(), self.clock);
+            let left = self.fill(work, &cells);
+            let cost = work.moves.len() - mark + LEFT_COST * left.as_ref().copied().unwrap_or(0);
+            work.undo_since(mark);
+            (self.frozen, self.rank, self.clock) = saved;
+            left?;
+            if best.is_none_or(|(c, _)| cost < c) {
+                best = Some((cost, line));
+            }
+        }
+        Ok(best.expect("a box larger than 2×2 has a line to take").1)
+    }
 }
 
 /// Runs the exact placement pass on region `g` (at most [`MAX_CELLS`] vertices) towards
@@ -510,66 +660,48 @@ fn place_thawing(
 /// # Complexity
 /// Per placement one search of `O(n²)` states at most (`n` open cells), usually far fewer:
 /// it stops at the first state with the tile home; `O(n)` per cell and round for the
-/// connectivity check.
+/// connectivity check; five times as much with [`PeelOrder::Greedy`].
 pub fn settle(work: &mut Work, g: &OpenCells, goal: &[Cell], order: PeelOrder) -> Vec<bool> {
     let n = g.len();
-    let mut frozen = vec![false; n];
-    let mut search = PairSearch::new(n);
-    let costs = Costs::new(g, goal);
-    let holes = (0..n)
-        .filter(|&v| work.board.cell(g.cell(v)) == Cell::Blank)
-        .count();
+    let mut filler = Filler {
+        g,
+        goal,
+        holes: (0..n)
+            .filter(|&v| work.board.cell(g.cell(v)) == Cell::Blank)
+            .count(),
+        search: PairSearch::new(n),
+        costs: Costs::new(g, goal),
+        frozen: vec![false; n],
+        rank: vec![usize::MAX; n],
+        clock: 0,
+    };
     let phase = work.phase;
     work.phase = Phase::Serial;
-    let lines = line_order(g, goal, order);
-    let mut rank = vec![usize::MAX; n];
-    for (k, &v) in lines.iter().flatten().enumerate() {
-        rank[v] = k;
-    }
-    'lines: for line in &lines {
-        loop {
-            let mut placed = 0;
-            for &v in line {
-                let Cell::Tile(t) = goal[v] else { continue };
-                if frozen[v] || !still_connected(g, &frozen, v) || traps(g, &frozen, goal, v, holes)
-                {
-                    continue;
-                }
-                let mark = work.mark();
-                match place(work, g, &mut search, &costs, &frozen, t, v) {
-                    Ok(()) => {
-                        frozen[v] = true;
-                        placed += 1;
-                    }
-                    Err(Stuck::TimeLimit) => {
-                        work.undo_since(mark);
-                        break 'lines;
-                    }
-                    Err(_) => {
-                        work.undo_since(mark);
-                        if place_thawing(
-                            work,
-                            g,
-                            &mut search,
-                            &costs,
-                            &mut frozen,
-                            goal,
-                            &rank,
-                            t,
-                            v,
-                        ) {
-                            placed += 1;
-                        }
-                    }
-                }
-            }
-            if placed == 0 {
-                break;
-            }
-        }
-    }
+    let _ = run_lines(&mut filler, work, order);
     work.phase = phase;
-    frozen
+    filler.frozen
+}
+
+/// Fills the region line by line in `order` (see [`settle`]).
+fn run_lines(filler: &mut Filler<'_>, work: &mut Work, order: PeelOrder) -> Result<(), Stuck> {
+    let Some(mut b) = Bounds::of(filler.g, filler.goal) else {
+        return Ok(());
+    };
+    let mut state = match order {
+        PeelOrder::Mixed(seed) => seed,
+        _ => 0,
+    };
+    while !b.last() {
+        let line = match order.next(b.rows(), b.width(), &mut state) {
+            Some(line) => line,
+            None => filler.cheapest_line(work, &b)?,
+        };
+        let (cells, rest) = b.take(filler.g, line);
+        filler.fill(work, &cells)?;
+        b = rest;
+    }
+    filler.fill(work, &b.cells(filler.g))?;
+    Ok(())
 }
 
 #[cfg(test)]
@@ -597,7 +729,10 @@ mod tests {
         for seed in 0..6 {
             let (p, g) = board(7 + seed as usize, 12 - seed as usize, 2, seed);
             let goal: Vec<Cell> = g.cells().iter().map(|&c| p.goal.cell(c)).collect();
-            for order in PeelOrder::ALL.into_iter().chain([PeelOrder::Mixed(seed)]) {
+            for order in PeelOrder::ALL
+                .into_iter()
+                .chain([PeelOrder::Mixed(seed), PeelOrder::Greedy])
+            {
                 let mut seen = vec![0; g.len()];
                 for v in line_order(&g, &goal, order).into_iter().flatten() {
                     seen[v] += 1;
@@ -612,7 +747,7 @@ mod tests {
         for seed in 0..6 {
             let (p, g) = board(12, 12, 1 + seed as usize % 2, seed);
             let goal: Vec<Cell> = g.cells().iter().map(|&c| p.goal.cell(c)).collect();
-            let order = PeelOrder::Mixed(seed);
+            let order = [PeelOrder::Mixed(seed), PeelOrder::Greedy][seed as usize % 2];
             let mut work = Work::new(p.start.clone(), Phase::Transport);
             let frozen = settle(&mut work, &g, &goal, order);
             let placed = frozen.iter().filter(|&&f| f).count();

@@ -330,9 +330,9 @@ fn improve_best(puzzle: &Puzzle, best: &mut Best, until: Instant) {
 }
 
 /// The complete planner with exact placement as its first pass ([`FirstPass::Exact`]),
-/// restarted with other line orders until `until`: the three fixed [`PeelOrder`]s, then
-/// [`PeelOrder::Mixed`] orders drawn from `seed`, two at a time on the rayon pool (one per
-/// core here). Each solution's waste is stripped; the shortest that replays replaces `best`
+/// restarted with other line orders until `until`: [`PeelOrder::Greedy`], the three fixed
+/// [`PeelOrder`]s, then [`PeelOrder::Mixed`] orders drawn from `seed`, two at a time on the
+/// rayon pool (one per core here). Each solution's waste is stripped; the shortest that replays replaces `best`
 /// if it is shorter (engine "exact placement"). On walled 16×16 boards with 10 % walls a run
 /// takes about 45 ms, and the best of 30 orders was 35 % shorter than the hybrid's field pass
 /// (eight boards, docs/experiments.md).
@@ -365,8 +365,9 @@ fn settle_best(puzzle: &Puzzle, best: &mut Best, until: Instant, crf: f64, seed:
             .then_some(kept)
     };
     let batch = rayon::current_num_threads().max(2);
-    let mut orders = PeelOrder::ALL
+    let mut orders = [PeelOrder::Greedy]
         .into_iter()
+        .chain(PeelOrder::ALL)
         .chain((0u64..).map(|k| PeelOrder::Mixed(seed.wrapping_mul(0x9E37_79B9).wrapping_add(k))));
     while Instant::now() < until {
         let round: Vec<PeelOrder> = orders.by_ref().take(batch).collect();
