@@ -29,7 +29,8 @@ use crate::solution::{Blocked, Phase, Stuck};
 /// may visit every pair of open cells.
 pub const MAX_CELLS: usize = 1024;
 
-/// Which lines exact placement fills first ([`line_order`]).
+/// Which lines exact placement fills first: of the bounding box still to fill, a row or a
+/// column on a side away from the goal's blanks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PeelOrder {
     /// The longer side of the box left, as the rectangle engine does (rows on a tie).
@@ -43,7 +44,7 @@ pub enum PeelOrder {
     Mixed(u64),
     /// Each line chosen by trying every row and column that may come next, either way, and
     /// keeping the one that cost the fewest moves, a cell it could not fill counted as
-    /// [`LEFT_COST`] moves (five fills per line).
+    /// 400 moves (five fills per line).
     Greedy,
 }
 

@@ -15,7 +15,9 @@
 //!   with falling weights on the strongest tables that are cached or can be built in the
 //!   budget;
 //! - larger boards: on open rectangles of at most [`BEAM_RECT_CELLS`] cells the staged beam
-//!   first, for [`BEAM_SHARE`] of the budget left ([`beam_fits`]); elsewhere, where at least
+//!   first, for [`BEAM_SHARE`] of the budget left ([`beam_fits`]); on walled boards of at most
+//!   [`SETTLE_CELLS`] open cells the complete planner with exact placement as its first pass,
+//!   restarted in other line orders for [`SETTLE_SHARE`] of it ([`settle_fits`]); elsewhere, where at least
 //!   [`MAPF_BLANK_SHARE`] of the open cells are blank (maps with agents), rotation-free
 //!   multi-agent path finding (LaCAM, then the LNS refiner) for [`MAPF_SHARE`] of the budget
 //!   left, its parallel plan made one move at a time ([`mapf_fits`]); then the improver on
