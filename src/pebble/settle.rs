@@ -108,6 +108,18 @@ impl Costs {
         }
     }
 
+    /// A lower bound on a walk's cost from the tile on `t` and the blank on `b` to the tile
+    /// on `target`: [`STEP`] for each cell the tile has to go, 1 for each the blank has to go
+    /// to reach it (a step onto another blank costs 1). Consistent: one step lowers it by no
+    /// more than it costs.
+    fn lower_bound(&self, t: usize, b: usize, target: usize) -> u32 {
+        let tile = u32::from(self.dist[t * self.n + target]);
+        if tile == 0 {
+            return 0;
+        }
+        STEP * tile + u32::from(self.dist[b * self.n + t]).saturating_sub(1)
+    }
+
     /// The cost of the blank's step from `b` to `w`, where tile `x` stands.
     fn step(&self, b: usize, w: usize, x: TileId) -> u32 {
         let h = self.home.get(x as usize).copied().unwrap_or(u32::MAX);
@@ -123,7 +135,18 @@ impl Costs {
     }
 }
 
-/// The breadth-first search over (tile, blank) pairs, its tables kept between placements.
+/// A placement's search gives up after this many states per open cell: a walk it has not
+/// found by then is rare and long, and a walk one blank cannot make at all would otherwise
+/// cost all `n²` pairs, again at every round. On eight walled 16×16 boards (best of ten
+/// orders each): no cap 55 898 moves in 7.9 s, 64: 56 514 in 5.3 s, 16: 61 792 in 3.2 s; on
+/// a walled 32×32 board a run takes 1.2 s with 64, 4.1 s without. Never below
+/// [`EXPANSION_FLOOR`] states, so that boards up to 16×16 are searched in full.
+const EXPANSION_CAP: usize = 64;
+
+/// See [`EXPANSION_CAP`].
+const EXPANSION_FLOOR: usize = 1 << 16;
+
+/// The search over (tile, blank) pairs, its tables kept between placements.
 struct PairSearch {
     n: usize,
     /// The stamp of the search that reached a state (`tile · n + blank`).
@@ -149,9 +172,11 @@ impl PairSearch {
     /// The blank's vertices along the cheapest walk (one active blank, the others counted as
     /// tiles) that brings the tile on `from` to `target` through vertices where `open` holds,
     /// starting from any of `blanks`; `None` when one blank cannot do it. A step of the
-    /// blank from `b` to `w` with the tile on `t` costs `cost(t, b, w)`, at least 1 and at
-    /// most `max_cost` (Dial's buckets; all costs equal make it breadth first).
-    /// `O(n² · max_cost)`.
+    /// blank from `b` to `w` with the tile on `t` costs `cost(t, b, w)`, at least 1; `h(t, b)`
+    /// is a consistent lower bound on what is left (A*, Dial's buckets of `f = g + h`; one
+    /// step raises `f` by at most `rise`). `None` too after [`EXPANSION_CAP`]` · n` states
+    /// (at least [`EXPANSION_FLOOR`]; the exact mover then decides).
+    /// `O(max(n · EXPANSION_CAP, EXPANSION_FLOOR) + rise)`.
     #[allow(clippy::too_many_arguments)]
     fn walk(
         &mut self,
@@ -161,37 +186,47 @@ impl PairSearch {
         blanks: &[usize],
         target: usize,
         cost: impl Fn(usize, usize, usize) -> u32,
-        max_cost: u32,
+        h: impl Fn(usize, usize) -> u32,
+        rise: u32,
     ) -> Option<Vec<usize>> {
         let n = self.n;
         self.stamp += 1;
         let stamp = self.stamp;
-        let k = max_cost as usize + 1;
+        let k = rise as usize + 1;
         self.buckets.resize_with(k, Vec::new);
         for b in &mut self.buckets {
             b.clear();
         }
         let mut pending = 0usize;
+        let mut f = u32::MAX;
         for &b in blanks {
             let s = from * n + b;
             if self.seen[s] != stamp {
                 self.seen[s] = stamp;
                 self.dist[s] = 0;
                 self.parent[s] = s as u32;
-                self.buckets[0].push(s as u32);
+                let fs = h(from, b);
+                f = f.min(fs);
+                self.buckets[fs as usize % k].push(s as u32);
                 pending += 1;
             }
         }
-        let mut d = 0u32;
+        let cap = (EXPANSION_CAP * n).max(EXPANSION_FLOOR);
+        let mut expanded = 0usize;
         while pending > 0 {
-            let slot = d as usize % k;
+            let slot = f as usize % k;
             while let Some(s) = self.buckets[slot].pop() {
                 pending -= 1;
                 let s = s as usize;
-                if self.dist[s] != d {
+                let (t, b) = (s / n, s % n);
+                let d = self.dist[s];
+                if d + h(t, b) != f {
                     continue;
                 }
-                let (t, b) = (s / n, s % n);
+                expanded += 1;
+                if expanded > cap {
+                    return None;
+                }
                 if t == target {
                     return Some(self.blank_walk(s));
                 }
@@ -199,7 +234,8 @@ impl PairSearch {
                     if !open[w] {
                         continue;
                     }
-                    let next = if w == t { b * n + w } else { t * n + w };
+                    let (nt, nb) = if w == t { (b, w) } else { (t, w) };
+                    let next = nt * n + nb;
                     let nd = d + cost(t, b, w);
                     if self.seen[next] == stamp && self.dist[next] <= nd {
                         continue;
@@ -207,11 +243,11 @@ impl PairSearch {
                     self.seen[next] = stamp;
                     self.dist[next] = nd;
                     self.parent[next] = s as u32;
-                    self.buckets[nd as usize % k].push(next as u32);
+                    self.buckets[(nd + h(nt, nb)) as usize % k].push(next as u32);
                     pending += 1;
                 }
             }
-            d += 1;
+            f += 1;
         }
         None
     }
@@ -270,7 +306,9 @@ fn place(
         Cell::Tile(_) => STEP,
         _ => 1,
     };
-    let found = search.walk(g, &open, at, &blanks, target, step, STEP + costs.away);
+    let h = |t: usize, b: usize| costs.lower_bound(t, b, target);
+    let rise = STEP + costs.away + 2 * STEP + 2;
+    let found = search.walk(g, &open, at, &blanks, target, step, h, rise);
     if let Some(walk) = found {
         return follow(work, g, &walk);
     }
