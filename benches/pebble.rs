@@ -1,5 +1,6 @@
-//! The pebble planner on walled boards and maps: a 16×16 board with 10 % walls and two blanks,
-//! and 100/200/400 agents of `random-32-32-10-random-1` on `random-32-32-10` as one sliding
+//! The pebble planner on walled boards and maps: a 16×16 board with 10 % walls and two blanks
+//! (the hybrid, and the complete planner with exact placement as its first pass in the
+//! longer-side and greedy line orders: one restart of the auto planner's), and 100/200/400 agents of `random-32-32-10-random-1` on `random-32-32-10` as one sliding
 //! puzzle (sequential moves; the plan's scheduling is timed separately). Move counts are
 //! printed once per instance before timing. Floor (issue 9): each under 1 s on the 2-core
 //! development machine.
@@ -7,6 +8,7 @@
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use sbp::experiment::parallel_costs;
 use sbp::generate::{instance_rng, random_walls, solved, uniform};
+use sbp::pebble::planner::{FirstPass, PeelOrder, complete_with};
 use sbp::puzzle::Puzzle;
 use sbp::puzzle::movingai::{read_map_file, read_scen_file};
 use sbp::solution::Status;
@@ -59,6 +61,29 @@ fn pebble(c: &mut Criterion) {
     group.bench_function("16x16-w26-b2", |b| {
         b.iter(|| black_box(solve(&board, &SolveOptions::default())));
     });
+    for (name, order) in [
+        ("exact-longer", PeelOrder::Longer),
+        ("exact-greedy", PeelOrder::Greedy),
+    ] {
+        let run = || {
+            complete_with(
+                &board,
+                &board.start,
+                2.0,
+                None,
+                &sbp::agents::complete_rectangle,
+                FirstPass::Exact(order),
+            )
+            .expect("solvable")
+        };
+        eprintln!(
+            "16x16, 26 walls, 2 blanks, {name}: {} moves before stripping",
+            run().0.len()
+        );
+        group.bench_function(BenchmarkId::new("16x16-w26-b2", name), |b| {
+            b.iter(|| black_box(run()));
+        });
+    }
     for n in [100usize, 200, 400] {
         let p = map_agents("random-32-32-10", n);
         report(&format!("random-32-32-10, {n} agents"), &p);
