@@ -1,6 +1,8 @@
 //! The complete pebble planner agrees with the verdict: on small walled boards of every
 //! structure, every solvable arrangement is solved (its moves replayed on the start board);
-//! on random walled boards of all sizes, every board the verdict calls solvable is solved.
+//! on random walled boards of all sizes, every board the verdict calls solvable is solved;
+//! with exact placement as the first pass, every line order solves random walks from the goal
+//! on random walls and generated boards up to 16×16.
 
 use crate::common;
 
@@ -193,6 +195,13 @@ fn generated_walled_boards_are_all_solved() {
     }
 }
 
+/// Each of `cells` cells a wall with probability `density` percent (regions may split).
+fn walls_by_density(cells: usize, density: usize, rng: &mut rand_chacha::ChaCha8Rng) -> Vec<usize> {
+    (0..cells)
+        .filter(|_| rand::RngExt::random_range(rng, 0..100) < density)
+        .collect()
+}
+
 /// Exact placement as the first pass, in every line order: walled boards as `sbp gen` draws
 /// them (a random walk from the goal), up to 16×16, all solved and replayed.
 #[test]
@@ -235,16 +244,14 @@ fn exact_first_pass_solves_generated_walled_boards_in_every_order() {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(common::cases(12, 48)))]
 
-    /// Exact placement as the first pass agrees with the verdict as the field pass does, in a
-    /// random line order.
+    /// Exact placement as the first pass, in a line order drawn with the board: random walls
+    /// (several regions allowed), a random walk from the goal (so solvable), always solved.
     #[test]
-    fn exact_first_pass_agrees_with_the_verdict(rows in 3usize..=7, cols in 3usize..=7, density in 0usize..30,
-                                                blanks in 1usize..=4, seed in 0u64..10_000) {
+    fn exact_first_pass_solves_random_walks_on_random_walls(rows in 3usize..=7, cols in 3usize..=7, density in 0usize..30,
+                                                            blanks in 1usize..=4, seed in 0u64..10_000) {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         let cells = rows * cols;
-        let walls: Vec<usize> = (0..cells)
-            .filter(|_| rand::RngExt::random_range(&mut rng, 0..100) < density)
-            .collect();
+        let walls = walls_by_density(cells, density, &mut rng);
         prop_assume!(cells - walls.len() > blanks);
         let goal = solved(rows, cols, blanks, &walls);
         let mut start = goal.goal.clone();
@@ -264,9 +271,7 @@ proptest! {
                                        blanks in 1usize..=4, seed in 0u64..10_000) {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         let cells = rows * cols;
-        let walls: Vec<usize> = (0..cells)
-            .filter(|_| rand::RngExt::random_range(&mut rng, 0..100) < density)
-            .collect();
+        let walls = walls_by_density(cells, density, &mut rng);
         prop_assume!(cells - walls.len() > blanks);
         let goal = solved(rows, cols, blanks, &walls);
         let open: Vec<usize> = (0..cells).filter(|&c| goal.goal.cell(c) != Cell::Wall).collect();
