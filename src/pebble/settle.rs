@@ -76,7 +76,6 @@ struct Costs {
     n: usize,
     home: Vec<u32>,
     dist: Vec<u16>,
-    away: u32,
 }
 
 impl Costs {
@@ -100,12 +99,7 @@ impl Costs {
                     .map(|&d| d.min(u32::from(u16::MAX)) as u16),
             );
         }
-        Costs {
-            n,
-            home,
-            dist,
-            away: AWAY,
-        }
+        Costs { n, home, dist }
     }
 
     /// A lower bound on a walk's cost from the tile on `t` and the blank on `b` to the tile
@@ -128,7 +122,7 @@ impl Costs {
         }
         let h = h as usize;
         if self.dist[b * self.n + h] > self.dist[w * self.n + h] {
-            STEP + self.away
+            STEP + AWAY
         } else {
             STEP
         }
@@ -307,7 +301,7 @@ fn place(
         _ => 1,
     };
     let h = |t: usize, b: usize| costs.lower_bound(t, b, target);
-    let rise = STEP + costs.away + 2 * STEP + 2;
+    let rise = STEP + AWAY + 2 * STEP + 2;
     let found = search.walk(g, &open, at, &blanks, target, step, h, rise);
     if let Some(walk) = found {
         return follow(work, g, &walk);

@@ -360,11 +360,7 @@ fn settle_best(puzzle: &Puzzle, best: &mut Best, until: Instant, crf: f64, seed:
             stripper.push(mv, ());
         }
         stripper.finish();
-        puzzle
-            .start
-            .replay(&kept)
-            .is_ok_and(|b| b == puzzle.goal)
-            .then_some(kept)
+        puzzle.verify(&kept).is_ok().then_some(kept)
     };
     let batch = rayon::current_num_threads().max(2);
     let mut orders = [PeelOrder::Greedy]
