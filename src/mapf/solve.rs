@@ -68,6 +68,16 @@ pub const SCATTER_SHARE: f64 = 0.25;
 /// comes first: its first plan is 1.03× the bound, 1.35× without it.
 pub const FIRST_ROUND_SHARE_WITH_LNS: f64 = 0.05;
 
+/// With [`Refine::Lns`], the largest sum of the agents' shortest distances (the sum-of-costs
+/// lower bound) for which the scatter may be built before the first solution; above it the
+/// scatter always comes after the first plan, whatever [`FIRST_ROUND_SHARE_WITH_LNS`]'s
+/// timing says. A round's work grows with this sum: on den520d 1 000 agents (177 922) take
+/// about 0.13 s a round and 4 000 (706 671) about 0.6 s, close enough to the timing rule's
+/// 0.48 s that the load decided which side of it the run fell on (a first plan at 0.9 s or at
+/// 3.5 s in two runs back to back, 2026-12-22). The bound makes the choice a property of the
+/// instance, not of the machine's load.
+pub const SCATTER_FIRST_MAX_LB: usize = 400_000;
+
 /// With [`Refine::Lns`], when the scatter did not fit before the first solution: the share of
 /// the time left after it (less three times the first search's time, kept for the second
 /// search)
@@ -236,7 +246,14 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
     let scatter_margin = options
         .scatter
         .filter(|_| options.guide == GuideKind::Distance);
+    let distances = (0..inst.agents()).map(|i| guides.distance(i, inst.starts[i]) as usize);
+    report.soc_lb = distances.clone().sum();
+    report.makespan_lb = distances.max().unwrap_or(0);
+    let scatter_first = may_scatter_first(options.refine, report.soc_lb);
     let sc = scatter_margin.map(|margin| {
+        if !scatter_first {
+            return scatter::Scatter::none(inst.agents());
+        }
         let at = Instant::now();
         let left = deadline.map(|d| d.saturating_duration_since(at));
         let sc = scatter::build(
@@ -263,9 +280,6 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
         report.scatter_collisions.clone_from(&sc.collisions);
         report.scatter_length = sc.length;
     }
-    let distances = (0..inst.agents()).map(|i| guides.distance(i, inst.starts[i]) as usize);
-    report.soc_lb = distances.clone().sum();
-    report.makespan_lb = distances.max().unwrap_or(0);
     let offset = started.elapsed();
     let result = search_with(
         &inst,
@@ -386,6 +400,13 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
     report.reason = reason;
     report.elapsed = started.elapsed();
     Ok(report)
+}
+
+/// Whether the scatter may be built before the first solution (then the timing rule of
+/// [`FIRST_ROUND_SHARE_WITH_LNS`] still decides): always without LNS, with it only up to
+/// [`SCATTER_FIRST_MAX_LB`].
+fn may_scatter_first(refine: Refine, soc_lb: usize) -> bool {
+    refine != Refine::Lns || soc_lb <= SCATTER_FIRST_MAX_LB
 }
 
 /// The scatter built after the first solution (whose search began at `search_at` and took
@@ -554,6 +575,17 @@ fn to_plan(inst: &Instance, s: &Solution) -> Plan {
 mod tests {
     use super::*;
     use crate::puzzle::movingai::{read_map_file, read_scen_file};
+
+    /// Above the bound the scatter waits for the first plan with LNS; without LNS (no
+    /// second search to use a late one) it may always come first.
+    #[test]
+    fn large_instances_scatter_after_the_first_plan_only_with_lns() {
+        assert!(may_scatter_first(Refine::Lns, SCATTER_FIRST_MAX_LB));
+        assert!(!may_scatter_first(Refine::Lns, SCATTER_FIRST_MAX_LB + 1));
+        for refine in [Refine::None, Refine::LacamStar] {
+            assert!(may_scatter_first(refine, usize::MAX));
+        }
+    }
 
     /// The scatter built after a first plan, and the search along it: a valid plan (checked by
     /// [`validate`]), the scatter recorded as late, and nothing when too little time is left.
