@@ -169,7 +169,7 @@ fn json_carries_plan_costs_bounds_and_ratios() {
         .unwrap()
         .agents(&map, 40)
         .unwrap();
-    let steps: Vec<Vec<usize>> = v["plan"]
+    let steps: Vec<Vec<u32>> = v["plan"]
         .as_array()
         .unwrap()
         .iter()
@@ -178,7 +178,8 @@ fn json_carries_plan_costs_bounds_and_ratios() {
                 .unwrap()
                 .iter()
                 .map(|p| {
-                    (p[1].as_u64().unwrap() as usize) * map.cols() + p[0].as_u64().unwrap() as usize
+                    ((p[1].as_u64().unwrap() as usize) * map.cols()
+                        + p[0].as_u64().unwrap() as usize) as u32
                 })
                 .collect()
         })

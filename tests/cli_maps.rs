@@ -65,7 +65,7 @@ fn map_agents_are_solved_and_the_plan_validates() {
         .collect();
     p.verify(&moves).unwrap();
     // The JSON plan is valid under the strict rules and its costs are what it says.
-    let steps: Vec<Vec<usize>> = doc["plan"]["steps"]
+    let steps: Vec<Vec<u32>> = doc["plan"]["steps"]
         .as_array()
         .unwrap()
         .iter()
@@ -73,7 +73,7 @@ fn map_agents_are_solved_and_the_plan_validates() {
             row.as_array()
                 .unwrap()
                 .iter()
-                .map(|xy| (xy[1].as_u64().unwrap() * 32 + xy[0].as_u64().unwrap()) as usize)
+                .map(|xy| (xy[1].as_u64().unwrap() * 32 + xy[0].as_u64().unwrap()) as u32)
                 .collect()
         })
         .collect();

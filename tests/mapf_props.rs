@@ -5,7 +5,7 @@ use crate::common;
 
 use crate::mapf_check;
 
-use mapf_check::legal_step;
+use mapf_check::{legal_step, widen};
 use proptest::prelude::*;
 use sbp::field::PairSolver;
 use sbp::graph::Grid;
@@ -80,8 +80,8 @@ proptest! {
         let mut order: Vec<u32> = (0..n as u32).collect();
         order.rotate_left((seed % n as u64) as usize);
         if pibt.step(&from, &mut to, &order) {
-            let a = inst.cells_of(&from);
-            let b = inst.cells_of(&to);
+            let a = widen(&inst.cells_of(&from));
+            let b = widen(&inst.cells_of(&to));
             prop_assert!(legal_step(&m, &a, &b, rotations).is_ok(), "{:?}", legal_step(&m, &a, &b, rotations));
             for i in 0..n {
                 if constraints[i] != NONE {

@@ -243,24 +243,24 @@ pub struct PlanJson<'a> {
 
 /// Plan steps as `[[[x, y], ...], ...]`.
 pub struct StepsJson<'a> {
-    steps: &'a [Vec<usize>],
+    steps: &'a [Vec<u32>],
     cols: usize,
 }
 
 impl<'a> StepsJson<'a> {
     /// The steps (row-major cells) of a plan on a map of `cols` columns.
-    pub fn new(steps: &'a [Vec<usize>], cols: usize) -> StepsJson<'a> {
+    pub fn new(steps: &'a [Vec<u32>], cols: usize) -> StepsJson<'a> {
         StepsJson { steps, cols }
     }
 }
 
 impl serde::Serialize for StepsJson<'_> {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        struct Step<'a>(&'a [usize], usize);
+        struct Step<'a>(&'a [u32], usize);
         impl serde::Serialize for Step<'_> {
             fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
                 s.collect_seq(self.0.iter().map(|&c| {
-                    let (x, y) = xy(c, self.1);
+                    let (x, y) = xy(c as usize, self.1);
                     [x, y]
                 }))
             }

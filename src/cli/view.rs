@@ -207,7 +207,7 @@ fn view_plan(
     let n = plan.steps.first().map_or(0, Vec::len);
     let starts: Vec<usize> = match &file.starts {
         Some(s) => s.iter().map(cell).collect(),
-        None => plan.steps.first().cloned().unwrap_or_default(),
+        None => cells_usize(plan.steps.first()),
     };
     let goals: Vec<usize> = if let Some(scen) = &args.scen {
         let s = read_scen_file(scen)?;
@@ -219,7 +219,7 @@ fn view_plan(
             "sbp: {} has no goals= line and no --scen was given: the last step is taken as the goals",
             plan_path.display()
         );
-        plan.steps.last().cloned().unwrap_or_default()
+        cells_usize(plan.steps.last())
     };
     let mut info: Vec<(String, String)> = vec![
         ("map".into(), format!("{cols}×{rows}")),
@@ -344,4 +344,9 @@ pub fn after_mapf(
     };
     eprintln!("sbp: {}", plan_page(path, &page)?);
     Ok(())
+}
+
+/// A plan step's cells as `usize` (none: empty).
+fn cells_usize(step: Option<&Vec<u32>>) -> Vec<usize> {
+    step.map_or_else(Vec::new, |s| s.iter().map(|&c| c as usize).collect())
 }

@@ -721,7 +721,7 @@ fn check_plan(map: &Board, goals: &[usize], plan: &Plan) -> Result<usize, DrawEr
                 step.len()
             )));
         }
-        if let Some(&c) = step.iter().find(|&&c| !open(c)) {
+        if let Some(&c) = step.iter().find(|&&c| !open(c as usize)) {
             return Err(DrawError::BadValue(format!(
                 "step {t} puts an agent on cell {c}, which is not an open cell of the map"
             )));
@@ -779,6 +779,7 @@ pub fn plan_gif<W: Write>(
     for (i, &k) in steps.iter().enumerate() {
         now.copy_from_slice(&base);
         for (a, &c) in plan.steps[k].iter().enumerate() {
+            let c = c as usize;
             now[c] = MapCell::Agent(colour(a), ground[c]);
         }
         for (cell, (slot, &what)) in shown.iter_mut().zip(&now).enumerate() {

@@ -101,8 +101,11 @@ impl Instance {
     }
 
     /// Cells of a configuration (one vertex per agent).
-    pub fn cells_of(&self, config: &[u32]) -> Vec<usize> {
-        config.iter().map(|&v| self.cell(v)).collect()
+    pub fn cells_of(&self, config: &[u32]) -> Vec<u32> {
+        config
+            .iter()
+            .map(|&v| super::plan::cell32(self.cell(v)))
+            .collect()
     }
 
     /// Breadth-first distances from `source` to every vertex (`u32::MAX` where unreachable).

@@ -19,7 +19,7 @@ use crate::text::ParseError;
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct Plan {
     /// Cells of all agents at each time step.
-    pub steps: Vec<Vec<usize>>,
+    pub steps: Vec<Vec<u32>>,
 }
 
 /// Which simultaneous moves are allowed beyond the always-allowed following.
@@ -149,11 +149,19 @@ pub enum PlanError {
     },
 }
 
+/// A cell index as a plan stores it (`u32`: half the memory of `usize` at 10 000 agents).
+///
+/// # Panics
+/// If the index does not fit 32 bits (no map of practical size has 2³² cells).
+pub fn cell32(c: usize) -> u32 {
+    u32::try_from(c).expect("cell index fits u32")
+}
+
 impl Plan {
     /// A plan of one step: everyone at `starts`.
     pub fn at_rest(starts: &[usize]) -> Plan {
         Plan {
-            steps: vec![starts.to_vec()],
+            steps: vec![starts.iter().map(|&c| cell32(c)).collect()],
         }
     }
 
@@ -169,10 +177,11 @@ impl Plan {
         (0..goals.len())
             .map(|i| {
                 let mut t = last;
-                if self.steps.get(last).map(|s| s[i]) != Some(goals[i]) {
+                let goal = cell32(goals[i]);
+                if self.steps.get(last).map(|s| s[i]) != Some(goal) {
                     return self.steps.len();
                 }
-                while t > 0 && self.steps[t - 1][i] == goals[i] {
+                while t > 0 && self.steps[t - 1][i] == goal {
                     t -= 1;
                 }
                 t
@@ -225,10 +234,10 @@ pub fn validate(
         check_cells(map, step, cells, n)?;
         if step == 0 {
             for agent in 0..n {
-                if first[agent] != starts[agent] {
+                if first[agent] as usize != starts[agent] {
                     return Err(PlanError::NotAtStart {
                         agent,
-                        at: at(first[agent]),
+                        at: at(first[agent] as usize),
                         start: at(starts[agent]),
                     });
                 }
@@ -243,10 +252,10 @@ pub fn validate(
     }
     let last = plan.steps.last().expect("non-empty");
     for agent in 0..n {
-        if last[agent] != goals[agent] {
+        if last[agent] as usize != goals[agent] {
             return Err(PlanError::NotAtGoal {
                 agent,
-                at: at(last[agent]),
+                at: at(last[agent] as usize),
                 goal: at(goals[agent]),
             });
         }
@@ -255,7 +264,7 @@ pub fn validate(
 }
 
 /// Step `step` places `n` agents, each on an open cell of `map`.
-fn check_cells(map: &Board, step: usize, cells: &[usize], n: usize) -> Result<(), PlanError> {
+fn check_cells(map: &Board, step: usize, cells: &[u32], n: usize) -> Result<(), PlanError> {
     if cells.len() != n {
         return Err(PlanError::AgentCount {
             step,
@@ -265,6 +274,7 @@ fn check_cells(map: &Board, step: usize, cells: &[usize], n: usize) -> Result<()
     }
     let cols = map.cols();
     for (agent, &c) in cells.iter().enumerate() {
+        let c = c as usize;
         let why = if c >= map.cells().len() {
             Some("off the map")
         } else if map.cell(c) == Cell::Wall {
@@ -285,9 +295,9 @@ fn check_cells(map: &Board, step: usize, cells: &[usize], n: usize) -> Result<()
 }
 
 /// Every agent stays or moves to a 4-neighbour between `prev` and step `step`.
-fn check_jumps(step: usize, prev: &[usize], cells: &[usize], cols: usize) -> Result<(), PlanError> {
+fn check_jumps(step: usize, prev: &[u32], cells: &[u32], cols: usize) -> Result<(), PlanError> {
     for agent in 0..cells.len() {
-        let (a, b) = (prev[agent], cells[agent]);
+        let (a, b) = (prev[agent] as usize, cells[agent] as usize);
         if a != b && crate::puzzle::Dir::between(a, b, cols).is_none() {
             return Err(PlanError::Jump {
                 step,
@@ -304,11 +314,12 @@ fn check_jumps(step: usize, prev: &[usize], cells: &[usize], cols: usize) -> Res
 /// is scratch space, left as it was found when the step passes.
 fn check_vertex_conflicts(
     step: usize,
-    cells: &[usize],
+    cells: &[u32],
     holder: &mut [usize],
     cols: usize,
 ) -> Result<(), PlanError> {
     for (agent, &c) in cells.iter().enumerate() {
+        let c = c as usize;
         if holder[c] != usize::MAX {
             let a = holder[c];
             return Err(PlanError::Vertex {
@@ -321,7 +332,7 @@ fn check_vertex_conflicts(
         holder[c] = agent;
     }
     for &c in cells {
-        holder[c] = usize::MAX;
+        holder[c as usize] = usize::MAX;
     }
     Ok(())
 }
@@ -330,8 +341,8 @@ fn check_vertex_conflicts(
 /// no cycle of agents each moving into the next one's old cell.
 fn check_swaps_and_rotations(
     step: usize,
-    prev: &[usize],
-    cells: &[usize],
+    prev: &[u32],
+    cells: &[u32],
     rules: Rules,
     cols: usize,
 ) -> Result<(), PlanError> {
@@ -354,8 +365,8 @@ fn check_swaps_and_rotations(
                 step,
                 a: agent,
                 b: other,
-                from: xy(a, cols),
-                to: xy(b, cols),
+                from: xy(a as usize, cols),
+                to: xy(b as usize, cols),
             });
         }
         if rules.rotations || seen[agent] {
@@ -396,8 +407,8 @@ fn check_swaps_and_rotations(
 pub fn sequentialize(plan: &Plan, cols: usize) -> Result<Vec<crate::puzzle::Move>, PlanError> {
     use crate::puzzle::{Dir, Move, TileId};
     let mut moves = Vec::new();
-    let mut into: ahash::AHashMap<usize, usize> = ahash::AHashMap::new();
-    let mut held: ahash::AHashSet<usize> = ahash::AHashSet::new();
+    let mut into: ahash::AHashMap<u32, usize> = ahash::AHashMap::new();
+    let mut held: ahash::AHashSet<u32> = ahash::AHashSet::new();
     for step in 1..plan.steps.len() {
         let (prev, cells) = (&plan.steps[step - 1], &plan.steps[step]);
         into.clear();
@@ -412,11 +423,12 @@ pub fn sequentialize(plan: &Plan, cols: usize) -> Result<Vec<crate::puzzle::Move
             let mut agent = head;
             loop {
                 let (a, b) = (prev[agent], cells[agent]);
-                let dir = Dir::between(a, b, cols).ok_or(PlanError::Jump {
+                let (ua, ub) = (a as usize, b as usize);
+                let dir = Dir::between(ua, ub, cols).ok_or(PlanError::Jump {
                     step,
                     agent,
-                    from: xy(a, cols),
-                    to: xy(b, cols),
+                    from: xy(ua, cols),
+                    to: xy(ub, cols),
                 })?;
                 moves.push(Move {
                     tile: agent as TileId,
@@ -476,8 +488,8 @@ pub fn write_plan_file(
     plan: &Plan,
 ) -> String {
     let mut out = String::new();
-    let tuples = |out: &mut String, cells: &[usize]| {
-        for &c in cells {
+    let tuples = |out: &mut String, cells: &mut dyn Iterator<Item = usize>| {
+        for c in cells {
             let (x, y) = xy(c, cols);
             let _ = write!(out, "({x},{y}),");
         }
@@ -493,13 +505,13 @@ pub fn write_plan_file(
     let _ = writeln!(out, "makespan_lb={}", header.makespan_lb);
     let _ = writeln!(out, "comp_time={}", header.comp_time_ms.round() as u64);
     out.push_str("starts=");
-    tuples(&mut out, starts);
+    tuples(&mut out, &mut starts.iter().copied());
     out.push_str("goals=");
-    tuples(&mut out, goals);
+    tuples(&mut out, &mut goals.iter().copied());
     out.push_str("solution=\n");
     for (t, cells) in plan.steps.iter().enumerate() {
         let _ = write!(out, "{t}:");
-        tuples(&mut out, cells);
+        tuples(&mut out, &mut cells.iter().map(|&c| c as usize));
     }
     out
 }
@@ -551,7 +563,7 @@ impl PlanFile {
                         why: "off the map",
                     });
                 }
-                row.push(y * cols + x);
+                row.push(cell32(y * cols + x));
             }
             steps.push(row);
         }
@@ -831,7 +843,10 @@ mod tests {
 
     fn plan(steps: &[&[usize]]) -> Plan {
         Plan {
-            steps: steps.iter().map(|s| s.to_vec()).collect(),
+            steps: steps
+                .iter()
+                .map(|s| s.iter().map(|&c| cell32(c)).collect())
+                .collect(),
         }
     }
 

@@ -70,12 +70,12 @@ pub fn parallelize(start: &Board, moves: &[Move]) -> Result<Plan, ReplayError> {
         timeline[a].push((t, to));
         makespan = makespan.max(t);
     }
-    let mut steps = vec![vec![0usize; agents]; makespan + 1];
+    let mut steps = vec![vec![0u32; agents]; makespan + 1];
     for (a, arrivals) in timeline.iter().enumerate() {
         for (k, &(t, cell)) in arrivals.iter().enumerate() {
             let until = arrivals.get(k + 1).map_or(makespan + 1, |&(next, _)| next);
             for row in &mut steps[t..until] {
-                row[a] = cell;
+                row[a] = super::plan::cell32(cell);
             }
         }
     }

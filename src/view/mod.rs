@@ -25,6 +25,7 @@ use serde_json::json;
 
 use crate::counting::CountingWriter;
 use crate::mapf::Plan;
+use crate::mapf::plan::cell32;
 use crate::puzzle::{Board, Cell, Dir, Move, MoveError, Puzzle};
 
 /// The page around the data.
@@ -301,8 +302,10 @@ pub fn write_plan_page(
             map.rows()
         )));
     }
-    let steps: Vec<&[usize]> = if page.plan.steps.is_empty() {
-        vec![page.starts]
+    let at_rest: Vec<u32>;
+    let steps: Vec<&[u32]> = if page.plan.steps.is_empty() {
+        at_rest = page.starts.iter().map(|&c| cell32(c)).collect();
+        vec![&at_rest]
     } else {
         page.plan.steps.iter().map(Vec::as_slice).collect()
     };
@@ -313,18 +316,19 @@ pub fn write_plan_page(
                 why: format!("{} agents, the instance has {n}", s.len()),
             });
         }
-        if let Some(i) = s.iter().position(|&c| c >= cells) {
+        if let Some(i) = s.iter().position(|&c| c as usize >= cells) {
             return Err(ViewError::BadStep {
                 step: t,
                 why: format!("agent {i} is off the map"),
             });
         }
     }
-    let dir = steps[0] == page.starts
+    let is = |cells: &[u32], of: &[usize]| cells.iter().map(|&c| c as usize).eq(of.iter().copied());
+    let dir = is(steps[0], page.starts)
         && steps.windows(2).all(|w| {
-            w[0].iter()
-                .zip(w[1])
-                .all(|(&a, &b)| a == b || Dir::between(a, b, map.cols()).is_some())
+            w[0].iter().zip(w[1]).all(|(&a, &b)| {
+                a == b || Dir::between(a as usize, b as usize, map.cols()).is_some()
+            })
         });
     let encoding = if dir { "dir" } else { "cell" };
     let meta = json!({
@@ -357,7 +361,8 @@ pub fn write_plan_page(
                     row[k] = if a == b {
                         0
                     } else {
-                        Dir::between(a, b, map.cols()).map_or(0, |d| 1 + dir_code(d))
+                        Dir::between(a as usize, b as usize, map.cols())
+                            .map_or(0, |d| 1 + dir_code(d))
                     };
                 }
                 w.write_all(&row)?;
@@ -365,7 +370,7 @@ pub fn write_plan_page(
         } else {
             for s in &steps {
                 for &c in *s {
-                    w.write_all(&(c as u32).to_le_bytes())?;
+                    w.write_all(&c.to_le_bytes())?;
                 }
             }
         }
@@ -377,7 +382,7 @@ pub fn write_plan_page(
     Ok(PageSummary {
         bytes: out.bytes(),
         steps: steps.len() - 1,
-        ends_on_goal: last == page.goals,
+        ends_on_goal: is(last, page.goals),
         encoding,
     })
 }

@@ -144,21 +144,24 @@ pub fn legal_step(m: &Board, a: &[usize], b: &[usize], rotations: bool) -> Resul
 
 /// The independent plan checker: starts, legal steps, goals at the end.
 pub fn check_plan(m: &Board, ag: &Agents, plan: &Plan, rotations: bool) {
-    assert!(!plan.steps.is_empty(), "empty plan");
-    assert_eq!(
-        plan.steps[0], ag.starts,
-        "plan does not start at the starts"
-    );
-    for t in 1..plan.steps.len() {
-        if let Err(e) = legal_step(m, &plan.steps[t - 1], &plan.steps[t], rotations) {
+    let steps: Vec<Vec<usize>> = plan.steps.iter().map(|s| widen(s)).collect();
+    assert!(!steps.is_empty(), "empty plan");
+    assert_eq!(steps[0], ag.starts, "plan does not start at the starts");
+    for t in 1..steps.len() {
+        if let Err(e) = legal_step(m, &steps[t - 1], &steps[t], rotations) {
             panic!("step {t}: {e}");
         }
     }
     assert_eq!(
-        plan.steps.last().unwrap(),
+        steps.last().unwrap(),
         &ag.goals,
         "plan does not end at the goals"
     );
+}
+
+/// A plan step's cells (`u32`, as `Plan` stores them) as `usize`.
+pub fn widen(cells: &[u32]) -> Vec<usize> {
+    cells.iter().map(|&c| c as usize).collect()
 }
 
 /// Parses the `t:(x,y),...` lines of a plan file by hand (independently of
@@ -175,13 +178,13 @@ pub fn parse_plan_lines(text: &str, cols: usize) -> Plan {
             continue;
         }
         let (_, rest) = line.split_once(':').expect("t:");
-        let cells: Vec<usize> = rest
+        let cells: Vec<u32> = rest
             .split("),")
             .filter(|t| !t.trim().is_empty())
             .map(|t| {
                 let t = t.trim_start_matches('(');
                 let (x, y) = t.split_once(',').expect("x,y");
-                y.parse::<usize>().unwrap() * cols + x.parse::<usize>().unwrap()
+                (y.parse::<usize>().unwrap() * cols + x.parse::<usize>().unwrap()) as u32
             })
             .collect();
         steps.push(cells);
