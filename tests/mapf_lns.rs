@@ -310,3 +310,24 @@ fn cli_refines_by_default_and_not_with_none() {
     );
     let _ = std::fs::remove_file(out);
 }
+
+/// Without a time limit every restart runs and the outcome depends on the seed alone: two
+/// runs give the same plan; the refiner's start is the cheapest first plan, so the best plan
+/// is never costlier than the first.
+#[test]
+fn restarts_without_a_time_limit_all_run_and_reproduce() {
+    let (m, ag) = benchmark("maze-32-32-2", 60);
+    let options = MapfOptions {
+        refine: Refine::Lns,
+        time_limit: None,
+        stall_rounds: 20,
+        ..MapfOptions::default()
+    };
+    let a = solve(&m, &ag, &options).unwrap();
+    let b = solve(&m, &ag, &options).unwrap();
+    assert_eq!(a.restarts, sbp::mapf::solve::RESTARTS);
+    let (fa, ba) = (a.first.unwrap(), a.best.unwrap());
+    check_plan(&m, &ag, &ba.plan, true);
+    assert!(ba.costs.soc <= fa.costs.soc);
+    assert_eq!(ba.plan, b.best.unwrap().plan);
+}

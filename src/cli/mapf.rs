@@ -381,8 +381,9 @@ fn write_text(w: &mut impl Write, args: &MapfArgs, n: usize, r: &MapfReport) -> 
     if let Some(l) = &r.lns {
         writeln!(
             w,
-            "refine: lns  rounds: {}  groups: {} (replanned {}, accepted {}, improved {})",
-            l.rounds, l.proposed, l.replanned, l.accepted, l.improved
+            "refine: lns  rounds: {}  groups: {} (replanned {}, accepted {}, improved {})  \
+             restarts: {} (other seeds' first plans; it starts from the cheapest)",
+            l.rounds, l.proposed, l.replanned, l.accepted, l.improved, r.restarts
         )?;
     }
     if let (Some(first), Some(last)) = (r.scatter_collisions.first(), r.scatter_collisions.last()) {
@@ -470,6 +471,7 @@ fn report_json<'a>(
             "scatter_collisions": r.scatter_collisions,
             "scatter_length": r.scatter_length,
             "late_scatter": r.late_scatter,
+            "restarts": r.restarts,
             "nodes": r.nodes,
             "iterations": r.iterations,
             "exhausted": r.exhausted,

@@ -194,6 +194,9 @@ pub struct MapfReport {
     /// The scatter was built after the first solution (it did not fit before; see
     /// [`LATE_SCATTER_SHARE`]), and the search run again along it.
     pub late_scatter: bool,
+    /// Other seeds' first plans made for the refiner to start from the cheapest
+    /// ([`RESTARTS`]); 0 without them.
+    pub restarts: u64,
 }
 
 /// Why [`solve`] could not run or produced an invalid plan.
@@ -332,6 +335,24 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
             Objective::Soc => (a.soc, a.makespan) < (b.soc, b.makespan),
             Objective::Makespan => (a.makespan, a.soc) < (b.makespan, b.soc),
         };
+        // Where the scatter came first (or there is none), other seeds' first plans, for a
+        // small share of the time: the refiner starts from the cheapest.
+        let late = match late {
+            None if !dropped => {
+                let (found, made) = restarts(
+                    &inst,
+                    &guides,
+                    options,
+                    scatter_margin,
+                    deadline,
+                    (started + offset, report.scatter_time + first.elapsed),
+                    first.cost,
+                );
+                report.restarts = made;
+                found
+            }
+            late => late,
+        };
         let late = late.map(|s| check(&s).map(|c| (c, s))).transpose()?;
         // A late plan no cheaper than the first is dropped at once (its memory too).
         let mut late_start = None;
@@ -400,6 +421,79 @@ pub fn solve(map: &Board, agents: &Agents, options: &MapfOptions) -> Result<Mapf
     report.reason = reason;
     report.elapsed = started.elapsed();
     Ok(report)
+}
+
+/// With [`Refine::Lns`], when the scatter was built before the first plan (or there is
+/// none): how many other seeds' first plans (`seed + 1`, `seed + 2`, …) the refiner's start
+/// is chosen among. A first plan's cost varies with the seed far more than LNS makes up for
+/// in 10 s on dense instances: maze-32-32-2 with 200 agents (`random-2`), seeds 0–5, SOC/LB
+/// 2.445–2.669, and after 10 s of LNS 2.132 from the 2.445 start, 2.258 from the 2.669 one.
+pub const RESTARTS: u64 = 8;
+
+/// The restarts of [`RESTARTS`] stop before one would pass this share of the time left when
+/// they began (each assumed to take as long as the last; without a time limit all run, so
+/// the result depends on the seed alone).
+pub const RESTART_SHARE: f64 = 0.05;
+
+/// Up to [`RESTARTS`] more first plans, each with its own seed's scatter and search, for
+/// [`RESTART_SHARE`] of the time left before `deadline`; `first` is the time the first plan
+/// took (scatter and search), `cost` its cost in the search's model. Returns the cheapest
+/// that is cheaper than `cost` (its elapsed time counted from `search_at`), if any, and how
+/// many restarts ran.
+fn restarts(
+    inst: &Instance,
+    guides: &Guides,
+    options: &MapfOptions,
+    scatter_margin: Option<u32>,
+    deadline: Option<Instant>,
+    (search_at, first): (Instant, Duration),
+    cost: u64,
+) -> (Option<Solution>, u64) {
+    let at = Instant::now();
+    let until = deadline.map(|d| at + d.saturating_duration_since(at).mul_f64(RESTART_SHARE));
+    let mut best: Option<Solution> = None;
+    let mut last = first;
+    let mut made = 0;
+    for k in 1..=RESTARTS {
+        if until.is_some_and(|u| Instant::now() + last > u) {
+            break;
+        }
+        let began = Instant::now();
+        let seed = options.seed.wrapping_add(k);
+        let sc = scatter_margin
+            .map(|margin| {
+                scatter::build(
+                    inst,
+                    guides,
+                    &ScatterOptions {
+                        margin,
+                        deadline: until,
+                        seed,
+                        ..ScatterOptions::default()
+                    },
+                )
+            })
+            .filter(|sc| !sc.is_empty());
+        let again = MapfOptions {
+            seed,
+            ..options.clone()
+        };
+        let result = search_with(
+            inst,
+            guides,
+            sc.as_ref(),
+            &search_options(&again, until, inst.agents()),
+        );
+        last = began.elapsed();
+        made = k;
+        if let Some(mut s) = result.first
+            && s.cost < best.as_ref().map_or(cost, |b| b.cost)
+        {
+            s.elapsed = Instant::now().duration_since(search_at);
+            best = Some(s);
+        }
+    }
+    (best, made)
 }
 
 /// Whether the scatter may be built before the first solution (then the timing rule of
@@ -484,6 +578,7 @@ impl MapfReport {
             scatter_collisions: Vec::new(),
             scatter_length: 0,
             late_scatter: false,
+            restarts: 0,
         }
     }
 }
