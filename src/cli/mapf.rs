@@ -382,7 +382,7 @@ fn write_text(w: &mut impl Write, args: &MapfArgs, n: usize, r: &MapfReport) -> 
         writeln!(
             w,
             "refine: lns  rounds: {}  groups: {} (replanned {}, accepted {}, improved {})  \
-             restarts: {} (other seeds' first plans; it starts from the cheapest)",
+             restarts: {}",
             l.rounds, l.proposed, l.replanned, l.accepted, l.improved, r.restarts
         )?;
     }
