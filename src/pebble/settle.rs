@@ -552,6 +552,10 @@ const THAW_RADIUS: usize = 2;
 /// → 61 876, 300 and above → 56 980.
 pub const LEFT_COST: usize = 400;
 
+/// The most moves a cell a passage filled as a shift register may cost
+/// ([`Filler::fill_passage`]); dearer, it is left to the exchanges (70–100 moves a cell).
+pub const PASSAGE_COST: usize = 60;
+
 /// The state of one exact placement pass over a region.
 struct Filler<'a> {
     g: &'a OpenCells,
@@ -608,13 +612,223 @@ impl Filler<'_> {
                 }
             }
             if placed == 0 {
-                break;
+                let mut any = false;
+                for &v in line {
+                    if !self.frozen[v] && matches!(goal[v], Cell::Tile(_)) {
+                        any |= self.fill_passage(work, v)?;
+                    }
+                }
+                if !any {
+                    break;
+                }
             }
         }
         Ok(line
             .iter()
             .filter(|&&v| !self.frozen[v] && matches!(goal[v], Cell::Tile(_)))
             .count())
+    }
+
+    /// The passage through `v`: the open cells of at most two open neighbours reached from
+    /// `v` through such cells, in order, with the open cells beyond its two ends (`j1` next
+    /// to the first, `j2` next to the last), each of three open neighbours or more; `None`
+    /// when `v` has more, the run ends in a dead end or closes on itself, or a cell of it is
+    /// a goal blank. `O(passage)`.
+    fn passage(&self, v: usize) -> Option<(Vec<usize>, usize, usize)> {
+        let g = self.g;
+        let open = |u: usize| !self.frozen[u];
+        let degree = |u: usize| g.neighbors(u).filter(|&w| open(w)).count();
+        if degree(v) != 2 {
+            return None;
+        }
+        let mut sides = Vec::with_capacity(2);
+        for first in g.neighbors(v).filter(|&w| open(w)) {
+            let (mut prev, mut at) = (v, first);
+            let mut run = Vec::new();
+            loop {
+                match degree(at) {
+                    2 => {}
+                    d if d > 2 => break,
+                    _ => return None,
+                }
+                if at == v {
+                    return None;
+                }
+                run.push(at);
+                let next = g.neighbors(at).find(|&u| open(u) && u != prev)?;
+                (prev, at) = (at, next);
+            }
+            sides.push((run, at));
+        }
+        let [(left, j1), (right, j2)] = <[_; 2]>::try_from(sides).ok()?;
+        if j1 == j2 {
+            return None;
+        }
+        let mut path: Vec<usize> = left.into_iter().rev().collect();
+        path.push(v);
+        path.extend(right);
+        path.iter()
+            .all(|&u| matches!(self.goal[u], Cell::Tile(_)))
+            .then_some((path, j1, j2))
+    }
+
+    /// Fills the passage through `v` (see [`passage`](Self::passage)) as a shift register
+    /// while both its ends are open: a tile is brought to `j2`, a blank to `j1` (around the
+    /// passage), the blank walks the passage, each tile in it shifting one cell towards `j1`
+    /// (the one at its first cell leaving it), and the tile steps in at the last cell. Its
+    /// goal tiles pushed first to last, after as many other tiles as it takes for them all to
+    /// have left it, fill it in order; then it is frozen. Kept when it costs at most
+    /// [`PASSAGE_COST`] moves a cell and leaves the open cells connected; else every move is
+    /// taken back. A freeze cell by cell could not do it: the first frozen cell of a passage
+    /// of `k` cells leaves a dead end of `k − 1`, which `k` blanks are needed to fill.
+    ///
+    /// # Errors
+    /// [`Stuck::TimeLimit`] past the work's deadline (its moves taken back).
+    fn fill_passage(&mut self, work: &mut Work, v: usize) -> Result<bool, Stuck> {
+        let Some((path, j1, j2)) = self.passage(v) else {
+            return Ok(false);
+        };
+        let g = self.g;
+        let k = path.len();
+        let targets: Vec<TileId> = path
+            .iter()
+            .map(|&u| match self.goal[u] {
+                Cell::Tile(t) => t,
+                _ => unreachable!("passage() keeps goal tiles only"),
+            })
+            .collect();
+        let mut walled = self.frozen.clone();
+        for &u in &path {
+            walled[u] = true;
+        }
+        // Pushes of other tiles first, until no goal tile of the passage is still in it when
+        // its turn comes (the tile at position j leaves at push j).
+        let at = |work: &Work, t: TileId| {
+            work.board
+                .position(t)
+                .and_then(|c| g.vertex(c))
+                .and_then(|u| path.iter().position(|&p| p == u))
+        };
+        let flush = targets
+            .iter()
+            .enumerate()
+            .filter_map(|(i, &t)| at(work, t).map(|j| (j + 1).saturating_sub(i)))
+            .max()
+            .unwrap_or(0);
+        let mark = work.mark();
+        let mut ok = true;
+        for step in 0..flush + k {
+            let tile = if step < flush {
+                self.junk_near(work, &walled, &targets, j2)
+            } else {
+                Some(targets[step - flush])
+            };
+            let done = tile.is_some_and(|t| {
+                at(work, t).is_none() && self.conveyor_step(work, &walled, &path, j1, j2, t)
+            });
+            if !done || work.past_deadline() {
+                ok = false;
+                break;
+            }
+        }
+        let filled = ok
+            && path
+                .iter()
+                .zip(&targets)
+                .all(|(&u, &t)| work.board.cell(g.cell(u)) == Cell::Tile(t));
+        let connected = filled && {
+            let rest = |u: usize| !walled[u];
+            match (0..g.len()).find(|&u| rest(u)) {
+                None => true,
+                Some(start) => {
+                    let d = g.distances(start, rest);
+                    (0..g.len()).all(|u| !rest(u) || d[u] != usize::MAX)
+                }
+            }
+        };
+        if !connected || work.moves.len() - mark > PASSAGE_COST * k {
+            let late = work.past_deadline();
+            work.undo_since(mark);
+            return if late {
+                Err(Stuck::TimeLimit)
+            } else {
+                Ok(false)
+            };
+        }
+        for &u in &path {
+            self.freeze(u);
+        }
+        Ok(true)
+    }
+
+    /// A tile that is not one of `targets` and not in a walled cell, nearest to `to` over the
+    /// open cells.
+    fn junk_near(
+        &self,
+        work: &Work,
+        walled: &[bool],
+        targets: &[TileId],
+        to: usize,
+    ) -> Option<TileId> {
+        let g = self.g;
+        let d = g.distances(to, |u| !walled[u]);
+        (0..g.len())
+            .filter(|&u| d[u] != usize::MAX)
+            .filter_map(|u| match work.board.cell(g.cell(u)) {
+                Cell::Tile(t) if !targets.contains(&t) => Some((d[u], t)),
+                _ => None,
+            })
+            .min()
+            .map(|(_, t)| t)
+    }
+
+    /// One push of the shift register of [`fill_passage`](Self::fill_passage): `tile` to `j2`,
+    /// a blank to `j1` without crossing the passage or `j2`, the blank along the passage, and
+    /// `tile` into its last cell. False (moves kept; the caller takes them back) where a step
+    /// cannot be made.
+    fn conveyor_step(
+        &mut self,
+        work: &mut Work,
+        walled: &[bool],
+        path: &[usize],
+        j1: usize,
+        j2: usize,
+        tile: TileId,
+    ) -> bool {
+        let g = self.g;
+        if place(work, g, &mut self.search, &self.costs, walled, tile, j2).is_err() {
+            return false;
+        }
+        // A blank to j1 over the open cells but j2.
+        let free = |u: usize| !walled[u] && u != j2;
+        let d = g.distances(j1, free);
+        let Some(mut b) = (0..g.len())
+            .filter(|&u| d[u] != usize::MAX && work.board.cell(g.cell(u)) == Cell::Blank)
+            .min_by_key(|&u| d[u])
+        else {
+            return false;
+        };
+        while b != j1 {
+            let Some(next) = g.neighbors(b).find(|&u| free(u) && d[u] + 1 == d[b]) else {
+                return false;
+            };
+            if work.board.cell(g.cell(next)) != Cell::Blank
+                && work.slide(g.cell(next), g.cell(b)).is_err()
+            {
+                return false;
+            }
+            b = next;
+        }
+        let mut prev = j1;
+        for &u in path {
+            if work.board.cell(g.cell(u)) != Cell::Blank
+                && work.slide(g.cell(u), g.cell(prev)).is_err()
+            {
+                return false;
+            }
+            prev = u;
+        }
+        work.slide(g.cell(j2), g.cell(prev)).is_ok()
     }
 
     /// Fills `v` with `tile` after thawing the frozen cells within [`THAW_RADIUS`] of it,
@@ -799,5 +1013,60 @@ mod tests {
             let moves: Vec<_> = work.moves.iter().map(|&(m, _)| m).collect();
             assert_eq!(p.start.replay(&moves).unwrap(), work.board);
         }
+    }
+
+    /// A 5×5 board whose top row and side cells form one passage between (2,0) and (2,4)
+    /// (walls at (1,1)–(1,3)): filled as a shift register, the passage holds its goal tiles
+    /// and is frozen, the rest stays connected and the moves replay; or, when that would cost
+    /// too much, nothing moved. Some of the scrambles must succeed.
+    #[test]
+    fn a_passage_fills_as_a_shift_register_or_not_at_all() {
+        let (rows, cols) = (5, 5);
+        let mut filled = 0;
+        for seed in 0..12 {
+            let mut rng = instance_rng(seed, &[rows as u64, cols as u64]);
+            let mut p = solved(rows, cols, 2, &[6, 7, 8]);
+            random_walk(&mut p.start, 2000, &mut rng);
+            let g = OpenCells::of_open(&p.goal);
+            let goal: Vec<Cell> = g.cells().iter().map(|&c| p.goal.cell(c)).collect();
+            let n = g.len();
+            let mut filler = Filler {
+                g: &g,
+                goal: &goal,
+                holes: 2,
+                search: PairSearch::new(n),
+                costs: Costs::new(&g, &goal),
+                frozen: vec![false; n],
+                rank: vec![usize::MAX; n],
+                clock: 0,
+            };
+            let mut work = Work::new(p.start.clone(), Phase::Serial);
+            let v = g.vertex(2).expect("(0,2) is open");
+            let (path, j1, j2) = filler.passage(v).expect("a passage through (0,2)");
+            assert_eq!(path.len(), 7);
+            assert_eq!((g.cell(j1), g.cell(j2)), (10, 14));
+            if filler.fill_passage(&mut work, v).unwrap() {
+                filled += 1;
+                for &u in &path {
+                    assert!(filler.frozen[u]);
+                    assert_eq!(work.board.cell(g.cell(u)), goal[u]);
+                }
+                assert!(work.moves.len() <= PASSAGE_COST * path.len());
+                let open: Vec<usize> = (0..n)
+                    .filter(|&u| !filler.frozen[u])
+                    .map(|u| g.cell(u))
+                    .collect();
+                assert_eq!(OpenCells::new(rows, cols, open).components().1, 1);
+            } else {
+                assert!(work.moves.is_empty());
+                assert!(filler.frozen.iter().all(|&f| !f));
+            }
+            let moves: Vec<_> = work.moves.iter().map(|&(m, _)| m).collect();
+            assert_eq!(p.start.replay(&moves).unwrap(), work.board);
+        }
+        assert!(
+            filled >= 6,
+            "only {filled} of 12 scrambles filled the passage"
+        );
     }
 }

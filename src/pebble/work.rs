@@ -57,6 +57,12 @@ impl Work {
         Ok(())
     }
 
+    /// Whether the deadline has passed.
+    pub fn past_deadline(&self) -> bool {
+        self.deadline
+            .is_some_and(|d| std::time::Instant::now() >= d)
+    }
+
     /// Makes a move given by tile and direction (e.g. from a search).
     ///
     /// # Errors
