@@ -10,8 +10,10 @@
 //! frozen, and a cell is only filled when freezing it leaves the open cells connected and
 //! makes no dead-end corridor as long as the blanks are many (its tip could not be filled: a
 //! tile reaches the tip of a corridor of `k` cells only with `k + 1` blanks in it). A line is
-//! retried until a round places nothing, and then the next line starts. What is left is
-//! finished by the planner's exchanges, as after the field pass.
+//! retried until a round places nothing; a passage (a run of cells of two open neighbours
+//! between two junctions) whose cells it leaves is then filled whole as a shift register
+//! ([`Filler::fill_passage`]), and the next line starts. What is left is finished by the
+//! planner's exchanges, as after the field pass.
 //!
 //! The field pass routes a leader along its harmonic field and each blank along its own, in
 //! rings around the region's deepest cell: on walled 16×16 boards it places about 150 of 230
@@ -1022,7 +1024,7 @@ mod tests {
     #[test]
     fn a_passage_fills_as_a_shift_register_or_not_at_all() {
         let (rows, cols) = (5, 5);
-        let mut filled = 0;
+        let mut successes = 0;
         for seed in 0..12 {
             let mut rng = instance_rng(seed, &[rows as u64, cols as u64]);
             let mut p = solved(rows, cols, 2, &[6, 7, 8]);
@@ -1046,7 +1048,7 @@ mod tests {
             assert_eq!(path.len(), 7);
             assert_eq!((g.cell(j1), g.cell(j2)), (10, 14));
             if filler.fill_passage(&mut work, v).unwrap() {
-                filled += 1;
+                successes += 1;
                 for &u in &path {
                     assert!(filler.frozen[u]);
                     assert_eq!(work.board.cell(g.cell(u)), goal[u]);
@@ -1065,8 +1067,8 @@ mod tests {
             assert_eq!(p.start.replay(&moves).unwrap(), work.board);
         }
         assert!(
-            filled >= 6,
-            "only {filled} of 12 scrambles filled the passage"
+            successes >= 6,
+            "only {successes} of 12 scrambles filled the passage"
         );
     }
 }
