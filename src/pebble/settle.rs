@@ -738,16 +738,8 @@ impl Filler<'_> {
                 .iter()
                 .zip(&targets)
                 .all(|(&u, &t)| work.board.cell(g.cell(u)) == Cell::Tile(t));
-        let connected = filled && {
-            let rest = |u: usize| !walled[u];
-            match (0..g.len()).find(|&u| rest(u)) {
-                None => true,
-                Some(start) => {
-                    let d = g.distances(start, rest);
-                    (0..g.len()).all(|u| !rest(u) || d[u] != usize::MAX)
-                }
-            }
-        };
+        // The passage is walled already, so this asks whether the rest is one piece.
+        let connected = filled && still_connected(g, &walled, path[0]);
         if !connected || work.moves.len() - mark > PASSAGE_COST * k {
             let late = work.past_deadline();
             work.undo_since(mark);
