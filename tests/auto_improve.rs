@@ -277,3 +277,56 @@ proptest! {
         prop_assert!(a.stats.lower_bound <= a.moves.len());
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(5))]
+
+    /// Walled boards of at least `REFINISH_MIN_CELLS` open cells, where the end of the
+    /// solution is re-solved on small boards: never longer than the hybrid, and it replays.
+    #[test]
+    fn auto_on_walled_boards_that_re_solve_their_end_is_never_longer_than_hybrid(
+        rows in 13usize..=15, cols in 13usize..=15, walls in 8usize..=20, blanks in 1usize..=2,
+        seed in any::<u64>(),
+    ) {
+        let Some(p) = walled(rows, cols, walls, blanks, seed) else { return Ok(()) };
+        prop_assume!(rows * cols - p.wall_count() >= sbp::solve::auto::REFINISH_MIN_CELLS);
+        let h = solve(&p, &hybrid());
+        let a = solve(&p, &auto(800));
+        prop_assert_eq!(h.status, Status::Solved);
+        prop_assert_eq!(a.status, Status::Solved, "{:?}", a.failure);
+        prop_assert!(a.moves.len() <= h.moves.len(), "auto {} > hybrid {}", a.moves.len(), h.moves.len());
+        prop_assert!(p.verify(&a.moves).is_ok());
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// The cut and the mapping back: from every point `suffixes` names in a solution, a
+    /// solution of the small board, mapped back after the solution's first moves, solves the
+    /// large board (checked by an independent replay); a small board the solver calls
+    /// unsolvable is the only other outcome.
+    #[test]
+    fn a_small_board_solution_mapped_back_finishes_the_board(
+        rows in 5usize..=9, cols in 5usize..=9, walls in 2usize..=8, blanks in 1usize..=2,
+        seed in any::<u64>(), margin in 0usize..=3,
+    ) {
+        use sbp::solve::refinish::{sub_puzzle, suffixes};
+        let Some(p) = walled(rows, cols, walls, blanks, seed) else { return Ok(()) };
+        let h = solve(&p, &hybrid());
+        prop_assert_eq!(h.status, Status::Solved);
+        for k in suffixes(&p, &h.moves) {
+            let board = p.start.replay(&h.moves[..k]).unwrap();
+            let Some(sub) = sub_puzzle(&p.labels, &board, &p.goal, margin) else { continue };
+            prop_assert!(sub.puzzle.wall_count() > p.wall_count());
+            let s = solve(&sub.puzzle, &hybrid());
+            if s.status != Status::Solved {
+                prop_assert_eq!(s.status, Status::Unsolvable);
+                continue;
+            }
+            let mut moves = h.moves[..k].to_vec();
+            moves.extend(sub.moves_back(&s.moves));
+            prop_assert!(p.verify(&moves).is_ok(), "k {}, margin {}", k, margin);
+        }
+    }
+}

@@ -32,6 +32,7 @@ use std::time::{Duration, Instant};
 
 use super::hybrid;
 use super::options::{STRIP_WINDOW, SolveOptions};
+use super::refinish;
 use crate::agents::complete_rectangle;
 use crate::beam::{self, BeamOptions};
 use crate::improve::{ImproveOptions, improve};
@@ -108,18 +109,26 @@ pub fn mapf_fits(puzzle: &Puzzle, tier: Tier) -> bool {
 
 /// True when the auto planner runs the complete planner again with exact placement as its
 /// first pass ([`FirstPass::Exact`], restarted with other orders): walled boards of the
-/// improver's tier (the bounded tier has its search) without MAPF ([`mapf_fits`]) and with at most 1 024 open cells (the pass's limit). `O(1)`.
+/// improver's and the bounded tier (there before the search) without MAPF ([`mapf_fits`])
+/// and with at most 1 024 open cells (the pass's limit). `O(1)`.
 pub fn settle_fits(puzzle: &Puzzle, tier: Tier) -> bool {
     let open = puzzle.rows() * puzzle.cols() - puzzle.wall_count();
-    tier == Tier::Improve
+    matches!(tier, Tier::Improve | Tier::Bounded)
         && puzzle.wall_count() > 0
         && !mapf_fits(puzzle, tier)
         && open <= SETTLE_CELLS
 }
 
 /// The share of the budget left after the hybrid planner that exact placement's restarts get
-/// where they run (the improver has the rest): restarts gained more than the improver there.
+/// where they run on boards of the improver's tier (re-solving the end and the improver have
+/// the rest): restarts gained more than the improver there.
 pub const SETTLE_SHARE: f64 = 0.8;
+
+/// [`SETTLE_SHARE`] on walled boards of the bounded tier, where restarting weighted A* follows
+/// with the rest (at least a fifth of the budget, or it runs past it). Walled 8×8 boards
+/// (10 % walls, two blanks, 8 boards of `--seed 77`): 6.02× Manhattan without the restarts,
+/// 3.23× with them; on walled 5×5 boards the search still found the shorter solution.
+pub const SETTLE_SHARE_BOUNDED: f64 = 0.6;
 
 /// The most open cells [`settle_fits`] admits.
 pub const SETTLE_CELLS: usize = 1024;
@@ -300,7 +309,16 @@ fn shorten_by_board(
     }
     if settle_fits(puzzle, tier) {
         let (crf, seed) = (options.crf_weight, options.seed);
-        settle_best(puzzle, best, until(SETTLE_SHARE), crf, seed);
+        let share = if tier == Tier::Bounded {
+            SETTLE_SHARE_BOUNDED
+        } else {
+            SETTLE_SHARE
+        };
+        settle_best(puzzle, best, until(share), crf, seed);
+        let open = puzzle.rows() * puzzle.cols() - puzzle.wall_count();
+        if open >= REFINISH_MIN_CELLS {
+            refinish_best(puzzle, options, best, until(REFINISH_SHARE));
+        }
     }
     if mapf_fits(puzzle, tier) {
         mapf_best(puzzle, best, until(MAPF_SHARE), options.seed);
@@ -326,6 +344,7 @@ fn improve_best(puzzle: &Puzzle, best: &mut Best, until: Instant) {
         "beam" => "beam + improver",
         MAPF_ENGINE => "rotation-free lacam + lns + improver",
         SETTLE_ENGINE => "exact placement + improver",
+        REFINISH_ENGINE => "exact placement + re-solved end + improver",
         other => other,
     };
     best.offer(improved, engine);
@@ -378,6 +397,73 @@ fn settle_best(puzzle: &Puzzle, best: &mut Best, until: Instant, crf: f64, seed:
 
 /// The engine name of a solution from the complete planner with exact placement.
 const SETTLE_ENGINE: &str = "exact placement";
+
+/// The engine name of a solution whose end was re-solved on a small board
+/// ([`refinish_best`]).
+const REFINISH_ENGINE: &str = "exact placement + re-solved end";
+
+/// The share of the budget left after exact placement's restarts that [`refinish_best`] gets
+/// (the improver has the rest).
+pub const REFINISH_SHARE: f64 = 0.6;
+
+/// Boards with fewer open cells than this are not re-solved in parts ([`refinish_best`]);
+/// the small boards it cuts have fewer, so their own solves do not cut again.
+pub const REFINISH_MIN_CELLS: usize = 150;
+
+/// Re-solves the end of `best` on small boards until `until` ([`refinish`]): from each point
+/// of [`refinish::suffixes`], latest first, the cells still wrong there and a margin around
+/// them ([`refinish::MARGINS`], wider while the small board is unsolvable) are solved by the
+/// auto planner with an equal share of the time left (tables in memory only); a shorter
+/// replayed whole replaces `best`.
+///
+/// # Complexity
+/// `O(moves)` per point to cut the board, plus the small boards' solves (bounded by the
+/// time).
+fn refinish_best(puzzle: &Puzzle, options: &SolveOptions, best: &mut Best, until: Instant) {
+    let points = refinish::suffixes(puzzle, &best.moves);
+    let count = points.len();
+    for (i, k) in points.into_iter().enumerate() {
+        let now = Instant::now();
+        if now >= until {
+            return;
+        }
+        let share = until.duration_since(now).div_f64((count - i) as f64);
+        let mut board = puzzle.start.clone();
+        for &mv in &best.moves[..k] {
+            if board.apply(mv).is_err() {
+                return;
+            }
+        }
+        for margin in refinish::MARGINS {
+            let Some(sub) = refinish::sub_puzzle(&puzzle.labels, &board, &puzzle.goal, margin)
+            else {
+                break;
+            };
+            let (verdict, searched) = crate::pebble::solvability_and_search(&sub.puzzle);
+            if verdict.verdict == crate::puzzle::Verdict::Unsolvable {
+                continue;
+            }
+            let mut sub_options = options.planner(Planner::Auto).time_limit(Some(share));
+            sub_options.optimal.pdb_dir = crate::optimal::PdbDir::Memory;
+            let sol = solve_checked(
+                &sub.puzzle,
+                &sub_options,
+                verdict,
+                searched,
+                Instant::now(),
+                &crate::optimal::Silent,
+            );
+            if sol.status == Status::Solved && k + sol.moves.len() < best.moves.len() {
+                let mut moves = best.moves[..k].to_vec();
+                moves.extend(sub.moves_back(&sol.moves));
+                if puzzle.verify(&moves).is_ok() {
+                    best.offer(moves, REFINISH_ENGINE);
+                }
+            }
+            break;
+        }
+    }
+}
 
 /// Beam search on `puzzle` until `until`, for solutions shorter than `best`'s; the best
 /// replayed one found replaces it (engine "beam"). The beam's complexity (see

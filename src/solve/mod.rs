@@ -12,6 +12,7 @@ pub mod auto;
 mod exact;
 mod hybrid;
 mod options;
+pub mod refinish;
 
 use std::time::Instant;
 
