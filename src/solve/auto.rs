@@ -10,14 +10,18 @@
 //!   [`improve`](crate::improve) steps on the best solution found;
 //! - boards of at most [`BOUNDED_CELLS`] open cells (the 24-, 35-, 48-puzzles, walled boards
 //!   that small): on open rectangles beam search ([`crate::beam`], doubling widths) for
-//!   [`BEAM_SHARE`] of the budget left; a short improver pass on the best solution, then
+//!   [`BEAM_SHARE`] of the budget left, on walled boards exact placement's restarts (below) for
+//!   [`SETTLE_SHARE_BOUNDED`] of it; a short improver pass on the best solution, then
 //!   restarting weighted A*
 //!   with falling weights on the strongest tables that are cached or can be built in the
 //!   budget;
 //! - larger boards: on open rectangles of at most [`BEAM_RECT_CELLS`] cells the staged beam
 //!   first, for [`BEAM_SHARE`] of the budget left ([`beam_fits`]); on walled boards of at most
 //!   [`SETTLE_CELLS`] open cells the complete planner with exact placement as its first pass,
-//!   restarted in other line orders for [`SETTLE_SHARE`] of it ([`settle_fits`]); elsewhere, where at least
+//!   restarted in other line orders for [`SETTLE_SHARE`] of it ([`settle_fits`]), then, on
+//!   boards of at least [`REFINISH_MIN_CELLS`] open cells, the end of the best solution
+//!   re-solved on small boards cut from the board ([`refinish`]) for [`REFINISH_SHARE`] of
+//!   the time left; elsewhere, where at least
 //!   [`MAPF_BLANK_SHARE`] of the open cells are blank (maps with agents), rotation-free
 //!   multi-agent path finding (LaCAM, then the LNS refiner) for [`MAPF_SHARE`] of the budget
 //!   left, its parallel plan made one move at a time ([`mapf_fits`]); then the improver on
@@ -314,10 +318,23 @@ fn shorten_by_board(
         } else {
             SETTLE_SHARE
         };
-        settle_best(puzzle, best, until(share), crf, seed);
         let open = puzzle.rows() * puzzle.cols() - puzzle.wall_count();
+        let keep = if open >= REFINISH_MIN_CELLS {
+            REFINISH_RUNS
+        } else {
+            1
+        };
+        let runs = settle_best(puzzle, best, until(share), (crf, seed), keep);
         if open >= REFINISH_MIN_CELLS {
-            refinish_best(puzzle, options, best, until(REFINISH_SHARE));
+            let end = until(REFINISH_SHARE);
+            let count = runs.len();
+            for (i, run) in runs.iter().enumerate() {
+                let now = Instant::now();
+                let share = end
+                    .saturating_duration_since(now)
+                    .div_f64((count - i) as f64);
+                refinish_best(puzzle, options, run, best, now + share);
+            }
         }
     }
     if mapf_fits(puzzle, tier) {
@@ -353,15 +370,23 @@ fn improve_best(puzzle: &Puzzle, best: &mut Best, until: Instant) {
 /// The complete planner with exact placement as its first pass ([`FirstPass::Exact`]),
 /// restarted with other line orders until `until`: [`PeelOrder::Greedy`], the three fixed
 /// [`PeelOrder`]s, then [`PeelOrder::Mixed`] orders drawn from `seed`, two at a time on the
-/// rayon pool (one per core here). Each solution's waste is stripped; the shortest that replays replaces `best`
-/// if it is shorter (engine "exact placement"). On walled 16×16 boards with 10 % walls a run
+/// rayon pool (one per core here), with `crf` and `seed`. Each solution's waste is stripped;
+/// the shortest that replays replaces `best` if it is shorter (engine "exact placement"), and
+/// the `keep` shortest of distinct lengths are returned, shortest first (for
+/// [`refinish_best`]). On walled 16×16 boards with 10 % walls a run
 /// takes about 45 ms, and the best of 30 orders was 35 % shorter than the hybrid's field pass
 /// (eight boards, docs/experiments.md).
 ///
 /// # Complexity
 /// Per run the complete planner's, with `O(n²)` per placement (`n` open cells); as many runs
 /// as the budget allows.
-fn settle_best(puzzle: &Puzzle, best: &mut Best, until: Instant, crf: f64, seed: u64) {
+fn settle_best(
+    puzzle: &Puzzle,
+    best: &mut Best,
+    until: Instant,
+    (crf, seed): (f64, u64),
+    keep: usize,
+) -> Vec<Vec<Move>> {
     use rayon::prelude::*;
     let run = |order: PeelOrder| -> Option<Vec<Move>> {
         let (moves, _) = complete_with(
@@ -386,13 +411,25 @@ fn settle_best(puzzle: &Puzzle, best: &mut Best, until: Instant, crf: f64, seed:
         .into_iter()
         .chain(PeelOrder::ALL)
         .chain((0u64..).map(|k| PeelOrder::Mixed(seed.wrapping_mul(0x9E37_79B9).wrapping_add(k))));
+    let mut shortest: Vec<Vec<Move>> = Vec::with_capacity(keep + 1);
     while Instant::now() < until {
         let round: Vec<PeelOrder> = orders.by_ref().take(batch).collect();
         let found: Vec<Vec<Move>> = round.into_par_iter().filter_map(run).collect();
         for moves in found {
-            best.offer(moves, SETTLE_ENGINE);
+            if shortest.iter().any(|s| s.len() == moves.len()) {
+                continue;
+            }
+            let at = shortest.partition_point(|s| s.len() < moves.len());
+            if at < keep {
+                shortest.insert(at, moves);
+                shortest.truncate(keep);
+            }
         }
     }
+    if let Some(first) = shortest.first() {
+        best.offer(first.clone(), SETTLE_ENGINE);
+    }
+    shortest
 }
 
 /// The engine name of a solution from the complete planner with exact placement.
@@ -402,38 +439,48 @@ const SETTLE_ENGINE: &str = "exact placement";
 /// ([`refinish_best`]).
 const REFINISH_ENGINE: &str = "exact placement + re-solved end";
 
-/// The share of the budget left after exact placement's restarts that [`refinish_best`] gets
+/// The share of the budget left after exact placement's restarts that re-solving the end ([`refinish`]) gets
 /// (the improver has the rest).
 pub const REFINISH_SHARE: f64 = 0.6;
 
-/// Boards with fewer open cells than this are not re-solved in parts ([`refinish_best`]);
+/// How many of exact placement's shortest runs get their end re-solved, each with an equal
+/// share of the time. Three (10 walled 16×16 boards of `--seed 2612`): 4.48× Manhattan
+/// against 4.41× for the shortest run alone.
+pub const REFINISH_RUNS: usize = 1;
+
+/// Boards with fewer open cells than this are not re-solved in parts ([`refinish`]);
 /// the small boards it cuts have fewer, so their own solves do not cut again.
 pub const REFINISH_MIN_CELLS: usize = 150;
 
-/// Re-solves the end of `best` on small boards until `until` ([`refinish`]): from each point
+/// Re-solves the end of `run` (a replayed solution) on small boards until `until`
+/// ([`refinish`]), offering the result to `best`: from each point
 /// of [`refinish::suffixes`], latest first, the cells still wrong there and a margin around
 /// them ([`refinish::MARGINS`], wider while the small board is unsolvable) are solved by the
 /// auto planner with an equal share of the time left (tables in memory only); a shorter
-/// replayed whole replaces `best`.
+/// replayed whole replaces the run's end before the next point.
 ///
 /// # Complexity
 /// `O(moves)` per point to cut the board, plus the small boards' solves (bounded by the
 /// time).
-fn refinish_best(puzzle: &Puzzle, options: &SolveOptions, best: &mut Best, until: Instant) {
-    let points = refinish::suffixes(puzzle, &best.moves);
+fn refinish_best(
+    puzzle: &Puzzle,
+    options: &SolveOptions,
+    run: &[Move],
+    best: &mut Best,
+    until: Instant,
+) {
+    let mut current = run.to_vec();
+    let points = refinish::suffixes(puzzle, &current);
     let count = points.len();
     for (i, k) in points.into_iter().enumerate() {
         let now = Instant::now();
         if now >= until {
-            return;
+            break;
         }
         let share = until.duration_since(now).div_f64((count - i) as f64);
-        let mut board = puzzle.start.clone();
-        for &mv in &best.moves[..k] {
-            if board.apply(mv).is_err() {
-                return;
-            }
-        }
+        let Ok(board) = puzzle.start.replay(&current[..k]) else {
+            break;
+        };
         for margin in refinish::MARGINS {
             let Some(sub) = refinish::sub_puzzle(&puzzle.labels, &board, &puzzle.goal, margin)
             else {
@@ -453,15 +500,18 @@ fn refinish_best(puzzle: &Puzzle, options: &SolveOptions, best: &mut Best, until
                 Instant::now(),
                 &crate::optimal::Silent,
             );
-            if sol.status == Status::Solved && k + sol.moves.len() < best.moves.len() {
-                let mut moves = best.moves[..k].to_vec();
+            if sol.status == Status::Solved && k + sol.moves.len() < current.len() {
+                let mut moves = current[..k].to_vec();
                 moves.extend(sub.moves_back(&sol.moves));
                 if puzzle.verify(&moves).is_ok() {
-                    best.offer(moves, REFINISH_ENGINE);
+                    current = moves;
                 }
             }
             break;
         }
+    }
+    if current.len() < run.len() {
+        best.offer(current, REFINISH_ENGINE);
     }
 }
 
