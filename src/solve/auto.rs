@@ -482,9 +482,11 @@ fn refinish_best(
             break;
         };
         for margin in refinish::MARGINS {
+            // No small board: nothing differs, or no blank is in it yet (a wider margin may
+            // reach one), or it is the whole board.
             let Some(sub) = refinish::sub_puzzle(&puzzle.labels, &board, &puzzle.goal, margin)
             else {
-                break;
+                continue;
             };
             let (verdict, searched) = crate::pebble::solvability_and_search(&sub.puzzle);
             if verdict.verdict == crate::puzzle::Verdict::Unsolvable {
