@@ -318,23 +318,12 @@ fn shorten_by_board(
         } else {
             SETTLE_SHARE
         };
+        let shortest = settle_best(puzzle, best, until(share), crf, seed);
         let open = puzzle.rows() * puzzle.cols() - puzzle.wall_count();
-        let keep = if open >= REFINISH_MIN_CELLS {
-            REFINISH_RUNS
-        } else {
-            1
-        };
-        let runs = settle_best(puzzle, best, until(share), (crf, seed), keep);
-        if open >= REFINISH_MIN_CELLS {
-            let end = until(REFINISH_SHARE);
-            let count = runs.len();
-            for (i, run) in runs.iter().enumerate() {
-                let now = Instant::now();
-                let share = end
-                    .saturating_duration_since(now)
-                    .div_f64((count - i) as f64);
-                refinish_best(puzzle, options, run, best, now + share);
-            }
+        if let Some(run) = shortest
+            && open >= REFINISH_MIN_CELLS
+        {
+            refinish_best(puzzle, options, &run, best, until(REFINISH_SHARE));
         }
     }
     if mapf_fits(puzzle, tier) {
@@ -371,9 +360,8 @@ fn improve_best(puzzle: &Puzzle, best: &mut Best, until: Instant) {
 /// restarted with other line orders until `until`: [`PeelOrder::Greedy`], the three fixed
 /// [`PeelOrder`]s, then [`PeelOrder::Mixed`] orders drawn from `seed`, two at a time on the
 /// rayon pool (one per core here), with `crf` and `seed`. Each solution's waste is stripped;
-/// the shortest that replays replaces `best` if it is shorter (engine "exact placement"), and
-/// the `keep` shortest of distinct lengths are returned, shortest first (for
-/// [`refinish_best`]). On walled 16×16 boards with 10 % walls a run
+/// the shortest that replays replaces `best` if it is shorter (engine "exact placement") and
+/// is returned (for [`refinish_best`]). On walled 16×16 boards with 10 % walls a run
 /// takes about 45 ms, and the best of 30 orders was 35 % shorter than the hybrid's field pass
 /// (eight boards, docs/experiments.md).
 ///
@@ -384,9 +372,9 @@ fn settle_best(
     puzzle: &Puzzle,
     best: &mut Best,
     until: Instant,
-    (crf, seed): (f64, u64),
-    keep: usize,
-) -> Vec<Vec<Move>> {
+    crf: f64,
+    seed: u64,
+) -> Option<Vec<Move>> {
     use rayon::prelude::*;
     let run = |order: PeelOrder| -> Option<Vec<Move>> {
         let (moves, _) = complete_with(
@@ -411,23 +399,18 @@ fn settle_best(
         .into_iter()
         .chain(PeelOrder::ALL)
         .chain((0u64..).map(|k| PeelOrder::Mixed(seed.wrapping_mul(0x9E37_79B9).wrapping_add(k))));
-    let mut shortest: Vec<Vec<Move>> = Vec::with_capacity(keep + 1);
+    let mut shortest: Option<Vec<Move>> = None;
     while Instant::now() < until {
         let round: Vec<PeelOrder> = orders.by_ref().take(batch).collect();
         let found: Vec<Vec<Move>> = round.into_par_iter().filter_map(run).collect();
         for moves in found {
-            if shortest.iter().any(|s| s.len() == moves.len()) {
-                continue;
-            }
-            let at = shortest.partition_point(|s| s.len() < moves.len());
-            if at < keep {
-                shortest.insert(at, moves);
-                shortest.truncate(keep);
+            if shortest.as_ref().is_none_or(|s| moves.len() < s.len()) {
+                shortest = Some(moves);
             }
         }
     }
-    if let Some(first) = shortest.first() {
-        best.offer(first.clone(), SETTLE_ENGINE);
+    if let Some(moves) = &shortest {
+        best.offer(moves.clone(), SETTLE_ENGINE);
     }
     shortest
 }
@@ -443,13 +426,11 @@ const REFINISH_ENGINE: &str = "exact placement + re-solved end";
 /// (the improver has the rest).
 pub const REFINISH_SHARE: f64 = 0.6;
 
-/// How many of exact placement's shortest runs get their end re-solved, each with an equal
-/// share of the time. Three (10 walled 16×16 boards of `--seed 2612`): 4.48× Manhattan
-/// against 4.41× for the shortest run alone.
-pub const REFINISH_RUNS: usize = 1;
-
-/// Boards with fewer open cells than this are not re-solved in parts ([`refinish`]);
-/// the small boards it cuts have fewer, so their own solves do not cut again.
+/// Boards with fewer open cells than this are not re-solved in parts ([`refinish`]); the
+/// small boards it cuts usually have fewer (at most 96 cells differ, plus the margin), so
+/// their own solves seldom cut again, and then within their own share of the time. Only the
+/// shortest of exact placement's runs is re-solved: the three shortest, each with a third of
+/// the time, gave 4.48× Manhattan against 4.41× (10 walled 16×16 boards of `--seed 2612`).
 pub const REFINISH_MIN_CELLS: usize = 150;
 
 /// Re-solves the end of `run` (a replayed solution) on small boards until `until`
